@@ -1,0 +1,1 @@
+# micro-benchmarks: added as modules land

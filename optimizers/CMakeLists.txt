@@ -1,0 +1,1 @@
+# optimisers: added with the optimiser issue

@@ -1,0 +1,8 @@
+# Modules in dependency order: core → density → cloud → objects → hand → sim → learn → infer.
+# A module's folder is added once it has sources.
+foreach(module core density cloud objects hand sim learn infer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/basin/${module}/CMakeLists.txt)
+    add_subdirectory(basin/${module})
+  endif()
+endforeach()
+add_subdirectory(cli)

@@ -1,0 +1,5 @@
+add_executable(basin main.cpp commands.cpp)
+target_link_libraries(basin PRIVATE basin::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(basin PRIVATE -Wall -Wextra)
+set_target_properties(basin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS basin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,17 @@
+# Tests mirror src/ and optimizers/. Each folder is added once it has a CMakeLists.txt.
+foreach(dir core density cloud objects hand sim learn infer optimizers cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+# Install basin into a scratch prefix, then configure, build and run a tiny consumer
+# project that does find_package(basin) and links basin::core and basin::density.
+add_test(NAME install.consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install.consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
