@@ -1,1 +1,10 @@
-# micro-benchmarks: added as modules land
+# Google Benchmark micro-benchmarks, one executable per module: bench_<module>.cpp is built
+# when it exists and the module's target does. Run e.g.
+#   build/bin/bench_density --benchmark_format=json --benchmark_out=bench_density.json
+foreach(module core density cloud objects hand sim learn infer optimizers)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${module}.cpp AND TARGET basin::${module})
+    add_executable(bench_${module} bench_${module}.cpp)
+    target_link_libraries(bench_${module} PRIVATE basin::${module} benchmark::benchmark benchmark::benchmark_main)
+    set_target_properties(bench_${module} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  endif()
+endforeach()

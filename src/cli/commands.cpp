@@ -5,19 +5,66 @@
 namespace basin::cli {
 
 void register_commands(CLI::App& app) {
-  // Built subcommands are added by their own add_*_command(app) as they land.
+#ifdef BASIN_HAVE_CMD_OBJECTS
+  add_objects_command(app);
+#else
   add_planned_command(app, "objects", "list the object catalogue; export an object's mesh");
+#endif
+#ifdef BASIN_HAVE_CMD_SENSE
+  add_sense_command(app);
+#else
   add_planned_command(app, "sense", "render one partial depth view of an object into a cloud");
+#endif
+#ifdef BASIN_HAVE_CMD_FEATURES
+  add_features_command(app);
+#else
   add_planned_command(app, "features", "surface features of a cloud to CSV");
+#endif
+#ifdef BASIN_HAVE_CMD_HAND
+  add_hand_command(app);
+#else
   add_planned_command(app, "hand", "summary of the hand description; link poses at a motor position");
+#endif
+#ifdef BASIN_HAVE_CMD_DEMONSTRATE
+  add_demonstrate_command(app);
+#else
   add_planned_command(app, "demonstrate", "regenerate the demonstration set in simulation");
+#endif
+#ifdef BASIN_HAVE_CMD_LEARN
+  add_learn_command(app);
+#else
   add_planned_command(app, "learn", "demonstration set -> model files");
+#endif
+#ifdef BASIN_HAVE_CMD_MODELS
+  add_models_command(app);
+#else
   add_planned_command(app, "models", "show learned model files");
+#endif
+#ifdef BASIN_HAVE_CMD_INFER
+  add_infer_command(app);
+#else
   add_planned_command(app, "infer", "models + cloud -> ranked grasps (JSON)");
+#endif
+#ifdef BASIN_HAVE_CMD_EXECUTE
+  add_execute_command(app);
+#else
   add_planned_command(app, "execute", "simulate one grasp on an object -> verdict (JSON)");
+#endif
+#ifdef BASIN_HAVE_CMD_EVALUATE
+  add_evaluate_command(app);
+#else
   add_planned_command(app, "evaluate", "sense -> infer -> execute over objects -> success table");
+#endif
+#ifdef BASIN_HAVE_CMD_BENCH
+  add_bench_command(app);
+#else
   add_planned_command(app, "bench", "optimisers x objects x seeds on equal budgets");
+#endif
+#ifdef BASIN_HAVE_CMD_REPRODUCE
+  add_reproduce_command(app);
+#else
   add_planned_command(app, "reproduce", "the paper's experiment end to end on the shipped data");
+#endif
 }
 
 }  // namespace basin::cli
