@@ -30,10 +30,23 @@ int main(int argc, char** argv) {
                "with Underactuated Hands')",
                "basin"};
   app.set_version_flag("--version", std::string("basin ") + basin::kVersion);
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   register_commands(app);
+  // Name an unknown subcommand plainly (CLI11 would only say that arguments were not expected).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) known |= (sub->get_name() == argv[1]);
+    if (!known) {
+      std::cerr << "basin: unknown subcommand '" << argv[1] << "' (see basin --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) {
+      std::cerr << "basin: a subcommand is required (see basin --help)\n";
+      return 2;
+    }
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help/version (code 0) or the parse error
     return code == 0 ? 0 : 2;

@@ -1,0 +1,13 @@
+# The `basin` command's contract: --help and --version exit 0; bad usage exits 2;
+# a subcommand that is not built yet says so and exits 1.
+function(basin_cli_test name code match)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> "-DARGS=${ARGN}" -DCODE=${code} "-DMATCH=${match}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endfunction()
+basin_cli_test(version 0 "basin ${PROJECT_VERSION}" --version)
+basin_cli_test(help 0 "Subcommands:" --help)
+basin_cli_test(no_subcommand 2 "subcommand is required")
+basin_cli_test(unknown_subcommand 2 "nosuch" nosuch)
+basin_cli_test(unknown_option 2 "--bogus" --bogus)
