@@ -1,0 +1,123 @@
+#include "basin/optimizers/annealing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "basin/core/rng.hpp"
+
+namespace basin::opt {
+
+void AnnealingOptions::validate(int dimension) const {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("annealing: " + what); };
+  if (steps < 1) bad("steps must be >= 1, got " + std::to_string(steps));
+  if (!(temperature_start > 0) || !std::isfinite(temperature_start))
+    bad("temperature_start must be finite and > 0, got " + std::to_string(temperature_start));
+  if (!(temperature_end > 0) || !std::isfinite(temperature_end))
+    bad("temperature_end must be finite and > 0, got " + std::to_string(temperature_end));
+  if (step_scale.size() != dimension)
+    bad("step_scale has " + std::to_string(step_scale.size()) + " entries for dimension " + std::to_string(dimension));
+  if (!step_scale.allFinite() || (step_scale.array() < 0).any()) bad("step_scale must be finite and >= 0");
+  if (!(selection_keep > 0 && selection_keep <= 1)) bad("selection_keep must be in (0, 1], got " + std::to_string(selection_keep));
+  for (int s : selection_steps)
+    if (s < 1 || s > steps) bad("selection step " + std::to_string(s) + " outside 1.." + std::to_string(steps));
+}
+
+namespace {
+
+double median_cost(const std::vector<Candidate>& pop) {
+  std::vector<double> c;
+  c.reserve(pop.size());
+  for (const Candidate& m : pop) c.push_back(m.cost);
+  if (c.empty()) return kInfinity;
+  const std::size_t mid = c.size() / 2;
+  std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(mid), c.end());
+  return c[mid];
+}
+
+}  // namespace
+
+PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorXd>& starts,
+                        const AnnealingOptions& options, const SelectionCost& selection_cost) {
+  const int n = problem.dimension();
+  options.validate(n);
+  if (starts.empty()) throw std::invalid_argument("annealing: no starting points");
+  const Bounds bounds = problem.bounds();
+  EvaluationCounter counter(problem, options.max_evaluations);
+  const Rng root(options.seed);
+
+  PopulationResult out;
+  Result& res = out.summary;
+  res.optimizer = "sa";
+
+  std::vector<Candidate> pop;
+  std::vector<Rng> rngs;
+  pop.reserve(starts.size());
+  rngs.reserve(starts.size());
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    if (starts[i].size() != n)
+      throw std::invalid_argument("annealing: start " + std::to_string(i) + " has size " + std::to_string(starts[i].size()));
+    if (counter.exhausted()) break;
+    Candidate c{bounds.clamp(starts[i]), kInfinity, i};
+    c.cost = counter.value(c.x);
+    pop.push_back(std::move(c));
+    rngs.push_back(root.split(i));
+  }
+  res.initial_cost = counter.best_value();
+  res.trace.push_back({0, counter.evaluations(), counter.best_value(), median_cost(pop), options.temperature_start, counter.elapsed()});
+
+  Termination termination = Termination::kMaxIterations;
+  Eigen::VectorXd proposal(n);
+  for (int k = 1; k <= options.steps; ++k) {
+    const double t = options.steps == 1 ? options.temperature_start
+                                        : options.temperature_start + (options.temperature_end - options.temperature_start) *
+                                                                          (k - 1) / double(options.steps - 1);
+    for (std::size_t i = 0; i < pop.size(); ++i) {
+      if (counter.exhausted()) break;
+      Candidate& c = pop[i];
+      Rng& rng = rngs[i];
+      for (int d = 0; d < n; ++d) proposal[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
+      proposal = bounds.clamp(proposal);
+      const double f = counter.value(proposal);
+      const double u = rng.uniform();  // drawn every step so streams stay aligned
+      if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
+        c.x = proposal;
+        c.cost = f;
+      }
+    }
+    if (std::find(options.selection_steps.begin(), options.selection_steps.end(), k) != options.selection_steps.end()) {
+      std::vector<std::pair<double, std::size_t>> ranked;
+      ranked.reserve(pop.size());
+      for (std::size_t i = 0; i < pop.size(); ++i)
+        ranked.emplace_back(selection_cost ? selection_cost(pop[i].x, pop[i].cost) : pop[i].cost, i);
+      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.selection_keep * pop.size())));
+      std::vector<Candidate> kept;
+      std::vector<Rng> kept_rngs;
+      for (std::size_t j = 0; j < keep && j < ranked.size(); ++j) {
+        kept.push_back(pop[ranked[j].second]);
+        kept_rngs.push_back(rngs[ranked[j].second]);
+      }
+      pop = std::move(kept);
+      rngs = std::move(kept_rngs);
+    }
+    res.trace.push_back({k, counter.evaluations(), counter.best_value(), median_cost(pop), t, counter.elapsed()});
+    if (counter.exhausted()) {
+      termination = Termination::kBudgetExhausted;
+      break;
+    }
+  }
+
+  std::stable_sort(pop.begin(), pop.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  res.termination = termination;
+  res.message = termination == Termination::kBudgetExhausted ? "evaluation budget spent" : "all annealing steps done";
+  res.x = counter.best_x();
+  res.final_cost = counter.best_value();
+  res.evaluations = counter.evaluations();
+  res.wall_s = counter.elapsed();
+  out.population = std::move(pop);
+  return out;
+}
+
+}  // namespace basin::opt
