@@ -1,0 +1,3 @@
+basin_add_module(NAME density
+  SOURCES kernels.cpp kde.cpp kde_eval.cpp
+  PUBLIC_DEPS basin::core)

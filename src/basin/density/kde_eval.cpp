@@ -1,0 +1,216 @@
+#include "basin/density/kde_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define BASIN_DENSITY_AVX2_BUILD 1
+#else
+#define BASIN_DENSITY_AVX2_BUILD 0
+#endif
+
+namespace basin::density::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Chunks whose largest term is below e^{−60} of the running maximum are skipped.
+constexpr double kDropBelow = 60.0;
+// The antipodal half e^{−2κ|d|} is summed only when some 2κ|d| in the chunk is below 40.
+constexpr double kAntipodalBelow = 40.0;
+constexpr int kChunk = 128;  // a multiple of the 4 lanes
+
+// Four doubles / four 64-bit integers. Helpers take and return vectors by reference and are
+// always inlined, so no vector crosses a call boundary (no ABI dependence on AVX).
+typedef double v4d __attribute__((vector_size(32)));
+typedef std::int64_t v4i __attribute__((vector_size(32)));
+
+#define BASIN_ALWAYS_INLINE [[gnu::always_inline]] inline
+
+BASIN_ALWAYS_INLINE void load(const double* p, v4d& v) { std::memcpy(&v, p, sizeof v); }
+BASIN_ALWAYS_INLINE void store(double* p, const v4d& v) { std::memcpy(p, &v, sizeof v); }
+BASIN_ALWAYS_INLINE void splat(double x, v4d& v) { v = v4d{x, x, x, x}; }
+
+BASIN_ALWAYS_INLINE double horizontal_max(const v4d& v) {
+  double m = v[0];
+  for (int l = 1; l < 4; ++l) m = v[l] > m ? v[l] : m;
+  return m;
+}
+BASIN_ALWAYS_INLINE double horizontal_min(const v4d& v) {
+  double m = v[0];
+  for (int l = 1; l < 4; ++l) m = v[l] < m ? v[l] : m;
+  return m;
+}
+
+/// e^x per lane for x ≤ 0; lanes below −700 (and −∞) give 0. x = k ln2 + r, |r| ≤ ln2/2
+/// (Cody–Waite, fdlibm's split of ln 2), e^r by its Taylor polynomial of degree 13 (error
+/// r^14/14! < 5e-18), 2^k put into the exponent bits (k ≥ −1010: always a normal number).
+BASIN_ALWAYS_INLINE void exp_nonpositive(const v4d& x_in, v4d& out) {
+  constexpr double kLog2e = 1.44269504088896338700, kShift = 0x1.8p52;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  const v4i keep = x_in >= -700.0;
+  v4d floor_value;
+  splat(-700.0, floor_value);
+  const v4d x = keep ? x_in : floor_value;
+  const v4d kd = x * kLog2e + kShift;  // k in the low mantissa bits
+  const v4d kf = kd - kShift;
+  const v4d r = (x - kf * kLn2Hi) - kf * kLn2Lo;
+  v4d p = r * (1.0 / 6227020800.0) + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  v4d shift;
+  splat(kShift, shift);
+  const v4i k = (v4i)kd - (v4i)shift;
+  out = (v4d)(((v4i)p + (k << 52)) & keep);
+}
+
+template <bool kDescriptor>
+BASIN_ALWAYS_INLINE double log_sum_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
+  alignas(32) double t_buf[kChunk];
+  alignas(32) double g_buf[kChunk];
+  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, qr0, qr1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf;
+  splat(x.px, qpx);
+  splat(x.py, qpy);
+  splat(x.pz, qpz);
+  splat(x.qx, qqx);
+  splat(x.qy, qqy);
+  splat(x.qz, qqz);
+  splat(x.qw, qqw);
+  splat(x.r0, qr0);
+  splat(x.r1, qr1);
+  splat(x.cutoff_sq, cutoff_sq);
+  splat(x.inv_two_sigma_sq, inv_s);
+  splat(x.inv_two_sigma_r_sq, inv_sr);
+  splat(x.kappa, kappa);
+  splat(-kInf, minus_inf);
+  splat(kInf, plus_inf);
+  const v4i lane = {0, 1, 2, 3};
+  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+
+  double m = -kInf;  // running log-sum-exp shift
+  v4d sum = {0.0, 0.0, 0.0, 0.0};
+  for (int range = 0; range < ranges.count; ++range) {
+    const std::int64_t end = ranges.bounds[2 * range + 1];
+    for (std::int64_t chunk = ranges.bounds[2 * range]; chunk < end; chunk += kChunk) {
+      const std::int64_t n = std::min<std::int64_t>(kChunk, end - chunk);
+      // Pass 1: exponents.
+      v4d chunk_max = minus_inf, chunk_gmin = plus_inf;
+      for (std::int64_t i = 0; i < n; i += 4) {
+        const std::int64_t j = chunk + i;
+        v4d px, py, pz, qx, qy, qz, qw, lw;
+        load(&k.px[j], px);
+        load(&k.py[j], py);
+        load(&k.pz[j], pz);
+        load(&k.qx[j], qx);
+        load(&k.qy[j], qy);
+        load(&k.qz[j], qz);
+        load(&k.qw[j], qw);
+        load(&k.log_w[j], lw);
+        const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
+        const v4d d2 = dx * dx + dy * dy + dz * dz;
+        const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
+        const v4d ad = (v4d)((v4i)dot & abs_mask);
+        v4d a = lw - d2 * inv_s;
+        if constexpr (kDescriptor) {
+          v4d r0, r1;
+          load(&k.r0[j], r0);
+          load(&k.r1[j], r1);
+          const v4d e0 = qr0 - r0, e1 = qr1 - r1;
+          a = a - (e0 * e0 + e1 * e1) * inv_sr;
+        }
+        const v4i in = (d2 <= cutoff_sq) & ((lane + i) < n);
+        const v4d t = in ? a + kappa * ad : minus_inf;
+        const v4d g = in ? (kappa + kappa) * ad : plus_inf;
+        store(&t_buf[i], t);
+        store(&g_buf[i], g);
+        chunk_max = t > chunk_max ? t : chunk_max;
+        chunk_gmin = g < chunk_gmin ? g : chunk_gmin;
+      }
+      const double cm = horizontal_max(chunk_max);
+      if (cm == -kInf) continue;
+      if (cm > m) {
+        if (m != -kInf) sum *= std::exp(m - cm);
+        m = cm;
+      }
+      if (cm < m - kDropBelow) continue;
+      // Pass 2: exponentials.
+      v4d shift;
+      splat(m, shift);
+      for (std::int64_t i = 0; i < n; i += 4) {
+        v4d t, e;
+        load(&t_buf[i], t);
+        exp_nonpositive(t - shift, e);
+        sum += e;
+      }
+      if (horizontal_min(chunk_gmin) < kAntipodalBelow) {
+        for (std::int64_t i = 0; i < n; i += 4) {
+          v4d t, g, e;
+          load(&t_buf[i], t);
+          load(&g_buf[i], g);
+          exp_nonpositive(t - g - shift, e);
+          sum += e;
+        }
+      }
+    }
+  }
+  if (m == -kInf) return -kInf;
+  return m + std::log((sum[0] + sum[1]) + (sum[2] + sum[3]));
+}
+
+double log_sum_baseline(const KernelArrays& k, const CandidateRanges& r, const EvalQuery& x, bool descriptor) {
+  return descriptor ? log_sum_body<true>(k, r, x) : log_sum_body<false>(k, r, x);
+}
+
+#if BASIN_DENSITY_AVX2_BUILD
+__attribute__((target("avx2"))) double log_sum_avx2(const KernelArrays& k, const CandidateRanges& r,
+                                                    const EvalQuery& x, bool descriptor) {
+  return descriptor ? log_sum_body<true>(k, r, x) : log_sum_body<false>(k, r, x);
+}
+
+bool cpu_has_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+#endif
+
+thread_local bool force_baseline = false;
+
+}  // namespace
+
+double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                       bool with_descriptor) {
+#if BASIN_DENSITY_AVX2_BUILD
+  if (!force_baseline && cpu_has_avx2()) return log_sum_avx2(kernels, ranges, query, with_descriptor);
+#endif
+  return log_sum_baseline(kernels, ranges, query, with_descriptor);
+}
+
+ScopedBaselineVectorCode::ScopedBaselineVectorCode() : previous_(force_baseline) { force_baseline = true; }
+ScopedBaselineVectorCode::~ScopedBaselineVectorCode() { force_baseline = previous_; }
+
+double vector_exp(double x) {
+  v4d v, e;
+  splat(x, v);
+  exp_nonpositive(v, e);
+  return e[0];
+}
+
+const char* vector_code_in_use() {
+#if BASIN_DENSITY_AVX2_BUILD
+  if (!force_baseline && cpu_has_avx2()) return "avx2";
+#endif
+  return "baseline";
+}
+
+}  // namespace basin::density::detail

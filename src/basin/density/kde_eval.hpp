@@ -1,0 +1,58 @@
+// basin/density/kde_eval.hpp — internal: the vectorised log-sum over kernels behind
+// PoseDensity::log_pdf and FeatureDensity::log_pdf (double path). Not part of the API;
+// installed because kde.hpp's testing seam below is declared here.
+//
+// Evaluation runs in chunks of 128 candidate kernels, 4 lanes at a time (GCC/Clang vector
+// extensions; compiled twice, for the x86-64 baseline and for AVX2, chosen at run time):
+//   pass 1: t_j = log w_j − |p − p_j|²/2σ² [− |r − r_j|²/2σ_r²] + κ|μ_jᵀq|, −∞ beyond the
+//           cut-off, and the chunk's maximum;
+//   pass 2: Σ_j e^{t_j − m} (+ e^{t_j − 2κ|d_j| − m} for the antipodal half when any
+//           2κ|d_j| < 40), with m the running maximum (the log-sum-exp shift).
+// Chunks whose maximum is below m − 60 are skipped; the exponential is a branch-free
+// polynomial (Cody–Waite reduction, degree-13 Taylor, relative error ≤ 2e-16) that returns 0
+// below e^{−700}. Both builds perform the same IEEE operations in the same order, so
+// they return bitwise identical results.
+#pragma once
+
+#include <cstdint>
+
+#include "basin/density/kde.hpp"
+
+namespace basin::density::detail {
+
+/// The query and bandwidth constants of one evaluation.
+struct EvalQuery {
+  double px, py, pz;      ///< position
+  double qx, qy, qz, qw;  ///< orientation
+  double r0, r1;          ///< descriptor (FeatureDensity)
+  double cutoff_sq;       ///< (n σ_p)², +∞ when exact
+  double inv_two_sigma_sq;
+  double kappa;
+  double inv_two_sigma_r_sq;  ///< 1/(2σ_r²) (FeatureDensity)
+};
+
+/// log Σ_j exp(t_j) (e^{κ|d_j|}… as above) over the candidate ranges; −∞ when none is in range.
+/// `kernels` must be padded with at least 3 readable entries after its last kernel.
+double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                       bool with_descriptor);
+
+/// Testing seam: while an instance lives, evaluations on this thread use the baseline
+/// build of the vector code even where AVX2 is available.
+class ScopedBaselineVectorCode {
+ public:
+  ScopedBaselineVectorCode();
+  ~ScopedBaselineVectorCode();
+  ScopedBaselineVectorCode(const ScopedBaselineVectorCode&) = delete;
+  ScopedBaselineVectorCode& operator=(const ScopedBaselineVectorCode&) = delete;
+
+ private:
+  bool previous_;
+};
+
+/// "avx2" or "baseline": the build of the vector code this thread's evaluations use now.
+const char* vector_code_in_use();
+
+/// The vector code's e^x (x ≤ 0; 0 below −700) on one value, for tests.
+double vector_exp(double x);
+
+}  // namespace basin::density::detail
