@@ -15,8 +15,6 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Installed binaries find basin's shared libraries beside them.
-set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_program(BASIN_CCACHE ccache)
 if(BASIN_CCACHE)
@@ -25,6 +23,9 @@ if(BASIN_CCACHE)
 endif()
 
 include(GNUInstallDirs)
+# Installed binaries and libraries find basin's shared libraries (after GNUInstallDirs, which
+# defines CMAKE_INSTALL_LIBDIR; RUNPATH does not serve transitive dependencies otherwise).
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(BasinDependencies)
 include(BasinHelpers)
