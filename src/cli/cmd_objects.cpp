@@ -1,0 +1,124 @@
+// `basin objects` — list the object catalogue; export an object's mesh.
+//
+//   basin objects --list [--set train|test|extra] [--json]
+//   basin objects --export NAME --out FILE.obj|.ply|.stl [--shapes]
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "basin/cloud/mesh.hpp"
+#include "basin/core/io.hpp"
+#include "basin/objects/object.hpp"
+#include "command.hpp"
+#include "commands.hpp"
+
+namespace basin::cli {
+namespace {
+
+struct ObjectsOptions {
+  bool list = false;
+  bool json = false;
+  bool shapes = false;
+  std::string set;
+  std::string export_name;
+  std::string out;
+};
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+void list_objects(const ObjectsOptions& o) {
+  if (!o.set.empty() && o.set != "train" && o.set != "test" && o.set != "extra")
+    throw UsageError("--set must be train, test or extra, got '" + o.set + "'");
+  const std::vector<std::string> names = o.set.empty() ? objects::catalogue_names() : objects::catalogue_names(o.set);
+  if (o.json) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& name : names) {
+      const objects::Object ob = objects::make_object(name);
+      const Eigen::Vector3d d = ob.dimensions();
+      all.push_back({{"name", ob.name},
+                     {"set", ob.set},
+                     {"sealed", ob.sealed},
+                     {"description", ob.description},
+                     {"grasp_types", ob.grasp_types},
+                     {"material", ob.material},
+                     {"dimensions_m", {d.x(), d.y(), d.z()}},
+                     {"mass_kg", ob.mass_kg},
+                     {"material_volume_m3", ob.material_volume_m3},
+                     {"centre_of_mass_m", {ob.centre_of_mass.x(), ob.centre_of_mass.y(), ob.centre_of_mass.z()}},
+                     {"wall_thickness_m", ob.wall_thickness_m},
+                     {"triangles", ob.mesh.triangles.size()},
+                     {"shapes", ob.shapes.size()}});
+    }
+    std::cout << all.dump(2) << "\n";
+    return;
+  }
+  std::printf("%-14s %-6s %-6s %-23s %8s %6s %6s  %s\n", "name", "set", "body", "dimensions x y z (m)", "mass(kg)",
+              "tris", "shapes", "grasps");
+  for (const auto& name : names) {
+    const objects::Object ob = objects::make_object(name);
+    const Eigen::Vector3d d = ob.dimensions();
+    char dims[64];
+    std::snprintf(dims, sizeof dims, "%.3f %.3f %.3f", d.x(), d.y(), d.z());
+    std::printf("%-14s %-6s %-6s %-23s %8.3f %6zu %6zu  %s\n", ob.name.c_str(), ob.set.c_str(),
+                ob.sealed ? "sealed" : "open", dims, ob.mass_kg, ob.mesh.triangles.size(), ob.shapes.size(),
+                join(ob.grasp_types, ",").c_str());
+  }
+}
+
+void export_object(const ObjectsOptions& o) {
+  if (o.out.empty()) throw UsageError("--export needs --out FILE.obj|.ply|.stl");
+  const std::string ext = file_extension(o.out);
+  if (ext != ".obj" && ext != ".ply" && ext != ".stl")
+    throw UsageError("--out must end in .obj, .ply or .stl, got '" + o.out + "'");
+  const objects::Object ob = objects::make_object(o.export_name);  // unknown name: invalid_argument, exit 2
+  cloud::TriangleMesh mesh;
+  if (o.shapes) {
+    for (const auto& s : ob.shapes) mesh.append(objects::shape_mesh(s));
+  } else {
+    mesh = ob.mesh;
+  }
+  cloud::save_mesh(o.out, mesh);
+  std::cout << "wrote " << o.out << ": " << ob.name << (o.shapes ? " simulator shapes" : " mesh") << ", "
+            << mesh.vertices.size() << " vertices, " << mesh.triangles.size() << " triangles (object frame, metres)\n";
+}
+
+}  // namespace
+
+void add_objects_command(CLI::App& app) {
+  auto opts = std::make_shared<ObjectsOptions>();
+  CLI::App* sub = app.add_subcommand("objects", "list the object catalogue; export an object's mesh");
+  sub->footer(
+      "Examples:\n"
+      "  basin objects --list\n"
+      "  basin objects --list --set test --json\n"
+      "  basin objects --export colander --out colander.ply\n"
+      "  basin objects --export mug_round --shapes --out mug_shapes.obj\n"
+      "Objects stand upright in their own frame: z up, bottom on z = 0, handle along +x.\n"
+      "Sets: train (colander, saucepan); test (open vessels a single default view sees < 30 % of);\n"
+      "extra (the rest: wide shallow objects and sealed bodies). A sealed body's mesh is its outer\n"
+      "skin only; an open vessel's mesh includes its inside.");
+  sub->add_flag("--list", opts->list,
+                "list the catalogue: name, set, body (open vessel or sealed body), dimensions, mass, triangles, shapes, "
+                "grasp types");
+  sub->add_option("--set", opts->set, "with --list: only this set (train, test or extra)");
+  sub->add_flag("--json", opts->json, "with --list: print JSON instead of a table");
+  sub->add_option("--export", opts->export_name, "NAME: write this object's mesh to --out");
+  sub->add_option("--out", opts->out, "output mesh file; the format follows the extension (.obj, .ply, .stl)");
+  sub->add_flag("--shapes", opts->shapes, "with --export: write the simulator shapes (as one mesh) instead of the mesh");
+  sub->callback([opts] {
+    if (opts->list && !opts->export_name.empty()) throw UsageError("give either --list or --export, not both");
+    if (opts->list) return list_objects(*opts);
+    if (!opts->export_name.empty()) return export_object(*opts);
+    throw UsageError("objects: give --list, or --export NAME --out FILE (see basin objects --help)");
+  });
+}
+
+}  // namespace basin::cli

@@ -1,0 +1,51 @@
+basin_add_test(NAME test_objects
+  SOURCES test_mesh_builder.cpp test_mass_properties.cpp test_shapes.cpp test_catalogue.cpp
+  LIBS basin::objects)
+
+# The `basin objects` and `basin sense` commands, run as a user would.
+set(objects_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+function(basin_objects_cli_test name code)
+  cmake_parse_arguments(T "" "MATCH;LAST;PRODUCES;LEAVES_NO;SETUP;REQUIRES" "ARGS" ${ARGN})
+  add_test(NAME objects.cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> "-DARGS=${T_ARGS}" -DCODE=${code} "-DMATCH=${T_MATCH}"
+            "-DLAST=${T_LAST}" "-DPRODUCES=${T_PRODUCES}" "-DLEAVES_NO=${T_LEAVES_NO}" -DOUT_DIR=${objects_cli_out}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(objects.cli.${name} PROPERTIES LABELS cli)
+  if(T_SETUP)
+    set_tests_properties(objects.cli.${name} PROPERTIES FIXTURES_SETUP ${T_SETUP})
+  endif()
+  if(T_REQUIRES)
+    set_tests_properties(objects.cli.${name} PROPERTIES FIXTURES_REQUIRED ${T_REQUIRES})
+  endif()
+endfunction()
+
+set(o ${objects_cli_out})
+basin_objects_cli_test(help 0 MATCH "--export" ARGS objects --help)
+basin_objects_cli_test(list 0 MATCH "colander +train.*mug_round +test" ARGS objects --list)
+basin_objects_cli_test(list_json 0 MATCH "\"name\": \"saucepan\"" ARGS objects --list --set train --json)
+basin_objects_cli_test(list_bad_set 2 MATCH "--set" ARGS objects --list --set nosuch)
+basin_objects_cli_test(no_action 2 MATCH "--list" ARGS objects)
+basin_objects_cli_test(export_ply 0 MATCH "triangles" PRODUCES ${o}/jug.ply SETUP objects_jug_ply
+                       ARGS objects --export jug --out ${o}/jug.ply)
+basin_objects_cli_test(export_shapes_stl 0 MATCH "simulator shapes" PRODUCES ${o}/kettle_shapes.stl
+                       ARGS objects --export kettle --shapes --out ${o}/kettle_shapes.stl)
+basin_objects_cli_test(export_bad_name 2 MATCH "valid names: colander, saucepan" LEAVES_NO ${o}/nosuch.obj
+                       ARGS objects --export nosuch --out ${o}/nosuch.obj)
+basin_objects_cli_test(export_bad_extension 2 MATCH "\\.obj, \\.ply or \\.stl" LEAVES_NO ${o}/mug.txt
+                       ARGS objects --export mug_round --out ${o}/mug.txt)
+basin_objects_cli_test(sense_object 0 LAST "^coverage: 0\\.[0-9][0-9][0-9]$" PRODUCES ${o}/mug.pcd
+                       ARGS sense --object mug_round --seed 3 --out ${o}/mug.pcd)
+basin_objects_cli_test(sense_mesh 0 LAST "^coverage: 0\\.[0-9][0-9][0-9]$" PRODUCES ${o}/jug_view.ply REQUIRES objects_jug_ply
+                       ARGS sense --mesh ${o}/jug.ply --azimuth 120 --elevation 35 --distance 0.7 --noise 0.001 --out ${o}/jug_view.ply)
+basin_objects_cli_test(sense_unknown_object 2 MATCH "unknown object 'nosuch'" LEAVES_NO ${o}/nosuch.pcd
+                       ARGS sense --object nosuch --out ${o}/nosuch.pcd)
+basin_objects_cli_test(sense_missing_mesh 1 MATCH "missing.ply" LEAVES_NO ${o}/missing_view.pcd
+                       ARGS sense --mesh ${o}/missing.ply --out ${o}/missing_view.pcd)
+basin_objects_cli_test(sense_bad_extension 2 MATCH "\\.pcd or \\.ply" LEAVES_NO ${o}/mug.xyz
+                       ARGS sense --object mug_round --out ${o}/mug.xyz)
+basin_objects_cli_test(sense_bad_noise 2 MATCH "noise_m" LEAVES_NO ${o}/noisy.pcd
+                       ARGS sense --object can --noise -1 --out ${o}/noisy.pcd)
+basin_objects_cli_test(sense_object_and_mesh 2 MATCH "exactly one" LEAVES_NO ${o}/both.pcd
+                       ARGS sense --object can --mesh ${o}/jug.ply --out ${o}/both.pcd)
+basin_objects_cli_test(sense_scale_without_mesh 2 MATCH "--scale" LEAVES_NO ${o}/scaled.pcd
+                       ARGS sense --object can --scale 2 --out ${o}/scaled.pcd)
