@@ -98,6 +98,9 @@ Eigen::Quaterniond checked_rotation(const char* where, const Eigen::Quaterniond&
   const double n = q.norm();
   if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-6)
     invalid(where, "kernel " + std::to_string(j) + " has a quaternion of norm " + number(n) + " (must be unit)");
+  // Already unit to rounding: keep it bit for bit (normalising again is not idempotent in
+  // floating point, and saved models must reload exactly).
+  if (std::abs(n - 1.0) <= 4 * std::numeric_limits<double>::epsilon()) return q;
   return q.normalized();
 }
 

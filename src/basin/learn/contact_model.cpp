@@ -70,7 +70,8 @@ std::optional<ContactModel> learn_contact_model(const hand::HandModel& model, ha
   bw.descriptor = options.sigma_descriptor > 0
                       ? options.sigma_descriptor
                       : cloud::descriptor_bandwidth_from_spread(kernels, options.min_sigma_descriptor);
-  ContactModel m{link, model.link(link).name, count,
+  std::vector<double> raw = weights;
+  ContactModel m{link, model.link(link).name, count, std::move(raw),
                  density::FeatureDensity(std::move(kernels), std::move(weights), bw, options.truncation)};  // Eq. 16
   return m;
 }

@@ -59,6 +59,9 @@ struct ContactModel {
   int link = -1;            ///< index into HandModel::links()
   std::string link_name;
   int feature_count = 0;    ///< K_Mi: features within δ (before symmetrisation)
+  /// w_ij of Eq. 14 per kernel (halved for half-turn twins), before the 1/Z of Eq. 16; the
+  /// density is built from exactly these, so a model file reloads bit for bit.
+  std::vector<double> raw_weights;
   density::FeatureDensity density;  ///< over (u = feature_T_link, r)
 };
 
