@@ -109,4 +109,11 @@ ReachTrajectory resample_trajectory(const std::vector<double>& t, const std::vec
 void save_models(const std::string& path, const GraspModels& models);
 GraspModels load_models(const std::string& path);
 
+/// A table per grasp type: examples, contact models and their links, feature counts,
+/// trajectories (what `basin learn` and `basin models --show` print).
+std::string models_table(const GraspModels& models);
+/// The same as JSON: {"types":[{"name":..., "examples":[{"index":..., "contact_models":N,
+/// "links":[...], "features":[...], "trajectories":N}]}]}.
+std::string models_summary_json(const GraspModels& models);
+
 }  // namespace basin::learn

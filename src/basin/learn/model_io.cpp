@@ -1,6 +1,8 @@
 // Model files (grasp_model.hpp) and the small pure helpers of the learned models.
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -300,6 +302,43 @@ GraspModels load_models(const std::string& path) {
   }
   if (m.types.empty()) rd.fail("types", "no grasp types");
   return m;
+}
+
+std::string models_table(const GraspModels& models) {
+  std::ostringstream out;
+  for (const TypeModel& t : models.types) {
+    out << "grasp type " << t.name << ": " << t.examples.size() << " examples, configuration sigma "
+        << t.configuration_sigma << " rad\n";
+    out << "  example  object      contact models  trajectories  links (features)\n";
+    for (const ExampleModel& e : t.examples) {
+      char head[96];
+      std::snprintf(head, sizeof head, "  %-7d  %-10s  %-14zu  %-12zu  ", e.index, e.object.c_str(), e.contact_models.size(),
+                    e.trajectories.size());
+      out << head;
+      for (std::size_t i = 0; i < e.contact_models.size(); ++i)
+        out << (i ? ", " : "") << e.contact_models[i].link_name << " (" << e.contact_models[i].feature_count << ")";
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string models_summary_json(const GraspModels& models) {
+  json types = json::array();
+  for (const TypeModel& t : models.types) {
+    json ex = json::array();
+    for (const ExampleModel& e : t.examples) {
+      json links = json::array(), features = json::array();
+      for (const ContactModel& c : e.contact_models) {
+        links.push_back(c.link_name);
+        features.push_back(c.feature_count);
+      }
+      ex.push_back({{"index", e.index}, {"object", e.object}, {"contact_models", e.contact_models.size()}, {"links", links},
+                    {"features", features}, {"trajectories", e.trajectories.size()}});
+    }
+    types.push_back({{"name", t.name}, {"examples", ex}});
+  }
+  return json{{"format_version", models.format_version}, {"hand", models.hand}, {"types", types}}.dump(2) + "\n";
 }
 
 }  // namespace basin::learn
