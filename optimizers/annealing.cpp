@@ -1,6 +1,7 @@
 #include "basin/optimizers/annealing.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,11 +41,51 @@ double median_cost(const std::vector<Candidate>& pop) {
 
 PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorXd>& starts,
                         const AnnealingOptions& options, const SelectionCost& selection_cost) {
-  const int n = problem.dimension();
-  options.validate(n);
+  return anneal(std::vector<const Problem*>(starts.size(), &problem), starts, options, selection_cost);
+}
+
+PopulationResult anneal(const std::vector<const Problem*>& problems, const std::vector<Eigen::VectorXd>& starts,
+                        const AnnealingOptions& options, const SelectionCost& selection_cost) {
   if (starts.empty()) throw std::invalid_argument("annealing: no starting points");
-  const Bounds bounds = problem.bounds();
-  EvaluationCounter counter(problem, options.max_evaluations);
+  if (problems.size() != starts.size())
+    throw std::invalid_argument("annealing: " + std::to_string(problems.size()) + " problems for " +
+                                std::to_string(starts.size()) + " starts");
+  for (const Problem* p : problems)
+    if (!p) throw std::invalid_argument("annealing: null problem");
+  const int n = problems[0]->dimension();
+  options.validate(n);
+  // One counter per distinct problem (unlimited), and the budget over their total.
+  std::vector<EvaluationCounter> counters;
+  std::vector<std::size_t> counter_of(problems.size());
+  {
+    std::vector<const Problem*> distinct;
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      if (problems[i]->dimension() != n) throw std::invalid_argument("annealing: problems of different dimensions");
+      auto it = std::find(distinct.begin(), distinct.end(), problems[i]);
+      counter_of[i] = static_cast<std::size_t>(it - distinct.begin());
+      if (it == distinct.end()) distinct.push_back(problems[i]);
+    }
+    counters.reserve(distinct.size());
+    for (const Problem* p : distinct) counters.emplace_back(*p, 0);
+  }
+  const std::int64_t budget = options.max_evaluations;
+  std::int64_t evaluations = 0;
+  double best = kInfinity;
+  Eigen::VectorXd best_x;
+  std::size_t best_origin = 0;
+  const auto start_time = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count(); };
+  auto exhausted = [&] { return budget > 0 && evaluations >= budget; };
+  auto evaluate = [&](std::size_t origin, const Eigen::VectorXd& x) {
+    ++evaluations;
+    const double f = counters[counter_of[origin]].value(x);
+    if (f < best || best_x.size() == 0) {
+      if (f < best) best = f;
+      best_x = x;
+      best_origin = origin;
+    }
+    return f;
+  };
   const Rng root(options.seed);
 
   PopulationResult out;
@@ -58,14 +99,15 @@ PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorX
   for (std::size_t i = 0; i < starts.size(); ++i) {
     if (starts[i].size() != n)
       throw std::invalid_argument("annealing: start " + std::to_string(i) + " has size " + std::to_string(starts[i].size()));
-    if (counter.exhausted()) break;
-    Candidate c{bounds.clamp(starts[i]), kInfinity, i};
-    c.cost = counter.value(c.x);
+  }
+  for (std::size_t i = 0; i < starts.size() && !exhausted(); ++i) {
+    Candidate c{problems[i]->bounds().clamp(starts[i]), kInfinity, i};
+    c.cost = evaluate(i, c.x);
     pop.push_back(std::move(c));
     rngs.push_back(root.split(i));
   }
-  res.initial_cost = counter.best_value();
-  res.trace.push_back({0, counter.evaluations(), counter.best_value(), median_cost(pop), options.temperature_start, counter.elapsed()});
+  res.initial_cost = best;
+  res.trace.push_back({0, evaluations, best, median_cost(pop), options.temperature_start, elapsed()});
 
   Termination termination = Termination::kMaxIterations;
   Eigen::VectorXd proposal(n);
@@ -74,12 +116,12 @@ PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorX
                                         : options.temperature_start + (options.temperature_end - options.temperature_start) *
                                                                           (k - 1) / double(options.steps - 1);
     for (std::size_t i = 0; i < pop.size(); ++i) {
-      if (counter.exhausted()) break;
+      if (exhausted()) break;
       Candidate& c = pop[i];
       Rng& rng = rngs[i];
       for (int d = 0; d < n; ++d) proposal[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
-      proposal = bounds.clamp(proposal);
-      const double f = counter.value(proposal);
+      proposal = problems[c.origin]->bounds().clamp(proposal);
+      const double f = evaluate(c.origin, proposal);
       const double u = rng.uniform();  // drawn every step so streams stay aligned
       if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
         c.x = proposal;
@@ -90,7 +132,7 @@ PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorX
       std::vector<std::pair<double, std::size_t>> ranked;
       ranked.reserve(pop.size());
       for (std::size_t i = 0; i < pop.size(); ++i)
-        ranked.emplace_back(selection_cost ? selection_cost(pop[i].x, pop[i].cost) : pop[i].cost, i);
+        ranked.emplace_back(selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i);
       std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.selection_keep * pop.size())));
       std::vector<Candidate> kept;
@@ -102,8 +144,8 @@ PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorX
       pop = std::move(kept);
       rngs = std::move(kept_rngs);
     }
-    res.trace.push_back({k, counter.evaluations(), counter.best_value(), median_cost(pop), t, counter.elapsed()});
-    if (counter.exhausted()) {
+    res.trace.push_back({k, evaluations, best, median_cost(pop), t, elapsed()});
+    if (exhausted()) {
       termination = Termination::kBudgetExhausted;
       break;
     }
@@ -112,10 +154,11 @@ PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorX
   std::stable_sort(pop.begin(), pop.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
   res.termination = termination;
   res.message = termination == Termination::kBudgetExhausted ? "evaluation budget spent" : "all annealing steps done";
-  res.x = counter.best_x();
-  res.final_cost = counter.best_value();
-  res.evaluations = counter.evaluations();
-  res.wall_s = counter.elapsed();
+  res.x = best_x;
+  res.final_cost = best;
+  res.evaluations = evaluations;
+  res.wall_s = elapsed();
+  out.best_origin = best_origin;
   out.population = std::move(pop);
   return out;
 }

@@ -52,15 +52,24 @@ struct Candidate {
 };
 
 struct PopulationResult {
-  Result summary;                   ///< the best candidate; trace: one row per step
+  Result summary;                   ///< the best point evaluated; trace: one row per step
+  std::size_t best_origin = 0;      ///< the start (and problem) the best point belongs to
   std::vector<Candidate> population;  ///< survivors, sorted by cost (best first)
 };
 
-using SelectionCost = std::function<double(const Eigen::VectorXd& x, double cost)>;
+/// Ranks a candidate at a selection step: (its origin index, x, its current cost) → score.
+using SelectionCost = std::function<double(std::size_t origin, const Eigen::VectorXd& x, double cost)>;
 
-/// Anneals the population `starts`. `selection_cost` (optional) ranks candidates at the
-/// selection steps; by default the candidate's cost.
+/// Anneals the population `starts`, all on one problem. `selection_cost` (optional) ranks
+/// candidates at the selection steps; by default the candidate's cost.
 PopulationResult anneal(const Problem& problem, const std::vector<Eigen::VectorXd>& starts,
+                        const AnnealingOptions& options, const SelectionCost& selection_cost = {});
+
+/// Same, each candidate on its own problem: starts[i] is annealed on *problems[i] (all of
+/// the same dimension; e.g. one grasp-likelihood problem per candidate, each with its own
+/// reference wrist pose). The budget counts the evaluations of all problems together;
+/// summary.x is the best point evaluated, on problems[best_origin].
+PopulationResult anneal(const std::vector<const Problem*>& problems, const std::vector<Eigen::VectorXd>& starts,
                         const AnnealingOptions& options, const SelectionCost& selection_cost = {});
 
 }  // namespace basin::opt

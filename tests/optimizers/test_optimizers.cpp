@@ -1,5 +1,7 @@
 // Optimisers against analytic functions with known optima (oracles), budget accounting by an
 // independent call counter, and seed reproducibility.
+// GCC 12 reports a false -Warray-bounds inside Eigen for 2-element dynamic vectors here.
+#pragma GCC diagnostic ignored "-Warray-bounds"
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -279,7 +281,7 @@ TEST(Annealing, SelectionUsesTheSelectionCost) {
   o.selection_steps = {1};
   o.selection_keep = 0.25;
   const PopulationResult r = anneal(f, grid_starts(100, 2, 2), o,
-                                    [](const Eigen::VectorXd& x, double cost) { return cost + (x[0] > 0 ? 1e6 : 0.0); });
+                                    [](std::size_t, const Eigen::VectorXd& x, double cost) { return cost + (x[0] > 0 ? 1e6 : 0.0); });
   ASSERT_EQ(r.population.size(), 25u);
   for (const Candidate& c : r.population) EXPECT_LE(c.x[0], 0.0);
 }
