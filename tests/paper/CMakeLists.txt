@@ -1,0 +1,8 @@
+# The plotting scripts run on generated traces. They use Debian's python3 and its
+# python3-matplotlib (scripts/install-deps), not whichever python3 is first on PATH.
+find_program(BASIN_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.plot_traces
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_traces.py ${PROJECT_SOURCE_DIR}/paper/scripts/plot-traces)
+  set_tests_properties(paper.plot_traces PROPERTIES LABELS paper TIMEOUT 120)
+endif()
