@@ -1,0 +1,69 @@
+// Simulator benchmarks: the wall time of one full grasp trial (approach 1 s, close 0.5 s,
+// settle 0.5 s, lift 1 s, hold 2 s, six 2 s disturbances = 17 s simulated at 1 ms), its
+// lift-only variant, one trial on the colander (152 primitive shapes), and one free-space
+// step. Counters: steps_per_s (simulated steps per wall second) and us_per_step.
+//   build/bin/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "basin/hand/hand_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/teacher.hpp"
+#include "basin/sim/trial.hpp"
+#include "basin/sim/world.hpp"
+
+namespace {
+
+using namespace basin;
+
+const hand::HandModel& softhand() {
+  static const hand::HandModel h = hand::HandModel::softhand();
+  return h;
+}
+
+sim::Grasp teacher_grasp(int example) {
+  const sim::TeacherTarget t = sim::teacher_targets()[static_cast<std::size_t>(example)];
+  return sim::reach_grasp(t, 0.07, 1.0);
+}
+
+void run(benchmark::State& state, const char* object_name, int example, bool disturbances) {
+  const objects::Object object = objects::make_object(object_name);
+  const sim::Grasp g = teacher_grasp(example);
+  sim::TrialOptions options;
+  options.disturbances = disturbances;
+  options.stop_on_failure = false;
+  options.record_interval = 0.01;
+  long steps = 0;
+  bool ok = true;
+  for (auto _ : state) {
+    const sim::TrialResult r = sim::run_trial(softhand(), object, g, options);
+    steps += r.steps;
+    ok = ok && r.success_lift;
+    benchmark::DoNotOptimize(r.displacement_m);
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["us_per_step"] =
+      benchmark::Counter(static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["holds"] = ok ? 1 : 0;
+}
+
+// The full protocol (17 s simulated) on the saucepan's handle grasp (teacher example handle 0).
+void BM_FullTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, true); }
+BENCHMARK(BM_FullTrialSaucepanHandle)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Lift test only (5 s simulated).
+void BM_LiftTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, false); }
+BENCHMARK(BM_LiftTrialSaucepanHandle)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The full protocol on the colander's rim grasp (teacher example rim 0).
+void BM_FullTrialColanderRim(benchmark::State& state) { run(state, "colander", 0, true); }
+BENCHMARK(BM_FullTrialColanderRim)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One step of the hand alone (free space, closing).
+void BM_FreeSpaceStep(benchmark::State& state) {
+  sim::Simulation s(softhand(), nullptr, sim::WorldOptions{}, Pose(), 0.0);
+  s.set_motor(0.5);
+  for (auto _ : state) benchmark::DoNotOptimize(s.step());
+}
+BENCHMARK(BM_FreeSpaceStep)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

@@ -1,0 +1,95 @@
+// basin/sim/grasp_plan.hpp — the grasp plan: what a trial executes.
+//
+// A grasp is the command sequence of Sec. VI.F of the paper: a wrist-pose trajectory and a
+// motor-signal trajectory (the hand is underactuated: the configuration is not commanded).
+// The inference stage writes plans; `basin execute` and run_trial (trial.hpp) play them.
+//
+// File format (JSON, format_version 1). World frame, metres, seconds; the object is at its
+// rest pose (Object::table_T_object) when the plan starts; quaternions are [w, x, y, z]:
+//
+//   {"format_version": 1,
+//    "grasps": [
+//      {"type": "rim",                                   // "rim", "pinch", "handle" or any label
+//       "wrist_trajectory": [{"t": 0.0, "position": [x, y, z], "quaternion": [w, x, y, z]}, ...],
+//       "motor": [{"t": 0.0, "sigma": 0.0}, ...],        // σ ∈ [0, 1]: 0 open, 1 fully closed
+//       // optional:
+//       "object": "colander",                            // what it was planned for
+//       "score": -12.5,                                  // e.g. the normalised log-likelihood
+//       "configuration": [q0, ..., q18],                 // the predicted equilibrium configuration
+//       "joint_names": ["thumb_abd_joint", ...],          // names of those values
+//       "comment": "..."
+//       ...                                              // any other field is kept verbatim
+//      }, ...]}
+//
+// Rules: at least one wrist waypoint and one motor waypoint; times finite, ≥ 0 and strictly
+// increasing within each trajectory; positions finite; quaternions of norm within 1e-3 of
+// 1 (they are normalised on loading); σ finite in [0, 1]. Between waypoints the wrist
+// position is interpolated linearly and its rotation by slerp (the shorter arc), σ
+// linearly; before the first waypoint the first holds, after the last the last. The
+// plan's duration is the later of the two trajectories' last times.
+//
+// Errors: a bad file → basin::FileError naming the file, the grasp index and the field;
+// another format_version → FileError naming it.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "basin/core/pose.hpp"
+
+namespace basin::sim {
+
+inline constexpr int kGraspPlanFormatVersion = 1;
+
+struct WristWaypoint {
+  double t = 0.0;
+  Pose world_T_wrist;
+};
+
+struct MotorWaypoint {
+  double t = 0.0;
+  double sigma = 0.0;
+};
+
+struct Grasp {
+  std::string type;
+  std::vector<WristWaypoint> wrist_trajectory;
+  std::vector<MotorWaypoint> motor;
+  // optional
+  std::string object;
+  bool has_score = false;
+  double score = 0.0;
+  Eigen::VectorXd configuration;         ///< empty if absent
+  std::vector<std::string> joint_names;  ///< empty if absent
+  std::string comment;
+  /// Other fields, kept verbatim: (name, JSON text).
+  std::vector<std::pair<std::string, std::string>> extra;
+
+  /// The later of the two trajectories' last times (0 for single waypoints).
+  double duration() const;
+  /// Interpolated wrist pose at time t (see the header comment).
+  Pose wrist_at(double t) const;
+  /// Interpolated motor position at time t.
+  double motor_at(double t) const;
+  /// Throws std::invalid_argument naming the field if the rules above are broken.
+  void validate() const;
+};
+
+struct GraspPlan {
+  int format_version = kGraspPlanFormatVersion;
+  std::vector<Grasp> grasps;
+};
+
+/// Reads a plan (throws basin::FileError, see the header comment).
+GraspPlan load_grasp_plan(const std::string& path);
+/// Parses a plan from text; `name` stands for the file in error messages.
+GraspPlan parse_grasp_plan(const std::string& json_text, const std::string& name = "<grasp plan>");
+/// The plan as JSON text (17 significant digits: a round trip is exact).
+std::string grasp_plan_to_json(const GraspPlan& plan);
+/// Writes atomically. Throws std::invalid_argument for an invalid grasp, FileError on I/O.
+void save_grasp_plan(const std::string& path, const GraspPlan& plan);
+
+}  // namespace basin::sim

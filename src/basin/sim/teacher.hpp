@@ -1,0 +1,131 @@
+// basin/sim/teacher.hpp — the scripted teacher that makes the demonstration set.
+//
+// The paper's operator guided the simulated hand to a "nice" grasp (Sec. V). Here a script
+// stands in: for each grasp type it knows a family of grasps relative to the training
+// object, and three examples per type (different places along the rim or the handle,
+// different orientations):
+//   * rim    (colander): the palm above and outside the rim, the fingers pointing inwards
+//            over it, so that closing hooks them over the lip INTO the bowl, the thumb
+//            outside under the lip. Places φ = 90°, 150°, 270° around the rim (the side
+//            handles are at 0° and 180°), tilts 0°, 30°, 0° of the finger direction below
+//            the horizontal, the lip 19 cm along the fingers' direction from the wrist.
+//            (A third example at φ = 225° with the lip at 17 cm dropped the colander in
+//            every variant and was replaced.)
+//   * pinch  (colander): mirrored: the palm above the bowl's inside, the fingers pointing
+//            outwards over the rim, so that closing hooks them over the lip to the OUTSIDE,
+//            the thumb on the inside half. Places φ = 60°, 120°, 270°.
+//   * handle (saucepan): a power grasp across the handle, palm down onto it, 6, 9 and
+//            12 cm along its straight part, rolled 0°, +15°, −15° about the handle.
+// Each example's target is the equilibrium reached by a nominal reach (straight down onto
+// the target from `approach_distance` above, the motor closing in the last 30 % of the
+// reach, then the trial's close and settle). If the nominal trial does not pass (lift test,
+// see trial.hpp), a few nudged targets (±1 cm along the fingers, ±5 mm along the palm
+// normal) are tried in a fixed order, and the first that passes is the example.
+//
+// The bundle (the attractor basin of Fig. 4): reaches from perturbed start poses, simulated
+// until `trajectories` are kept (the nominal reach counts) or `max_tries` were tried — the approach direction turned by up to `direction_noise_deg`, the start distance
+// in [0.6, 1.2]·approach_distance, the start orientation turned by up to
+// `rotation_noise_deg`, the reach lasting [0.8, 1.25]·approach_duration, the motor starting
+// to close at [0.55, 0.8] of the reach and reaching [0.3, 0.6] at its end — all ending at
+// the example's target wrist pose, then closed and settled like the example. A trajectory is
+// KEPT when its trial passes the lift test and its equilibrium matches the example's:
+//   * the sets of links in contact with the object overlap (Jaccard index ≥ `min_contact_overlap`);
+//   * every configuration coordinate within `max_configuration_difference` (rad) of the example's.
+// Kept trajectories are resampled to `waypoints` samples evenly spaced in time, from t = 0
+// to the equilibrium.
+//
+// Randomness: one Rng per example, Rng(seed).split(example number), drawn in a fixed
+// order; the simulator is deterministic, so the same seed gives the same set, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "basin/cloud/mesh.hpp"
+#include "basin/core/pose.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/demo_set.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "basin/sim/trial.hpp"
+
+namespace basin::sim {
+
+struct TeacherOptions {
+  int trajectories = 10;               ///< reaches kept per example (the nominal one included)
+  int max_tries = 24;                  ///< perturbed reaches simulated at most per example
+  int waypoints = 20;                  ///< samples per kept trajectory
+  double approach_distance = 0.07;     ///< m, nominal start above the target
+  double approach_duration = 1.0;      ///< s, nominal reach
+  double direction_noise_deg = 20.0;
+  double rotation_noise_deg = 10.0;
+  double min_contact_overlap = 0.5;
+  double max_configuration_difference = 0.45;  ///< rad
+  /// Trial settings for every reach (default: a 1 s hold instead of 2 s, no disturbances,
+  /// stop at the first failure — the demonstration set's tests re-run the examples with
+  /// the full protocol).
+  TrialOptions trial = default_trial();
+  /// Views of each training object's cloud and the thinning voxel.
+  /// Examples demonstrated in parallel by demonstrate_all (each has its own Rng and world,
+  /// so the result does not depend on it).
+  int threads = 1;
+  int cloud_views = 3;
+  double cloud_voxel = 0.004;  ///< m
+
+  static TrialOptions default_trial() {
+    TrialOptions t;
+    t.hold_duration = 1.0;
+    t.disturbances = false;
+    t.stop_on_failure = true;
+    t.record_interval = 0.01;
+    return t;
+  }
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// One example's target as the teacher designs it (before simulation).
+struct TeacherTarget {
+  std::string type;
+  int index = 0;
+  std::string object;
+  Pose world_T_wrist;                 ///< where the reach ends
+  Eigen::Vector3d approach_direction; ///< unit, world: the start lies along it from the target
+};
+
+/// The nine nominal targets (3 types × 3), in the order rim 0–2, pinch 0–2, handle 0–2.
+std::vector<TeacherTarget> teacher_targets();
+
+/// The nudged variants of a target tried after it, in order (the target itself first).
+std::vector<TeacherTarget> target_variants(const TeacherTarget& target);
+
+/// The straight reach of a target: from target + distance·direction to the target in
+/// `duration` s, the motor 0 until 70 % of it and `sigma_end` at its end.
+Grasp reach_grasp(const TeacherTarget& target, double distance, double duration, double sigma_end = 0.5);
+
+/// Progress messages (one line each, no newline).
+using Progress = std::function<void(const std::string&)>;
+
+/// Demonstrates one example: the target (or its first passing variant) and its bundle.
+/// `example` is false-valued (tried = 0, empty bundle) if no variant passes.
+DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
+                                const TeacherOptions& options, Rng& rng, const Progress& progress = {});
+
+/// Whether a trial's equilibrium matches an example's (the keep rule above).
+bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const DemoExample& example,
+                         const EquilibriumState& equilibrium);
+
+/// View k of `views` of a training object at its rest pose (azimuth 30° + k·360°/views,
+/// elevation 40°, the sensor's defaults otherwise, aimed by objects::camera_looking_at),
+/// thinned to one point per `voxel` (0: no thinning); the viewpoint is that view's camera.
+cloud::PointCloud training_cloud_view(const objects::Object& object, int k, int views, double voxel, Rng& rng);
+
+/// The whole set: every example of teacher_targets(), with the hand's names filled in
+/// (clouds are listed by `basin demonstrate`, which writes them).
+DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& options, std::uint64_t seed,
+                        const Progress& progress = {});
+
+}  // namespace basin::sim

@@ -1,0 +1,354 @@
+// One grasp trial. See trial.hpp.
+#include "basin/sim/trial.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "basin/core/io.hpp"
+
+namespace basin::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check_duration(double v, const char* name, bool allow_zero = true) {
+  if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
+    throw std::invalid_argument(std::string("TrialOptions: ") + name + " must be finite and " + (allow_zero ? ">= 0" : "> 0") +
+                                ", got " + std::to_string(v));
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+const char* direction_name(int k) {
+  static const char* names[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  return names[k];
+}
+
+struct Runner {
+  const hand::HandModel& hand;
+  const objects::Object& object;
+  const TrialOptions& options;
+  Simulation sim;
+  TrialResult& result;
+  long record_every = 0;
+  TrialPhase phase = TrialPhase::kApproach;
+  // reference (equilibrium) object pose in the wrist frame
+  Pose wrist_T_object_ref;
+  Eigen::Vector3d wrist_p_com_ref = Eigen::Vector3d::Zero();
+
+  Runner(const hand::HandModel& h, const objects::Object& o, const Grasp& g, const TrialOptions& opt, TrialResult& r)
+      : hand(h), object(o), options(opt), sim(h, &o, opt.world, g.wrist_at(0.0), g.motor_at(0.0)), result(r) {
+    record_every = opt.record_interval > 0.0 ? std::max(1L, std::lround(opt.record_interval / opt.world.time_step)) : 0;
+  }
+
+  void record() {
+    TrialSample s;
+    s.t = sim.time();
+    s.phase = phase;
+    s.world_T_wrist = sim.wrist_pose();
+    s.configuration = sim.configuration();
+    s.motor = sim.motor();
+    s.tension = sim.tendon_tension();
+    s.world_T_object = sim.object_pose();
+    result.trajectory.push_back(std::move(s));
+  }
+
+  bool step() {
+    const bool ok = sim.step();
+    const int p = static_cast<int>(phase);
+    ++result.phase_steps[p];
+    if (ok && record_every > 0 && sim.steps() % record_every == 0) record();
+    return ok;
+  }
+
+  /// Current displacement (m) and rotation (deg) of the object relative to the wrist.
+  void relative_motion(double& displacement, double& rotation_deg) const {
+    const Pose wrist_T_world = sim.wrist_pose().inverse();
+    const Eigen::Vector3d p = wrist_T_world * sim.object_com();
+    const Pose wrist_T_object = wrist_T_world * sim.object_pose();
+    displacement = (p - wrist_p_com_ref).norm();
+    rotation_deg = rotation_angle(wrist_T_object.rotation, wrist_T_object_ref.rotation) * 180.0 / kPi;
+  }
+
+  long steps_for(double duration) const { return std::lround(duration / options.world.time_step); }
+};
+
+}  // namespace
+
+const char* phase_name(TrialPhase phase) {
+  switch (phase) {
+    case TrialPhase::kApproach: return "approach";
+    case TrialPhase::kClose: return "close";
+    case TrialPhase::kSettle: return "settle";
+    case TrialPhase::kLift: return "lift";
+    case TrialPhase::kHold: return "hold";
+    case TrialPhase::kDisturb: return "disturb";
+  }
+  return "?";
+}
+
+void TrialOptions::validate() const {
+  world.validate();
+  check_duration(close_duration, "close_duration");
+  check_duration(settle_duration, "settle_duration");
+  if (!std::isfinite(close_motor) || close_motor < 0.0 || close_motor > 1.0)
+    throw std::invalid_argument("TrialOptions: close_motor must be in [0, 1], got " + std::to_string(close_motor));
+  if (!std::isfinite(lift_height)) throw std::invalid_argument("TrialOptions: lift_height must be finite");
+  check_duration(lift_duration, "lift_duration", false);
+  check_duration(hold_duration, "hold_duration");
+  check_duration(disturbance_duration, "disturbance_duration");
+  check_duration(max_displacement, "max_displacement", false);
+  check_duration(max_rotation_deg, "max_rotation_deg", false);
+  check_duration(record_interval, "record_interval");
+}
+
+TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const Grasp& grasp,
+                      const TrialOptions& options) {
+  options.validate();
+  grasp.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  TrialResult result;
+  Runner run(hand, object, grasp, options, result);
+  Simulation& sim = run.sim;
+  const double h = options.world.time_step;
+  if (run.record_every > 0) run.record();
+  auto phase_clock = std::chrono::steady_clock::now();
+  auto begin_phase = [&](TrialPhase p) {
+    const auto now = std::chrono::steady_clock::now();
+    result.phase_wall_time_s[static_cast<int>(run.phase)] += std::chrono::duration<double>(now - phase_clock).count();
+    phase_clock = now;
+    run.phase = p;
+    result.last_phase_run = p;
+  };
+  auto finish = [&]() -> TrialResult {
+    begin_phase(run.phase);
+    if (!sim.ok()) {
+      result.stable = false;
+      result.success_lift = result.success_strict = false;
+      result.reason = "unstable simulation: " + sim.failure_reason();
+    }
+    if (run.record_every > 0 && (result.trajectory.empty() || result.trajectory.back().t != sim.time())) run.record();
+    result.steps = sim.steps();
+    result.simulated_time_s = sim.time();
+    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return std::move(result);
+  };
+  auto done_after = [&](TrialPhase p) { return options.last_phase == p; };
+
+  // 1. approach
+  begin_phase(TrialPhase::kApproach);
+  const long approach_steps = run.steps_for(grasp.duration());
+  for (long k = 0; k < approach_steps; ++k) {
+    const double t = static_cast<double>(k + 1) * h;
+    sim.set_wrist_target(grasp.wrist_at(t));
+    sim.set_motor(grasp.motor_at(t));
+    if (!run.step()) return finish();
+  }
+  if (done_after(TrialPhase::kApproach)) return finish();
+  // 2. close
+  begin_phase(TrialPhase::kClose);
+  const double sigma0 = sim.motor();
+  const long close_steps = run.steps_for(options.close_duration);
+  for (long k = 0; k < close_steps; ++k) {
+    sim.set_motor(sigma0 + (options.close_motor - sigma0) * static_cast<double>(k + 1) / static_cast<double>(close_steps));
+    if (!run.step()) return finish();
+  }
+  sim.set_motor(options.close_motor);
+  if (done_after(TrialPhase::kClose)) return finish();
+  // 3. settle
+  begin_phase(TrialPhase::kSettle);
+  const long settle_steps = run.steps_for(options.settle_duration);
+  for (long k = 0; k < settle_steps; ++k)
+    if (!run.step()) return finish();
+  EquilibriumState& eq = result.equilibrium;
+  eq.valid = true;
+  eq.t = sim.time();
+  eq.world_T_wrist = sim.wrist_pose();
+  eq.configuration = sim.configuration();
+  eq.motor = sim.motor();
+  eq.contacts_per_link = sim.contacts().object_contacts_per_link;
+  eq.world_T_object = sim.object_pose();
+  eq.wrist_T_object = eq.world_T_wrist.inverse() * eq.world_T_object;
+  run.wrist_T_object_ref = eq.wrist_T_object;
+  run.wrist_p_com_ref = eq.world_T_wrist.inverse() * sim.object_com();
+  if (done_after(TrialPhase::kSettle)) {
+    result.reason = "trial stopped after settling (no lift test)";
+    return finish();
+  }
+  // 4. lift
+  begin_phase(TrialPhase::kLift);
+  const long lift_steps = std::max(1L, run.steps_for(options.lift_duration));
+  for (long k = 0; k < lift_steps; ++k) {
+    const double s = static_cast<double>(k + 1) / static_cast<double>(lift_steps);
+    Pose target = eq.world_T_wrist;
+    target.position.z() += options.lift_height * s * s * (3.0 - 2.0 * s);
+    sim.set_wrist_target(target);
+    if (!run.step()) return finish();
+  }
+  if (done_after(TrialPhase::kLift)) {
+    result.reason = "trial stopped after the lift (no hold)";
+    return finish();
+  }
+  // 5. hold
+  begin_phase(TrialPhase::kHold);
+  const long hold_steps = run.steps_for(options.hold_duration);
+  double max_d = 0.0, max_r = 0.0;
+  for (long k = 0; k < hold_steps; ++k) {
+    if (!run.step()) return finish();
+    double d = 0.0, r = 0.0;
+    run.relative_motion(d, r);
+    max_d = std::max(max_d, d);
+    max_r = std::max(max_r, r);
+    if (options.stop_on_failure && (max_d >= options.max_displacement || max_r >= options.max_rotation_deg)) break;
+  }
+  if (hold_steps == 0) run.relative_motion(max_d, max_r);
+  result.displacement_m = max_d;
+  result.rotation_deg = max_r;
+  result.success_lift = max_d < options.max_displacement && max_r < options.max_rotation_deg;
+  if (!result.success_lift) {
+    result.reason = max_d >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * max_d) + " during the hold"
+                                                      : "turned " + fmt("%.1f deg", max_r) + " during the hold";
+    return finish();
+  }
+  if (done_after(TrialPhase::kHold) || !options.disturbances) {
+    result.reason = "no disturbance test";
+    return finish();
+  }
+  // 6. disturbances
+  begin_phase(TrialPhase::kDisturb);
+  const double weight = object.mass_kg * options.world.gravity;
+  const long dist_steps = run.steps_for(options.disturbance_duration);
+  bool all_ok = true;
+  for (int k = 0; k < 6; ++k) {
+    DisturbanceResult dr;
+    dr.direction = Eigen::Vector3d::Zero();
+    dr.direction[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
+    sim.set_object_force(weight * dr.direction);
+    double dmax = 0.0, rmax = 0.0;
+    for (long s = 0; s < dist_steps; ++s) {
+      if (!run.step()) {
+        sim.set_object_force(Eigen::Vector3d::Zero());
+        return finish();
+      }
+      double d = 0.0, r = 0.0;
+      run.relative_motion(d, r);
+      dmax = std::max(dmax, d);
+      rmax = std::max(rmax, r);
+      if (options.stop_on_failure && (dmax >= options.max_displacement || rmax >= options.max_rotation_deg)) break;
+    }
+    dr.displacement_m = dmax;
+    dr.rotation_deg = rmax;
+    dr.success = dmax < options.max_displacement && rmax < options.max_rotation_deg;
+    result.disturbances.push_back(dr);
+    if (!dr.success && all_ok) {
+      all_ok = false;
+      result.reason = std::string("disturbance ") + direction_name(k) + ": " +
+                      (dmax >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * dmax) : "turned " + fmt("%.1f deg", rmax));
+      if (options.stop_on_failure) break;
+    }
+  }
+  sim.set_object_force(Eigen::Vector3d::Zero());
+  result.success_strict = all_ok;
+  if (all_ok) result.reason.clear();
+  return finish();
+}
+
+// --- output --------------------------------------------------------------------------------
+
+namespace {
+using nlohmann::json;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json pose_json(const Pose& p) {
+  return json{{"position", {p.position.x(), p.position.y(), p.position.z()}},
+              {"quaternion", {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}}};
+}
+}  // namespace
+
+std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, const std::string& object_name,
+                          const std::string& grasp_type, int grasp_index) {
+  json j;
+  j["format_version"] = 1;
+  j["object"] = object_name;
+  j["grasp_type"] = grasp_type;
+  j["grasp_index"] = grasp_index;
+  j["success_lift"] = r.success_lift;
+  j["success_strict"] = r.success_strict;
+  j["displacement_m"] = num(r.displacement_m);
+  j["rotation_deg"] = num(r.rotation_deg);
+  j["reason"] = r.reason;
+  j["stable"] = r.stable;
+  j["last_phase"] = phase_name(r.last_phase_run);
+  json ds = json::array();
+  for (const DisturbanceResult& d : r.disturbances)
+    ds.push_back(json{{"direction", {d.direction.x(), d.direction.y(), d.direction.z()}},
+                      {"displacement_m", num(d.displacement_m)},
+                      {"rotation_deg", num(d.rotation_deg)},
+                      {"success", d.success}});
+  j["disturbances"] = ds;
+  if (r.equilibrium.valid) {
+    const EquilibriumState& e = r.equilibrium;
+    json eq;
+    eq["t"] = e.t;
+    eq["wrist"] = pose_json(e.world_T_wrist);
+    json q = json::object();
+    for (int k = 0; k < hand.num_dofs(); ++k) q[hand.dof_name(k)] = e.configuration[k];
+    eq["configuration"] = q;
+    eq["motor"] = e.motor;
+    json c = json::object();
+    for (int l = 0; l < hand.num_links(); ++l)
+      if (e.contacts_per_link[static_cast<std::size_t>(l)] > 0) c[hand.link(l).name] = e.contacts_per_link[static_cast<std::size_t>(l)];
+    eq["contacts"] = c;
+    eq["object"] = pose_json(e.world_T_object);
+    eq["wrist_T_object"] = pose_json(e.wrist_T_object);
+    j["equilibrium"] = eq;
+  } else {
+    j["equilibrium"] = nullptr;
+  }
+  j["steps"] = r.steps;
+  j["simulated_time_s"] = r.simulated_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  json pw = json::object();
+  for (int p = 0; p < kNumTrialPhases; ++p)
+    if (r.phase_steps[p] > 0)
+      pw[phase_name(static_cast<TrialPhase>(p))] = json{{"steps", r.phase_steps[p]}, {"wall_time_s", r.phase_wall_time_s[p]}};
+  j["phases"] = pw;
+  return j.dump(2) + "\n";
+}
+
+void write_trial_csv(const std::string& path, const TrialResult& r, const hand::HandModel& hand) {
+  write_file_atomic(path, [&](std::ostream& out) {
+    out << "t,phase,wrist_x,wrist_y,wrist_z,wrist_qw,wrist_qx,wrist_qy,wrist_qz";
+    for (int k = 0; k < hand.num_dofs(); ++k) out << ',' << hand.dof_name(k);
+    out << ",motor,tension,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz\n";
+    char buf[64];
+    auto put = [&](double v) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", v);
+      out << buf;
+    };
+    for (const TrialSample& s : r.trajectory) {
+      std::snprintf(buf, sizeof(buf), "%.4f", s.t);
+      out << buf << ',' << phase_name(s.phase);
+      const Pose& w = s.world_T_wrist;
+      for (double v : {w.position.x(), w.position.y(), w.position.z(), w.rotation.w(), w.rotation.x(), w.rotation.y(), w.rotation.z()}) put(v);
+      for (int k = 0; k < s.configuration.size(); ++k) put(s.configuration[k]);
+      put(s.motor);
+      put(s.tension);
+      const Pose& o = s.world_T_object;
+      for (double v : {o.position.x(), o.position.y(), o.position.z(), o.rotation.w(), o.rotation.x(), o.rotation.y(), o.rotation.z()}) put(v);
+      out << '\n';
+    }
+  });
+}
+
+}  // namespace basin::sim

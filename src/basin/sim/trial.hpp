@@ -1,0 +1,138 @@
+// basin/sim/trial.hpp — one grasp trial: approach, close, settle, lift, hold, disturb.
+//
+// The protocol (DESIGN.md "Grasp trial protocol", after DexGraspBench/BODex):
+//   1. approach  t ∈ [0, T]: the wrist follows the plan's wrist trajectory and the motor its
+//                motor trajectory (T = Grasp::duration()); the object starts at its rest
+//                pose on the table, the hand at the first wrist pose with the free-space
+//                configuration of the first motor value;
+//   2. close     `close_duration`: the wrist holds, σ ramps linearly to `close_motor`
+//                (default 1, fully closed);
+//   3. settle    `settle_duration`: everything holds. The state at its end is the
+//                EQUILIBRIUM: wrist pose, configuration q, motor, contacts per link, object
+//                pose; the object's pose relative to the wrist there is the reference;
+//   4. lift      `lift_duration`: the wrist rises by `lift_height` along world +z with a
+//                smooth (3s² − 2s³) profile, the table stays;
+//   5. hold      `hold_duration`: the wrist holds;
+//   6. disturb   forces equal to the object's weight m·g along +x, −x, +y, −y, +z, −z
+//                (world frame, at the centre of mass), `disturbance_duration` each, in turn.
+// Measures (relative to the palm, i.e. the wrist frame, against the equilibrium reference):
+// displacement = distance the object's centre of mass moved in the wrist frame, rotation =
+// angle between the object's orientations in the wrist frame, each the maximum over the
+// samples of a phase (every step).
+//   * success_lift:   during the hold, displacement < max_displacement (5 cm) and rotation
+//                     < max_rotation_deg (15°). (Slip during the lift shows at the hold's
+//                     first step; a dropped object stays behind on the table and fails.)
+//   * success_strict: success_lift and, under each of the six disturbances, the same.
+// `reason` is empty when success_strict holds; else it names the first failure (an
+// instability from the simulator, "moved 7.2 cm during the hold", "disturbance -y: turned
+// 21 deg", ...). With stop_on_failure the trial ends at the first failed criterion (the
+// remaining phases are not run; disturbances not run are not listed).
+//
+// A trial uses no randomness: the same hand, object, grasp and options give the same
+// result, bit for bit (apart from the wall times).
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "basin/core/pose.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "basin/sim/world.hpp"
+
+namespace basin::sim {
+
+enum class TrialPhase { kApproach = 0, kClose, kSettle, kLift, kHold, kDisturb };
+inline constexpr int kNumTrialPhases = 6;
+/// "approach", "close", "settle", "lift", "hold", "disturb".
+const char* phase_name(TrialPhase phase);
+
+struct TrialOptions {
+  WorldOptions world;
+  double close_duration = 0.5;       ///< s
+  double close_motor = 1.0;          ///< σ the close phase ramps to (1: fully closed)
+  double settle_duration = 0.5;      ///< s
+  double lift_height = 0.2;          ///< m
+  double lift_duration = 1.0;        ///< s
+  double hold_duration = 2.0;        ///< s
+  bool disturbances = true;          ///< run phase 6
+  double disturbance_duration = 2.0; ///< s, each of six
+  double max_displacement = 0.05;    ///< m
+  double max_rotation_deg = 15.0;    ///< degrees
+  /// End after this phase (kSettle: approach + close + settle only, no verdict on holding).
+  TrialPhase last_phase = TrialPhase::kDisturb;
+  bool stop_on_failure = true;
+  /// s between recorded samples (rounded to whole steps); 0 records nothing.
+  double record_interval = 0.01;
+
+  /// Throws std::invalid_argument naming the bad field (also validates `world`).
+  void validate() const;
+};
+
+struct TrialSample {
+  double t = 0.0;
+  TrialPhase phase = TrialPhase::kApproach;
+  Pose world_T_wrist;
+  Eigen::VectorXd configuration;
+  double motor = 0.0;
+  double tension = 0.0;
+  Pose world_T_object;
+};
+
+struct EquilibriumState {
+  bool valid = false;   ///< the trial reached the end of settling
+  double t = 0.0;
+  Pose world_T_wrist;
+  Eigen::VectorXd configuration;   ///< q, HandModel coordinate order
+  double motor = 0.0;
+  std::vector<int> contacts_per_link;  ///< object contacts per hand link (HandModel order)
+  Pose world_T_object;
+  Pose wrist_T_object;
+};
+
+struct DisturbanceResult {
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, world frame
+  double displacement_m = 0.0;
+  double rotation_deg = 0.0;
+  bool success = false;
+};
+
+struct TrialResult {
+  bool stable = true;          ///< no instability was detected
+  std::string reason;          ///< empty iff success_strict (see the header comment)
+  bool success_lift = false;
+  bool success_strict = false;
+  /// Maximum displacement (m) and rotation (deg) during the hold; NaN if the hold was not run.
+  double displacement_m = std::numeric_limits<double>::quiet_NaN();
+  double rotation_deg = std::numeric_limits<double>::quiet_NaN();
+  std::vector<DisturbanceResult> disturbances;
+  EquilibriumState equilibrium;
+  std::vector<TrialSample> trajectory;  ///< every record_interval, plus the first and last states
+  TrialPhase last_phase_run = TrialPhase::kApproach;
+  long steps = 0;
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double phase_wall_time_s[kNumTrialPhases] = {0, 0, 0, 0, 0, 0};
+  long phase_steps[kNumTrialPhases] = {0, 0, 0, 0, 0, 0};
+};
+
+/// Runs one trial (see the header comment). Throws std::invalid_argument for bad options or
+/// an invalid grasp; never for what happens in the simulation.
+TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const Grasp& grasp,
+                      const TrialOptions& options = {});
+
+/// The verdict as JSON (format_version 1): success_lift, success_strict, displacement_m,
+/// rotation_deg, reason, stable, disturbances, equilibrium (wrist pose, configuration by
+/// joint name, motor, contacts by link name, object pose), steps, times. NaN → null.
+std::string trial_to_json(const TrialResult& result, const hand::HandModel& hand, const std::string& object_name,
+                          const std::string& grasp_type, int grasp_index);
+
+/// The recorded trajectory as CSV: t, phase, wrist x y z qw qx qy qz, one column per joint
+/// (named), motor, tension, object x y z qw qx qy qz. Written atomically (FileError).
+void write_trial_csv(const std::string& path, const TrialResult& result, const hand::HandModel& hand);
+
+}  // namespace basin::sim

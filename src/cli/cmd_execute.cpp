@@ -1,0 +1,98 @@
+// `basin execute` — simulate one grasp of a plan on an object → verdict (JSON).
+//
+//   basin execute --grasp PLAN.json [--index K] --object NAME | --mesh FILE [--scale S]
+//                 [--record FILE.csv] [--no-disturbances] [--friction MU] --out TRIAL.json
+//
+// Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
+// six disturbances of the object's weight) with the shipped SoftHand, and writes the
+// verdict: success_lift, success_strict, displacement_m, rotation_deg, reason, the
+// equilibrium state and timings. --record writes the recorded trajectory (every 10 ms) as
+// CSV. The last line printed is "success_lift: true|false  success_strict: true|false".
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "basin/core/error.hpp"
+#include "basin/core/io.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "basin/sim/trial.hpp"
+#include "command.hpp"
+#include "commands.hpp"
+
+namespace basin::cli {
+namespace {
+
+struct ExecuteOptions {
+  std::string grasp;
+  int index = 0;
+  std::string object;
+  std::string mesh;
+  double scale = 1.0;
+  std::string record;
+  std::string out;
+  bool no_disturbances = false;
+  double friction = -1.0;
+  double record_interval = 0.01;
+};
+
+void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
+  if (o.object.empty() == o.mesh.empty()) throw UsageError("execute: give exactly one of --object NAME or --mesh FILE");
+  if (!o.object.empty() && sub.count("--scale") > 0) throw UsageError("execute: --scale applies to --mesh only");
+  if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
+  if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
+  const sim::GraspPlan plan = sim::load_grasp_plan(o.grasp);
+  if (plan.grasps.empty()) throw FileError(o.grasp, "the plan holds no grasp");
+  if (o.index < 0 || o.index >= static_cast<int>(plan.grasps.size()))
+    throw UsageError("--index " + std::to_string(o.index) + " is out of range: the plan holds " +
+                     std::to_string(plan.grasps.size()) + " grasp(s)");
+  const sim::Grasp& grasp = plan.grasps[static_cast<std::size_t>(o.index)];
+  const objects::Object object = o.object.empty() ? objects::object_from_mesh(o.mesh, o.scale) : objects::make_object(o.object);
+  const hand::HandModel hand = hand::HandModel::softhand();
+  sim::TrialOptions options;
+  options.disturbances = !o.no_disturbances;
+  options.world.friction = o.friction;
+  options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
+  options.validate();
+  std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
+  const sim::TrialResult result = sim::run_trial(hand, object, grasp, options);
+  write_file_atomic(o.out, sim::trial_to_json(result, hand, object.name, grasp.type, o.index));
+  if (!o.record.empty()) sim::write_trial_csv(o.record, result, hand);
+  std::printf("wrote %s: %s after %.2f s simulated (%ld steps) in %.2f s\n", o.out.c_str(),
+              result.reason.empty() ? "all tests passed" : result.reason.c_str(), result.simulated_time_s, result.steps,
+              result.wall_time_s);
+  if (!o.record.empty()) std::printf("wrote %s: %zu samples\n", o.record.c_str(), result.trajectory.size());
+  std::printf("success_lift: %s  success_strict: %s\n", result.success_lift ? "true" : "false",
+              result.success_strict ? "true" : "false");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void add_execute_command(CLI::App& app) {
+  auto opts = std::make_shared<ExecuteOptions>();
+  CLI::App* sub = app.add_subcommand("execute", "simulate one grasp on an object -> verdict (JSON)");
+  sub->footer(
+      "The object rests on the table at its rest pose; the SoftHand follows the grasp's wrist trajectory\n"
+      "and motor signal, closes fully, settles, lifts 0.2 m, holds 2 s, and (unless --no-disturbances)\n"
+      "resists forces equal to the object's weight along +-x, +-y, +-z for 2 s each. success_lift: the\n"
+      "object moved < 5 cm and turned < 15 deg relative to the palm during the hold; success_strict:\n"
+      "likewise under every disturbance. The grasp plan format is documented in sim/grasp_plan.hpp.\n"
+      "Examples:\n"
+      "  basin execute --grasp plan.json --object saucepan --out trial.json\n"
+      "  basin execute --grasp plan.json --index 2 --mesh scan.stl --scale 0.001 --record run.csv --out trial.json");
+  sub->add_option("--grasp", opts->grasp, "grasp plan (JSON, format_version 1)")->required();
+  sub->add_option("--index", opts->index, "which grasp of the plan (0-based)")->capture_default_str();
+  sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
+  sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, +z up");
+  sub->add_option("--scale", opts->scale, "with --mesh: multiply lengths by this")->capture_default_str();
+  sub->add_option("--friction", opts->friction, "hand-object friction coefficient (default: the object's)");
+  sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
+  sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");
+  sub->add_option("--record-interval", opts->record_interval, "seconds between recorded samples")->capture_default_str();
+  sub->add_option("--out", opts->out, "output verdict (.json)")->required();
+  sub->callback([opts, sub] { run_execute(*opts, *sub); });
+}
+
+}  // namespace basin::cli

@@ -1,0 +1,13 @@
+# tests/sim: the ODE world and the adaptive synergy, grasp trials, grasp plans, the
+# shipped demonstration set. Trials are short where they can be (see each test).
+basin_add_test(NAME test_sim
+  SOURCES test_world.cpp test_trial.cpp test_grasp_plan.cpp test_demos.cpp
+  LIBS basin::sim
+  LABELS sim)
+
+# `basin execute` end to end.
+if(TARGET basin)
+  basin_add_test(NAME test_sim_cli SOURCES test_sim_cli.cpp LIBS basin::sim nlohmann_json::nlohmann_json LABELS "sim;cli")
+  target_compile_definitions(test_sim_cli PRIVATE BASIN_EXE="$<TARGET_FILE:basin>")
+  add_dependencies(test_sim_cli basin)
+endif()

@@ -1,0 +1,150 @@
+// The shipped demonstration set (data/demos): its format, its contents, and that every
+// example's grasp holds when re-run with the full lift protocol.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "basin/cloud/mesh.hpp"
+#include "basin/core/error.hpp"
+#include "basin/core/io.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/demo_set.hpp"
+#include "basin/sim/teacher.hpp"
+#include "basin/sim/trial.hpp"
+
+namespace basin::sim {
+namespace {
+
+const std::string kDemoDir = std::string(BASIN_DATA_DIR) + "/demos";
+
+const DemoSet& shipped() {
+  static const DemoSet set = load_demo_set(kDemoDir + "/demos.json");
+  return set;
+}
+
+const hand::HandModel& softhand() {
+  static const hand::HandModel model = hand::HandModel::softhand();
+  return model;
+}
+
+TEST(DemoSet, ShippedSetIsComplete) {
+  const DemoSet& set = shipped();
+  EXPECT_EQ(set.format_version, kDemoSetFormatVersion);
+  EXPECT_EQ(set.hand, softhand().name());
+  ASSERT_EQ(static_cast<int>(set.joint_names.size()), softhand().num_dofs());
+  for (int k = 0; k < softhand().num_dofs(); ++k) EXPECT_EQ(set.joint_names[static_cast<std::size_t>(k)], softhand().dof_name(k));
+  for (const char* type : {"rim", "pinch", "handle"}) {
+    const auto examples = set.of_type(type);
+    ASSERT_EQ(examples.size(), 3u) << type;
+    for (const DemoExample* e : examples) {
+      EXPECT_EQ(e->object, std::string(type) == "handle" ? "saucepan" : "colander");
+      EXPECT_GE(e->bundle.size(), 1u) << type << " " << e->index;
+      EXPECT_FALSE(e->contacts.empty()) << type << " " << e->index;
+      softhand().check_configuration(e->configuration, 1e-3);
+      // object_T_wrist is consistent with the two world poses.
+      const Pose expect = e->world_T_object.inverse() * e->world_T_wrist;
+      EXPECT_LT((expect.position - e->object_T_wrist.position).norm(), 1e-4);
+      for (const DemoTrajectory& t : e->bundle) {
+        ASSERT_GE(t.size(), 2u);
+        EXPECT_EQ(t.t.front(), 0.0);
+        // Every trajectory ends at the example's final wrist pose (relative pose = identity)
+        // and at an equilibrium close to the example's.
+        EXPECT_LT(t.final_T_wrist.back().position.norm(), 1e-4);
+        EXPECT_LT((t.world_T_wrist.back().position - e->world_T_wrist.position).norm(), 1e-4);
+        EXPECT_LE((t.configuration.back() - e->configuration).cwiseAbs().maxCoeff(),
+                  TeacherOptions{}.max_configuration_difference + 1e-3);
+        EXPECT_NEAR(t.motor.back(), 1.0, 1e-3);
+      }
+    }
+  }
+}
+
+TEST(DemoSet, CloudsLoad) {
+  const DemoSet& set = shipped();
+  for (const char* object : {"colander", "saucepan"}) {
+    const DemoCloud* c = set.cloud_of(object);
+    ASSERT_NE(c, nullptr) << object;
+    ASSERT_FALSE(c->files.empty());
+    for (const std::string& f : c->files) {
+      const cloud::PointCloud cloud = cloud::load_cloud(kDemoDir + "/" + f, 1000);
+      // Points lie on the object at rest (within its bounds, grown by the noise).
+      const objects::Object o = objects::make_object(object);
+      for (const Eigen::Vector3d& p : cloud.points) {
+        ASSERT_TRUE((p.array() >= o.bounds_min.array() - 0.01).all() && (p.array() <= o.bounds_max.array() + 0.01).all())
+            << f << ": " << p.transpose();
+      }
+    }
+  }
+}
+
+TEST(DemoSet, RefusesAnotherVersion) {
+  const std::string path = (std::filesystem::temp_directory_path() / "basin_demo_v2.json").string();
+  write_file_atomic(path, R"({"format_version": 2, "hand": "x", "joint_names": ["a"], "examples": []})");
+  try {
+    load_demo_set(path);
+    FAIL() << "version 2 was accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("format_version 2"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(DemoSet, RoundTrip) {
+  const DemoSet& set = shipped();
+  const DemoSet back = load_demo_set(kDemoDir + "/demos.json");
+  EXPECT_EQ(demo_set_to_json(back), demo_set_to_json(set));
+}
+
+// Every example's grasp holds: its first (nominal) reach, replayed as a plan with the full
+// 2 s hold of the trial protocol, passes the lift test.
+TEST(DemoSet, EveryExampleHolds) {
+  const DemoSet& set = shipped();
+  for (const DemoExample& e : set.examples) {
+    ASSERT_FALSE(e.bundle.empty());
+    const DemoTrajectory& t = e.bundle.front();
+    Grasp g;
+    g.type = e.type;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      g.wrist_trajectory.push_back({t.t[i], t.world_T_wrist[i]});
+      g.motor.push_back({t.t[i], std::min(1.0, std::max(0.0, t.motor[i]))});
+    }
+    TrialOptions options;
+    options.disturbances = false;
+    options.record_interval = 0.0;
+    const TrialResult r = run_trial(softhand(), objects::make_object(e.object), g, options);
+    EXPECT_TRUE(r.success_lift) << e.type << " " << e.index << ": " << r.reason;
+  }
+}
+
+}  // namespace
+}  // namespace basin::sim
+
+namespace basin::sim {
+namespace {
+
+// The teacher is deterministic: one example with a tiny bundle, twice, same seed → the
+// same JSON, bit for bit.
+TEST(Teacher, SameSeedSameExample) {
+  TeacherOptions options;
+  options.trajectories = 2;
+  options.max_tries = 1;
+  options.trial.hold_duration = 0.3;
+  const TeacherTarget target = teacher_targets()[6];  // handle 0
+  const objects::Object pan = objects::make_object(target.object);
+  DemoSet a, b;
+  a.hand = b.hand = "x";
+  a.joint_names = b.joint_names = {"q"};
+  Rng r1(7), r2(7);
+  a.examples.push_back(demonstrate_example(softhand(), pan, target, options, r1));
+  b.examples.push_back(demonstrate_example(softhand(), pan, target, options, r2));
+  EXPECT_EQ(a.examples[0].tried, 2);
+  EXPECT_FALSE(a.examples[0].bundle.empty());
+  EXPECT_EQ(demo_set_to_json(a), demo_set_to_json(b));
+}
+
+}  // namespace
+}  // namespace basin::sim

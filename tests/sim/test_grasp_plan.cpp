@@ -1,0 +1,95 @@
+// Grasp plans: JSON round trip, interpolation, and refusal of bad files.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "basin/core/error.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "sim_test_util.hpp"
+
+namespace basin::sim {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_grasp_plan(text, "plan.json");
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GraspPlan, RoundTripIsExact) {
+  GraspPlan plan;
+  Grasp g = test::saucepan_handle_grasp();
+  g.has_score = true;
+  g.score = -12.25;
+  g.configuration = Eigen::VectorXd::LinSpaced(3, 0.1, 0.3);
+  g.joint_names = {"a", "b", "c"};
+  g.comment = "test";
+  g.extra.emplace_back("candidate", "{\"rank\":3}");
+  plan.grasps.push_back(g);
+  plan.grasps.push_back(test::saucepan_handle_grasp(0.12, 0.3));
+  const GraspPlan back = parse_grasp_plan(grasp_plan_to_json(plan));
+  ASSERT_EQ(back.grasps.size(), 2u);
+  const Grasp& b = back.grasps[0];
+  EXPECT_EQ(b.type, "handle");
+  EXPECT_EQ(b.object, "saucepan");
+  EXPECT_TRUE(b.has_score);
+  EXPECT_EQ(b.score, -12.25);
+  EXPECT_EQ(b.configuration, g.configuration);
+  EXPECT_EQ(b.joint_names, g.joint_names);
+  EXPECT_EQ(b.comment, "test");
+  ASSERT_EQ(b.extra.size(), 1u);
+  EXPECT_EQ(b.extra[0].first, "candidate");
+  ASSERT_EQ(b.wrist_trajectory.size(), g.wrist_trajectory.size());
+  for (std::size_t i = 0; i < g.wrist_trajectory.size(); ++i) {
+    EXPECT_EQ(b.wrist_trajectory[i].t, g.wrist_trajectory[i].t);
+    EXPECT_EQ(b.wrist_trajectory[i].world_T_wrist.position, g.wrist_trajectory[i].world_T_wrist.position);
+    EXPECT_LT(rotation_angle(b.wrist_trajectory[i].world_T_wrist.rotation, g.wrist_trajectory[i].world_T_wrist.rotation), 1e-12);
+  }
+  EXPECT_EQ(grasp_plan_to_json(back), grasp_plan_to_json(parse_grasp_plan(grasp_plan_to_json(back))));
+}
+
+TEST(GraspPlan, Interpolation) {
+  Grasp g;
+  g.type = "x";
+  const Pose a(Eigen::Vector3d(0, 0, 0), Eigen::Quaterniond::Identity());
+  const Pose b(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ())));
+  g.wrist_trajectory = {{1.0, a}, {3.0, b}};
+  g.motor = {{0.0, 0.0}, {2.0, 1.0}};
+  EXPECT_DOUBLE_EQ(g.duration(), 3.0);
+  const Pose mid = g.wrist_at(2.0);
+  EXPECT_LT((mid.position - Eigen::Vector3d(0.5, 1.0, 1.5)).norm(), 1e-12);
+  EXPECT_NEAR(rotation_angle(mid.rotation, a.rotation), 0.5, 1e-12);
+  EXPECT_EQ(g.wrist_at(0.0).position, a.position);  // before the first: the first
+  EXPECT_EQ(g.wrist_at(9.0).position, b.position);  // after the last: the last
+  EXPECT_DOUBLE_EQ(g.motor_at(0.5), 0.25);
+  EXPECT_DOUBLE_EQ(g.motor_at(5.0), 1.0);
+}
+
+TEST(GraspPlan, RefusesBadFiles) {
+  const std::string good_grasp =
+      R"({"type":"rim","wrist_trajectory":[{"t":0,"position":[0,0,0],"quaternion":[1,0,0,0]}],"motor":[{"t":0,"sigma":0}]})";
+  EXPECT_EQ(error_of(R"({"format_version":1,"grasps":[)" + good_grasp + "]}"), "");
+  EXPECT_NE(error_of(R"({"format_version":2,"grasps":[]})").find("format_version 2"), std::string::npos);
+  EXPECT_NE(error_of(R"({"grasps":[]})").find("format_version"), std::string::npos);
+  EXPECT_NE(error_of("not json").find("JSON"), std::string::npos);
+  EXPECT_NE(error_of(R"({"format_version":1,"grasps":[{"type":"rim","wrist_trajectory":[{"t":0,"position":[0,0,0],"quaternion":[2,0,0,0]}],"motor":[{"t":0,"sigma":0}]}]})")
+                .find("quaternion"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"format_version":1,"grasps":[{"type":"rim","wrist_trajectory":[{"t":0,"position":[0,0,0],"quaternion":[1,0,0,0]}],"motor":[{"t":0,"sigma":1.5}]}]})")
+                .find("sigma"),
+            std::string::npos);
+  const std::string two_times =
+      R"({"format_version":1,"grasps":[{"type":"rim","wrist_trajectory":[{"t":1,"position":[0,0,0],"quaternion":[1,0,0,0]},{"t":1,"position":[0,0,0],"quaternion":[1,0,0,0]}],"motor":[{"t":0,"sigma":0}]}]})";
+  const std::string e = error_of(two_times);
+  EXPECT_NE(e.find("grasps[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("increase"), std::string::npos) << e;
+  EXPECT_NE(error_of(R"({"format_version":1,"grasps":[{"type":"rim","motor":[]}]})").find("wrist_trajectory"), std::string::npos);
+  EXPECT_THROW(load_grasp_plan("/nonexistent/plan.json"), FileError);
+}
+
+}  // namespace
+}  // namespace basin::sim

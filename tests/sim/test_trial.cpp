@@ -1,0 +1,158 @@
+// Grasp trials: a known-good handle grasp holds (and strictly), the open hand does not,
+// same inputs give the same trajectory bit for bit, random reaches near an object never
+// produce NaN or a crash, an absurd time step is reported as a failed trial.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "basin/core/rng.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/trial.hpp"
+#include "sim_test_util.hpp"
+
+namespace basin::sim {
+namespace {
+
+const hand::HandModel& softhand() {
+  static const hand::HandModel model = hand::HandModel::softhand();
+  return model;
+}
+const objects::Object& saucepan() {
+  static const objects::Object pan = objects::make_object("saucepan");
+  return pan;
+}
+
+bool finite_pose(const Pose& p) { return p.position.allFinite() && p.rotation.coeffs().allFinite(); }
+
+// The full protocol on a known-good grasp: it lifts, holds and resists all six
+// disturbances; the equilibrium is recorded with contacts on several links.
+TEST(Trial, HandleGraspHoldsUnderDisturbances) {
+  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp());
+  EXPECT_TRUE(r.stable) << r.reason;
+  EXPECT_TRUE(r.success_lift) << r.reason;
+  EXPECT_TRUE(r.success_strict) << r.reason;
+  EXPECT_TRUE(r.reason.empty()) << r.reason;
+  EXPECT_LT(r.displacement_m, 0.05);
+  EXPECT_LT(r.rotation_deg, 15.0);
+  ASSERT_EQ(r.disturbances.size(), 6u);
+  for (const DisturbanceResult& d : r.disturbances) EXPECT_TRUE(d.success);
+  ASSERT_TRUE(r.equilibrium.valid);
+  int links_in_contact = 0;
+  for (int c : r.equilibrium.contacts_per_link) links_in_contact += c > 0 ? 1 : 0;
+  EXPECT_GE(links_in_contact, 4);
+  EXPECT_DOUBLE_EQ(r.equilibrium.motor, 1.0);
+  // The object went up with the hand: 0.2 m above its rest height at the end.
+  EXPECT_NEAR(r.trajectory.back().world_T_object.position.z() - saucepan().table_T_object.position.z(), 0.2, 0.03);
+  // Phases ran for their durations: 1 + 0.5 + 0.5 + 1 + 2 + 6 × 2 s.
+  EXPECT_EQ(r.steps, 17000);
+  EXPECT_NEAR(r.simulated_time_s, 17.0, 1e-9);
+}
+
+// The open hand (σ = 0 throughout) does not hold the saucepan: the same reach with the
+// motor left open leaves the pan on the table.
+TEST(Trial, OpenHandDoesNotHoldSaucepan) {
+  TrialOptions options;
+  options.close_motor = 0.0;
+  options.disturbances = false;
+  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp(0.08, 0.0), options);
+  EXPECT_TRUE(r.stable) << r.reason;
+  EXPECT_FALSE(r.success_lift);
+  EXPECT_FALSE(r.success_strict);
+  EXPECT_GT(r.displacement_m, 0.1);  // the hand rose 0.2 m without it
+  EXPECT_NE(r.reason.find("during the hold"), std::string::npos) << r.reason;
+}
+
+// Same inputs → the same verdict and trajectory, bit for bit.
+TEST(Trial, Deterministic) {
+  TrialOptions options;
+  options.disturbances = false;
+  options.hold_duration = 0.5;
+  const Grasp g = test::saucepan_handle_grasp(0.1);
+  const TrialResult a = run_trial(softhand(), saucepan(), g, options);
+  const TrialResult b = run_trial(softhand(), saucepan(), g, options);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  EXPECT_EQ(a.success_lift, b.success_lift);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.displacement_m, b.displacement_m);
+  EXPECT_EQ(a.rotation_deg, b.rotation_deg);
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    const TrialSample& x = a.trajectory[i];
+    const TrialSample& y = b.trajectory[i];
+    ASSERT_EQ(x.t, y.t);
+    ASSERT_EQ(x.configuration, y.configuration) << "sample " << i;
+    ASSERT_EQ(x.world_T_object.position, y.world_T_object.position) << "sample " << i;
+    ASSERT_EQ(x.world_T_object.rotation.coeffs(), y.world_T_object.rotation.coeffs()) << "sample " << i;
+    ASSERT_EQ(x.world_T_wrist.position, y.world_T_wrist.position) << "sample " << i;
+    ASSERT_EQ(x.tension, y.tension) << "sample " << i;
+  }
+  EXPECT_EQ(a.equilibrium.contacts_per_link, b.equilibrium.contacts_per_link);
+}
+
+// 100 short reaches (approach + close) from random wrist poses around the saucepan: no
+// NaN anywhere, no exception; a reach that goes wrong (e.g. starts inside the pan) is a
+// failed trial with a reason.
+TEST(Trial, RandomReachesNeverProduceNaN) {
+  Rng rng(20240611);
+  TrialOptions options;
+  options.close_duration = 0.15;
+  options.last_phase = TrialPhase::kClose;
+  options.record_interval = 0.01;
+  int unstable = 0;
+  for (int i = 0; i < 100; ++i) {
+    Pose target(Eigen::Vector3d(rng.uniform(-0.15, 0.35), rng.uniform(-0.15, 0.15), rng.uniform(0.03, 0.3)),
+                Eigen::Quaterniond(rng.normal_vector<4>()).normalized());
+    Pose start = target;
+    start.position += Eigen::Vector3d(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(0.0, 0.05));
+    Grasp g;
+    g.type = "random";
+    g.wrist_trajectory = {{0.0, start}, {0.15, target}};
+    g.motor = {{0.0, 0.0}, {0.15, rng.uniform(0.0, 0.6)}};
+    TrialResult r;
+    ASSERT_NO_THROW(r = run_trial(softhand(), saucepan(), g, options)) << "trial " << i;
+    if (!r.stable) {
+      ++unstable;
+      EXPECT_FALSE(r.reason.empty()) << "trial " << i;
+      EXPECT_FALSE(r.success_lift);
+    }
+    for (const TrialSample& s : r.trajectory) {
+      ASSERT_TRUE(finite_pose(s.world_T_object)) << "trial " << i << " t " << s.t;
+      ASSERT_TRUE(finite_pose(s.world_T_wrist)) << "trial " << i << " t " << s.t;
+      ASSERT_TRUE(s.configuration.allFinite()) << "trial " << i << " t " << s.t;
+      ASSERT_TRUE(std::isfinite(s.tension)) << "trial " << i << " t " << s.t;
+    }
+  }
+  EXPECT_LT(unstable, 100);  // most random reaches simply miss or touch the pan
+}
+
+// An absurd time step (50 ms) makes the grasp fail, reported with a reason, not a crash
+// and not a silent success.
+TEST(Trial, AbsurdTimeStepFailsWithReason) {
+  TrialOptions options;
+  options.world.allow_large_step = true;
+  options.world.time_step = 0.05;
+  options.disturbances = false;
+  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp(), options);
+  EXPECT_FALSE(r.stable);
+  EXPECT_FALSE(r.success_lift);
+  EXPECT_FALSE(r.success_strict);
+  EXPECT_NE(r.reason.find("unstable simulation"), std::string::npos) << r.reason;
+}
+
+TEST(Trial, JsonAndCsv) {
+  TrialOptions options;
+  options.last_phase = TrialPhase::kSettle;
+  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp(), options);
+  const std::string json = trial_to_json(r, softhand(), "saucepan", "handle", 0);
+  for (const char* key : {"\"success_lift\"", "\"success_strict\"", "\"displacement_m\"", "\"rotation_deg\"", "\"reason\"",
+                          "\"equilibrium\"", "\"index_inner_joint\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_NE(json.find("\"displacement_m\": null"), std::string::npos);  // no hold was run
+  EXPECT_NO_THROW(TrialOptions{}.validate());
+  TrialOptions bad;
+  bad.close_motor = 2.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace basin::sim

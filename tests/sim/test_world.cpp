@@ -1,0 +1,223 @@
+// The ODE world and the adaptive synergy: free-space closing against forward kinematics,
+// the merged rolling-joint model against the two-hinge model, adaptivity when a phalanx is
+// blocked, instability detection.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "basin/core/rng.hpp"
+#include "basin/hand/kinematics.hpp"
+#include "basin/hand/synergy.hpp"
+#include "basin/objects/mesh_builder.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/hand_layout.hpp"
+#include "basin/sim/world.hpp"
+
+namespace basin::sim {
+namespace {
+
+const hand::HandModel& softhand() {
+  static const hand::HandModel model = hand::HandModel::softhand();
+  return model;
+}
+
+Pose some_wrist_pose() {
+  return Pose(Eigen::Vector3d(0.1, -0.2, 0.5), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+}
+
+// The SoftHand as simulated: body 0 = wrist + palm; 19 dynamic bodies, one per coordinate;
+// rolling joints merged (gain 2), abductions plain (gain 1).
+TEST(HandLayout, SoftHandHasOneHingePerCoordinate) {
+  const hand::HandModel& hand = softhand();
+  const HandLayout layout = HandLayout::build(hand);
+  ASSERT_EQ(static_cast<int>(layout.bodies.size()), hand.num_dofs() + 1);
+  int merged = 0;
+  for (std::size_t b = 1; b < layout.bodies.size(); ++b) {
+    const BodySpec& s = layout.bodies[b];
+    EXPECT_GT(s.mass, 0.0) << s.name;
+    EXPECT_EQ(layout.dof_body[static_cast<std::size_t>(s.dof)], static_cast<int>(b));
+    if (s.gain == 2.0) ++merged;
+  }
+  EXPECT_EQ(merged, 14);  // 2 thumb + 4 × 3 finger flexion joints
+  EXPECT_EQ(layout.roll_links.size(), 14u);
+  EXPECT_EQ(layout.link_body[static_cast<std::size_t>(hand.link_index("palm"))], 0);
+  // Total mass of the dynamic bodies = the URDF's mass of every link but the wrist and palm.
+  double urdf = 0.0, sim = 0.0;
+  for (int l = 0; l < hand.num_links(); ++l)
+    if (hand.link(l).has_inertial && layout.link_body[static_cast<std::size_t>(l)] != 0) urdf += hand.link(l).inertial.mass;
+  for (std::size_t b = 1; b < layout.bodies.size(); ++b) sim += layout.bodies[b].mass;
+  EXPECT_NEAR(sim, urdf, 1e-12);
+}
+
+// The merged hinge reproduces the two-hinge rolling joint exactly at q = 0 and at full
+// flexion, and within a few mm in between (analytic bound: 0.082·13 mm per rolling joint).
+TEST(HandLayout, MergedRollingJointsMatchForwardKinematics) {
+  const hand::HandModel& hand = softhand();
+  hand::HandData data(hand);
+  const Pose wrist = some_wrist_pose();
+  double worst_mid = 0.0;
+  for (double sigma : {0.0, 0.1, 0.25, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0}) {
+    const Eigen::VectorXd q = hand::free_space_closing(hand, sigma);
+    hand::forward_kinematics(hand, data, wrist, q);
+    const std::vector<Pose> sim = simulated_link_poses(hand, wrist, q);
+    for (int l = 0; l < hand.num_links(); ++l) {
+      const double dp = (sim[static_cast<std::size_t>(l)].position - data.world_T_link[static_cast<std::size_t>(l)].position).norm();
+      const double dr = rotation_angle(sim[static_cast<std::size_t>(l)].rotation, data.world_T_link[static_cast<std::size_t>(l)].rotation);
+      EXPECT_LT(dr, 1e-9) << hand.link(l).name << " at sigma " << sigma;
+      if (sigma == 0.0 || sigma == 1.0) {
+        EXPECT_LT(dp, 1e-9) << hand.link(l).name << " at sigma " << sigma;
+      }
+      EXPECT_LT(dp, 0.003) << hand.link(l).name << " at sigma " << sigma;
+      worst_mid = std::max(worst_mid, dp);
+    }
+  }
+  EXPECT_GT(worst_mid, 1e-4);  // the approximation is real (the test could fail)
+}
+
+// In free space (no gravity) the simulated hand settles at the free-space closing
+// free_space_closing(σ), and its links where forward kinematics puts them.
+TEST(Simulation, FreeSpaceClosingMatchesForwardKinematics) {
+  const hand::HandModel& hand = softhand();
+  hand::HandData data(hand);
+  WorldOptions options;
+  options.gravity = 0.0;
+  const Pose wrist = some_wrist_pose();
+  for (double sigma : {0.0, 0.5, 1.0}) {
+    Simulation sim(hand, nullptr, options, wrist, 0.0);
+    sim.set_motor(sigma);
+    for (int k = 0; k < 1000; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+    const Eigen::VectorXd q_free = hand::free_space_closing(hand, sigma);
+    const Eigen::VectorXd q = sim.configuration();
+    EXPECT_LT((q - q_free).cwiseAbs().maxCoeff(), 1e-3) << "sigma " << sigma;
+    EXPECT_NEAR(sim.tendon_tension(), sigma * hand.synergy().closing_multiplier, 1e-3);
+    hand::forward_kinematics(hand, data, wrist, q_free);
+    const std::vector<Pose> links = sim.link_poses();
+    for (int l = 0; l < hand.num_links(); ++l) {
+      EXPECT_LT((links[static_cast<std::size_t>(l)].position - data.world_T_link[static_cast<std::size_t>(l)].position).norm(), 0.004)
+          << hand.link(l).name << " sigma " << sigma;
+      EXPECT_LT(rotation_angle(links[static_cast<std::size_t>(l)].rotation, data.world_T_link[static_cast<std::size_t>(l)].rotation), 0.01)
+          << hand.link(l).name << " sigma " << sigma;
+    }
+  }
+}
+
+// The kinematic wrist follows its targets exactly, and the hand moves with it.
+TEST(Simulation, WristFollowsTargets) {
+  const hand::HandModel& hand = softhand();
+  Simulation sim(hand, nullptr, WorldOptions{}, Pose(), 0.0);
+  Pose target = some_wrist_pose();
+  for (int k = 0; k < 200; ++k) {
+    Pose p;
+    const double s = (k + 1) / 200.0;
+    p.position = s * target.position;
+    p.rotation = Eigen::Quaterniond::Identity().slerp(s, target.rotation);
+    sim.set_wrist_target(p);
+    ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  }
+  EXPECT_LT((sim.wrist_pose().position - target.position).norm(), 1e-12);
+  EXPECT_LT(rotation_angle(sim.wrist_pose().rotation, target.rotation), 1e-9);
+  const Pose palm = sim.link_poses()[static_cast<std::size_t>(hand.link_index("palm"))];
+  const Pose expected = target * hand::wrist_T_link(hand, hand.link_index("palm"), sim.configuration());
+  EXPECT_LT((palm.position - expected.position).norm(), 1e-9);
+}
+
+// Adaptivity: with the index proximal phalanx held by a fixed box, the index finger's
+// inner joint stops while every other finger and the thumb still reach their free-space
+// closure at σ = 1 (a tension-shared tendon, not independent joint servos).
+TEST(Simulation, BlockedPhalanxStopsWhileOthersClose) {
+  const hand::HandModel& hand = softhand();
+  WorldOptions options;
+  options.gravity = 0.0;
+  Simulation sim(hand, nullptr, options, Pose(), 0.0);
+  // The index proximal link at the open hand: its box's centre and the flexion direction +x.
+  const int index_proximal = hand.link_index("index_proximal");
+  const hand::Shape& shape = hand.link(index_proximal).shapes[0];
+  const Pose link = sim.link_poses()[static_cast<std::size_t>(index_proximal)];
+  const Eigen::Vector3d centre = link * shape.link_T_shape.position;
+  // A 10 mm cube 1 mm in front of the finger's palmar face (which is at +x, the face's half
+  // thickness is the box's half extent along the link's z).
+  const double front = centre.x() + shape.half_extents.z();
+  // It spans the middle of the phalanx, clear of the knuckle and of the next phalanx.
+  sim.add_static_box(Pose(Eigen::Vector3d(front + 0.001 + 0.005, centre.y(), centre.z() - 0.003), Eigen::Quaterniond::Identity()),
+                     Eigen::Vector3d(0.01, 0.010, 0.01));
+  ASSERT_TRUE(sim.step());
+  for (int l = 0; l < hand.num_links(); ++l) ASSERT_EQ(sim.contacts().obstacle_contacts_per_link[static_cast<std::size_t>(l)], 0) << hand.link(l).name;
+  sim.set_motor(1.0);
+  int touching_steps = 0;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(sim.step()) << sim.failure_reason();
+    if (k >= 1300 && sim.contacts().obstacle_contacts_per_link[static_cast<std::size_t>(index_proximal)] > 0) ++touching_steps;
+  }
+  const Eigen::VectorXd q = sim.configuration();
+  const Eigen::VectorXd q_free = hand::free_space_closing(hand, 1.0);
+  const int blocked = hand.find_dof("index_inner_joint");
+  EXPECT_LT(q[blocked], 0.25 * q_free[blocked]) << "the blocked joint kept closing";
+  EXPECT_GT(touching_steps, 100) << "the index proximal link does not rest on the box";
+  for (const char* finger : {"thumb", "middle", "ring", "little"})
+    for (const char* joint : {"inner", "middle", "outer"}) {
+      const std::string name = std::string(finger) + "_" + joint + "_joint";
+      const int k = hand.find_dof(name);
+      if (k < 0) continue;  // the thumb has no middle joint
+      EXPECT_NEAR(q[k], q_free[k], 0.02) << name;
+    }
+  // The tendon tension rose above its free-space value: the blocked joint's share of the
+  // tendon displacement is missing.
+  EXPECT_GT(sim.tendon_tension(), hand.synergy().closing_multiplier + 0.1);
+}
+
+// A body teleported into another is caught as deep interpenetration, not a crash.
+TEST(Simulation, TeleportedObjectIsDetected) {
+  const hand::HandModel& hand = softhand();
+  const objects::Object pan = objects::make_object("saucepan");
+  Simulation sim(hand, &pan, WorldOptions{}, Pose(Eigen::Vector3d(0, 0, 0.6), Eigen::Quaterniond::Identity()), 0.0);
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  Pose sunk = pan.table_T_object;
+  sunk.position.z() -= 0.04;  // 4 cm into the table
+  sim.teleport_object(sunk);
+  EXPECT_FALSE(sim.step());
+  EXPECT_FALSE(sim.ok());
+  EXPECT_NE(sim.failure_reason().find("interpenetration"), std::string::npos) << sim.failure_reason();
+  EXPECT_FALSE(sim.step());  // stays failed
+}
+
+// An object resting on the table stays at rest (contact parameters keep it still).
+TEST(Simulation, ObjectRestsOnTable) {
+  const hand::HandModel& hand = softhand();
+  for (const char* name : {"saucepan", "colander"}) {
+    const objects::Object o = objects::make_object(name);
+    Simulation sim(hand, &o, WorldOptions{}, Pose(Eigen::Vector3d(0, 0, 0.8), Eigen::Quaterniond::Identity()), 0.0);
+    for (int k = 0; k < 500; ++k) ASSERT_TRUE(sim.step()) << name << ": " << sim.failure_reason();
+    EXPECT_LT((sim.object_pose().position - o.table_T_object.position).norm(), 0.002) << name;
+    EXPECT_LT(rotation_angle(sim.object_pose().rotation, o.table_T_object.rotation), 0.01) << name;
+    EXPECT_GT(sim.contacts().object_table_contacts, 0) << name;
+  }
+}
+
+// A user's mesh (no primitive shapes) is simulated as an ODE trimesh: a 6 × 6 × 10 cm box
+// mesh rests where it was put.
+TEST(Simulation, UserMeshRestsOnTable) {
+  const hand::HandModel& hand = softhand();
+  const objects::Object box = objects::object_from_mesh(objects::box_mesh(Eigen::Vector3d(0.06, 0.06, 0.10)), "box_mesh");
+  ASSERT_TRUE(box.shapes.empty());
+  Simulation sim(hand, &box, WorldOptions{}, Pose(Eigen::Vector3d(0, 0, 0.8), Eigen::Quaterniond::Identity()), 0.0);
+  for (int k = 0; k < 500; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  EXPECT_LT((sim.object_pose().position - box.table_T_object.position).norm(), 0.002);
+  EXPECT_GT(sim.contacts().object_table_contacts, 0);
+}
+
+TEST(Simulation, RejectsBadInput) {
+  const hand::HandModel& hand = softhand();
+  WorldOptions bad;
+  bad.time_step = 0.002;
+  EXPECT_THROW(Simulation(hand, nullptr, bad, Pose(), 0.0), std::invalid_argument);
+  bad.allow_large_step = true;
+  EXPECT_NO_THROW(Simulation(hand, nullptr, bad, Pose(), 0.0));
+  EXPECT_THROW(Simulation(hand, nullptr, WorldOptions{}, Pose(), 1.5), std::invalid_argument);
+  WorldOptions neg;
+  neg.joint_damping = -1.0;
+  EXPECT_THROW(neg.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace basin::sim
