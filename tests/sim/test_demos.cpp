@@ -11,6 +11,7 @@
 #include "basin/cloud/mesh.hpp"
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/hand/kinematics.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/sim/demo_set.hpp"
 #include "basin/sim/teacher.hpp"
@@ -144,6 +145,81 @@ TEST(Teacher, SameSeedSameExample) {
   EXPECT_EQ(a.examples[0].tried, 2);
   EXPECT_FALSE(a.examples[0].bundle.empty());
   EXPECT_EQ(demo_set_to_json(a), demo_set_to_json(b));
+}
+
+}  // namespace
+}  // namespace basin::sim
+
+
+namespace basin::sim {
+namespace {
+
+// The paper's distinction (Sec. V): in the pinch grasp the thumb goes inside the rim, in the
+// rim grasp the fingers do. Every shipped colander example's equilibrium satisfies it: the
+// configuration posed at object_T_wrist puts each distal link's pad on its type's side of
+// the wall (radius from the colander's axis < 0.1035 m inside, > 0.1065 m outside).
+TEST(DemoSet, DistalLinksOnTheirSideOfTheRim) {
+  int checked = 0;
+  for (const DemoExample& e : shipped().examples) {
+    if (e.type != "pinch" && e.type != "rim") continue;
+    ASSERT_EQ(e.object, "colander");
+    const RimSides sides = rim_sides(softhand(), e.object_T_wrist, e.configuration);
+    std::string why;
+    EXPECT_TRUE(rim_sides_ok(e.type, sides, &why)) << e.type << " " << e.index << ": " << why;
+    ASSERT_EQ(sides.finger_radius.size(), 4u);
+    if (e.type == "pinch") {
+      EXPECT_LT(sides.thumb_radius, kColanderRimInnerRadius) << e.index;
+      for (double r : sides.finger_radius) EXPECT_GT(r, kColanderRimOuterRadius) << e.index;
+    } else {
+      EXPECT_GT(sides.thumb_radius, kColanderRimOuterRadius) << e.index;
+      for (double r : sides.finger_radius) EXPECT_LT(r, kColanderRimInnerRadius) << e.index;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
+}
+
+// rim_sides against an independent path: the distal link pose from wrist_T_link (the single
+// chain walk) composed with the shape's URDF origin, for a hand translated and turned about
+// the object's axis (which must not change the radius).
+TEST(Teacher, RimSidesMatchesTheChainWalk) {
+  const hand::HandModel& hand = softhand();
+  Eigen::VectorXd q = 0.5 * (hand.lower_limits() + hand.upper_limits());
+  const Pose object_T_wrist(Eigen::Vector3d(0.03, -0.02, 0.1), Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized())));
+  const Pose turn(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ())));
+  const RimSides a = rim_sides(hand, object_T_wrist, q), b = rim_sides(hand, turn * object_T_wrist, q);
+  auto expect = [&](const char* name) {
+    const int l = hand.link_index(name);
+    const Pose p = object_T_wrist * wrist_T_link(hand, l, q) * hand.link(l).shapes.at(0).link_T_shape;
+    return std::hypot(p.position.x(), p.position.y());
+  };
+  EXPECT_NEAR(a.thumb_radius, expect("thumb_distal"), 1e-9);
+  EXPECT_NEAR(b.thumb_radius, a.thumb_radius, 1e-9);
+  const char* fingers[4] = {"index_distal", "middle_distal", "ring_distal", "little_distal"};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(a.finger_radius[static_cast<std::size_t>(k)], expect(fingers[k]), 1e-9) << fingers[k];
+    EXPECT_NEAR(b.finger_radius[static_cast<std::size_t>(k)], a.finger_radius[static_cast<std::size_t>(k)], 1e-9);
+  }
+  EXPECT_THROW(rim_sides(hand, object_T_wrist, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(Teacher, RimSidesRule) {
+  RimSides pinch{0.09, {0.12, 0.12, 0.125, 0.13}}, rim{0.12, {0.08, 0.09, 0.09, 0.095}};
+  std::string why;
+  EXPECT_TRUE(rim_sides_ok("pinch", pinch));
+  EXPECT_FALSE(rim_sides_ok("rim", pinch, &why));
+  EXPECT_NE(why.find("thumb_distal"), std::string::npos) << why;
+  EXPECT_TRUE(rim_sides_ok("rim", rim));
+  EXPECT_FALSE(rim_sides_ok("pinch", rim));
+  EXPECT_TRUE(rim_sides_ok("handle", rim));
+  // On the wall itself (between the inner and outer radius) is neither side.
+  RimSides on = pinch;
+  on.finger_radius[2] = 0.105;
+  EXPECT_FALSE(rim_sides_ok("pinch", on, &why));
+  EXPECT_NE(why.find("ring_distal"), std::string::npos) << why;
+  on = rim;
+  on.thumb_radius = 0.105;
+  EXPECT_FALSE(rim_sides_ok("rim", on));
 }
 
 }  // namespace

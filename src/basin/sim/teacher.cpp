@@ -15,6 +15,7 @@
 
 #include "basin/cloud/features.hpp"
 #include "basin/cloud/sensor.hpp"
+#include "basin/hand/kinematics.hpp"
 
 namespace basin::sim {
 namespace {
@@ -27,8 +28,10 @@ constexpr double kLipRadius = 0.1125, kLipHeight = 0.0953;
 
 /// A lip hook: the lip lies across the fingers at hand point (px, 0, pz). inward: the
 /// fingers point towards the axis (rim grasp); else outwards (pinch). alpha tilts the
-/// finger direction below the horizontal.
-Pose lip_hook(bool inward, double phi, double alpha, double px, double pz) {
+/// finger direction below the horizontal; beta then turns the hand about its palm normal
+/// (hand x), so that the lip crosses the hand along (0, cos beta, sin beta): for beta > 0
+/// in a pinch the thumb's side (+y) lies over the bowl, the fingers beyond the lip.
+Pose lip_hook(bool inward, double phi, double alpha, double px, double pz, double beta = 0.0) {
   const Eigen::Vector3d er(std::cos(phi), std::sin(phi), 0.0), ez = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d rr = inward ? Eigen::Vector3d(-er) : er;
   const Eigen::Vector3d z = rr * std::cos(alpha) - ez * std::sin(alpha);
@@ -37,6 +40,7 @@ Pose lip_hook(bool inward, double phi, double alpha, double px, double pz) {
   r.col(0) = x;
   r.col(2) = z;
   r.col(1) = z.cross(x);
+  r = r * Eigen::AngleAxisd(-beta, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d lip = kLipRadius * er + Eigen::Vector3d(0, 0, kLipHeight);
   return Pose(lip - r * Eigen::Vector3d(px, 0, pz), Eigen::Quaterniond(r));
 }
@@ -146,14 +150,17 @@ std::vector<TeacherTarget> teacher_targets() {
   std::vector<TeacherTarget> out;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   struct Lip {
-    double phi, alpha, px, pz;
+    double phi, alpha, px, pz, beta;
   };
-  const Lip rim[3] = {{90, 0, 0.025, 0.19}, {150, 30, 0.025, 0.19}, {270, 0, 0.025, 0.19}};
-  const Lip pinch[3] = {{60, 0, 0.035, 0.20}, {120, 10, 0.03, 0.22}, {270, -10, 0.03, 0.20}};
+  const Lip rim[3] = {{90, 0, 0.025, 0.19, 0}, {150, 30, 0.025, 0.19, 0}, {270, 0, 0.025, 0.19, 0}};
+  // Pinch: turned 50° about the palm normal, so that the lip crosses the hand diagonally, the
+  // thumb over the bowl and the four fingers beyond the lip (see the header comment).
+  const Lip pinch[3] = {{60, 10, 0.03, 0.175, 50}, {210, 10, 0.035, 0.175, 50}, {300, 10, 0.035, 0.175, 50}};
   for (int i = 0; i < 3; ++i)
     out.push_back({"rim", i, "colander", lip_hook(true, deg(rim[i].phi), deg(rim[i].alpha), rim[i].px, rim[i].pz), up});
   for (int i = 0; i < 3; ++i)
-    out.push_back({"pinch", i, "colander", lip_hook(false, deg(pinch[i].phi), deg(pinch[i].alpha), pinch[i].px, pinch[i].pz), up});
+    out.push_back({"pinch", i, "colander",
+                   lip_hook(false, deg(pinch[i].phi), deg(pinch[i].alpha), pinch[i].px, pinch[i].pz, deg(pinch[i].beta)), up});
   const double s[3] = {0.06, 0.09, 0.12}, roll[3] = {0.0, 15.0, -15.0};
   for (int i = 0; i < 3; ++i) {
     TeacherTarget t{"handle", i, "saucepan", Pose(), up};
@@ -186,6 +193,59 @@ Grasp reach_grasp(const TeacherTarget& target, double distance, double duration,
   return g;
 }
 
+RimSides rim_sides(const hand::HandModel& hand, const Pose& object_T_wrist, const Eigen::VectorXd& q) {
+  if (q.size() != hand.num_dofs()) throw std::invalid_argument("rim_sides: configuration has the wrong size");
+  hand::HandData data(hand);
+  hand::forward_kinematics(hand, data, object_T_wrist, hand.clamp(q));
+  hand::update_geometry(hand, data);
+  auto radius = [&](const char* name) {
+    const int l = hand.find_link(name);
+    if (l < 0) throw std::invalid_argument(std::string("rim_sides: the hand has no link ") + name);
+    const auto b = static_cast<std::size_t>(l);
+    const Eigen::Vector3d p = data.shape_begin[b] < data.shape_begin[b + 1]
+                                  ? data.shapes[static_cast<std::size_t>(data.shape_begin[b])].world_p_shape
+                                  : data.world_T_link[b].position;
+    return std::hypot(p.x(), p.y());
+  };
+  RimSides out;
+  out.thumb_radius = radius("thumb_distal");
+  for (const char* f : {"index_distal", "middle_distal", "ring_distal", "little_distal"}) out.finger_radius.push_back(radius(f));
+  return out;
+}
+
+bool rim_sides_ok(const std::string& type, const RimSides& sides, std::string* why) {
+  const bool pinch = type == "pinch";
+  if (!pinch && type != "rim") return true;
+  static const char* const kFingers[4] = {"index", "middle", "ring", "little"};
+  auto fail = [&](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  char buf[96];
+  const bool thumb_inside = sides.thumb_radius < kColanderRimInnerRadius;
+  const bool thumb_outside = sides.thumb_radius > kColanderRimOuterRadius;
+  if (pinch ? !thumb_inside : !thumb_outside) {
+    std::snprintf(buf, sizeof buf, "thumb_distal at r = %.4f m is not %s", sides.thumb_radius, pinch ? "inside" : "outside");
+    return fail(buf);
+  }
+  for (std::size_t k = 0; k < sides.finger_radius.size() && k < 4; ++k) {
+    const double r = sides.finger_radius[k];
+    if (pinch ? !(r > kColanderRimOuterRadius) : !(r < kColanderRimInnerRadius)) {
+      std::snprintf(buf, sizeof buf, "%s_distal at r = %.4f m is not %s", kFingers[k], r, pinch ? "outside" : "inside");
+      return fail(buf);
+    }
+  }
+  return true;
+}
+
+namespace {
+/// The side rule at a trial's equilibrium (true for an invalid one: the lift test decides).
+bool equilibrium_sides_ok(const hand::HandModel& hand, const std::string& type, const EquilibriumState& eq, std::string* why) {
+  if (!eq.valid) return true;
+  return rim_sides_ok(type, rim_sides(hand, eq.world_T_object.inverse() * eq.world_T_wrist, eq.configuration), why);
+}
+}  // namespace
+
 bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const DemoExample& example,
                          const EquilibriumState& eq) {
   if (!eq.valid || eq.configuration.size() != example.configuration.size()) return false;
@@ -216,8 +276,11 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
   for (const TeacherTarget& v : target_variants(target)) {
     ++tried;
     nominal = run_trial(hand, object, reach_grasp(v, options.approach_distance, options.approach_duration), options.trial);
-    say(name + ": target variant " + std::to_string(tried) + ": " + (nominal.success_lift ? "holds" : nominal.reason));
-    if (nominal.success_lift && nominal.equilibrium.valid) {
+    std::string side;
+    const bool sides = nominal.success_lift && equilibrium_sides_ok(hand, target.type, nominal.equilibrium, &side);
+    say(name + ": target variant " + std::to_string(tried) + ": " +
+        (nominal.success_lift ? (sides ? "holds" : "holds, but " + side) : nominal.reason));
+    if (nominal.success_lift && nominal.equilibrium.valid && sides) {
       chosen = v;
       found = true;
       break;
@@ -253,7 +316,8 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
     g.motor = {{0.0, 0.0}, {close_start * duration, 0.0}, {duration, sigma_end}};
     const TrialResult r = run_trial(hand, object, g, options.trial);
     ++ex.tried;
-    const bool keep = r.success_lift && equilibrium_matches(options, hand, ex, r.equilibrium);
+    const bool keep = r.success_lift && equilibrium_matches(options, hand, ex, r.equilibrium) &&
+                      equilibrium_sides_ok(hand, target.type, r.equilibrium, nullptr);
     if (keep) ex.bundle.push_back(resample(r, options.waypoints));
     say(name + ": reach " + std::to_string(k + 1) + " (" + std::to_string(ex.bundle.size()) + " kept): " +
         (keep ? "kept" : (r.success_lift ? "holds, but another equilibrium" : r.reason)));

@@ -11,15 +11,25 @@
 //            the horizontal, the lip 19 cm along the fingers' direction from the wrist.
 //            (A third example at φ = 225° with the lip at 17 cm dropped the colander in
 //            every variant and was replaced.)
-//   * pinch  (colander): mirrored: the palm above the bowl's inside, the fingers pointing
-//            outwards over the rim, so that closing hooks them over the lip to the OUTSIDE,
-//            the thumb on the inside half. Places φ = 60°, 120°, 270°.
+//   * pinch  (colander): the palm down above the rim, the fingers pointing outwards over it
+//            and the hand turned 50° about its palm normal, so that the lip crosses the hand
+//            diagonally: the four fingers beyond the lip hook over it to the OUTSIDE, the
+//            thumb's side of the hand lies over the bowl and the thumb closes INSIDE the
+//            wall (the wall pinched between the thumb inside and the fingers outside). The
+//            finger direction tilted 10° below the horizontal, the lip 17.5 cm along it from
+//            the wrist and 3–3.5 cm below the palm; places φ = 60°, 210°, 300°. (The earlier
+//            family — the lip straight across the fingers, the thumb beside them — held, but
+//            its thumb ended on or outside the lip with the colander tilted ~20°; turns of
+//            20–35° left the thumb on the lip, 40–50° at zero tilt held in few places.)
+// Side rule (rim_sides_ok): an example and every kept trajectory must end with the distal
+// links on the type's sides of the colander's wall — pinch: the thumb inside, the fingers
+// outside; rim: the fingers inside, the thumb outside.
 //   * handle (saucepan): a power grasp across the handle, palm down onto it, 6, 9 and
 //            12 cm along its straight part, rolled 0°, +15°, −15° about the handle.
 // Each example's target is the equilibrium reached by a nominal reach (straight down onto
 // the target from `approach_distance` above, the motor closing in the last 30 % of the
 // reach, then the trial's close and settle). If the nominal trial does not pass (lift test,
-// see trial.hpp), a few nudged targets (±1 cm along the fingers, ±5 mm along the palm
+// see trial.hpp, and the side rule below), a few nudged targets (±1 cm along the fingers, ±5 mm along the palm
 // normal) are tried in a fixed order, and the first that passes is the example.
 //
 // The bundle (the attractor basin of Fig. 4): reaches from perturbed start poses, simulated
@@ -28,7 +38,7 @@
 // `rotation_noise_deg`, the reach lasting [0.8, 1.25]·approach_duration, the motor starting
 // to close at [0.55, 0.8] of the reach and reaching [0.3, 0.6] at its end — all ending at
 // the example's target wrist pose, then closed and settled like the example. A trajectory is
-// KEPT when its trial passes the lift test and its equilibrium matches the example's:
+// KEPT when its trial passes the lift test and the side rule, and its equilibrium matches the example's:
 //   * the sets of links in contact with the object overlap (Jaccard index ≥ `min_contact_overlap`);
 //   * every configuration coordinate within `max_configuration_difference` (rad) of the example's.
 // Kept trajectories are resampled to `waypoints` samples evenly spaced in time, from t = 0
@@ -113,6 +123,31 @@ using Progress = std::function<void(const std::string&)>;
 /// `example` is false-valued (tried = 0, empty bundle) if no variant passes.
 DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
                                 const TeacherOptions& options, Rng& rng, const Progress& progress = {});
+
+/// The colander's wall at the top of the bowl (catalogue recipe: bowl midline radius
+/// 0.105 m, wall 3 mm): its inner and outer radius, m, about the object's z axis.
+inline constexpr double kColanderRimInnerRadius = 0.1035;
+inline constexpr double kColanderRimOuterRadius = 0.1065;
+
+/// Where the distal links sit relative to the colander's axis at an equilibrium: the
+/// radial distance (m, in the object frame, from its z axis) of the centre of the first
+/// collision shape of `thumb_distal`, `index_distal`, `middle_distal`, `ring_distal`,
+/// `little_distal` (the link origin if it has none), with the hand at object_T_wrist and
+/// configuration q (clamped to the limits). Throws std::invalid_argument if the hand has no
+/// such link or q has the wrong size.
+struct RimSides {
+  double thumb_radius = 0.0;
+  std::vector<double> finger_radius;  ///< index, middle, ring, little
+};
+RimSides rim_sides(const hand::HandModel& hand, const Pose& object_T_wrist, const Eigen::VectorXd& q);
+
+/// The grasp type's side rule (paper, Sec. V: "in the pinch grasp, the thumb goes inside
+/// whereas in the rim grasp, the fingers go inside"):
+///   * "pinch": thumb_radius < kColanderRimInnerRadius and every finger_radius > kColanderRimOuterRadius;
+///   * "rim":   every finger_radius < kColanderRimInnerRadius and thumb_radius > kColanderRimOuterRadius;
+///   * other types: always true.
+/// On false, `why` (if given) names the first link on the wrong side.
+bool rim_sides_ok(const std::string& type, const RimSides& sides, std::string* why = nullptr);
 
 /// Whether a trial's equilibrium matches an example's (the keep rule above).
 bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const DemoExample& example,
