@@ -1,0 +1,206 @@
+// bench_infer — the grasp likelihood and the inference pipeline (infer/).
+//
+// Data: the models are, in this order of preference, (1) the models.json named by the
+// environment variable BASIN_INFER_MODELS, (2) learned from the shipped demonstrations
+// (data/demos/demos.json) if they exist, (3) synthetic models (tests/infer/
+// synthetic_models.hpp: the teacher's nominal targets, contact models learned from the
+// training objects' clouds, straight reaches). Each benchmark's label says which. The
+// object is the catalogue's mug_round seen from the default single view (cloud::sense,
+// seed 1).
+//
+//   BM_QueryDensityBuild     one query density (Alg. 1), K_Q = 10 000 (the palm of rim 0)
+//   BM_LikelihoodValue       GraspLikelihood::cost (Eq. 21) on one core, at 1 000 seeds of the
+//                            rim type (start of annealing) and at the same after a greedy walk
+//                            (optimised points); K_Q = 2 000 and 10 000
+//   BM_LikelihoodGradient    cost_and_gradient (ceres::Jet, 25 derivatives), same points
+//   BM_SelectionCost         normalised_cost (Eq. 24 with the collision expert over 6
+//                            waypoints), at the seeds
+//   BM_InferFull             infer() at the default workload (10 000 seeds per type, K_Q =
+//                            10 000, 500 steps), wall time; arg = InferOptions::threads (0: one
+//                            per grasp type, the default; 2: two); query densities on 2 threads
+//
+// Run: build-dir/bin/bench_infer --benchmark_format=json > infer.json
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../tests/infer/synthetic_models.hpp"
+#include "basin/cloud/sensor.hpp"
+#include "basin/core/io.hpp"
+#include "basin/infer/pipeline.hpp"
+#include "basin/learn/learner.hpp"
+#include "basin/objects/object.hpp"
+
+namespace {
+
+using namespace basin;
+
+struct Data {
+  hand::HandModel hand = hand::HandModel::softhand();
+  learn::GraspModels models;
+  std::string source;
+  cloud::PointCloud cloud;
+  std::unique_ptr<cloud::ObjectModel> object;
+  Data() {
+    const char* env = std::getenv("BASIN_INFER_MODELS");
+    const std::string demos = data_path("demos/demos.json");
+    if (env && *env) {
+      models = learn::load_models(env);
+      source = std::string("models ") + env;
+    } else if (std::filesystem::exists(demos)) {
+      models = learn::learn_models(data_path("demos"), hand);
+      source = "learned from data/demos";
+    } else {
+      models = infer::testing::synthetic_models(hand);
+      source = "synthetic models";
+    }
+    const objects::Object mug = objects::make_object("mug_round");
+    Rng rng(1);
+    cloud = cloud::sense(objects::world_mesh(mug), objects::camera_looking_at(mug), rng).cloud;
+    cloud::ObjectModelOptions oo;
+    oo.features.radius = models.options.feature_radius;
+    object = std::make_unique<cloud::ObjectModel>(cloud::make_object_model(cloud, oo));
+  }
+};
+
+Data& data() {
+  static Data d;
+  return d;
+}
+
+/// The rim type's likelihoods at its seeds, and the same after a short annealing run.
+struct Population {
+  infer::QueryDensitySet queries;
+  std::unique_ptr<density::VectorDensity> configuration;
+  std::unique_ptr<hand::PointGrid> grid;
+  std::vector<infer::LikelihoodContext> contexts;
+  std::vector<infer::GraspLikelihood> likelihoods;
+  std::vector<Eigen::VectorXd> seeds_x;
+  std::vector<Eigen::VectorXd> annealed_x;
+  explicit Population(int kernels) {
+    Data& d = data();
+    infer::QueryOptions qo;
+    qo.kernels = kernels;
+    queries = infer::make_query_densities(d.models, *d.object, qo, 1);
+    int n_q_max = 0;
+    for (const auto& t : queries)
+      for (const auto& e : t) n_q_max = std::max(n_q_max, static_cast<int>(e.size()));
+    const learn::TypeModel& type = d.models.types[0];
+    configuration = std::make_unique<density::VectorDensity>(type.configuration_model());
+    grid = std::make_unique<hand::PointGrid>(d.cloud.points, 0.01);
+    for (std::size_t e = 0; e < type.examples.size(); ++e)
+      contexts.push_back({&d.hand, configuration.get(), &queries[0][e], grid.get(),
+                          double(n_q_max) / double(std::max<std::size_t>(1, queries[0][e].size()))});
+    const std::vector<infer::Seed> seeds =
+        infer::make_seeds(d.hand, type, queries[0], *configuration, 1000, 0.0, Rng(2));
+    for (const infer::Seed& s : seeds) {
+      likelihoods.emplace_back(contexts[static_cast<std::size_t>(s.example)],
+                               type.examples[static_cast<std::size_t>(s.trajectory.example)]
+                                   .trajectories[static_cast<std::size_t>(s.trajectory.trajectory)],
+                               s.world_T_wrist);
+      seeds_x.push_back(likelihoods.back().start(s.configuration));
+    }
+    // A greedy random walk of 200 steps per seed stands in for annealed points.
+    Rng rng(3);
+    for (std::size_t i = 0; i < likelihoods.size(); ++i) {
+      Eigen::VectorXd x = seeds_x[i];
+      double f = likelihoods[i].cost(x);
+      const opt::Bounds b = likelihoods[i].bounds();
+      for (int k = 0; k < 200; ++k) {
+        Eigen::VectorXd y = x;
+        for (int j = 0; j < 3; ++j) y[j] += 0.002 * rng.normal();
+        for (int j = 3; j < 6; ++j) y[j] += 0.02 * rng.normal();
+        for (int j = 6; j < y.size(); ++j) y[j] += 0.02 * rng.normal();
+        y = b.clamp(y);
+        const double g = likelihoods[i].cost(y);
+        if (g < f) {
+          f = g;
+          x = y;
+        }
+      }
+      annealed_x.push_back(x);
+    }
+  }
+};
+
+/// Populations by K_Q, the number of kernels per query density.
+Population& population(int kernels = infer::QueryOptions{}.kernels) {
+  static std::map<int, std::unique_ptr<Population>> populations;
+  auto& p = populations[kernels];
+  if (!p) p = std::make_unique<Population>(kernels);
+  return *p;
+}
+
+std::string kernels_label(int kernels) { return ", K_Q = " + std::to_string(kernels); }
+
+void BM_QueryDensityBuild(benchmark::State& state) {
+  Data& d = data();
+  const learn::ContactModel& cm = d.models.types[0].examples[0].contact_models[0];
+  infer::QueryOptions qo;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    Rng rng(++k);
+    benchmark::DoNotOptimize(infer::make_query_density(cm, *d.object, qo, rng));
+  }
+  state.SetLabel(d.source + ", link " + cm.link_name + ", " + std::to_string(cm.density.size()) + " model kernels");
+}
+BENCHMARK(BM_QueryDensityBuild)->Unit(benchmark::kMillisecond);
+
+void BM_LikelihoodValue(benchmark::State& state) {
+  Population& p = population(static_cast<int>(state.range(1)));
+  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost(xs[i]));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") +
+                 kernels_label(static_cast<int>(state.range(1))));
+}
+BENCHMARK(BM_LikelihoodValue)->ArgsProduct({{0, 1}, {2000, 10000}})->Unit(benchmark::kMicrosecond);
+
+void BM_LikelihoodGradient(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
+  Eigen::VectorXd g;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost_and_gradient(xs[i], g));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points"));
+}
+BENCHMARK(BM_LikelihoodGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_SelectionCost(benchmark::State& state) {
+  Population& p = population();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].normalised_cost(p.seeds_x[i]));
+    i = (i + 1) % p.seeds_x.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + ", at seeds");
+}
+BENCHMARK(BM_SelectionCost)->Unit(benchmark::kMicrosecond);
+
+void BM_InferFull(benchmark::State& state) {
+  Data& d = data();
+  infer::InferOptions options;
+  options.threads = static_cast<int>(state.range(0));  // 0: one thread per grasp type
+  std::size_t grasps = 0;
+  for (auto _ : state) {
+    Rng rng(1);
+    grasps = infer::infer(d.models, d.cloud, d.hand, options, rng).grasps.size();
+  }
+  state.SetLabel(d.source + ", mug_round, default workload, " + std::to_string(grasps) + " grasps");
+}
+BENCHMARK(BM_InferFull)->Arg(0)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,213 @@
+// basin/infer/pipeline.hpp — grasp inference for a novel object, end to end (paper Sec. VI).
+//
+//   infer(models, cloud, hand, options, rng):
+//   1. the object model O of the cloud (cloud/object_model.hpp; the features' neighbourhood
+//      radius and voxel are the models' own, LearnOptions, unless features_from_models is
+//      false);
+//   2. the query densities Q^g_{b,i} of every contact model of every example (Alg. 1,
+//      query_density.hpp);
+//   3. per grasp type g, `seeds` initial candidates (Sec. VI.B): an example b at random
+//      (among those with at least one contact model), a link i at random among its contact
+//      models, s ~ Q_i, h_c ~ C^g clamped to the joint limits, and the wrist that puts link i
+//      at s with configuration h_c (hand::wrist_pose_from_link, the seed link's inverse
+//      kinematics). Then the reach-to-grasp trajectory (Sec. VI.C): among all trajectories of
+//      all examples of the type, trajectory j with probability
+//          ∝ exp(−|h_c^e(j) − h_c|² / (2σ²)),  h_c^e(j) its final configuration,
+//      σ = trajectory_sigma (default: the type's configuration-model σ, 0.1 rad). The choice
+//      is fixed for the candidate; its warp is recomputed in every evaluation
+//      (likelihood.hpp);
+//   4. the paper's simulated annealing (opt::anneal, one Problem per candidate, one
+//      population per grasp type): `steps` = 500 steps, T linear 1 → 0.1, proposal scales
+//      at T = 1: translation 3 mm, rotation 1/√500 rad (vMF κ ≈ 500/T² ⇒ σ ≈ T/√500),
+//      joints 0.05 rad (about a third of the configuration model's σ: a step moves a joint
+//      less than the spread of the examples); the objective is Eq. 21 (LikelihoodOptions::
+//      objective); at steps 1 and 50 only the best 10 % by Eq. 24 with the collision expert
+//      W survive (Sec. VI.E). With 10 000 seeds: 10 000 candidates at step 1, 1 000 for steps
+//      2–50, 100 for steps 51–500 per type (≈ 115 000 evaluations per type). Deviation:
+//      with ReachabilityOptions::at_selection (default) an unreachable candidate (step 5's
+//      test) ranks last at the selection steps. The paper prunes only after annealing; but
+//      the table is not in the object's cloud, so nothing else keeps the hand out of it, and
+//      pruning only at the end dropped 296 of 300 survivors on the catalogue mug (models
+//      learned from a 3-trajectory demonstration set, seed 1);
+//   5. all survivors of all types are ranked together by Eq. 24 (normalised, with W);
+//      unreachable grasps are pruned (ReachabilityOptions): at any waypoint of the warped
+//      trajectory the hand's lowest point is below the table plane z = table_z by more than
+//      table_margin (the cloud's frame is the world frame, table top at z = 0, as
+//      `basin sense` writes it), or the wrist is farther than workspace_radius from the
+//      centre of the cloud's bounding box;
+//   6. the best `top` grasps, best first.
+//
+// Cost at the default workload: ≈ 345 000 likelihood evaluations (≈ 30–40 µs each on one
+// core with 10 query densities of 10 000 kernels; 60 % of it is the density module's
+// truncated kernel sums) and 70–80 query densities (≈ 1 s on 2 threads). Measured on the
+// catalogue mug with the models learned from data/demos: 7.9 s wall on 2 cores
+// (benchmarks/bench_infer.cpp, BM_InferFull). Smaller workloads: seeds, query.kernels, steps.
+//
+// Randomness: infer draws nothing from `rng` itself; it uses the streams rng.split(k) (pure
+// functions of rng's seed): query densities from split(0), seeds of type t from
+// split(1).split(t), annealing of type t from split(2).split(t). Types run in parallel on
+// `threads` threads (default: one per type); the result depends on neither the thread count
+// nor the order.
+// Same seed → the same grasps, bit for bit.
+//
+// Errors (std::invalid_argument, naming the value): bad options; models for another hand
+// (joint names or link names differ); a cloud with fewer than min_cloud_points points or
+// that yields no surface feature; models with no example carrying a contact model.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "basin/cloud/mesh.hpp"
+#include "basin/cloud/object_model.hpp"
+#include "basin/core/pose.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/infer/likelihood.hpp"
+#include "basin/infer/query_density.hpp"
+#include "basin/learn/grasp_model.hpp"
+#include "basin/optimizers/result.hpp"
+#include "basin/sim/grasp_plan.hpp"
+
+namespace basin::infer {
+
+struct ReachabilityOptions {
+  bool enabled = true;
+  /// Also at the selection steps: an unreachable candidate's selection cost is +∞, so the
+  /// survivors are reachable ones (see step 4).
+  bool at_selection = true;
+  double table_z = 0.0;           ///< m, the table plane (world z)
+  double table_margin = 0.005;    ///< m the hand may reach below the table plane
+  double workspace_radius = 0.6;  ///< m, wrist distance from the cloud's bounding-box centre
+  void validate() const;
+};
+
+struct InferOptions {
+  QueryOptions query;                   ///< K_Q = 10 000, 5 σ truncation, 256-kernel fallback
+  LikelihoodOptions likelihood;         ///< bounds, collision expert, objective (Eq. 21)
+  cloud::ObjectModelOptions object;     ///< the object model O
+  bool features_from_models = true;     ///< O's feature radius and voxel = the models'
+  int seeds = 10000;                    ///< initial candidates per grasp type
+  double trajectory_sigma = 0.0;        ///< rad; 0 → the type's configuration σ
+  int steps = 500;                      ///< annealing steps K
+  double temperature_start = 1.0;       ///< T_1
+  double temperature_end = 0.1;         ///< T_K
+  double step_translation = 0.003;      ///< m at T = 1
+  double step_rotation = 0.044721359549995794;  ///< rad at T = 1 (1/√500)
+  double step_joint = 0.05;             ///< rad at T = 1
+  std::vector<int> selection_steps = {1, 50};
+  double selection_keep = 0.1;
+  ReachabilityOptions reachability;
+  int top = 10;                         ///< grasps returned
+  int threads = 0;                      ///< grasp types annealed in parallel; 0: one thread per type
+  std::size_t min_cloud_points = 100;
+  std::vector<std::string> types;       ///< grasp types to search; empty = all
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// One reach-to-grasp trajectory of a type: example and index in its bundle.
+struct TrajectoryRef {
+  int example = -1;
+  int trajectory = -1;
+};
+/// Every trajectory of every example of the type, examples in order.
+std::vector<TrajectoryRef> type_trajectories(const learn::TypeModel& type);
+/// The multinomial of Sec. VI.C over type_trajectories(type): p_j ∝ exp(−|h_c^e(j) − h_c|²/2σ²),
+/// normalised in the log domain. Throws std::invalid_argument for a bad σ, sizes or no trajectory.
+std::vector<double> trajectory_probabilities(const learn::TypeModel& type, const Eigen::VectorXd& configuration,
+                                             double sigma);
+
+/// An initial candidate (Sec. VI.B–C).
+struct Seed {
+  int example = -1;        ///< index into TypeModel::examples
+  int contact = -1;        ///< the seed link's contact model (index into the example's)
+  TrajectoryRef trajectory;
+  Pose world_T_link;       ///< s ~ Q_i
+  Pose world_T_wrist;      ///< the wrist putting the seed link at s
+  Eigen::VectorXd configuration;  ///< h_c ~ C^g, clamped
+};
+
+/// `count` seeds of one type; seed n draws from rng.split(n). queries[b] are the query
+/// densities of example b (query_density.hpp's order). Examples without query densities
+/// are never chosen; throws std::invalid_argument if no example has one.
+std::vector<Seed> make_seeds(const hand::HandModel& hand, const learn::TypeModel& type,
+                             const std::vector<std::vector<QueryDensity>>& queries,
+                             const density::VectorDensity& configuration_model, int count, double trajectory_sigma,
+                             const Rng& rng);
+
+/// Whether a warped trajectory is reachable (see step 5); `reason` names the failure.
+bool reachable(const hand::HandModel& hand, const WarpedTrajectory& trajectory, const ReachabilityOptions& options,
+               const Eigen::Vector3d& workspace_centre, std::string* reason = nullptr);
+
+struct RankedGrasp {
+  std::string type;
+  int type_index = -1;       ///< into GraspModels::types
+  int example = -1;          ///< into TypeModel::examples
+  int example_id = -1;       ///< ExampleModel::index
+  int seed = -1;             ///< the initial candidate it came from
+  int seed_link = -1;        ///< the seed link (hand link index)
+  TrajectoryRef trajectory;
+  Eigen::VectorXd x;         ///< the optimiser's variables (likelihood.hpp)
+  Pose world_T_reference;
+  Pose world_T_wrist;        ///< equilibrium wrist pose
+  Eigen::VectorXd configuration;  ///< equilibrium configuration h_c
+  LikelihoodTerms terms;
+  std::vector<std::string> query_links;  ///< link names of terms.per_link
+  double cost = 0.0;         ///< −log ‖L‖ (Eq. 24, with W)
+  double likelihood() const { return -cost; }
+  WarpedTrajectory warped;   ///< the reach-to-grasp trajectory to execute
+};
+
+struct TypeReport {
+  std::string type;
+  int examples = 0;          ///< examples with query densities
+  int query_densities = 0;
+  int seeds = 0;
+  int survivors = 0;
+  int unreachable = 0;       ///< survivors pruned
+  opt::Result annealing;     ///< termination, evaluations, trace (one row per step)
+  double wall_s = 0.0;
+};
+
+struct InferResult {
+  std::vector<RankedGrasp> grasps;  ///< best first, at most options.top
+  std::vector<TypeReport> types;
+  int n_q_max = 0;                  ///< N_Q^max of Eq. 24
+  std::size_t cloud_points = 0;
+  std::size_t object_features = 0;
+  int ranked = 0;                   ///< survivors of all types
+  int unreachable = 0;              ///< of them pruned
+  double object_s = 0.0, query_s = 0.0, anneal_s = 0.0, total_s = 0.0;  ///< wall times
+};
+
+/// Progress messages (one line each, no newline).
+using Progress = std::function<void(const std::string&)>;
+
+/// Throws std::invalid_argument unless the models were learned for this hand (the same
+/// coordinates in the same order, contact links that exist with the same names).
+void check_models_match_hand(const learn::GraspModels& models, const hand::HandModel& hand);
+
+/// The pipeline (see the header comment).
+InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& cloud, const hand::HandModel& hand,
+                  const InferOptions& options, Rng& rng, const Progress& progress = {});
+
+/// The result as a grasp plan (sim/grasp_plan.hpp), best first: per grasp the warped wrist
+/// trajectory and motor (σ clamped to [0, 1]), type, score = likelihood (−cost, Eq. 24),
+/// configuration, joint_names, and extra fields: "example", "trajectory"
+/// ({"example", "index"}), "likelihood", "terms" ({"config", "query", "collision",
+/// "query_weight", "normalised_query", "per_link": {link: −log Q_i}, "penetration_m": [...]}),
+/// "wrist_pose" ([x, y, z, qw, qx, qy, qz]), "seed". `object` names the object if known.
+sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object = "");
+
+/// The annealing traces: header `type,step,temperature,evaluations,best,median`, one row
+/// per type per step (step 0: the initial population); best and median are −log L of the
+/// annealing objective. No wall times, so the same seed gives the same file.
+void write_trace_csv(std::ostream& out, const InferResult& result);
+
+}  // namespace basin::infer

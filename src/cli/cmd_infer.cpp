@@ -1,0 +1,140 @@
+// `basin infer` — learned models + one cloud of a novel object → ranked grasps (JSON).
+//
+//   basin infer --models DIR --cloud FILE [--seed S] [--trace FILE.csv] [--top K]
+//               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
+//               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A] [--quiet] --out grasps.json
+//
+// Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped
+// SoftHand: object model, query densities (Alg. 1), seeds, the paper's simulated annealing
+// with selection at steps 1 and 50, ranking by the normalised likelihood (Eq. 24),
+// reachability pruning. The output is a grasp plan (sim/grasp_plan.hpp) that
+// `basin execute` plays, best grasp first, with each grasp's type, example, likelihood,
+// terms, wrist pose, configuration and joint names. The cloud's frame is the world frame
+// with the table top at z = 0 (as `basin sense` writes clouds). --trace writes one row per
+// annealing step and grasp type. Progress goes to stderr; the same seed gives the same file.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "basin/cloud/mesh.hpp"
+#include "basin/core/error.hpp"
+#include "basin/core/io.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/infer/pipeline.hpp"
+#include "basin/learn/grasp_model.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "command.hpp"
+#include "commands.hpp"
+
+namespace basin::cli {
+namespace {
+
+struct InferCliOptions {
+  std::string models;
+  std::string cloud;
+  std::uint64_t seed = 1;
+  std::string trace;
+  std::string out;
+  int top = 10;
+  int seeds = 10000;
+  int query_kernels = 10000;
+  int steps = 500;
+  double collision_alpha = 100.0;
+  int threads = 0;
+  double cutoff = 5.0;
+  std::vector<std::string> types;
+  std::string objective = "eq21";
+  bool quiet = false;
+};
+
+std::string models_file(const std::string& path) {
+  if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return path;
+  return path + "/models.json";
+}
+
+void run_infer(const InferCliOptions& o) {
+  if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
+  if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
+  infer::InferOptions options;
+  options.top = o.top;
+  options.seeds = o.seeds;
+  options.query.kernels = o.query_kernels;
+  options.query.threads = o.threads > 0 ? o.threads : 2;
+  options.query.cutoff_sigmas = o.cutoff;
+  options.steps = o.steps;
+  options.threads = o.threads;
+  options.types = o.types;
+  options.likelihood.objective = infer::objective_from_string(o.objective);
+  options.likelihood.collision_alpha = o.collision_alpha;
+  // Keep the default selection steps valid for short runs.
+  std::vector<int> selection;
+  for (int s : options.selection_steps)
+    if (s <= options.steps) selection.push_back(s);
+  options.selection_steps = selection;
+  options.validate();  // std::invalid_argument → exit 2
+
+  const learn::GraspModels models = learn::load_models(models_file(o.models));
+  const cloud::PointCloud cloud = cloud::load_cloud(o.cloud);
+  const hand::HandModel hand = hand::HandModel::softhand();
+  Rng rng(o.seed);
+  const infer::Progress progress = [&o](const std::string& line) {
+    if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+  };
+  const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
+  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand);
+  write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
+  if (!o.trace.empty()) {
+    std::ostringstream csv;
+    infer::write_trace_csv(csv, result);
+    write_file_atomic(o.trace, csv.str());
+  }
+  std::printf("wrote %s: %zu grasps (%d ranked, %d unreachable pruned) in %.2f s\n", o.out.c_str(),
+              result.grasps.size(), result.ranked, result.unreachable, result.total_s);
+  std::printf("%-4s %-8s %-8s %12s %10s %10s %10s\n", "rank", "type", "example", "likelihood", "config", "query",
+              "collision");
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    const infer::RankedGrasp& g = result.grasps[i];
+    std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
+                g.terms.config, g.terms.query, g.terms.collision);
+  }
+  if (!o.trace.empty()) std::printf("wrote %s\n", o.trace.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void add_infer_command(CLI::App& app) {
+  auto opts = std::make_shared<InferCliOptions>();
+  CLI::App* sub = app.add_subcommand("infer", "models + cloud -> ranked grasps (JSON grasp plan), optional trace CSV");
+  sub->footer(
+      "The paper's inference (Sec. VI): query densities of every contact model on the object's cloud,\n"
+      "seeds per grasp type, simulated annealing (500 steps, T 1 -> 0.1, selection of the best 10 % at\n"
+      "steps 1 and 50 by the normalised likelihood with the collision expert), ranking across types by\n"
+      "Eq. 24, reachability pruning (table plane z = 0). The output is a grasp plan for `basin execute`.\n"
+      "Examples:\n"
+      "  basin infer --models models --cloud mug.pcd --out grasps.json\n"
+      "  basin infer --models models --cloud mug.pcd --seed 3 --top 5 --trace trace.csv --out grasps.json");
+  sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
+  sub->add_option("--cloud", opts->cloud, "the object's cloud (.pcd or .ply), world frame, table at z = 0")->required();
+  sub->add_option("--seed", opts->seed, "seed of every random choice")->capture_default_str();
+  sub->add_option("--top", opts->top, "grasps to write, best first")->capture_default_str();
+  sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
+  sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
+  sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
+  sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
+      ->capture_default_str();
+  sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")
+      ->capture_default_str();
+  sub->add_option("--cutoff", opts->cutoff, "query-density kernel cut-off, in sigma_p")->capture_default_str();
+  sub->add_option("--types", opts->types, "grasp types to search (default: all)")->delimiter(',');
+  sub->add_option("--objective", opts->objective, "annealing objective: eq21 (paper), eq22, eq24")->capture_default_str();
+  sub->add_option("--trace", opts->trace, "write the annealing trace (.csv)");
+  sub->add_flag("--quiet", opts->quiet, "no progress on stderr");
+  sub->add_option("--out", opts->out, "output grasp plan (.json)")->required();
+  sub->callback([opts] { run_infer(*opts); });
+}
+
+}  // namespace basin::cli

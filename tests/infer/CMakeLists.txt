@@ -1,0 +1,3 @@
+basin_add_test(NAME test_infer
+  SOURCES test_query_density.cpp test_likelihood.cpp test_pipeline.cpp
+  LIBS basin::infer Ceres::ceres)

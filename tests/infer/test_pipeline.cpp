@@ -1,0 +1,361 @@
+// The inference pipeline: trajectory selection (analytic multinomial), seeds (the seed link
+// lands on its sample), reachability, annealing to a known optimum, the whole pipeline on a
+// flat patch whose optimum is known, determinism and a valid grasp plan on the SoftHand, and
+// clear errors for bad inputs. The shipped-models test skips until data/demos exists.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "basin/cloud/sensor.hpp"
+#include "basin/core/io.hpp"
+#include "basin/hand/kinematics.hpp"
+#include "basin/infer/pipeline.hpp"
+#include "basin/learn/learner.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/optimizers/annealing.hpp"
+#include "basin/sim/grasp_plan.hpp"
+#include "synthetic_models.hpp"
+#include "tiny_hand.hpp"
+
+namespace basin::infer {
+namespace {
+
+using testing::tiny_wrist_T_tip;
+
+const Eigen::Quaterniond kDown(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+
+learn::ReachTrajectory straight_reach(int n, double q_end) {
+  learn::ReachTrajectory tr;
+  tr.duration = 1.0;
+  for (int k = 0; k < n; ++k) {
+    const double f = double(k) / (n - 1);
+    tr.final_T_wrist.push_back(Pose(Eigen::Vector3d(0, 0, -0.05 * (1 - f)), Eigen::Quaterniond::Identity()));
+    tr.configuration.push_back(Eigen::VectorXd::Constant(1, q_end * f));
+    tr.motor.push_back(f);
+  }
+  return tr;
+}
+
+/// Models for the tiny hand: one type, one example whose contact model holds the tip 2 cm
+/// above a flat feature (r = 0), facing down; configuration 0.3.
+learn::GraspModels tiny_models(const hand::HandModel& hand) {
+  learn::GraspModels m;
+  m.hand = hand.name();
+  m.joint_names = {"tip_joint"};
+  for (const hand::Link& l : hand.links()) m.link_names.push_back(l.name);
+  learn::TypeModel type;
+  type.name = "tip";
+  type.configuration_sigma = 0.1;
+  learn::ExampleModel ex;
+  ex.index = 0;
+  ex.configuration = Eigen::VectorXd::Constant(1, 0.3);
+  std::vector<density::Feature> k;
+  Rng rng(1);
+  for (int j = 0; j < 40; ++j) {
+    density::Feature f;
+    f.pose = Pose(Eigen::Vector3d(0, 0, 0.02) + 0.001 * rng.normal_vector<3>(), kDown);
+    f.r = Eigen::Vector2d(rng.normal(), rng.normal());
+    k.push_back(f);
+  }
+  density::Bandwidth bw;
+  bw.descriptor = 3.0;
+  const std::vector<double> raw(40, 1.0);
+  ex.contact_models.push_back(learn::ContactModel{hand.link_index("tip"), "tip", 40, raw, density::FeatureDensity(k, raw, bw)});
+  ex.trajectories = {straight_reach(10, 0.3), straight_reach(10, 0.35)};
+  type.examples.push_back(ex);
+  m.types.push_back(type);
+  return m;
+}
+
+/// A flat patch 10 × 10 cm at height z0, 2 mm grid, seen from above.
+cloud::PointCloud flat_cloud(double z0) {
+  cloud::PointCloud c;
+  for (int i = -25; i <= 25; ++i)
+    for (int j = -25; j <= 25; ++j) c.points.push_back(Eigen::Vector3d(0.002 * i, 0.002 * j, z0));
+  c.viewpoint = Eigen::Vector3d(0, 0, 1);
+  return c;
+}
+
+TEST(TrajectorySelection, GaussianWeightedMultinomialOnTheFinalConfiguration) {
+  learn::TypeModel type;
+  type.name = "t";
+  for (int e = 0; e < 2; ++e) {
+    learn::ExampleModel ex;
+    ex.trajectories = {straight_reach(3, 0.1 + 0.2 * e), straight_reach(3, 0.2 + 0.2 * e)};
+    type.examples.push_back(ex);
+  }
+  const std::vector<TrajectoryRef> refs = type_trajectories(type);
+  ASSERT_EQ(refs.size(), 4u);
+  EXPECT_EQ(refs[2].example, 1);
+  EXPECT_EQ(refs[3].trajectory, 1);
+  const double h = 0.25, sigma = 0.1;
+  const std::vector<double> p = trajectory_probabilities(type, Eigen::VectorXd::Constant(1, h), sigma);
+  const double finals[4] = {0.1, 0.2, 0.3, 0.4};
+  double z = 0;
+  for (double f : finals) z += std::exp(-(f - h) * (f - h) / (2 * sigma * sigma));
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(p[j], std::exp(-(finals[j] - h) * (finals[j] - h) / (2 * sigma * sigma)) / z, 1e-12);
+  // Far from every trajectory the weights stay finite and normalised (log domain).
+  const std::vector<double> far = trajectory_probabilities(type, Eigen::VectorXd::Constant(1, 50.0), sigma);
+  EXPECT_NEAR(far[3], 1.0, 1e-12);
+  EXPECT_THROW(trajectory_probabilities(type, Eigen::VectorXd::Constant(1, 0.0), 0.0), std::invalid_argument);
+}
+
+TEST(Seeds, TheSeedLinkLandsOnItsSampleWithAClampedConfiguration) {
+  const hand::HandModel hand = testing::tiny_hand();
+  const learn::GraspModels models = tiny_models(hand);
+  const cloud::ObjectModel object = cloud::make_object_model(flat_cloud(0.05), {});
+  QueryOptions qo;
+  qo.kernels = 500;
+  const QueryDensitySet q = make_query_densities(models, object, qo, 3);
+  const density::VectorDensity c = models.types[0].configuration_model();
+  const std::vector<Seed> seeds = make_seeds(hand, models.types[0], q[0], c, 50, 0.0, Rng(9));
+  ASSERT_EQ(seeds.size(), 50u);
+  for (const Seed& s : seeds) {
+    EXPECT_EQ(s.example, 0);
+    EXPECT_EQ(s.contact, 0);
+    ASSERT_EQ(s.configuration.size(), 1);
+    EXPECT_GE(s.configuration[0], -1.0);
+    EXPECT_LE(s.configuration[0], 1.0);
+    const Pose tip = s.world_T_wrist * tiny_wrist_T_tip(s.configuration[0]);  // FK by hand
+    EXPECT_LT((tip.position - s.world_T_link.position).norm(), 1e-12);
+    EXPECT_LT(rotation_angle(tip.rotation, s.world_T_link.rotation), 1e-9);
+  }
+  // Seed n depends on n only.
+  const std::vector<Seed> again = make_seeds(hand, models.types[0], q[0], c, 60, 0.0, Rng(9));
+  EXPECT_EQ(again[17].world_T_wrist.position, seeds[17].world_T_wrist.position);
+  // No example with query densities: a clear error.
+  const std::vector<std::vector<QueryDensity>> empty(1);
+  EXPECT_THROW(make_seeds(hand, models.types[0], empty, c, 5, 0.0, Rng(1)), std::invalid_argument);
+}
+
+TEST(Reachability, TheHandBelowTheTableOrOutsideTheWorkspaceIsUnreachable) {
+  const hand::HandModel hand = testing::tiny_hand();
+  WarpedTrajectory w;
+  for (int k = 0; k < 3; ++k) {
+    w.t.push_back(k);
+    w.world_T_wrist.push_back(Pose(Eigen::Vector3d(0, 0, 0.2 - 0.05 * k), kDown));  // tip pointing down
+    w.configuration.push_back(Eigen::VectorXd::Zero(1));
+    w.motor.push_back(0);
+  }
+  // Lowest point at the last waypoint: 0.1 − 0.05 − 0.015 = 0.035 m above the table.
+  ReachabilityOptions o;
+  std::string why;
+  EXPECT_TRUE(reachable(hand, w, o, Eigen::Vector3d::Zero(), &why));
+  o.table_z = 0.04;  // a table 4 cm up: the hand reaches 5 mm below it, beyond a 4 mm margin
+  o.table_margin = 0.004;
+  EXPECT_FALSE(reachable(hand, w, o, Eigen::Vector3d::Zero(), &why));
+  EXPECT_NE(why.find("below the table"), std::string::npos) << why;
+  o.table_margin = 0.006;
+  EXPECT_TRUE(reachable(hand, w, o, Eigen::Vector3d::Zero()));
+  o = {};
+  o.workspace_radius = 0.15;
+  EXPECT_FALSE(reachable(hand, w, o, Eigen::Vector3d::Zero(), &why));
+  EXPECT_NE(why.find("workspace"), std::string::npos) << why;
+  o.enabled = false;
+  EXPECT_TRUE(reachable(hand, w, o, Eigen::Vector3d::Zero()));
+}
+
+TEST(Annealing, FindsTheKnownOptimumOfASingleKernelModel) {
+  // Q: one kernel at s*; C: one kernel at q* = 0.3. The optimum of Eq. 21 puts the tip at s*
+  // with q = q*: wrist* = s* · wrist_T_tip(q*)⁻¹.
+  const hand::HandModel hand = testing::tiny_hand();
+  const Pose s_star(Eigen::Vector3d(0.02, -0.01, 0.12), Eigen::Quaterniond(Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, 1, 0).normalized())));
+  QueryOptions qo;
+  const std::vector<QueryDensity> queries = {QueryDensity({s_star}, {1.0}, 0.005, 200, hand.link_index("tip"), "tip", qo)};
+  const density::VectorDensity c({Eigen::VectorXd::Constant(1, 0.3)}, {1.0}, 0.1);
+  const learn::ReachTrajectory tr = straight_reach(5, 0.3);
+  const LikelihoodContext context{&hand, &c, &queries, nullptr, 1.0};
+  const Pose wrist_star = s_star * tiny_wrist_T_tip(0.3).inverse();
+  Rng rng(4);
+  std::vector<GraspProblem> problems;
+  std::vector<Eigen::VectorXd> starts;
+  for (int i = 0; i < 200; ++i) {
+    const Pose reference = wrist_star * Pose(0.02 * rng.normal_vector<3>(), quaternion_exp<double>(0.2 * rng.normal_vector<3>()));
+    problems.emplace_back(GraspLikelihood(context, tr, reference));
+    starts.push_back(problems.back().likelihood().start(Eigen::VectorXd::Constant(1, rng.uniform(-0.5, 0.9))));
+  }
+  std::vector<const opt::Problem*> ptr;
+  for (const GraspProblem& p : problems) ptr.push_back(&p);
+  opt::AnnealingOptions ao;
+  ao.steps = 300;
+  ao.step_scale = (Eigen::VectorXd(7) << 0.003, 0.003, 0.003, 0.0447, 0.0447, 0.0447, 0.05).finished();
+  const opt::PopulationResult r = opt::anneal(ptr, starts, ao);
+  const GraspLikelihood& best = problems[r.best_origin].likelihood();
+  const Pose wrist = best.world_T_wrist(r.summary.x);
+  // Precision: the proposals shrink with T (σ = T·s), so late chains barely move and the
+  // best point is found while T is still high: the test asks for the optimum within about
+  // a kernel's σ_p in position and 0.15 rad in angle (Θ's cost κθ²/8 = 0.56 nats there),
+  // and far better than every start.
+  const Pose tip = wrist * tiny_wrist_T_tip(r.summary.x[6]);
+  EXPECT_LT((tip.position - s_star.position).norm(), 0.004);
+  EXPECT_LT(rotation_angle(tip.rotation, s_star.rotation), 0.15);
+  EXPECT_LT((wrist.position - wrist_star.position).norm(), 0.01);
+  EXPECT_NEAR(r.summary.x[6], 0.3, 0.06);
+  EXPECT_LT(r.summary.final_cost, r.summary.initial_cost - 4.0) << "better than the best start";
+  // The optimum's cost, written out: −log N1(0|0.1) − log(N3(0|5 mm) Θ(μ|μ, 200)).
+  const double optimum = -(-0.5 * std::log(2 * M_PI * 0.01)) -
+                         (-1.5 * std::log(2 * M_PI * 25e-6) +
+                          testing::brute_log_theta(Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), 200));
+  EXPECT_GE(r.summary.final_cost, optimum - 1e-9);
+  EXPECT_LT(r.summary.final_cost, optimum + 1.0);
+}
+
+InferOptions small_options() {
+  InferOptions o;
+  o.query.kernels = 800;
+  o.seeds = 200;
+  o.steps = 80;
+  o.top = 5;
+  return o;
+}
+
+TEST(Infer, FlatPatchGraspPutsTheTipAtTheLearnedOffset) {
+  // The whole pipeline on a cloud whose answer is known: a flat patch at z = 5 cm and a
+  // contact model holding the tip 2 cm above flat features, facing down, configuration 0.3.
+  const hand::HandModel hand = testing::tiny_hand();
+  const learn::GraspModels models = tiny_models(hand);
+  InferOptions o = small_options();
+  o.steps = 200;
+  o.seeds = 300;
+  Rng rng(5);
+  const InferResult r = infer(models, flat_cloud(0.05), hand, o, rng);
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_EQ(r.n_q_max, 1);
+  const RankedGrasp& g = r.grasps.front();
+  const Pose tip = g.world_T_wrist * tiny_wrist_T_tip(g.configuration[0]);
+  EXPECT_NEAR(tip.position.z(), 0.07, 0.003);
+  EXPECT_GT((tip.rotation * Eigen::Vector3d::UnitZ()).dot(-Eigen::Vector3d::UnitZ()), std::cos(0.15));
+  EXPECT_LT(std::abs(tip.position.x()), 0.05);
+  EXPECT_LT(std::abs(tip.position.y()), 0.05);
+  EXPECT_NEAR(g.configuration[0], 0.3, 0.1);  // q's Boltzmann spread at T = 0.1 is 0.03
+  EXPECT_EQ(g.terms.collision, 0.0);  // the tip's face stays 5 mm above the patch
+  for (std::size_t i = 1; i < r.grasps.size(); ++i) EXPECT_LE(r.grasps[i - 1].cost, r.grasps[i].cost);
+  EXPECT_NEAR(g.cost, g.terms.normalised(), 1e-12);
+}
+
+struct SoftHandData {
+  hand::HandModel hand = hand::HandModel::softhand();
+  learn::GraspModels models = testing::synthetic_models(hand, 2, 10, 1, 0.004);
+  cloud::PointCloud cloud;
+  SoftHandData() {
+    const objects::Object mug = objects::make_object("mug_round");
+    Rng rng(1);
+    cloud = cloud::sense(objects::world_mesh(mug), objects::camera_looking_at(mug), rng).cloud;
+  }
+};
+
+const SoftHandData& softhand_data() {
+  static const SoftHandData d;
+  return d;
+}
+
+TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  Rng a(11), b(11), c(12);
+  o.threads = 0;
+  const InferResult ra = infer(d.models, d.cloud, d.hand, o, a);
+  o.threads = 1;
+  o.query.threads = 1;
+  const InferResult rb = infer(d.models, d.cloud, d.hand, o, b);
+  const InferResult rc = infer(d.models, d.cloud, d.hand, o, c);
+  const std::string ja = sim::grasp_plan_to_json(to_grasp_plan(ra, d.hand, "mug_round"));
+  const std::string jb = sim::grasp_plan_to_json(to_grasp_plan(rb, d.hand, "mug_round"));
+  const std::string jc = sim::grasp_plan_to_json(to_grasp_plan(rc, d.hand, "mug_round"));
+  EXPECT_EQ(ja, jb) << "same seed, other thread counts";
+  EXPECT_NE(ja, jc) << "another seed";
+  std::ostringstream sa, sb;
+  write_trace_csv(sa, ra);
+  write_trace_csv(sb, rb);
+  const std::string ta = sa.str(), tb = sb.str();
+  EXPECT_EQ(ta, tb);
+  EXPECT_EQ(ta.substr(0, 45), "type,step,temperature,evaluations,best,median");
+  // 3 types × (80 steps + the initial row) + header.
+  EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 1 + 3 * 81);
+  // A valid plan that `basin execute` reads back: ranked, with the documented extras.
+  ASSERT_FALSE(ra.grasps.empty());
+  const sim::GraspPlan plan = sim::parse_grasp_plan(ja);
+  ASSERT_EQ(plan.grasps.size(), ra.grasps.size());
+  for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
+    const sim::Grasp& g = plan.grasps[i];
+    EXPECT_NO_THROW(g.validate());
+    EXPECT_EQ(g.type, ra.grasps[i].type);
+    EXPECT_TRUE(g.has_score);
+    EXPECT_DOUBLE_EQ(g.score, ra.grasps[i].likelihood());
+    if (i > 0) {
+      EXPECT_LE(g.score, plan.grasps[i - 1].score);
+    }
+    EXPECT_EQ(g.joint_names.size(), 19u);
+    EXPECT_EQ(g.configuration.size(), 19);
+    EXPECT_EQ(g.wrist_trajectory.size(), 10u);
+    EXPECT_NEAR(g.duration(), 1.0, 1e-12);
+    // The last wrist waypoint is the equilibrium wrist pose.
+    EXPECT_LT((g.wrist_trajectory.back().world_T_wrist.position - ra.grasps[i].world_T_wrist.position).norm(), 1e-9);
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : g.extra) keys.push_back(k);
+    for (const char* k : {"example", "trajectory", "likelihood", "terms", "wrist_pose", "seed"})
+      EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+    // Reachable: the hand never below the table by more than the margin.
+    EXPECT_TRUE(reachable(d.hand, ra.grasps[i].warped, o.reachability, Eigen::Vector3d(0, 0, 0.05)));
+  }
+  for (const TypeReport& t : ra.types) {
+    EXPECT_EQ(t.seeds, 200);
+    EXPECT_EQ(t.survivors, 2);  // 200 → 20 at step 1 → 2 at step 50
+  }
+}
+
+TEST(Infer, BadInputsGiveClearErrors) {
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  Rng rng(1);
+  // Too few points.
+  cloud::PointCloud few;
+  few.points.assign(d.cloud.points.begin(), d.cloud.points.begin() + 50);
+  try {
+    infer(d.models, few, d.hand, o, rng);
+    FAIL() << "no error for a 50-point cloud";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("50 points"), std::string::npos) << e.what();
+  }
+  // Models for another hand: joint names differ, or fewer joints.
+  learn::GraspModels other = d.models;
+  other.joint_names[3] = "some_other_joint";
+  try {
+    infer(other, d.cloud, d.hand, o, rng);
+    FAIL() << "no error for models of another hand";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("some_other_joint"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(infer(d.models, d.cloud, testing::tiny_hand(), o, rng), std::invalid_argument);
+  other = d.models;
+  other.types[0].examples[0].contact_models[0].link_name = "no_such_link";
+  EXPECT_THROW(check_models_match_hand(other, d.hand), std::invalid_argument);
+  // An unknown grasp type, bad options.
+  o.types = {"power"};
+  EXPECT_THROW(infer(d.models, d.cloud, d.hand, o, rng), std::invalid_argument);
+  o = small_options();
+  o.selection_steps = {1, 500};
+  EXPECT_THROW(infer(d.models, d.cloud, d.hand, o, rng), std::invalid_argument);
+  o = small_options();
+  o.seeds = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+TEST(Infer, ShippedModelsGraspTheMug) {
+  const std::string demos = std::string(BASIN_DATA_DIR) + "/demos";
+  if (!std::filesystem::exists(demos + "/demos.json"))
+    GTEST_SKIP() << "data/demos/demos.json does not exist yet (the demonstration set is generated separately)";
+  const hand::HandModel hand = hand::HandModel::softhand();
+  const learn::GraspModels models = learn::learn_models(demos, hand);
+  InferOptions o = small_options();
+  Rng rng(1);
+  const InferResult r = infer(models, softhand_data().cloud, hand, o, rng);
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_TRUE(std::isfinite(r.grasps.front().cost));
+}
+
+}  // namespace
+}  // namespace basin::infer
