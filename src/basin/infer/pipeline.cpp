@@ -265,7 +265,7 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       contexts[e].hand = &hand;
       contexts[e].configuration_model = &configuration_model;
       contexts[e].queries = &type_queries[e];
-      contexts[e].object_points = &grid;
+      contexts[e].object_points = options.use_collision_expert ? &grid : nullptr;  // null: W = 1
       contexts[e].query_weight =
           type_queries[e].empty() ? 1.0 : double(result.n_q_max) / double(type_queries[e].size());
       if (!type_queries[e].empty()) {

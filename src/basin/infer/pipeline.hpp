@@ -104,6 +104,9 @@ struct InferOptions {
   double selection_keep = 0.1;
   ReachabilityOptions reachability;
   int top = 10;                         ///< grasps returned
+  /// The soft collision expert W of Eq. 22 at the selection steps; false (an ablation) makes
+  /// W = 1 everywhere.
+  bool use_collision_expert = true;
   int threads = 0;                      ///< grasp types annealed in parallel; 0: one thread per type
   std::size_t min_cloud_points = 100;
   std::vector<std::string> types;       ///< grasp types to search; empty = all

@@ -1,0 +1,173 @@
+// `basin evaluate` — sense → infer → execute over a set of objects → success table (CSV).
+//
+//   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
+//                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
+//                  [--no-disturbances] --out results.csv
+//
+// For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
+// placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
+// up to ±2 cm), seen once by the default camera, grasps inferred from that one cloud, and the
+// best executed with the trial protocol of sim/trial.hpp (lift, hold, six disturbances unless
+// --no-disturbances). The same loop serves `basin reproduce`.
+// --objects takes catalogue names, comma separated, or a set name: train, test, extra, all.
+// --meshes takes every .obj, .stl and .ply file of a folder (sorted by name).
+//
+// Columns: eval::records_csv (object, placement, azimuth_deg, shift_x_m, shift_y_m, coverage,
+// cloud_points, grasps, grasp_type, example, likelihood, success_lift, success_strict (1/0),
+// displacement_m, rotation_deg, reason, infer_s, trial_s). The success rates are printed last. Same seed → the same table (wall times
+// aside).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "basin/cloud/sensor.hpp"
+#include "basin/eval/evaluation.hpp"
+#include "basin/core/error.hpp"
+#include "basin/core/io.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/infer/pipeline.hpp"
+#include "basin/learn/grasp_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/sim/trial.hpp"
+#include "command.hpp"
+#include "commands.hpp"
+
+namespace basin::cli {
+namespace {
+
+struct EvaluateOptions {
+  std::string models;
+  std::string objects;
+  std::string meshes;
+  double scale = 1.0;
+  int placements = 1;
+  std::uint64_t seed = 1;
+  int seeds = 10000;
+  int query_kernels = 10000;
+  int steps = 500;
+  double collision_alpha = 100.0;
+  int threads = 0;
+  bool no_disturbances = false;
+  std::string out;
+};
+
+std::vector<std::string> split_names(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
+  if (o.objects.empty() == o.meshes.empty()) throw UsageError("evaluate: give exactly one of --objects NAMES or --meshes DIR");
+  if (!o.objects.empty() && sub.count("--scale") > 0) throw UsageError("evaluate: --scale applies to --meshes only");
+  if (file_extension(o.out) != ".csv") throw UsageError("--out must end in .csv, got '" + o.out + "'");
+  if (o.placements < 1) throw UsageError("--placements must be >= 1");
+
+  // The objects, by name or from mesh files (read lazily, one at a time).
+  std::vector<std::string> names, paths;
+  if (!o.objects.empty()) {
+    for (const std::string& n : split_names(o.objects)) {
+      if (n == "all") {
+        for (const std::string& c : objects::catalogue_names()) names.push_back(c);
+      } else if (n == "train" || n == "test" || n == "extra") {
+        for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
+      } else if (objects::is_catalogue_name(n)) {
+        names.push_back(n);
+      } else {
+        objects::make_object(n);  // throws std::invalid_argument naming the valid names
+      }
+    }
+    if (names.empty()) throw UsageError("--objects names no object");
+  } else {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(o.meshes, ec)) throw FileError(o.meshes, "not a folder");
+    for (const auto& entry : std::filesystem::directory_iterator(o.meshes)) {
+      const std::string ext = file_extension(entry.path().string());
+      if (entry.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply")) paths.push_back(entry.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw FileError(o.meshes, "holds no .obj, .stl or .ply mesh");
+    names = paths;
+  }
+
+  infer::InferOptions options;
+  options.seeds = o.seeds;
+  options.query.kernels = o.query_kernels;
+  options.steps = o.steps;
+  options.threads = o.threads;
+  options.query.threads = o.threads > 0 ? o.threads : 2;
+  options.top = 1;
+  options.likelihood.collision_alpha = o.collision_alpha;
+  std::vector<int> selection;
+  for (int s : options.selection_steps)
+    if (s <= options.steps) selection.push_back(s);
+  options.selection_steps = selection;
+  options.validate();
+  eval::EvaluationOptions eo;
+  eo.infer = options;
+  eo.trial.disturbances = !o.no_disturbances;
+  eo.placements = o.placements;
+  eo.seed = o.seed;
+  eo.validate();
+
+  std::string models_path = o.models;
+  if (models_path.size() < 5 || models_path.substr(models_path.size() - 5) != ".json") models_path += "/models.json";
+  const learn::GraspModels models = learn::load_models(models_path);
+  const hand::HandModel hand = hand::HandModel::softhand();
+  infer::check_models_match_hand(models, hand);
+
+  std::vector<objects::Object> objs;
+  for (const std::string& name : names)
+    objs.push_back(paths.empty() ? objects::make_object(name) : objects::object_from_mesh(name, o.scale));
+  const std::vector<eval::TrialRecord> records =
+      eval::evaluate(models, hand, objs, eo, [](const std::string& line) { std::fprintf(stderr, "evaluate: %s\n", line.c_str()); });
+  write_file_atomic(o.out, eval::records_csv(records));
+  const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
+  std::printf("wrote %s: %d trials\n", o.out.c_str(), lift.trials);
+  std::printf("success_lift: %d/%d (%.1f %%) [95%% Wilson %.0f-%.0f %%]  success_strict: %d/%d (%.1f %%)\n", lift.successes,
+              lift.trials, 100.0 * lift.rate, 100.0 * lift.low, 100.0 * lift.high, strict.successes, strict.trials,
+              100.0 * strict.rate);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app) {
+  auto opts = std::make_shared<EvaluateOptions>();
+  CLI::App* sub = app.add_subcommand("evaluate", "sense -> infer -> execute over a set of objects -> success table (CSV)");
+  sub->footer(
+      "Each object is placed on the table (placement 0 at its rest pose, further placements turned by a\n"
+      "random azimuth and shifted by up to 2 cm), seen once by the default camera, grasped by the best\n"
+      "grasp `basin infer` finds, and tested by the trial of `basin execute`. The last line printed gives\n"
+      "the success rates.\n"
+      "Examples:\n"
+      "  basin evaluate --models models --objects test --out results.csv\n"
+      "  basin evaluate --models models --objects mug_round,jug --placements 3 --seed 2 --out results.csv\n"
+      "  basin evaluate --models models --meshes scans/ --scale 0.001 --out results.csv");
+  sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
+  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | all");
+  sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
+  sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
+  sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();
+  sub->add_option("--seed", opts->seed, "seed of placements, sensing noise and inference")->capture_default_str();
+  sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
+  sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
+  sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
+  sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
+      ->capture_default_str();
+  sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
+  sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
+  sub->add_option("--out", opts->out, "output table (.csv)")->required();
+  sub->callback([opts, sub] { run_evaluate(*opts, *sub); });
+}
+
+}  // namespace basin::cli

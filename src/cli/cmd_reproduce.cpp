@@ -1,0 +1,174 @@
+// basin reproduce — the paper's experiment end to end on the shipped data (the main job).
+//
+//   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa]
+//                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
+//
+// 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
+// 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
+//    paper's 15; `--objects test` for all of them) and placement: one view, inference with
+//    the paper's annealing, the best grasp executed in simulation (eval/evaluation.hpp);
+// 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
+//    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
+//    OUT/summary.json; with --ablations also the ablations (single trajectory per example,
+//    one example per type, no collision expert, random grasps) to OUT/ablations.csv.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "basin/core/io.hpp"
+#include "basin/eval/evaluation.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/learn/learner.hpp"
+#include "basin/objects/object.hpp"
+#include "command.hpp"
+#include "commands.hpp"
+
+namespace basin::cli {
+
+namespace {
+
+std::vector<std::string> split_names(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string percent(const eval::Rate& r) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%d/%d (%.0f%%)", r.successes, r.trials, 100.0 * r.rate);
+  return b;
+}
+
+std::string interval(const eval::Rate& r) {
+  char b[64];
+  std::snprintf(b, sizeof b, "[%.0f%%, %.0f%%]", 100.0 * r.low, 100.0 * r.high);
+  return b;
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  struct Options {
+    std::string out = "paper/results";
+    std::string demos;
+    std::string objects;
+    int placements = 1;
+    std::uint64_t seed = 1;
+    int seeds_per_type = 0;
+    bool ablations = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
+  sub->add_option("--out", opt->out, "folder for reproduce.csv, summary.json, ablations.csv")->capture_default_str();
+  sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
+  sub->add_option("--objects", opt->objects, "comma-separated object names, or 'test' for the whole test set "
+                                             "(default: the first 15 test objects)");
+  sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
+      ->capture_default_str();
+  sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
+  sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
+  sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
+  sub->callback([opt] {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
+    const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
+    const hand::HandModel hand = hand::HandModel::softhand();
+    std::cerr << "basin reproduce: learning from " << demos << "\n";
+    const learn::GraspModels models = learn::learn_models(demos, hand);
+
+    std::vector<std::string> names;
+    if (opt->objects.empty()) {
+      names = objects::catalogue_names("test");
+      if (names.size() > 15) names.resize(15);
+    } else if (opt->objects == "test") {
+      names = objects::catalogue_names("test");
+    } else {
+      names = split_names(opt->objects);
+    }
+    std::vector<objects::Object> objs;
+    for (const std::string& n : names) objs.push_back(objects::make_object(n));  // unknown name → exit 2
+
+    eval::EvaluationOptions eo;
+    eo.placements = opt->placements;
+    eo.seed = opt->seed;
+    if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
+    eo.validate();
+    std::filesystem::create_directories(opt->out);
+    auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
+
+    const std::vector<eval::TrialRecord> records = eval::evaluate(models, hand, objs, eo, progress);
+    write_file_atomic(opt->out + "/reproduce.csv", eval::records_csv(records));
+
+    std::printf("%-14s %-4s %-7s %10s %5s %7s %9s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage");
+    for (const eval::TrialRecord& r : records)
+      std::printf("%-14s %-4d %-7s %10.2f %5s %7s %9.3f\n", r.object.c_str(), r.placement,
+                  r.grasp_type.empty() ? "-" : r.grasp_type.c_str(), r.likelihood, r.success_lift ? "yes" : "no",
+                  r.success_strict ? "yes" : "no", r.coverage);
+    const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
+
+    nlohmann::json summary{{"objects", names},
+                           {"placements", opt->placements},
+                           {"seed", opt->seed},
+                           {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
+                                     {"wilson95", {lift.low, lift.high}}}},
+                           {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},
+                                       {"wilson95", {strict.low, strict.high}}}},
+                           {"paper", {{"successes", 12}, {"trials", 15}, {"rate", 0.8}}}};
+
+    if (opt->ablations) {
+      struct Variant {
+        std::string name;
+        learn::GraspModels models;
+        eval::EvaluationOptions options;
+      };
+      std::vector<Variant> variants;
+      variants.push_back({"single_trajectory", eval::single_trajectory(models), eo});
+      variants.push_back({"single_example", eval::single_example(models), eo});
+      eval::EvaluationOptions no_collision = eo;
+      no_collision.infer.use_collision_expert = false;
+      variants.push_back({"no_collision_expert", models, no_collision});
+      eval::EvaluationOptions random = eo;
+      random.planner = eval::Planner::kRandom;
+      variants.push_back({"random_grasp", models, random});
+      std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
+      char row[256];
+      std::snprintf(row, sizeof row, "full,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", lift.successes, strict.successes, lift.trials,
+                    lift.rate, lift.low, lift.high, strict.rate);
+      csv += row;
+      nlohmann::json ab = nlohmann::json::object();
+      for (const Variant& v : variants) {
+        std::cerr << "basin reproduce: ablation " << v.name << "\n";
+        const auto rec = eval::evaluate(v.models, hand, objs, v.options, progress);
+        write_file_atomic(opt->out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
+        const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
+        std::snprintf(row, sizeof row, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", v.name.c_str(), l.successes, s.successes,
+                      l.trials, l.rate, l.low, l.high, s.rate);
+        csv += row;
+        ab[v.name] = {{"lift", l.successes}, {"strict", s.successes}, {"trials", l.trials}};
+        std::printf("ablation %-20s lift %s %s, strict %s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
+                    percent(s).c_str());
+      }
+      write_file_atomic(opt->out + "/ablations.csv", csv);
+      summary["ablations"] = ab;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["wall_s"] = wall;
+    write_file_atomic(opt->out + "/summary.json", summary.dump(2) + "\n");
+    std::printf("wall time %.1f s; wrote %s/reproduce.csv and %s/summary.json\n", wall, opt->out.c_str(), opt->out.c_str());
+    std::printf("strict (disturbance test): %s %s\n", percent(strict).c_str(), interval(strict).c_str());
+    std::printf("success: %s %s  (paper: 12/15 (80%%))\n", percent(lift).c_str(),
+                opt->placements > 1 ? ("95% Wilson " + interval(lift)).c_str() : "");
+  });
+}
+
+}  // namespace basin::cli
