@@ -57,15 +57,6 @@ struct EvaluateOptions {
   std::string out;
 };
 
-std::vector<std::string> split_names(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   if (o.objects.empty() == o.meshes.empty()) throw UsageError("evaluate: give exactly one of --objects NAMES or --meshes DIR");
   if (!o.objects.empty() && sub.count("--scale") > 0) throw UsageError("evaluate: --scale applies to --meshes only");
@@ -75,18 +66,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   // The objects, by name or from mesh files (read lazily, one at a time).
   std::vector<std::string> names, paths;
   if (!o.objects.empty()) {
-    for (const std::string& n : split_names(o.objects)) {
-      if (n == "all") {
-        for (const std::string& c : objects::catalogue_names()) names.push_back(c);
-      } else if (n == "train" || n == "test" || n == "extra") {
-        for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
-      } else if (objects::is_catalogue_name(n)) {
-        names.push_back(n);
-      } else {
-        objects::make_object(n);  // throws std::invalid_argument naming the valid names
-      }
-    }
-    if (names.empty()) throw UsageError("--objects names no object");
+    names = catalogue_selection(o.objects);
   } else {
     std::error_code ec;
     if (!std::filesystem::is_directory(o.meshes, ec)) throw FileError(o.meshes, "not a folder");

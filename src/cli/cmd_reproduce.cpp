@@ -34,15 +34,6 @@ namespace basin::cli {
 
 namespace {
 
-std::vector<std::string> split_names(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 std::string percent(const eval::Rate& r) {
   char b[64];
   std::snprintf(b, sizeof b, "%d/%d (%.0f%%)", r.successes, r.trials, 100.0 * r.rate);
@@ -71,8 +62,8 @@ void add_reproduce_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
   sub->add_option("--out", opt->out, "folder for reproduce.csv, summary.json, ablations.csv")->capture_default_str();
   sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
-  sub->add_option("--objects", opt->objects, "comma-separated object names, or 'test' for the whole test set "
-                                             "(default: the first 15 test objects)");
+  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, all); "
+                                             "default: the first 15 test objects");
   sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
@@ -81,22 +72,20 @@ void add_reproduce_command(CLI::App& app) {
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
-    const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
-    const hand::HandModel hand = hand::HandModel::softhand();
-    std::cerr << "basin reproduce: learning from " << demos << "\n";
-    const learn::GraspModels models = learn::learn_models(demos, hand);
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
       names = objects::catalogue_names("test");
       if (names.size() > 15) names.resize(15);
-    } else if (opt->objects == "test") {
-      names = objects::catalogue_names("test");
     } else {
-      names = split_names(opt->objects);
+      names = catalogue_selection(opt->objects);  // names and set names (test, extra, ...)
     }
     std::vector<objects::Object> objs;
     for (const std::string& n : names) objs.push_back(objects::make_object(n));  // unknown name → exit 2
+    const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
+    const hand::HandModel hand = hand::HandModel::softhand();
+    std::cerr << "basin reproduce: learning from " << demos << "\n";
+    const learn::GraspModels models = learn::learn_models(demos, hand);
 
     eval::EvaluationOptions eo;
     eo.placements = opt->placements;

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,5 +28,13 @@ class NotBuilt : public std::runtime_error {
 
 /// Adds a subcommand that explains it is not built yet and exits non-zero.
 void add_planned_command(CLI::App& app, const std::string& name, const std::string& summary);
+
+/// "a,b,,c" → {"a", "b", "c"}.
+std::vector<std::string> split_list(const std::string& list);
+
+/// Catalogue object names from a comma-separated list of names and set names (train, test,
+/// extra, all), in order. An unknown name throws std::invalid_argument listing the valid
+/// ones; a list naming no object throws UsageError.
+std::vector<std::string> catalogue_selection(const std::string& list);
 
 }  // namespace basin::cli

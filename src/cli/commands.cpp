@@ -2,7 +2,37 @@
 
 #include "command.hpp"
 
+#include <sstream>
+
+#include "basin/objects/object.hpp"
+
 namespace basin::cli {
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<std::string> catalogue_selection(const std::string& list) {
+  std::vector<std::string> names;
+  for (const std::string& n : split_list(list)) {
+    if (n == "all") {
+      for (const std::string& c : objects::catalogue_names()) names.push_back(c);
+    } else if (n == "train" || n == "test" || n == "extra") {
+      for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
+    } else if (objects::is_catalogue_name(n)) {
+      names.push_back(n);
+    } else {
+      objects::make_object(n);  // throws std::invalid_argument naming the valid names
+    }
+  }
+  if (names.empty()) throw UsageError("the object list '" + list + "' names no object");
+  return names;
+}
 
 void register_commands(CLI::App& app) {
 #ifdef BASIN_HAVE_CMD_OBJECTS
