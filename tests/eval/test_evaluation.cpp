@@ -6,6 +6,7 @@
 #include "basin/core/rng.hpp"
 #include "basin/eval/evaluation.hpp"
 #include "basin/hand/kinematics.hpp"
+#include "basin/learn/learner.hpp"
 
 namespace basin::eval {
 namespace {
@@ -102,6 +103,27 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
             "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
             "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s");
   EXPECT_NE(csv.find("\"moved 0.2 m, then \"\"dropped\"\"\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace basin::eval
+
+namespace basin::eval {
+namespace {
+
+// Issue check: a training grasp transferred back to its own training object scores near the
+// top and succeeds in simulation. The saucepan (handle grasps' training object), one default
+// view, 3 000 seeds per type: the best grasp must be a handle grasp and it must hold.
+TEST(Transfer, TheSaucepanGetsAHandleGraspThatHolds) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  EvaluationOptions o;
+  o.infer.seeds = 3000;
+  o.trial.disturbances = false;
+  o.seed = 1;
+  const TrialRecord r = run_placement(models, hand, objects::make_object("saucepan"), 0, o);
+  EXPECT_EQ(r.grasp_type, "handle");
+  EXPECT_TRUE(r.success_lift) << r.reason;
 }
 
 }  // namespace
