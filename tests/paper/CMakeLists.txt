@@ -6,3 +6,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_traces.py ${PROJECT_SOURCE_DIR}/paper/scripts/plot-traces)
   set_tests_properties(paper.plot_traces PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.make_report
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_make_report.py ${PROJECT_SOURCE_DIR}/paper/scripts/make-report)
+  set_tests_properties(paper.make_report PROPERTIES LABELS paper TIMEOUT 120)
+endif()

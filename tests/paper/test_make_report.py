@@ -1,0 +1,35 @@
+"""make-report on generated results: writes the report with the numbers of the files; refuses missing input."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+script = sys.argv[1]
+header = ("object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
+          "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n")
+with tempfile.TemporaryDirectory() as d:
+    res = os.path.join(d, "results")
+    os.makedirs(res)
+    with open(os.path.join(res, "reproduce.csv"), "w") as f:
+        f.write(header)
+        f.write("jug,0,0,0,0,0.25,5000,10,handle,1,121.2,1,1,0.01,2,,8,4\n")
+        f.write("cup,0,0,0,0,0.28,5000,10,rim,0,99.0,0,0,0.2,1,moved 20.0 cm during the hold,8,1\n")
+        f.write("vase,0,0,0,0,0.24,5000,10,pinch,2,98.0,1,0,0.03,5,turned 16 deg under the +x disturbance,8,4\n")
+    summary = {"objects": ["jug", "cup", "vase"], "placements": 1, "seed": 3, "wall_s": 42.0,
+               "lift": {"successes": 2, "trials": 3, "rate": 2 / 3, "wilson95": [0.2077, 0.9385]},
+               "strict": {"successes": 1, "trials": 3, "rate": 1 / 3, "wilson95": [0.0615, 0.7923]}}
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    out = os.path.join(d, "REPRODUCTION.md")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "| basin, lift + hold | 2/3 | 67 % | [21 %, 94 %] |" in text, text
+    assert "| basin, strict | 1/3 | 33 % |" in text, text
+    assert "| cup | 0 | rim | 99.0 | no | no | 0.280 | moved 20.0 cm during the hold |" in text, text
+    assert "Not run (`basin reproduce --ablations`)" in text
+    assert os.path.getsize(os.path.join(res, "figures", "outcomes.png")) > 1000
+    os.remove(os.path.join(res, "summary.json"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "summary.json" in r.stderr, (r.returncode, r.stderr)
+print("ok")
