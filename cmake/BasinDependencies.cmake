@@ -2,6 +2,7 @@
 # The Debian packages that provide them are listed in scripts/install-deps.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)          # Eigen3::Eigen
+find_package(Threads REQUIRED)                        # Threads::Threads
 find_package(NLopt REQUIRED)                          # NLopt::nlopt
 find_package(Ceres REQUIRED)                          # Ceres::ceres
 find_package(nlohmann_json 3.10 REQUIRED)             # nlohmann_json::nlohmann_json

@@ -1,5 +1,7 @@
 #include "basin/infer/pipeline.hpp"
 
+#include "basin/core/parallel.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -351,27 +353,8 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
 
   const auto t2 = Clock::now();
   std::vector<std::optional<TypeOutcome>> outcomes(type_ids.size());
-  std::vector<std::exception_ptr> errors(type_ids.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < type_ids.size(); i = next++) {
-      try {
-        outcomes[i] = run_type(type_ids[i]);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  {
-    const std::size_t threads = options.threads == 0 ? type_ids.size()
-                                                     : std::min<std::size_t>(static_cast<std::size_t>(options.threads), type_ids.size());
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < threads; ++i) pool.emplace_back(worker);
-    worker();
-    for (std::thread& th : pool) th.join();
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  parallel_for(type_ids.size(), options.threads == 0 ? type_ids.size() : static_cast<std::size_t>(options.threads),
+               [&](std::size_t i) { outcomes[i] = run_type(type_ids[i]); });
   result.anneal_s = seconds_since(t2);
 
   // 5–6. Rank every survivor of every type by Eq. 24, prune the unreachable, keep the top.

@@ -1,5 +1,7 @@
 #include "basin/infer/query_density.hpp"
 
+#include "basin/core/parallel.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -203,28 +205,12 @@ QueryDensitySet make_query_densities(const learn::GraspModels& models, const clo
     for (std::size_t e = 0; e < models.types[t].examples.size(); ++e)
       for (std::size_t k = 0; k < models.types[t].examples[e].contact_models.size(); ++k) jobs.push_back({t, e, k});
   std::vector<std::optional<QueryDensity>> results(jobs.size());
-  std::vector<std::exception_ptr> errors(jobs.size());
-  std::atomic<std::size_t> next{0};
   const Rng root(seed);
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      const Job& job = jobs[i];
-      try {
-        Rng rng = root.split(job.t).split(job.e).split(job.k);
-        results[i].emplace(make_query_density(models.types[job.t].examples[job.e].contact_models[job.k], object,
-                                              options, rng));
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options.threads), jobs.size());
-  std::vector<std::thread> pool;
-  for (std::size_t i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& th : pool) th.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  parallel_for(jobs.size(), static_cast<std::size_t>(options.threads), [&](std::size_t i) {
+    const Job& job = jobs[i];
+    Rng rng = root.split(job.t).split(job.e).split(job.k);
+    results[i].emplace(make_query_density(models.types[job.t].examples[job.e].contact_models[job.k], object, options, rng));
+  });
 
   QueryDensitySet out(models.types.size());
   for (std::size_t t = 0; t < models.types.size(); ++t) out[t].resize(models.types[t].examples.size());

@@ -1,6 +1,8 @@
 // The scripted teacher. See teacher.hpp.
 #include "basin/sim/teacher.hpp"
 
+#include "basin/core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -359,18 +361,10 @@ DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& optio
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress(line);
   };
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < targets.size(); i = next++) {
-      Rng rng = root.split(i);
-      set.examples[i] = demonstrate_example(hand, objects_by_name.at(targets[i].object), targets[i], options, rng, locked);
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(targets.size())));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  parallel_for(targets.size(), static_cast<std::size_t>(std::max(1, options.threads)), [&](std::size_t i) {
+    Rng rng = root.split(i);
+    set.examples[i] = demonstrate_example(hand, objects_by_name.at(targets[i].object), targets[i], options, rng, locked);
+  });
   return set;
 }
 
