@@ -125,6 +125,17 @@ TEST(ModelFile, RefusesOtherVersionsAndDamagedFiles) {
   std::string bad_link = good;
   bad_link.replace(bad_link.find("\"link\":\"tip\""), 12, "\"link\":\"toe\"");
   expect_error(bad_link, "unknown link 'toe'");
+  // A grasp type with no examples, and a file with no types at all.
+  std::string empty_type = good;
+  const std::size_t ex = empty_type.find("\"examples\":[");
+  const std::size_t end = empty_type.find("],\"name\":\"rim\"");
+  ASSERT_NE(ex, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  empty_type.replace(ex, end + 1 - ex, "\"examples\":[]");
+  expect_error(empty_type, "grasp type 'rim' has no examples");
+  std::string no_types = good;
+  no_types.replace(no_types.find("\"types\":["), 9, "\"types\":[],\"x\":[");
+  expect_error(no_types, "no grasp types");
   EXPECT_THROW(load_models(dir + "/missing.json"), FileError);
 }
 
