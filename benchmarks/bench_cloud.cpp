@@ -24,38 +24,17 @@
 
 #include "basin/cloud/features.hpp"
 #include "basin/cloud/sensor.hpp"
+#include "../tests/cloud/shapes.hpp"  // the same analytic meshes the tests use
 
 namespace {
 
 using namespace basin::cloud;
 
-TriangleMesh uv_sphere(double r, int rings, int segments) {
-  const double pi = 3.14159265358979323846;
-  TriangleMesh m;
-  m.vertices.push_back(Eigen::Vector3d(0, 0, r));
-  for (int i = 1; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double theta = pi * i / rings, phi = 2 * pi * j / segments;
-      m.vertices.push_back(r * Eigen::Vector3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                                               std::cos(theta)));
-    }
-  m.vertices.push_back(Eigen::Vector3d(0, 0, -r));
-  const int south = static_cast<int>(m.vertices.size()) - 1;
-  const auto at = [&](int ring, int j) { return 1 + (ring - 1) * segments + (j % segments); };
-  for (int j = 0; j < segments; ++j) m.triangles.emplace_back(0, at(1, j), at(1, j + 1));
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      m.triangles.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-      m.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  for (int j = 0; j < segments; ++j) m.triangles.emplace_back(south, at(rings - 1, j + 1), at(rings - 1, j));
-  return m;
-}
 
 const PointCloud& sensed_sphere() {
   static const PointCloud cloud = [] {
     basin::Rng rng(1);
-    return sense(uv_sphere(0.06, 64, 128), CameraParams{}, rng).cloud;
+    return sense(test::sphere_mesh(0.06, 64, 128), CameraParams{}, rng).cloud;
   }();
   return cloud;
 }
@@ -92,7 +71,7 @@ void BM_Features(benchmark::State& state) {
 BENCHMARK(BM_Features)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond);
 
 const TriangleMesh& big_sphere() {
-  static const TriangleMesh mesh = uv_sphere(0.25, 64, 128);
+  static const TriangleMesh mesh = test::sphere_mesh(0.25, 64, 128);
   return mesh;
 }
 

@@ -14,28 +14,13 @@
 
 #include "basin/core/pose.hpp"
 #include "basin/hand/hand_model.hpp"
+#include "../support/tiny_hand.hpp"
 
 namespace basin::infer::testing {
 
-inline const char* kTinyUrdf = R"(<?xml version="1.0"?>
-<robot name="tiny_hand">
-  <link name="wrist"/>
-  <link name="tip">
-    <inertial><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.016 0.03"/></geometry></collision>
-  </link>
-  <joint name="tip_joint" type="revolute">
-    <parent link="wrist"/><child link="tip"/>
-    <origin xyz="0 0 0.05" rpy="0 0 0"/><axis xyz="1 0 0"/>
-    <limit lower="-1" upper="1" effort="1" velocity="1"/>
-  </joint>
-</robot>)";
-
-inline const char* kTinySynergy = R"({"format_version": 1, "wrist_link": "wrist", "actuator_reduction": 1.0,
-  "joints": [{"name": "tip_joint", "transmission": 1.0, "stiffness": 1.0}],
-  "contact_links": ["tip"]})";
-
-inline hand::HandModel tiny_hand() { return hand::HandModel::from_strings(kTinyUrdf, kTinySynergy); }
+using basin::testing::kTinySynergy;
+using basin::testing::kTinyUrdf;
+using basin::testing::tiny_hand;
 
 /// wrist_T_tip(q), composed by hand.
 inline Pose tiny_wrist_T_tip(double q) {

@@ -7,31 +7,15 @@
 #include "basin/core/rng.hpp"
 #include "basin/learn/configuration_model.hpp"
 #include "basin/learn/contact_model.hpp"
+#include "../support/tiny_hand.hpp"
 
 namespace basin::learn {
 namespace {
 
-// A one-finger "hand": a wrist and a fingertip box 20 × 16 × 30 mm (half extents 10, 8, 15)
-// centred 5 cm above the wrist, on a hinge about x (q = 0 in the tests).
-const char* kUrdf = R"(<?xml version="1.0"?>
-<robot name="tip_hand">
-  <link name="wrist"/>
-  <link name="tip">
-    <inertial><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.02 0.016 0.03"/></geometry></collision>
-  </link>
-  <joint name="tip_joint" type="revolute">
-    <parent link="wrist"/><child link="tip"/>
-    <origin xyz="0 0 0.05" rpy="0 0 0"/><axis xyz="1 0 0"/>
-    <limit lower="-1" upper="1" effort="1" velocity="1"/>
-  </joint>
-</robot>)";
-const char* kSynergy = R"({"format_version": 1, "wrist_link": "wrist", "actuator_reduction": 1.0,
-  "joints": [{"name": "tip_joint", "transmission": 1.0, "stiffness": 1.0}],
-  "contact_links": ["tip"]})";
-
+// The one-finger hand of tests/support/tiny_hand.hpp: a fingertip box 20 × 16 × 30 mm (half
+// extents 10, 8, 15) centred 5 cm above the wrist, on a hinge about x (q = 0 in the tests).
 struct Fixture {
-  hand::HandModel model = hand::HandModel::from_strings(kUrdf, kSynergy);
+  hand::HandModel model = basin::testing::tiny_hand();
   hand::HandData data{model};
   int tip = model.link_index("tip");
   Pose world_T_wrist{Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()))};

@@ -76,6 +76,17 @@ HandLayout HandLayout::build(const hand::HandModel& hand) {
   auto fail = [&](const hand::Joint& j, const std::string& why) {
     throw std::invalid_argument("simulator: joint '" + j.name + "': " + why);
   };
+  // A new body on one hinge, carrying link i and driving coordinate s.dof; its index.
+  auto add_hinged_body = [&](const BodySpec& s, int i, const hand::Joint& joint) {
+    const int b = static_cast<int>(out.bodies.size());
+    out.bodies.push_back(s);
+    mass.emplace_back();
+    out.link_body[static_cast<std::size_t>(i)] = b;
+    out.body_T_link[static_cast<std::size_t>(i)] = Pose();
+    if (out.dof_body[static_cast<std::size_t>(s.dof)] >= 0) fail(joint, "coordinate driven by two hinges");
+    out.dof_body[static_cast<std::size_t>(s.dof)] = b;
+    return b;
+  };
 
   for (int i = 1; i < nl; ++i) {
     const hand::Joint& joint = hand.joint(i - 1);
@@ -124,13 +135,7 @@ HandLayout HandLayout::build(const hand::HandModel& hand) {
       s.axis = joint.axis.normalized();
       s.lower = hand.lower_limits()[s.dof];
       s.upper = hand.upper_limits()[s.dof];
-      const int b = static_cast<int>(out.bodies.size());
-      out.bodies.push_back(s);
-      mass.emplace_back();
-      out.link_body[static_cast<std::size_t>(i)] = b;
-      out.body_T_link[static_cast<std::size_t>(i)] = Pose();
-      if (out.dof_body[static_cast<std::size_t>(s.dof)] >= 0) fail(joint, "coordinate driven by two hinges");
-      out.dof_body[static_cast<std::size_t>(s.dof)] = b;
+      add_hinged_body(s, i, joint);
       continue;
     }
     // Mimic: must close a rolling joint.
@@ -159,13 +164,7 @@ HandLayout HandLayout::build(const hand::HandModel& hand) {
     s.hinge_T_body = translation(d - h);
     s.lower = 2.0 * hand.lower_limits()[s.dof];
     s.upper = 2.0 * hand.upper_limits()[s.dof];
-    const int b = static_cast<int>(out.bodies.size());
-    out.bodies.push_back(s);
-    mass.emplace_back();
-    out.link_body[static_cast<std::size_t>(i)] = b;
-    out.body_T_link[static_cast<std::size_t>(i)] = Pose();
-    if (out.dof_body[static_cast<std::size_t>(s.dof)] >= 0) fail(joint, "coordinate driven by two hinges");
-    out.dof_body[static_cast<std::size_t>(s.dof)] = b;
+    add_hinged_body(s, i, joint);
     // The roll link's mass rides with the child (at its q = 0 place, child_T_roll = T(−d)).
     const hand::Link& roll_link = hand.link(r.link);
     if (roll_link.has_inertial) mass.back().add(roll_link.inertial, translation(-d));
