@@ -3,13 +3,11 @@
 #include "basin/core/parallel.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include <ceres/jet.h>
 
