@@ -2,7 +2,7 @@
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
-//                  [--no-disturbances] --out results.csv
+//                  [--no-disturbances] [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
@@ -11,6 +11,9 @@
 // --no-disturbances). The same loop serves `basin reproduce`.
 // --objects takes catalogue names, comma separated, or a set name: train, test, extra, all.
 // --meshes takes every .obj, .stl and .ply file of a folder (sorted by name).
+// --scenes DIR writes one scene per trial, DIR/<object>__p<k>.json (eval::scene_json: the
+// cloud, the predicted and the simulated hand, the object, the verdict) for
+// paper/scripts/render-grasps.
 //
 // Columns: eval::records_csv (object, placement, azimuth_deg, shift_x_m, shift_y_m, coverage,
 // cloud_points, grasps, grasp_type, example, likelihood, success_lift, success_strict (1/0),
@@ -54,6 +57,7 @@ struct EvaluateOptions {
   double collision_alpha = 100.0;
   int threads = 0;
   bool no_disturbances = false;
+  std::string scenes;
   std::string out;
 };
 
@@ -108,8 +112,18 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   std::vector<objects::Object> objs;
   for (const std::string& name : names)
     objs.push_back(paths.empty() ? objects::make_object(name) : objects::object_from_mesh(name, o.scale));
-  const std::vector<eval::TrialRecord> records =
-      eval::evaluate(models, hand, objs, eo, [](const std::string& line) { std::fprintf(stderr, "evaluate: %s\n", line.c_str()); });
+  eval::TrialObserver observer;
+  if (!o.scenes.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.scenes, ec);
+    if (ec || !std::filesystem::is_directory(o.scenes)) throw FileError(o.scenes, "cannot create the folder");
+    observer = [&](const eval::TrialRecord& r, const eval::TrialDetail& d) {
+      write_file_atomic(o.scenes + "/" + eval::scene_file_name(r.object, r.placement),
+                        eval::scene_json(eval::make_scene(hand, r, d, o.seed), hand));
+    };
+  }
+  const std::vector<eval::TrialRecord> records = eval::evaluate(
+      models, hand, objs, eo, [](const std::string& line) { std::fprintf(stderr, "evaluate: %s\n", line.c_str()); }, observer);
   write_file_atomic(o.out, eval::records_csv(records));
   const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
   std::printf("wrote %s: %d trials\n", o.out.c_str(), lift.trials);
@@ -146,6 +160,7 @@ void add_evaluate_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
+  sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
   sub->callback([opts, sub] { run_evaluate(*opts, *sub); });
 }

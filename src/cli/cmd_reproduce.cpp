@@ -10,7 +10,10 @@
 // 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
 //    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
 //    OUT/summary.json; with --ablations also the ablations (single trajectory per example,
-//    one example per type, no collision expert, random grasps) to OUT/ablations.csv.
+//    one example per type, no collision expert, random grasps) to OUT/ablations.csv;
+// 4. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
+//    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
+//    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -57,6 +60,7 @@ void add_reproduce_command(CLI::App& app) {
     std::uint64_t seed = 1;
     int seeds_per_type = 0;
     bool ablations = false;
+    bool no_scenes = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -69,6 +73,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
+  sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
@@ -94,8 +99,19 @@ void add_reproduce_command(CLI::App& app) {
     eo.validate();
     std::filesystem::create_directories(opt->out);
     auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
+    // One scene file per trial, written as the trial ends.
+    auto scenes_to = [&](const std::string& dir) -> eval::TrialObserver {
+      if (opt->no_scenes) return {};
+      std::filesystem::create_directories(dir);
+      const std::uint64_t seed = opt->seed;
+      return [dir, seed, &hand](const eval::TrialRecord& r, const eval::TrialDetail& d) {
+        write_file_atomic(dir + "/" + eval::scene_file_name(r.object, r.placement),
+                          eval::scene_json(eval::make_scene(hand, r, d, seed), hand));
+      };
+    };
 
-    const std::vector<eval::TrialRecord> records = eval::evaluate(models, hand, objs, eo, progress);
+    const std::vector<eval::TrialRecord> records =
+        eval::evaluate(models, hand, objs, eo, progress, scenes_to(opt->out + "/scenes"));
     write_file_atomic(opt->out + "/reproduce.csv", eval::records_csv(records));
 
     std::printf("%-14s %-4s %-7s %10s %5s %7s %9s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage");
@@ -137,7 +153,7 @@ void add_reproduce_command(CLI::App& app) {
       nlohmann::json ab = nlohmann::json::object();
       for (const Variant& v : variants) {
         std::cerr << "basin reproduce: ablation " << v.name << "\n";
-        const auto rec = eval::evaluate(v.models, hand, objs, v.options, progress);
+        const auto rec = eval::evaluate(v.models, hand, objs, v.options, progress, scenes_to(opt->out + "/scenes/" + v.name));
         write_file_atomic(opt->out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
         const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
         std::snprintf(row, sizeof row, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", v.name.c_str(), l.successes, s.successes,

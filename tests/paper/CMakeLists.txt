@@ -11,3 +11,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_make_report.py ${PROJECT_SOURCE_DIR}/paper/scripts/make-report)
   set_tests_properties(paper.make_report PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.render_grasps
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_render_grasps.py ${PROJECT_SOURCE_DIR}/paper/scripts/render-grasps)
+  set_tests_properties(paper.render_grasps PROPERTIES LABELS paper TIMEOUT 120)
+endif()

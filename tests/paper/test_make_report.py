@@ -5,6 +5,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_fixture  # noqa: E402
+
 script = sys.argv[1]
 header = ("object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
           "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n")
@@ -29,6 +32,27 @@ with tempfile.TemporaryDirectory() as d:
     assert "| cup | 0 | rim | 99.0 | no | no | 0.280 | moved 20.0 cm during the hold |" in text, text
     assert "Not run (`basin reproduce --ablations`)" in text
     assert os.path.getsize(os.path.join(res, "figures", "outcomes.png")) > 1000
+    # results without scenes (older runs): said so
+    assert "## Test grasps" in text and "No pictures" in text, text
+    # with scenes: the contact sheet and one picture per trial that has a scene
+    os.makedirs(os.path.join(res, "scenes"))
+    scene_fixture.write(os.path.join(res, "scenes", "jug__p0.json"), obj="jug", seed=3, lift=True)
+    scene_fixture.write(os.path.join(res, "scenes", "cup__p0.json"), obj="cup", seed=3)
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "![test grasps, placement 0](results/figures/grasps.png)" in text, text
+    assert "| cup | 0 | rim | no | ![cup__p0](results/figures/grasps/cup__p0.png) |" in text, text
+    assert "| vase | 0 | pinch | yes | no scene |" in text, text
+    assert "1 of 3 trials have no scene file" in text, text
+    assert os.path.getsize(os.path.join(res, "figures", "grasps", "jug__p0.png")) > 1000
+    assert "| basin, lift + hold | 2/3 | 67 % | [21 %, 94 %] |" in text, text  # the rest unchanged
+    # a malformed scene fails the report with a line naming it
+    with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
+        f.write("{")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "cup__p0.json" in r.stderr, (r.returncode, r.stderr)
+    os.remove(os.path.join(res, "scenes", "cup__p0.json"))
     os.remove(os.path.join(res, "summary.json"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "summary.json" in r.stderr, (r.returncode, r.stderr)

@@ -1,13 +1,18 @@
 #include "basin/eval/evaluation.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "basin/core/rng.hpp"
 #include "basin/hand/kinematics.hpp"
+#include "basin/hand/synergy.hpp"
 
 namespace basin::eval {
 
@@ -96,7 +101,8 @@ sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cl
 }
 
 TrialRecord run_placement(const learn::GraspModels& models, const hand::HandModel& hand, const objects::Object& object,
-                          int placement, const EvaluationOptions& options, const Progress& progress) {
+                          int placement, const EvaluationOptions& options, const Progress& progress,
+                          TrialDetail* detail) {
   TrialRecord rec;
   rec.object = object.name;
   rec.placement = placement;
@@ -110,6 +116,15 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   const cloud::SensedCloud sensed = cloud::sense(objects::world_mesh(placed), camera, sense_rng);
   rec.coverage = sensed.coverage;
   rec.cloud_points = sensed.cloud.points.size();
+  if (detail) {
+    *detail = TrialDetail{};
+    detail->placed = placed;
+    detail->camera = camera;
+    detail->cloud = sensed.cloud;
+    detail->planner = options.planner == Planner::kRandom ? "random" : "inference";
+  }
+  Pose predicted_wrist;
+  Eigen::VectorXd predicted_configuration;
 
   const auto t0 = std::chrono::steady_clock::now();
   sim::Grasp grasp;
@@ -117,6 +132,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     if (options.planner == Planner::kRandom) {
       grasp = random_grasp(hand, sensed.cloud, plan_rng);
       rec.grasp_type = "random";
+      predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
+      predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
     } else {
       const infer::InferResult result = infer::infer(models, sensed.cloud, hand, options.infer, plan_rng, progress);
       if (result.grasps.empty()) {
@@ -129,6 +146,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
       rec.grasp_type = result.grasps.front().type;
       rec.example = result.grasps.front().example_id;
       rec.likelihood = result.grasps.front().likelihood();
+      predicted_wrist = result.grasps.front().world_T_wrist;
+      predicted_configuration = result.grasps.front().configuration;
     }
   } catch (const std::invalid_argument& e) {
     rec.reason = std::string("planning failed: ") + e.what();
@@ -139,26 +158,37 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
 
   const auto t1 = std::chrono::steady_clock::now();
   sim::TrialOptions trial = options.trial;
-  trial.record_interval = 0.0;
-  const sim::TrialResult verdict = sim::run_trial(hand, placed, grasp, trial);
+  // Recording only reads the simulation's state: with a detail, keep the first and last
+  // states (an interval longer than any trial), else nothing.
+  trial.record_interval = detail ? 1000.0 : 0.0;
+  sim::TrialResult verdict = sim::run_trial(hand, placed, grasp, trial);
   rec.trial_s = seconds_since(t1);
   rec.success_lift = verdict.success_lift;
   rec.success_strict = verdict.success_strict;
   rec.displacement_m = verdict.displacement_m;
   rec.rotation_deg = verdict.rotation_deg;
   rec.reason = verdict.reason;
+  if (detail) {
+    detail->executed = true;
+    detail->grasp = grasp;
+    detail->world_T_wrist = predicted_wrist;
+    detail->configuration = predicted_configuration;
+    detail->trial = std::move(verdict);
+  }
   return rec;
 }
 
 std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::HandModel& hand,
                                   const std::vector<objects::Object>& objects, const EvaluationOptions& options,
-                                  const Progress& progress) {
+                                  const Progress& progress, const TrialObserver& observer) {
   options.validate();
   std::vector<TrialRecord> out;
   const int total = static_cast<int>(objects.size()) * options.placements;
   for (const objects::Object& object : objects)
     for (int k = 0; k < options.placements; ++k) {
-      TrialRecord r = run_placement(models, hand, object, k, options, progress);
+      TrialDetail detail;
+      TrialRecord r = run_placement(models, hand, object, k, options, progress, observer ? &detail : nullptr);
+      if (observer) observer(r, detail);
       if (progress) {
         char line[256];
         std::snprintf(line, sizeof line, "[%d/%d] %s placement %d: %s, lift %s, strict %s (infer %.1f s, trial %.1f s)",
@@ -236,6 +266,248 @@ learn::GraspModels single_example(const learn::GraspModels& models) {
   for (learn::TypeModel& t : m.types)
     if (t.examples.size() > 1) t.examples.erase(t.examples.begin() + 1, t.examples.end());
   return m;
+}
+
+// --- scenes -------------------------------------------------------------------------------
+
+void SceneOptions::validate() const {
+  if (max_cloud_points < 1) throw std::invalid_argument("scene: max_cloud_points must be >= 1");
+  if (hand_segments < 3) throw std::invalid_argument("scene: hand_segments must be >= 3, got " + std::to_string(hand_segments));
+  if (max_object_triangles < 1) throw std::invalid_argument("scene: max_object_triangles must be >= 1");
+}
+
+std::vector<std::size_t> subsample_indices(std::size_t n, std::size_t max) {
+  if (max < 1) throw std::invalid_argument("subsample_indices: max must be >= 1");
+  std::vector<std::size_t> idx;
+  const std::size_t m = std::min(n, max);
+  idx.reserve(m);
+  for (std::size_t i = 0; i < m; ++i)
+    idx.push_back(n <= max ? i : i * n / max);
+  return idx;
+}
+
+cloud::TriangleMesh simplify_mesh(const cloud::TriangleMesh& mesh, std::size_t max_triangles) {
+  if (max_triangles < 1) throw std::invalid_argument("simplify_mesh: max_triangles must be >= 1");
+  if (mesh.triangles.size() <= max_triangles || mesh.vertices.empty()) return mesh;
+  const Eigen::Vector3d lo = mesh.min_corner();
+  const double extent = (mesh.max_corner() - lo).maxCoeff();
+  for (double cell = 0.002;; cell *= 2.0) {
+    std::map<std::array<long, 3>, int> cells;
+    std::vector<Eigen::Vector3d> sum;
+    std::vector<int> count;
+    std::vector<int> remap(mesh.vertices.size());
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      const Eigen::Vector3d c = (mesh.vertices[v] - lo) / cell;
+      const std::array<long, 3> key{static_cast<long>(std::floor(c.x())), static_cast<long>(std::floor(c.y())),
+                                    static_cast<long>(std::floor(c.z()))};
+      auto [it, inserted] = cells.emplace(key, static_cast<int>(sum.size()));
+      if (inserted) {
+        sum.push_back(Eigen::Vector3d::Zero());
+        count.push_back(0);
+      }
+      sum[static_cast<std::size_t>(it->second)] += mesh.vertices[v];
+      ++count[static_cast<std::size_t>(it->second)];
+      remap[v] = it->second;
+    }
+    cloud::TriangleMesh out;
+    std::set<std::array<int, 3>> seen;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const int a = remap[static_cast<std::size_t>(t.x())], b = remap[static_cast<std::size_t>(t.y())],
+                c = remap[static_cast<std::size_t>(t.z())];
+      if (a == b || b == c || a == c) continue;
+      std::array<int, 3> key{a, b, c};
+      std::sort(key.begin(), key.end());
+      if (!seen.insert(key).second) continue;
+      out.triangles.emplace_back(a, b, c);
+    }
+    if (out.triangles.size() <= max_triangles || cell > extent) {
+      // Keep only the vertices triangles use, in order of first use.
+      std::vector<int> used(sum.size(), -1);
+      for (Eigen::Vector3i& t : out.triangles)
+        for (int k = 0; k < 3; ++k) {
+          int& u = used[static_cast<std::size_t>(t[k])];
+          if (u < 0) {
+            u = static_cast<int>(out.vertices.size());
+            out.vertices.push_back(sum[static_cast<std::size_t>(t[k])] / count[static_cast<std::size_t>(t[k])]);
+          }
+          t[k] = u;
+        }
+      return out;
+    }
+  }
+}
+
+namespace {
+
+hand::HandMesh posed_mesh(const hand::HandModel& hand, const Pose& world_T_wrist, const Eigen::VectorXd& q, int segments) {
+  hand::HandData data(hand);
+  hand::forward_kinematics(hand, data, world_T_wrist, q);
+  return hand::collision_mesh(hand, data, segments);
+}
+
+}  // namespace
+
+Scene make_scene(const hand::HandModel& hand, const TrialRecord& record, const TrialDetail& detail, std::uint64_t seed,
+                 const SceneOptions& options) {
+  options.validate();
+  Scene s;
+  s.object = record.object;
+  s.placement = record.placement;
+  s.seed = seed;
+  s.planner = detail.planner;
+  s.camera_position = detail.camera.position();
+  s.camera_target = detail.camera.target;
+  s.camera_fov_y_deg = detail.camera.fov_y_deg;
+  s.camera_width = detail.camera.width;
+  s.camera_height = detail.camera.height;
+  s.cloud_points_total = detail.cloud.points.size();
+  s.cloud_indices = subsample_indices(detail.cloud.points.size(), options.max_cloud_points);
+  s.cloud.reserve(s.cloud_indices.size());
+  for (std::size_t i : s.cloud_indices) s.cloud.push_back(detail.cloud.points[i]);
+  s.world_T_object_rest = detail.placed.table_T_object;
+  if (!detail.placed.mesh.triangles.empty())
+    s.object_mesh = simplify_mesh(objects::world_mesh(detail.placed), options.max_object_triangles);
+  s.grasp_type = record.grasp_type;
+  s.example = record.example;
+  s.likelihood = record.likelihood;
+  s.success_lift = record.success_lift;
+  s.success_strict = record.success_strict;
+  s.displacement_m = record.displacement_m;
+  s.rotation_deg = record.rotation_deg;
+  s.reason = record.reason;
+  s.executed = detail.executed;
+  if (!detail.executed) return s;
+  s.predicted_world_T_wrist = detail.world_T_wrist;
+  s.predicted_configuration = hand.clamp(detail.configuration);
+  s.predicted_hand = posed_mesh(hand, s.predicted_world_T_wrist, s.predicted_configuration, options.hand_segments);
+  const sim::TrialResult& t = detail.trial;
+  if (t.equilibrium.valid) {
+    s.simulated_state = "equilibrium";
+    s.simulated_world_T_wrist = t.equilibrium.world_T_wrist;
+    s.simulated_configuration = hand.clamp(t.equilibrium.configuration);
+    s.simulated_world_T_object = t.equilibrium.world_T_object;
+  } else if (!t.trajectory.empty()) {
+    s.simulated_state = "last state";
+    s.simulated_world_T_wrist = t.trajectory.back().world_T_wrist;
+    s.simulated_configuration = hand.clamp(t.trajectory.back().configuration);
+    s.simulated_world_T_object = t.trajectory.back().world_T_object;
+  }
+  if (!s.simulated_state.empty())
+    s.simulated_hand = posed_mesh(hand, s.simulated_world_T_wrist, s.simulated_configuration, options.hand_segments);
+  return s;
+}
+
+namespace {
+
+/// A number rounded to `digits` decimals, shortest form ("0.12", "-3", "null" if not finite).
+std::string jnum(double x, int digits = 4) {
+  if (!std::isfinite(x)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
+  std::string t = b;
+  if (t.find('.') != std::string::npos) {
+    while (t.back() == '0') t.pop_back();
+    if (t.back() == '.') t.pop_back();
+  }
+  if (t == "-0") t = "0";
+  return t;
+}
+
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
+
+std::string jvec3(const Eigen::Vector3d& v) { return "[" + jnum(v.x()) + "," + jnum(v.y()) + "," + jnum(v.z()) + "]"; }
+
+std::string jpose(const Pose& p) {
+  const Eigen::Quaterniond& q = p.rotation;
+  return "[" + jnum(p.position.x(), 6) + "," + jnum(p.position.y(), 6) + "," + jnum(p.position.z(), 6) + "," +
+         jnum(q.w(), 6) + "," + jnum(q.x(), 6) + "," + jnum(q.y(), 6) + "," + jnum(q.z(), 6) + "]";
+}
+
+std::string jvector(const Eigen::VectorXd& v, int digits = 6) {
+  std::string o = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) o += (i ? "," : "") + jnum(v[i], digits);
+  return o + "]";
+}
+
+std::string jpoints(const std::vector<Eigen::Vector3d>& pts) {
+  std::string o = "[";
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    o += (i ? "," : "") + jnum(pts[i].x()) + "," + jnum(pts[i].y()) + "," + jnum(pts[i].z());
+  return o + "]";
+}
+
+std::string jtriangles(const std::vector<Eigen::Vector3i>& tris) {
+  std::string o = "[";
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    o += (i ? "," : "") + std::to_string(tris[i].x()) + "," + std::to_string(tris[i].y()) + "," + std::to_string(tris[i].z());
+  return o + "]";
+}
+
+std::string jhand(const hand::HandMesh& m) {
+  std::string o = "{\"vertices\":" + jpoints(m.vertices) + ",\n  \"triangles\":" + jtriangles(m.triangles) +
+                  ",\n  \"triangle_link\":[";
+  for (std::size_t i = 0; i < m.triangle_link.size(); ++i) o += (i ? "," : "") + std::to_string(m.triangle_link[i]);
+  return o + "]}";
+}
+
+}  // namespace
+
+std::string scene_json(const Scene& s, const hand::HandModel& hand) {
+  std::string o = "{\"format_version\":1,\"object\":" + jstr(s.object) + ",\"placement\":" + std::to_string(s.placement) +
+                  ",\"seed\":" + std::to_string(s.seed) + ",\"planner\":" + jstr(s.planner) + ",\n";
+  o += "\"camera\":{\"position\":" + jvec3(s.camera_position) + ",\"target\":" + jvec3(s.camera_target) +
+       ",\"fov_y_deg\":" + jnum(s.camera_fov_y_deg, 6) + ",\"width\":" + std::to_string(s.camera_width) +
+       ",\"height\":" + std::to_string(s.camera_height) + "},\n";
+  o += "\"cloud\":{\"points_total\":" + std::to_string(s.cloud_points_total) + ",\"points\":" + jpoints(s.cloud) + "},\n";
+  o += "\"object_mesh\":{\"world_T_object\":" + jpose(s.world_T_object_rest) + ",\"vertices\":" +
+       jpoints(s.object_mesh.vertices) + ",\n  \"triangles\":" + jtriangles(s.object_mesh.triangles) + "},\n";
+  if (s.executed) {
+    o += "\"grasp\":{\"type\":" + jstr(s.grasp_type) + ",\"example\":" + std::to_string(s.example) +
+         ",\"likelihood\":" + jnum(s.likelihood, 6) + ",\"world_T_wrist\":" + jpose(s.predicted_world_T_wrist) +
+         ",\"configuration\":" + jvector(s.predicted_configuration) + ",\n \"hand_mesh\":" + jhand(s.predicted_hand) +
+         "},\n";
+  } else {
+    o += "\"grasp\":null,\n";
+  }
+  if (!s.simulated_state.empty()) {
+    o += "\"simulated\":{\"state\":" + jstr(s.simulated_state) + ",\"world_T_wrist\":" + jpose(s.simulated_world_T_wrist) +
+         ",\"configuration\":" + jvector(s.simulated_configuration) + ",\"world_T_object\":" +
+         jpose(s.simulated_world_T_object) + ",\n \"hand_mesh\":" + jhand(s.simulated_hand) + "},\n";
+  } else {
+    o += "\"simulated\":null,\n";
+  }
+  o += "\"verdict\":{\"success_lift\":" + std::string(s.success_lift ? "true" : "false") +
+       ",\"success_strict\":" + std::string(s.success_strict ? "true" : "false") + ",\"displacement_m\":" +
+       jnum(s.displacement_m, 6) + ",\"rotation_deg\":" + jnum(s.rotation_deg, 4) + ",\"reason\":" + jstr(s.reason) +
+       "},\n";
+  o += "\"link_names\":[";
+  for (int l = 0; l < hand.num_links(); ++l) o += (l ? "," : "") + jstr(hand.link(l).name);
+  return o + "]}\n";
+}
+
+std::string scene_file_name(const std::string& object, int placement) {
+  std::string name = object;
+  const std::size_t slash = name.find_last_of("/\\");
+  if (slash != std::string::npos) name = name.substr(slash + 1);
+  for (char& c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  if (name.empty()) name = "object";
+  return name + "__p" + std::to_string(placement) + ".json";
 }
 
 }  // namespace basin::eval

@@ -20,6 +20,15 @@
 // further out, the hand closing during the last half of the approach.
 //
 // Every random choice flows from options.seed; the same seed gives the same records.
+//
+// Scenes (pictures of the trials). When asked (a TrialDetail out-parameter, or an observer
+// for evaluate), a trial also hands back what it saw and did: the placed object, the camera,
+// the cloud, the executed plan with its predicted equilibrium (wrist pose, configuration) and
+// the simulated result, including its first and last simulated states. make_scene turns that
+// into a small picture-ready Scene (cloud subsampled evenly to <= 3 000 points, the posed hand
+// collision meshes of the prediction and of the simulated equilibrium, the object mesh
+// simplified by vertex clustering), scene_json writes it (format below). Asking for the
+// detail changes no result: the record, and records_csv, are the same bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -27,7 +36,10 @@
 #include <string>
 #include <vector>
 
+#include "basin/cloud/mesh.hpp"
 #include "basin/cloud/sensor.hpp"
+#include "basin/core/pose.hpp"
+#include "basin/hand/geometry.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
@@ -71,6 +83,24 @@ struct TrialRecord {
 
 using Progress = std::function<void(const std::string&)>;
 
+/// What one trial saw and did beyond its record (see "Scenes" in the header comment).
+struct TrialDetail {
+  objects::Object placed;          ///< the object at its placement (rest pose)
+  cloud::CameraParams camera;      ///< the one view, aimed at the placed object
+  cloud::PointCloud cloud;         ///< the sensed cloud, world frame
+  bool executed = false;           ///< a grasp was planned and simulated (else the fields below are empty)
+  std::string planner;             ///< "inference" or "random"
+  sim::Grasp grasp;                ///< the executed plan
+  /// The predicted equilibrium: for inference the ranked grasp's wrist pose and
+  /// configuration h_c; for the random baseline the last wrist waypoint and the free-space
+  /// configuration at the plan's last motor value.
+  Pose world_T_wrist;
+  Eigen::VectorXd configuration;
+  /// The simulated trial; trial.trajectory holds its first and last simulated states (the
+  /// last one shows where the hand was when a trial ended before the equilibrium).
+  sim::TrialResult trial;
+};
+
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg = nullptr,
                              Eigen::Vector2d* shift = nullptr);
@@ -78,14 +108,18 @@ objects::Object place_object(const objects::Object& object, int placement, std::
 /// The random-grasp baseline's plan for a cloud (see the header comment).
 sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cloud, Rng& rng);
 
-/// One trial of `object` at `placement`.
+/// One trial of `object` at `placement`. With `detail`, also what the trial saw and did.
 TrialRecord run_placement(const learn::GraspModels& models, const hand::HandModel& hand, const objects::Object& object,
-                          int placement, const EvaluationOptions& options, const Progress& progress = {});
+                          int placement, const EvaluationOptions& options, const Progress& progress = {},
+                          TrialDetail* detail = nullptr);
 
-/// Every object at every placement, objects in order.
+/// Called after each trial with its record and detail (e.g. to write its scene).
+using TrialObserver = std::function<void(const TrialRecord&, const TrialDetail&)>;
+
+/// Every object at every placement, objects in order. `observer`, if set, sees every trial.
 std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::HandModel& hand,
                                   const std::vector<objects::Object>& objects, const EvaluationOptions& options,
-                                  const Progress& progress = {});
+                                  const Progress& progress = {}, const TrialObserver& observer = {});
 
 /// results.csv: header `object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,
 /// cloud_points,grasps,grasp_type,example,likelihood,success_lift,success_strict,
@@ -106,5 +140,80 @@ Rate strict_rate(const std::vector<TrialRecord>& records);
 /// bundle; keep only the first example of every grasp type.
 learn::GraspModels single_trajectory(const learn::GraspModels& models);
 learn::GraspModels single_example(const learn::GraspModels& models);
+
+// --- scenes -------------------------------------------------------------------------------
+
+struct SceneOptions {
+  std::size_t max_cloud_points = 3000;     ///< the cloud is subsampled evenly to at most this
+  int hand_segments = 10;                  ///< hand::collision_mesh's divisions of round shapes
+  std::size_t max_object_triangles = 1500; ///< the object mesh is simplified to at most this
+  void validate() const;
+};
+
+/// A picture-ready trial, world frame throughout (metres).
+struct Scene {
+  std::string object;
+  int placement = 0;
+  std::uint64_t seed = 0;
+  std::string planner;                  ///< "inference", "random"
+  Eigen::Vector3d camera_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d camera_target = Eigen::Vector3d::Zero();
+  double camera_fov_y_deg = 45.0;
+  int camera_width = 320, camera_height = 240;
+  std::size_t cloud_points_total = 0;
+  std::vector<std::size_t> cloud_indices;   ///< subsample_indices of the cloud
+  std::vector<Eigen::Vector3d> cloud;       ///< cloud.points[cloud_indices[i]]
+  Pose world_T_object_rest;                 ///< the placed object's pose (placed.table_T_object)
+  cloud::TriangleMesh object_mesh;          ///< simplified, at the rest pose
+  bool executed = false;
+  std::string grasp_type;
+  int example = -1;
+  double likelihood = 0.0;
+  Pose predicted_world_T_wrist;
+  Eigen::VectorXd predicted_configuration;  ///< clamped into the joint limits
+  hand::HandMesh predicted_hand;            ///< collision_mesh at the two above
+  /// "equilibrium" (the trial's equilibrium state), "last state" (the trial ended before
+  /// it: its last simulated state) or "" (no simulated state).
+  std::string simulated_state;
+  Pose simulated_world_T_wrist;
+  Eigen::VectorXd simulated_configuration;
+  Pose simulated_world_T_object;
+  hand::HandMesh simulated_hand;
+  // the verdict
+  bool success_lift = false, success_strict = false;
+  double displacement_m = 0.0, rotation_deg = 0.0;
+  std::string reason;
+};
+
+/// Indices of an even subsample of n items: all of them when n <= max, else
+/// floor(i·n/max) for i = 0..max−1 (increasing, distinct, deterministic). max ≥ 1.
+std::vector<std::size_t> subsample_indices(std::size_t n, std::size_t max);
+
+/// Vertex clustering on a cubic grid: the cell doubles from 2 mm until at most
+/// max_triangles non-degenerate, distinct triangles remain; each cell's vertex is the mean
+/// of its vertices. Deterministic. The mesh itself when it is small enough already.
+cloud::TriangleMesh simplify_mesh(const cloud::TriangleMesh& mesh, std::size_t max_triangles);
+
+/// The scene of one trial (see "Scenes" in the header comment).
+Scene make_scene(const hand::HandModel& hand, const TrialRecord& record, const TrialDetail& detail, std::uint64_t seed,
+                 const SceneOptions& options = {});
+
+/// The scene as JSON (format_version 1), coordinates rounded to 0.1 mm, angles of
+/// quaternions to 1e-6, non-finite numbers as null:
+///   {"format_version": 1, "object", "placement", "seed", "planner",
+///    "camera": {"position": [x,y,z], "target": [x,y,z], "fov_y_deg", "width", "height"},
+///    "cloud": {"points_total": N, "points": [x0,y0,z0, x1,...]},          // flat
+///    "object_mesh": {"world_T_object": [x,y,z,qw,qx,qy,qz], "vertices": [flat], "triangles": [flat]},
+///    "grasp": null | {"type", "example", "likelihood", "world_T_wrist": [..7], "configuration": [..D],
+///                     "hand_mesh": {"vertices": [flat], "triangles": [flat], "triangle_link": [..]}},
+///    "simulated": null | {"state": "equilibrium" | "last state", "world_T_wrist", "configuration",
+///                         "world_T_object", "hand_mesh"},
+///    "verdict": {"success_lift", "success_strict", "displacement_m", "rotation_deg", "reason"},
+///    "link_names": [...]}
+std::string scene_json(const Scene& scene, const hand::HandModel& hand);
+
+/// "<object>__p<placement>.json", the object's name reduced to [A-Za-z0-9_.-] (its file
+/// name only, when it is a path).
+std::string scene_file_name(const std::string& object, int placement);
 
 }  // namespace basin::eval
