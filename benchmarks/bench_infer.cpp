@@ -15,6 +15,12 @@
 //   BM_LikelihoodGradient    cost_and_gradient (ceres::Jet, 25 derivatives), same points
 //   BM_SelectionCost         normalised_cost (Eq. 24 with the collision expert over 6
 //                            waypoints), at the seeds
+//   BM_TermConfig            −log C^g(h_c) alone (Eq. 17); arg 0 at seeds, 1 at optimised points
+//   BM_TermQuery             −Σ_i log Q_i alone: forward kinematics and the query densities
+//   BM_TermCollision         −log W alone: the warp and the penetration at 6 waypoints (Eq. 22)
+//   BM_TermWarp              the reach-to-grasp warp alone (Fig. 4, every waypoint)
+//   BM_CeresManifoldGradient what Ceres evaluates on the quaternion manifold: the likelihood's
+//                            value+gradient, the bound reparametrisation and ∂ω/∂q (Jet<4>)
 //   BM_InferFull             infer() at the default workload (10 000 seeds per type, K_Q =
 //                            10 000, 500 steps), wall time; arg = InferOptions::threads (0: one
 //                            per grasp type, the default; 2: two); query densities on 2 threads
@@ -33,7 +39,9 @@
 #include "basin/core/io.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
+#include "basin/hand/kinematics.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/optimizers/ceres_optimizer.hpp"
 
 namespace {
 
@@ -189,6 +197,94 @@ void BM_SelectionCost(benchmark::State& state) {
   state.SetLabel(data().source + ", at seeds");
 }
 BENCHMARK(BM_SelectionCost)->Unit(benchmark::kMicrosecond);
+
+const std::vector<Eigen::VectorXd>& points(Population& p, std::int64_t which) { return which == 0 ? p.seeds_x : p.annealed_x; }
+std::string points_label(std::int64_t which) { return which == 0 ? ", at seeds" : ", at optimised points"; }
+
+void BM_TermConfig(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = points(p, state.range(0));
+  const int dofs = data().hand.num_dofs();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.configuration->log_pdf(xs[i].tail(dofs)));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + points_label(state.range(0)));
+}
+BENCHMARK(BM_TermConfig)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_TermQuery(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = points(p, state.range(0));
+  const hand::HandModel& hand = data().hand;
+  hand::HandData hd(hand);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const infer::GraspLikelihood& L = p.likelihoods[i];
+    hand::forward_kinematics(hand, hd, L.world_T_wrist(xs[i]), L.configuration(xs[i]));
+    double q = 0;
+    for (const infer::QueryDensity& d : *L.context().queries) q -= d.log_pdf(hd.world_T_link[static_cast<std::size_t>(d.link())]);
+    benchmark::DoNotOptimize(q);
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + points_label(state.range(0)));
+}
+BENCHMARK(BM_TermQuery)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_TermCollision(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = points(p, state.range(0));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].collision(xs[i]));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + points_label(state.range(0)));
+}
+BENCHMARK(BM_TermCollision)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_TermWarp(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = points(p, state.range(0));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].warped(xs[i]));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + points_label(state.range(0)));
+}
+BENCHMARK(BM_TermWarp)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_CeresManifoldGradient(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = points(p, state.range(0));
+  std::vector<infer::GraspProblem> problems;
+  std::vector<Eigen::VectorXd> zs;
+  const std::size_t n = std::min<std::size_t>(xs.size(), 200);
+  problems.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) problems.emplace_back(p.likelihoods[i]);
+  std::vector<opt::CeresObjective> objectives;
+  objectives.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    objectives.emplace_back(problems[i], 3);
+    zs.push_back(objectives.back().to_parameters(xs[i]));
+  }
+  Eigen::VectorXd g;
+  double f;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(objectives[i].evaluate(zs[i], f, g));
+    i = (i + 1) % n;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + points_label(state.range(0)));
+}
+BENCHMARK(BM_CeresManifoldGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_InferFull(benchmark::State& state) {
   Data& d = data();

@@ -12,6 +12,21 @@ double Problem::value_and_gradient(const Eigen::VectorXd&, Eigen::VectorXd&) con
   throw std::logic_error("problem '" + name() + "' has no gradient");
 }
 
+BoxedProblem::BoxedProblem(const Problem& problem, const Bounds& box) : problem_(problem) {
+  const Bounds b = problem.bounds();
+  const int n = problem.dimension();
+  if (box.lower.size() != n || box.upper.size() != n)
+    throw std::invalid_argument("boxed problem: a box of size " + std::to_string(box.lower.size()) + " for dimension " +
+                                std::to_string(n));
+  bounds_.lower = b.lower.cwiseMax(box.lower);
+  bounds_.upper = b.upper.cwiseMin(box.upper);
+  for (int i = 0; i < n; ++i)
+    if (!(bounds_.lower[i] <= bounds_.upper[i]))
+      throw std::invalid_argument("boxed problem: variable " + std::to_string(i) + ": the box [" +
+                                  std::to_string(box.lower[i]) + ", " + std::to_string(box.upper[i]) +
+                                  "] misses the bounds [" + std::to_string(b.lower[i]) + ", " + std::to_string(b.upper[i]) + "]");
+}
+
 EvaluationCounter::EvaluationCounter(const Problem& problem, std::int64_t budget)
     : problem_(problem), dimension_(problem.dimension()), budget_(budget), start_(std::chrono::steady_clock::now()) {
   if (dimension_ <= 0) throw std::invalid_argument("problem '" + problem.name() + "' has dimension " + std::to_string(dimension_));

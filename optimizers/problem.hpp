@@ -60,6 +60,27 @@ class Problem {
   virtual double value_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const;
 };
 
+/// The same objective on a smaller box: bounds() is the intersection of the wrapped
+/// problem's bounds and `box` (an empty intersection throws std::invalid_argument); value and
+/// gradient are the wrapped problem's, unchanged (also outside the box). Used to run a
+/// global method over a box around one candidate. Holds a reference: `problem` must outlive it.
+class BoxedProblem final : public Problem {
+ public:
+  BoxedProblem(const Problem& problem, const Bounds& box);
+  int dimension() const override { return problem_.dimension(); }
+  std::string name() const override { return problem_.name(); }
+  Bounds bounds() const override { return bounds_; }
+  double value(const Eigen::VectorXd& x) const override { return problem_.value(x); }
+  bool has_gradient() const override { return problem_.has_gradient(); }
+  double value_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const override {
+    return problem_.value_and_gradient(x, gradient);
+  }
+
+ private:
+  const Problem& problem_;
+  Bounds bounds_;
+};
+
 /// Charges an optimiser for its evaluations; see the header comment.
 class EvaluationCounter {
  public:

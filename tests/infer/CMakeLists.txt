@@ -1,3 +1,4 @@
 basin_add_test(NAME test_infer
   SOURCES test_query_density.cpp test_likelihood.cpp test_pipeline.cpp
   LIBS basin::infer Ceres::ceres)
+basin_add_test(NAME test_search SOURCES test_search.cpp LIBS basin::infer basin::optimizers)

@@ -156,6 +156,41 @@ TEST(Ceres, BudgetIsNeverExceeded) {
   EXPECT_EQ(r.evaluations, f.calls.load());
 }
 
+TEST(Ceres, Rosenbrock25OnTheQuaternionManifold) {
+  // x[3..6) read as a rotation vector solved on the unit quaternion: the optimum ω = (1, 1, 1)
+  // (|ω| = 1.73 < π) is reached through ω = log(q), to the same tolerance.
+  Rosenbrock f(25);
+  CeresOptions o;
+  o.max_iterations = 4000;
+  o.rotation_offset = 3;
+  const Result r = minimize_ceres(f, rosenbrock_start(25), o);
+  EXPECT_EQ(r.termination, Termination::kConverged) << r.message;
+  EXPECT_LT(r.final_cost, 1e-8);
+  EXPECT_LT((r.x - Eigen::VectorXd::Ones(25)).lpNorm<Eigen::Infinity>(), 1e-4);
+  EXPECT_EQ(r.evaluations, f.calls.load());
+  // The parameter block: 26 numbers, a unit quaternion at 3..7, x → z → x.
+  const CeresObjective objective(f, 3);
+  const Eigen::VectorXd z = objective.to_parameters(rosenbrock_start(25));
+  ASSERT_EQ(z.size(), 26);
+  EXPECT_NEAR(z.segment<4>(3).norm(), 1.0, 1e-12);
+  EXPECT_LT((objective.to_x(z) - rosenbrock_start(25)).norm(), 1e-12);
+  o.rotation_offset = 22;  // the last three variables
+  EXPECT_NO_THROW(minimize_ceres(f, rosenbrock_start(25), o));
+  o.rotation_offset = 23;
+  EXPECT_THROW(minimize_ceres(f, rosenbrock_start(25), o), std::invalid_argument);
+}
+
+TEST(BoxedProblem, IntersectsTheBoundsAndForwardsTheObjective) {
+  Rosenbrock f(3, 1.0);
+  const BoxedProblem b(f, Bounds{Eigen::Vector3d(-2, 0.5, -0.1), Eigen::Vector3d(0, 2, 0.1)});
+  EXPECT_EQ(b.bounds().lower, Eigen::Vector3d(-1, 0.5, -0.1));
+  EXPECT_EQ(b.bounds().upper, Eigen::Vector3d(0, 1, 0.1));
+  EXPECT_EQ(b.value(Eigen::Vector3d(0.3, 0.2, 0.1)), f.value(Eigen::Vector3d(0.3, 0.2, 0.1)));
+  EXPECT_TRUE(b.has_gradient());
+  EXPECT_THROW(BoxedProblem(f, Bounds{Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(3, 1, 1)}), std::invalid_argument);
+  EXPECT_THROW(BoxedProblem(f, Bounds{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)}), std::invalid_argument);
+}
+
 TEST(Ceres, NeedsGradient) {
   Rastrigin f(2);
   EXPECT_THROW(minimize_ceres(f, Eigen::Vector2d(1, 1), CeresOptions{}), std::invalid_argument);

@@ -18,6 +18,7 @@
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/optimizers/annealing.hpp"
+#include "basin/optimizers/population_search.hpp"
 
 namespace basin::infer {
 namespace {
@@ -44,8 +45,24 @@ void ReachabilityOptions::validate() const {
   if (!(workspace_radius > 0)) bad(w, "workspace_radius must be > 0 (may be infinite)");
 }
 
+void SearchOptions::validate() const {
+  const char* w = "SearchOptions";
+  for (double h : {box_translation, box_rotation, box_joint})
+    if (!(h > 0)) bad(w, "box half widths must be > 0 (may be infinite)");
+  if (nlopt_population < 0) bad(w, "nlopt_population must be >= 0, got " + std::to_string(nlopt_population));
+  if (ceres_max_iterations < 1) bad(w, "ceres_max_iterations must be >= 1, got " + std::to_string(ceres_max_iterations));
+  if (!(refine_fraction >= 0 && refine_fraction < 1)) bad(w, "refine_fraction must be in [0, 1)");
+}
+
 void InferOptions::validate() const {
   const char* w = "InferOptions";
+  try {
+    opt::search_method_from_name(optimizer);
+  } catch (const std::invalid_argument& e) {
+    bad(w, e.what());
+  }
+  if (budget < 0) bad(w, "budget must be >= 0 (0: what the annealing spends), got " + std::to_string(budget));
+  search.validate();
   query.validate();
   likelihood.validate();
   object.validate();
@@ -310,7 +327,19 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       // Eq. 24 with W (Sec. VI.E); under Eq. 21 the candidate's cost already holds config + query.
       return cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
     };
-    const opt::PopulationResult pr = opt::anneal(pointers, starts, ao, selection);
+    opt::PopulationSearchOptions so;
+    so.method = opt::search_method_from_name(options.optimizer);
+    so.annealing = ao;
+    so.budget = options.budget;  // "sa" with 0: opt::anneal exactly as before
+    so.box_half_width.resize(6 + dofs);
+    so.box_half_width.head<3>().setConstant(options.search.box_translation);
+    so.box_half_width.segment<3>(3).setConstant(options.search.box_rotation);
+    so.box_half_width.tail(dofs).setConstant(options.search.box_joint);
+    so.nlopt_population = options.search.nlopt_population;
+    so.rotation_offset = 3;  // the wrist's rotation vector (likelihood.hpp)
+    so.ceres_max_iterations = options.search.ceres_max_iterations;
+    so.refine_fraction = options.search.refine_fraction;
+    const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
     out.report.seeds = static_cast<int>(seeds.size());
     out.report.annealing = pr.summary;
     out.report.survivors = static_cast<int>(pr.population.size());
@@ -343,6 +372,7 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     double best = std::numeric_limits<double>::infinity();
     for (const RankedGrasp& g : out.grasps) best = std::min(best, g.cost);
     say("infer: type " + type.name + ": " + std::to_string(seeds.size()) + " seeds, " +
+        (options.optimizer == "sa" ? std::string() : options.optimizer + ", ") +
         std::to_string(pr.summary.evaluations) + " evaluations, " + std::to_string(out.report.survivors) +
         " survivors (" + std::to_string(out.report.unreachable) + " unreachable), best -log L " +
         fmt("%.3f (%.2f s)", best, out.report.wall_s));

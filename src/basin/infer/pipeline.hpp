@@ -29,6 +29,34 @@
 //      the table is not in the object's cloud, so nothing else keeps the hand out of it, and
 //      pruning only at the end dropped 296 of 300 survivors on the catalogue mug (models
 //      learned from a 3-trajectory demonstration set, seed 1);
+//      Other optimisers (InferOptions::optimizer, optimizers/population_search.hpp): the
+//      same population strategy — the same seeds (the same streams), the same selection
+//      steps with the same Eq. 24 + W + reachability selection cost and keep fraction, at
+//      the same budget points, the same budget per grasp type (InferOptions::budget; 0: what
+//      the annealing spends, ≈ 114 000 at the defaults) — and only the moves between two
+//      selections differ. Stage budgets are the annealing's own, E_0 = 2N (the seeds, then
+//      step 1), E_1 = 49·N/10, E_2 = 450·N/100 (scaled by budget/B_SA when a budget is
+//      given), spread evenly over the candidates of the stage: 2, 49 and 450 evaluations per
+//      candidate at the defaults. Each candidate runs on its own problem (its seed's
+//      reference wrist, trajectory and example):
+//        crs2, isres, esch, direct, mlsl (MLSL_LDS + BOBYQA): NLopt over the box around the
+//          candidate's current x: wrist translation ± SearchOptions::box_translation (2 cm),
+//          rotation vector ± box_rotation (0.2 rad), joints ± box_joint (0.3 rad), each
+//          intersected with the problem's bounds (±5 cm, ±0.5 rad about the seed's wrist, the
+//          joint limits; box_joint = ∞ gives the joint limits). The start is the first
+//          evaluation of every run (charged);
+//        ceres: LBFGS (ceres::GradientProblem) with the wrist rotation on the quaternion
+//          manifold (ceres_optimizer.hpp, rotation_offset 3), translation and joints bounded
+//          by reparametrisation, gradients by the likelihood's Jet autodiff; runs stop when
+//          converged, leaving budget unspent;
+//        sa+ceres: the annealing on a schedule compressed to (1 − refine_fraction) of the
+//          budget (the last stage shortened; 272 steps at the defaults), then Ceres from each
+//          of the survivors with an even share of the rest (228 evaluations each);
+//        multistart-ceres: every seed evaluated once, both selections applied to the seeds,
+//          then Ceres from the 1 % kept with an even share of the rest.
+//      One value+gradient call counts as one evaluation (wall times show the difference).
+//      The TypeReport's `annealing` holds that optimiser's Result (trace: one row per
+//      improvement of the type's best and per stage end; see population_search.hpp);
 //   5. all survivors of all types are ranked together by Eq. 24 (normalised, with W);
 //      unreachable grasps are pruned (ReachabilityOptions): at any waypoint of the warped
 //      trajectory the hand's lowest point is below the table plane z = table_z by more than
@@ -87,6 +115,18 @@ struct ReachabilityOptions {
   void validate() const;
 };
 
+/// How a non-annealing optimiser searches around each candidate (see step 4).
+struct SearchOptions {
+  double box_translation = 0.02;  ///< m, ± per axis about the candidate (NLopt's global methods)
+  double box_rotation = 0.2;      ///< rad, ± per rotation-vector coordinate
+  double box_joint = 0.3;         ///< rad, ± per joint; ∞: the joint limits
+  int nlopt_population = 0;       ///< crs2/isres/esch; 0: max(n + 1, b/4) for a run of b evaluations
+  int ceres_max_iterations = 1000;
+  double refine_fraction = 0.2;   ///< sa+ceres: the budget share of the Ceres refinement
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
 struct InferOptions {
   QueryOptions query;                   ///< K_Q = 10 000, 5 σ truncation, 256-kernel fallback
   LikelihoodOptions likelihood;         ///< bounds, collision expert, objective (Eq. 21)
@@ -110,6 +150,14 @@ struct InferOptions {
   int threads = 0;                      ///< grasp types annealed in parallel; 0: one thread per type
   std::size_t min_cloud_points = 100;
   std::vector<std::string> types;       ///< grasp types to search; empty = all
+  /// The optimiser inside the population strategy (step 4): "sa" (the paper's annealing,
+  /// the default), "crs2", "isres", "esch", "direct", "mlsl", "ceres", "sa+ceres",
+  /// "multistart-ceres" (opt::search_method_names()).
+  std::string optimizer = "sa";
+  /// Likelihood evaluations per grasp type; 0: what the annealing spends at this workload.
+  /// With "sa" a smaller budget truncates the annealing.
+  std::int64_t budget = 0;
+  SearchOptions search;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
