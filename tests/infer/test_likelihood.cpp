@@ -183,6 +183,31 @@ TEST(GraspLikelihood, CollisionWaypointsAreTheEndOfTheReachAndTheEquilibrium) {
   EXPECT_EQ(GraspLikelihood(s.context(), tr, s.reference, o).collision_waypoints().size(), 7u);  // 0..5 and 9
 }
 
+// The default scores the whole trajectory, closing phase included (the paper's "entire reach
+// to grasp trajectory"): every waypoint, weights (k + 1)/N rising to 1 at the equilibrium.
+TEST(GraspLikelihood, DefaultCollisionWaypointsAreTheWholeTrajectory) {
+  TinyScene s;
+  s.set_points({Eigen::Vector3d(5, 5, 5)});
+  learn::ReachTrajectory tr;
+  tr.duration = 2;
+  for (int k = 0; k < 10; ++k) {
+    tr.final_T_wrist.push_back(Pose(Eigen::Vector3d(0.01 * std::max(0, 5 - k), 0, 0), Eigen::Quaterniond::Identity()));
+    tr.configuration.push_back(Eigen::VectorXd::Constant(1, 0.03 * k));
+    tr.motor.push_back(0.1 * k);
+  }
+  const LikelihoodOptions o;
+  EXPECT_EQ(o.collision_waypoints, 0);
+  const auto w = GraspLikelihood(s.context(), tr, s.reference, o).collision_waypoints();
+  ASSERT_EQ(w.size(), 10u);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    EXPECT_EQ(w[k].first, k);
+    EXPECT_NEAR(w[k].second, static_cast<double>(k + 1) / 10.0, 1e-15);
+  }
+  LikelihoodOptions bad;
+  bad.collision_waypoints = -1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(WarpTrajectory, RebasesTheWristAndRampsTheConfigurationToTheCandidate) {
   TinyScene s;
   s.set_points({Eigen::Vector3d(5, 5, 5)});

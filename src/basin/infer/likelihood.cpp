@@ -89,7 +89,7 @@ void LikelihoodOptions::validate() const {
     bad(w, "rotation_bound must be in (0, pi], got " + std::to_string(rotation_bound));
   if (!(collision_alpha > 0) || !std::isfinite(collision_alpha))
     bad(w, "collision_alpha must be finite and > 0, got " + std::to_string(collision_alpha));
-  if (collision_waypoints < 1) bad(w, "collision_waypoints must be >= 1, got " + std::to_string(collision_waypoints));
+  if (collision_waypoints < 0) bad(w, "collision_waypoints must be >= 0 (0: every waypoint), got " + std::to_string(collision_waypoints));
 }
 
 double LikelihoodTerms::cost(Objective objective) const {
@@ -180,10 +180,15 @@ GraspLikelihood::GraspLikelihood(const LikelihoodContext& context, const learn::
       break;
     }
   std::vector<std::size_t> ks;
-  // n − 1 reach waypoints and the final; n when the reach itself ends at the final waypoint.
-  const std::size_t reach = static_cast<std::size_t>(options.collision_waypoints) - (arrival == n - 1 ? 0 : 1);
-  for (std::size_t k = arrival + 1 > reach ? arrival + 1 - reach : 0; k <= arrival; ++k) ks.push_back(k);
-  if (ks.empty() || ks.back() != n - 1) ks.push_back(n - 1);
+  if (options.collision_waypoints == 0) {
+    // The whole trajectory (the default, the paper's "entire reach to grasp trajectory").
+    for (std::size_t k = 0; k < n; ++k) ks.push_back(k);
+  } else {
+    // n − 1 reach waypoints and the final; n when the reach itself ends at the final waypoint.
+    const std::size_t reach = static_cast<std::size_t>(options.collision_waypoints) - (arrival == n - 1 ? 0 : 1);
+    for (std::size_t k = arrival + 1 > reach ? arrival + 1 - reach : 0; k <= arrival; ++k) ks.push_back(k);
+    if (ks.empty() || ks.back() != n - 1) ks.push_back(n - 1);
+  }
   for (std::size_t i = 0; i < ks.size(); ++i)
     collision_waypoints_.emplace_back(ks[i], static_cast<double>(i + 1) / static_cast<double>(ks.size()));
 }

@@ -22,15 +22,20 @@
 // with k_i^for the forward kinematics of link i (hand/kinematics.hpp), d_k the deepest
 // penetration of the object's cloud into any hand link (hand::max_penetration over a
 // PointGrid built once per cloud) with the hand at waypoint k of the warped trajectory.
-// Which waypoints (n = collision_waypoints = 6): the last n − 1 waypoints of the REACH and
-// the final (equilibrium) waypoint, with weights rising linearly ω = 1/n, 2/n, …, 1 (the
-// approach matters less than the equilibrium). The reach ends at the first waypoint a whose
-// wrist is within 1 mm and 0.01 rad of the final wrist pose: the recorded trajectories run
-// on through the closing and settling, when the wrist holds still (about the last 45 % of
-// the shipped trajectories' waypoints), so "the last n waypoints" would all score the same
-// wrist pose and never the approach — on the shipped models the best grasps then pushed
-// the object away while reaching. Scored: a − n + 2, …, a and N − 1 (clamped to ≥ 0,
-// repeats dropped; the last n waypoints when the wrist moves to the end).
+// Which waypoints: by default (collision_waypoints = 0) every waypoint k = 0..N−1 of the
+// warped trajectory, weights rising linearly ω_k = (k + 1)/N (the approach matters less than
+// the equilibrium), as the paper says: W penalises collisions "for the entire reach to grasp
+// trajectory". That includes the closing phase: the recorded trajectories run on through
+// closing and settling with the wrist still (about the last 45 % of the shipped
+// trajectories' waypoints), and it is there that the fingers and the thumb sweep towards
+// the object. Session 2 measured, on the 15 test objects (seed 1, one run, top grasp, full
+// trial): 4/15 lifted with every waypoint scored, 2/15 with the earlier choice below; in
+// the failures the thumb was often blocked at zero abduction by the object while closing.
+// collision_waypoints = n > 0 keeps that earlier choice: the last n − 1 waypoints of the
+// REACH and the final waypoint, ω = 1/n, 2/n, …, 1. The reach ends at the first waypoint a
+// whose wrist is within 1 mm and 0.01 rad of the final wrist pose; scored: a − n + 2, …, a
+// and N − 1 (clamped to ≥ 0, repeats dropped; the last n waypoints when the wrist moves to
+// the end).
 // α = collision_alpha = 100 /m (DESIGN.md: a 1 cm penetration costs e − 1 ≈ 1.7 nats at
 // the final waypoint, 3 cm costs 19).
 // Costs (−log of):
@@ -94,7 +99,7 @@ struct LikelihoodOptions {
   double translation_bound = 0.05;  ///< m, ± about the reference wrist, per axis
   double rotation_bound = 0.5;      ///< rad, ± per rotation-vector coordinate
   double collision_alpha = 100.0;   ///< α, 1/m
-  int collision_waypoints = 6;      ///< n waypoints scored by W: the last n − 1 of the reach and the final
+  int collision_waypoints = 0;      ///< 0: W scores every waypoint; n > 0: the last n − 1 of the reach and the final
   Objective objective = Objective::kEq21;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
