@@ -1,6 +1,6 @@
 // basin reproduce — the paper's experiment end to end on the shipped data (the main job).
 //
-//   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa]
+//   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa] [--budget N]
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
@@ -14,6 +14,7 @@
 // 4. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
 //    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +31,7 @@
 #include "basin/hand/hand_model.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/optimizers/population_search.hpp"
 #include "command.hpp"
 #include "commands.hpp"
 
@@ -60,6 +62,8 @@ void add_reproduce_command(CLI::App& app) {
     std::uint64_t seed = 1;
     int seeds_per_type = 0;
     bool ablations = false;
+    std::string optimizer = "sa";
+    std::int64_t budget = 0;
     bool no_scenes = false;
   };
   auto opt = std::make_shared<Options>();
@@ -72,11 +76,26 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
+  sub->add_option("--optimizer", opt->optimizer,
+                  "optimiser inside the population strategy: sa (the paper's annealing), crs2, isres, esch, direct, "
+                  "mlsl, ceres, sa+ceres, multistart-ceres")
+      ->capture_default_str();
+  sub->add_option("--budget", opt->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
+      ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
+    {
+      const std::vector<std::string> known = opt::search_method_names();
+      if (std::find(known.begin(), known.end(), opt->optimizer) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw UsageError("--optimizer: unknown optimiser '" + opt->optimizer + "' (known: " + list + ")");
+      }
+    }
+    if (opt->budget < 0) throw UsageError("--budget must be >= 0, got " + std::to_string(opt->budget));
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
@@ -96,6 +115,8 @@ void add_reproduce_command(CLI::App& app) {
     eo.placements = opt->placements;
     eo.seed = opt->seed;
     if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
+    eo.infer.optimizer = opt->optimizer;
+    eo.infer.budget = opt->budget;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
@@ -124,6 +145,8 @@ void add_reproduce_command(CLI::App& app) {
     nlohmann::json summary{{"objects", names},
                            {"placements", opt->placements},
                            {"seed", opt->seed},
+                           {"optimizer", opt->optimizer},
+                           {"budget", opt->budget},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

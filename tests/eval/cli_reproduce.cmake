@@ -18,3 +18,17 @@ execute_process(COMMAND ${EXE} reproduce --objects no_such_object --out ${OUT}/b
 if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/reproduce.csv)
   message(FATAL_ERROR "unknown object: exit ${rc}, ${err}")
 endif()
+# Another optimiser through the same strategy: the summary records it.
+execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --no-scenes --out ${OUT}/ceres
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "basin reproduce --optimizer ceres failed (${rc}):\n${out}\n${err}")
+endif()
+file(READ ${OUT}/ceres/summary.json summary)
+if(NOT summary MATCHES "\"optimizer\": \"ceres\"")
+  message(FATAL_ERROR "summary.json does not record the optimiser:\n${summary}")
+endif()
+execute_process(COMMAND ${EXE} reproduce --objects jug --optimizer simplex --out ${OUT}/badopt RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "simplex" OR EXISTS ${OUT}/badopt/reproduce.csv)
+  message(FATAL_ERROR "unknown optimiser: exit ${rc}, ${err}")
+endif()
