@@ -16,3 +16,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_render_grasps.py ${PROJECT_SOURCE_DIR}/paper/scripts/render-grasps)
   set_tests_properties(paper.render_grasps PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.merge_bench
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_merge_bench.py ${PROJECT_SOURCE_DIR}/paper/scripts/merge-bench)
+  set_tests_properties(paper.merge_bench PROPERTIES LABELS paper TIMEOUT 120)
+endif()

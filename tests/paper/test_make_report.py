@@ -47,6 +47,20 @@ with tempfile.TemporaryDirectory() as d:
     assert "1 of 3 trials have no scene file" in text, text
     assert os.path.getsize(os.path.join(res, "figures", "grasps", "jug__p0.png")) > 1000
     assert "| basin, lift + hold | 2/3 | 67 % | [21 %, 94 %] |" in text, text  # the rest unchanged
+    # a merged bench folder (merge-bench): its median table appears in the optimiser section
+    os.makedirs(os.path.join(res, "bench"))
+    with open(os.path.join(res, "bench", "summary.csv"), "w") as f:
+        f.write("optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,budget\n"
+                "sa,cup,1,100,1.0,-5.0,1,0,100,50\nceres,cup,1,80,2.0,-6.0,0,0,40,50\n")
+    with open(os.path.join(res, "bench", "table.csv"), "w") as f:
+        f.write("optimizer,runs,median_evaluations,median_wall_s,median_best_nll,q25_best_nll,q75_best_nll,"
+                "reached_sa_final,median_evals_to_sa_final,lift,strict\n"
+                "sa,1,100,1.00,-5.000,-5.000,-5.000,1/1,100,1/1,0/1\nceres,1,80,2.00,-6.000,-6.000,-6.000,1/1,40,0/1,0/1\n")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "| ceres | 1 | 80 | 2.00 | -6.000 [-6.000, -6.000] | 1/1 | 40 | 0/1 | 0/1 |" in text, text
+    assert "2 runs: 1 objects × 1 seeds" in text, text
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")
