@@ -1,7 +1,8 @@
 // Simulator benchmarks: the wall time of one full grasp trial (approach 1 s, close 0.5 s,
 // settle 0.5 s, lift 1 s, hold 2 s, six 2 s disturbances = 17 s simulated at 1 ms), its
-// lift-only variant, one trial on the colander (152 primitive shapes), and one free-space
-// step. Counters: steps_per_s (simulated steps per wall second) and us_per_step.
+// lift-only variant, one trial on the colander (152 primitive shapes), one free-space step,
+// and one step of the colander resting on the table (with and without contact thinning).
+// Counters: steps_per_s (simulated steps per wall second) and us_per_step.
 //   build/bin/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -65,5 +66,18 @@ void BM_FreeSpaceStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(s.step());
 }
 BENCHMARK(BM_FreeSpaceStep)->Unit(benchmark::kMicrosecond);
+
+// One step of the colander resting on the table (foot ring: 84 contact points, thinned to
+// 16 joints by default; arg 0 = no thinning), the hand far above it.
+void BM_ColanderRestingStep(benchmark::State& state) {
+  const objects::Object colander = objects::make_object("colander");
+  sim::WorldOptions options;
+  options.max_object_table_contacts = static_cast<int>(state.range(0));
+  sim::Simulation s(softhand(), &colander, options, Pose(Eigen::Vector3d(0, 0, 0.8), Eigen::Quaterniond::Identity()), 0.0);
+  for (int k = 0; k < 100; ++k) s.step();  // settled
+  for (auto _ : state) benchmark::DoNotOptimize(s.step());
+  state.counters["table_contacts"] = s.contacts().object_table_contacts;
+}
+BENCHMARK(BM_ColanderRestingStep)->Arg(16)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,8 +1,10 @@
 // The ODE world and the adaptive synergy: free-space closing against forward kinematics,
 // the merged rolling-joint model against the two-hinge model, adaptivity when a phalanx is
 // blocked, instability detection.
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -120,6 +122,13 @@ TEST(Simulation, WristFollowsTargets) {
   const Pose palm = sim.link_poses()[static_cast<std::size_t>(hand.link_index("palm"))];
   const Pose expected = target * hand::wrist_T_link(hand, hand.link_index("palm"), sim.configuration());
   EXPECT_LT((palm.position - expected.position).norm(), 1e-9);
+  // Every chain hangs from its own kinematic twin of the wrist: all of them came along
+  // (within the hinges' soft-constraint give after a 2.7 m/s move, well under a millimetre).
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  const std::vector<Pose> links = sim.link_poses();
+  const std::vector<Pose> expect = simulated_link_poses(hand, target, sim.configuration());
+  for (int l = 0; l < hand.num_links(); ++l)
+    EXPECT_LT((links[static_cast<std::size_t>(l)].position - expect[static_cast<std::size_t>(l)].position).norm(), 1e-3) << hand.link(l).name;
 }
 
 // Adaptivity: with the index proximal phalanx held by a fixed box, the index finger's
@@ -192,6 +201,42 @@ TEST(Simulation, ObjectRestsOnTable) {
     EXPECT_LT(rotation_angle(sim.object_pose().rotation, o.table_T_object.rotation), 0.01) << name;
     EXPECT_GT(sim.contacts().object_table_contacts, 0) << name;
   }
+}
+
+// Object–table contacts beyond max_object_table_contacts are thinned to the support
+// polygon's extreme points: the colander's foot ring (84 points) rests where it rests with
+// all of them, with at most 16 joints; an object with few points (saucepan, 4) is not
+// touched at all — its run is the same bit for bit as with thinning switched off.
+TEST(Simulation, ObjectTableContactsAreThinned) {
+  const hand::HandModel& hand = softhand();
+  const Pose far(Eigen::Vector3d(0, 0, 0.8), Eigen::Quaterniond::Identity());
+  WorldOptions all;
+  all.max_object_table_contacts = 0;
+  for (const char* name : {"colander", "saucepan"}) {
+    const objects::Object o = objects::make_object(name);
+    Simulation thin(hand, &o, WorldOptions{}, far, 0.0), full(hand, &o, all, far, 0.0);
+    int most_thin = 0, most_full = 0;
+    for (int k = 0; k < 300; ++k) {
+      ASSERT_TRUE(thin.step()) << name << ": " << thin.failure_reason();
+      ASSERT_TRUE(full.step()) << name << ": " << full.failure_reason();
+      most_thin = std::max(most_thin, thin.contacts().object_table_contacts);
+      most_full = std::max(most_full, full.contacts().object_table_contacts);
+    }
+    EXPECT_LE(most_thin, 16) << name;
+    EXPECT_GE(most_thin, 4) << name;
+    EXPECT_LT((thin.object_pose().position - full.object_pose().position).norm(), 1e-4) << name;
+    EXPECT_LT(rotation_angle(thin.object_pose().rotation, full.object_pose().rotation), 1e-3) << name;
+    if (std::string(name) == "colander") {
+      EXPECT_GT(most_full, 16);  // the thinning had something to do
+    } else {
+      EXPECT_EQ(most_thin, most_full);
+      EXPECT_EQ(thin.object_pose().position, full.object_pose().position);
+      EXPECT_EQ(thin.object_pose().rotation.coeffs(), full.object_pose().rotation.coeffs());
+    }
+  }
+  WorldOptions bad;
+  bad.max_object_table_contacts = 3;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 // A user's mesh (no primitive shapes) is simulated as an ODE trimesh: a 6 × 6 × 10 cm box

@@ -99,6 +99,58 @@ bool finite_body(dBodyID b) {
   return true;
 }
 
+// Contacts of one body with the table plane z = 0, as dCollide returned them.
+struct PlaneContact {
+  dContactGeom geom;
+  dBodyID b1, b2;
+};
+
+// A contact of a hand link with the object, as dCollide returned it.
+struct HandObjectContact {
+  dContactGeom geom;
+  dBodyID b1, b2;
+  int link;
+  Eigen::Vector3d normal_from_hand;  // unit, the direction that pushes the hand link off the object
+};
+
+// Which of `cs` to keep when there are more than `k_max` (k_max >= 4): the deepest, and for
+// each of k_max − 1 evenly spaced horizontal directions u the contact farthest along u (first
+// in order on ties). All contacts with the plane share its normal, so these extreme points
+// span (almost) the whole support polygon: the wrenches the kept contacts can exert are those
+// of the full set but for the slivers of the polygon between the directions (inradius kept to
+// cos(π/(k_max − 1)), 0.978 for 16). Indices ascending; all of them when cs.size() <= k_max.
+void select_plane_contacts(const std::vector<PlaneContact>& cs, int k_max, std::vector<int>& keep, std::vector<char>& mark) {
+  const int n = static_cast<int>(cs.size());
+  keep.clear();
+  if (n <= k_max) {
+    for (int i = 0; i < n; ++i) keep.push_back(i);
+    return;
+  }
+  mark.assign(static_cast<std::size_t>(n), 0);
+  int deepest = 0;
+  for (int i = 1; i < n; ++i)
+    if (cs[static_cast<std::size_t>(i)].geom.depth > cs[static_cast<std::size_t>(deepest)].geom.depth) deepest = i;
+  mark[static_cast<std::size_t>(deepest)] = 1;
+  const int dirs = k_max - 1;
+  for (int d = 0; d < dirs; ++d) {
+    const double a = 2.0 * 3.14159265358979323846 * d / dirs;
+    const double ux = std::cos(a), uy = std::sin(a);
+    int best = 0;
+    double best_s = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const dReal* p = cs[static_cast<std::size_t>(i)].geom.pos;
+      const double s = ux * p[0] + uy * p[1];
+      if (s > best_s) {
+        best_s = s;
+        best = i;
+      }
+    }
+    mark[static_cast<std::size_t>(best)] = 1;
+  }
+  for (int i = 0; i < n; ++i)
+    if (mark[static_cast<std::size_t>(i)]) keep.push_back(i);
+}
+
 }  // namespace
 
 void WorldOptions::validate() const {
@@ -115,8 +167,12 @@ void WorldOptions::validate() const {
   if (joint_erp > 1.0) throw std::invalid_argument("WorldOptions: joint_erp must be <= 1");
   check_positive(joint_cfm, "joint_cfm");
   check_nonnegative(surface_layer, "surface_layer");
+  check_nonnegative(merge_contact_distance, "merge_contact_distance");
+  check_nonnegative(merge_contact_angle, "merge_contact_angle");
   check_positive(max_correcting_velocity, "max_correcting_velocity");
   if (quickstep_iterations < 0) throw std::invalid_argument("WorldOptions: quickstep_iterations must be >= 0");
+  if (max_object_table_contacts != 0 && (max_object_table_contacts < 4 || max_object_table_contacts > 1024))
+    throw std::invalid_argument("WorldOptions: max_object_table_contacts must be 0 or in [4, 1024], got " + std::to_string(max_object_table_contacts));
   if (max_contacts_per_pair < 1 || max_contacts_per_pair > 64)
     throw std::invalid_argument("WorldOptions: max_contacts_per_pair must be in [1, 64], got " + std::to_string(max_contacts_per_pair));
   check_positive(tendon_stiffness, "tendon_stiffness");
@@ -145,6 +201,10 @@ struct Simulation::Impl {
   dJointGroupID contact_group = nullptr;
 
   std::vector<dBodyID> bodies;      // hand bodies, layout order (0 = kinematic wrist)
+  // One kinematic twin of the wrist body per chain (per body hanging from body 0): the
+  // chain's first hinge and damper attach to it instead of to body 0. See "Islands" in
+  // world.hpp: it keeps the chains in separate islands of the LCP unless contacts join them.
+  std::vector<dBodyID> chain_bases;
   std::vector<dJointID> hinges;     // per body (null for 0)
   std::vector<dJointID> dampers;    // per body (null for 0)
   std::vector<double> angle_offset; // per body: hinge angle at ODE's zero
@@ -170,6 +230,12 @@ struct Simulation::Impl {
   long steps = 0;
   std::string failure;
   ContactSummary contacts;
+  // object–table contacts of the current step, before selection (reused buffers)
+  std::vector<PlaneContact> plane_contacts;
+  std::vector<HandObjectContact> hand_object_contacts;
+  std::vector<std::size_t> kept_hand_object;
+  std::vector<int> plane_keep;
+  std::vector<char> plane_mark;
 
   ~Impl() {
     if (contact_group) dJointGroupDestroy(contact_group);
@@ -253,11 +319,26 @@ struct Simulation::Impl {
         }
       }
       if (b == 0) continue;
-      // Hinge and implicit damper to the parent body.
+      // Hinge and implicit damper to the parent body (for a chain's first body: its own
+      // kinematic twin of body 0, at body 0's pose).
+      dBodyID parent = bodies[static_cast<std::size_t>(s.parent_body)];
+      if (s.parent_body == 0) {
+        parent = dBodyCreate(world);
+        dMass pm;
+        dMassSetSphereTotal(&pm, 1.0, 0.05);
+        dBodySetMass(parent, &pm);
+        const dReal* p0 = dBodyGetPosition(bodies[0]);
+        dBodySetPosition(parent, p0[0], p0[1], p0[2]);
+        dBodySetQuaternion(parent, dBodyGetQuaternion(bodies[0]));
+        dBodySetKinematic(parent);
+        dBodySetAutoDisableFlag(parent, 0);
+        dBodySetGyroscopicMode(parent, 1);
+        chain_bases.push_back(parent);
+      }
       const Pose world_T_hinge = ref[static_cast<std::size_t>(s.parent_body)] * s.parent_T_hinge;
       const Eigen::Vector3d axis = world_T_hinge.rotation * s.axis;
       dJointID h = dJointCreateHinge(world, nullptr);
-      dJointAttach(h, body, bodies[static_cast<std::size_t>(s.parent_body)]);
+      dJointAttach(h, body, parent);
       dJointSetHingeAnchor(h, world_T_hinge.position.x(), world_T_hinge.position.y(), world_T_hinge.position.z());
       dJointSetHingeAxis(h, axis.x(), axis.y(), axis.z());
       const double offset = s.gain * q_ref[s.dof];
@@ -267,7 +348,7 @@ struct Simulation::Impl {
       dJointSetHingeParam(h, dParamHiStop, s.upper + margin - offset);
       hinges[static_cast<std::size_t>(b)] = h;
       dJointID am = dJointCreateAMotor(world, nullptr);
-      dJointAttach(am, body, bodies[static_cast<std::size_t>(s.parent_body)]);
+      dJointAttach(am, body, parent);
       dJointSetAMotorMode(am, dAMotorUser);
       dJointSetAMotorNumAxes(am, 1);
       dJointSetAMotorAxis(am, 0, 1, axis.x(), axis.y(), axis.z());
@@ -284,6 +365,21 @@ struct Simulation::Impl {
       set_body_pose(bodies[static_cast<std::size_t>(b)], world_T_com.position, world_T_com.rotation);
       dBodySetLinearVel(bodies[static_cast<std::size_t>(b)], 0, 0, 0);
       dBodySetAngularVel(bodies[static_cast<std::size_t>(b)], 0, 0, 0);
+    }
+    sync_chain_bases();
+  }
+
+  /// The chains' kinematic bases take body 0's pose and velocity.
+  void sync_chain_bases() {
+    const dReal* p = dBodyGetPosition(bodies[0]);
+    const dReal* q = dBodyGetQuaternion(bodies[0]);
+    const dReal* v = dBodyGetLinearVel(bodies[0]);
+    const dReal* w = dBodyGetAngularVel(bodies[0]);
+    for (dBodyID base : chain_bases) {
+      dBodySetPosition(base, p[0], p[1], p[2]);
+      dBodySetQuaternion(base, q);
+      dBodySetLinearVel(base, v[0], v[1], v[2]);
+      dBodySetAngularVel(base, w[0], w[1], w[2]);
     }
   }
 
@@ -393,20 +489,26 @@ struct Simulation::Impl {
     // Which pair is it?
     const GeomTag* hand_tag = t1->kind == GeomKind::kHand ? t1 : (t2->kind == GeomKind::kHand ? t2 : nullptr);
     const GeomTag* other = hand_tag == t1 ? t2 : t1;
+    for (int i = 0; i < n; ++i) contacts.max_depth = std::max(contacts.max_depth, static_cast<double>(geoms[i].depth));
+    if (!hand_tag && options.max_object_table_contacts > 0 &&
+        ((t1->kind == GeomKind::kObject && t2->kind == GeomKind::kTable) || (t1->kind == GeomKind::kTable && t2->kind == GeomKind::kObject))) {
+      // Object on the table: collected, then thinned out by flush_plane_contacts().
+      for (int i = 0; i < n; ++i) plane_contacts.push_back(PlaneContact{geoms[i], b1, b2});
+      return;
+    }
+    if (hand_tag && other->kind == GeomKind::kObject && options.merge_contact_distance > 0.0) {
+      // Hand on the object: collected, duplicates merged by flush_hand_object_contacts().
+      dBodyID hand_body = hand_tag == t1 ? b1 : b2;
+      for (int i = 0; i < n; ++i) {
+        HandObjectContact hc{geoms[i], b1, b2, hand_tag->link, Eigen::Vector3d(geoms[i].normal[0], geoms[i].normal[1], geoms[i].normal[2])};
+        if (hand_body != b1) hc.normal_from_hand = -hc.normal_from_hand;  // ODE's normal pushes body 1 off body 2
+        hand_object_contacts.push_back(hc);
+      }
+      return;
+    }
     double mu = options.table_friction;
     if (hand_tag && other->kind == GeomKind::kObject) mu = friction;
-    dContact c;
-    for (int i = 0; i < n; ++i) {
-      c = dContact{};
-      c.surface.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
-      c.surface.mu = mu;
-      c.surface.soft_cfm = options.contact_cfm;
-      c.surface.soft_erp = options.contact_erp;
-      c.geom = geoms[i];
-      dJointID j = dJointCreateContact(world, contact_group, &c);
-      dJointAttach(j, b1, b2);
-      contacts.max_depth = std::max(contacts.max_depth, static_cast<double>(geoms[i].depth));
-    }
+    for (int i = 0; i < n; ++i) add_contact(geoms[i], b1, b2, mu);
     if (hand_tag) {
       const std::size_t l = static_cast<std::size_t>(hand_tag->link);
       if (other->kind == GeomKind::kObject) contacts.object_contacts_per_link[l] += n;
@@ -417,6 +519,61 @@ struct Simulation::Impl {
       if (k == GeomKind::kTable) contacts.object_table_contacts += n;
       else if (k == GeomKind::kObstacle) contacts.object_obstacle_contacts += n;
     }
+  }
+
+  void add_contact(const dContactGeom& g, dBodyID b1, dBodyID b2, double mu) {
+    dContact c{};
+    c.surface.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
+    c.surface.mu = mu;
+    c.surface.soft_cfm = options.contact_cfm;
+    c.surface.soft_erp = options.contact_erp;
+    c.geom = g;
+    dJointID j = dJointCreateContact(world, contact_group, &c);
+    dJointAttach(j, b1, b2);
+  }
+
+  /// Creates the object–table contacts collected this step, at most
+  /// max_object_table_contacts of them (select_plane_contacts).
+  void flush_plane_contacts() {
+    select_plane_contacts(plane_contacts, options.max_object_table_contacts, plane_keep, plane_mark);
+    for (int i : plane_keep) {
+      const PlaneContact& pc = plane_contacts[static_cast<std::size_t>(i)];
+      add_contact(pc.geom, pc.b1, pc.b2, options.table_friction);
+    }
+    contacts.object_table_contacts += static_cast<int>(plane_keep.size());
+    plane_contacts.clear();
+  }
+
+  /// Creates the hand–object contacts collected this step. A contact within
+  /// merge_contact_distance of an earlier one between the same two bodies, with a normal
+  /// within merge_contact_angle of it, is the same contact reported twice (typically by two
+  /// adjacent primitives of the object sharing an edge): only the deeper of the two is kept.
+  void flush_hand_object_contacts() {
+    const double d2 = options.merge_contact_distance * options.merge_contact_distance;
+    const double cos_max = std::cos(options.merge_contact_angle);
+    kept_hand_object.clear();
+    for (std::size_t i = 0; i < hand_object_contacts.size(); ++i) {
+      const HandObjectContact& c = hand_object_contacts[i];
+      bool merged = false;
+      for (std::size_t& k : kept_hand_object) {
+        const HandObjectContact& o = hand_object_contacts[k];
+        const bool same_bodies = (o.b1 == c.b1 && o.b2 == c.b2) || (o.b1 == c.b2 && o.b2 == c.b1);
+        if (!same_bodies || o.link != c.link) continue;
+        const Eigen::Vector3d dp(c.geom.pos[0] - o.geom.pos[0], c.geom.pos[1] - o.geom.pos[1], c.geom.pos[2] - o.geom.pos[2]);
+        if (dp.squaredNorm() <= d2 && c.normal_from_hand.dot(o.normal_from_hand) >= cos_max) {
+          if (c.geom.depth > o.geom.depth) k = i;
+          merged = true;
+          break;
+        }
+      }
+      if (!merged) kept_hand_object.push_back(i);
+    }
+    for (std::size_t k : kept_hand_object) {
+      const HandObjectContact& c = hand_object_contacts[k];
+      add_contact(c.geom, c.b1, c.b2, friction);
+      ++contacts.object_contacts_per_link[static_cast<std::size_t>(c.link)];
+    }
+    hand_object_contacts.clear();
   }
 
   void reset_contacts() {
@@ -469,6 +626,7 @@ struct Simulation::Impl {
     const Eigen::Vector3d w = quaternion_log(dq) / h;
     dBodySetLinearVel(wrist, v.x(), v.y(), v.z());
     dBodySetAngularVel(wrist, w.x(), w.y(), w.z());
+    sync_chain_bases();
     // Adaptive synergy torques (Eq. 1 of hand/synergy.hpp).
     const hand::Synergy& syn = hand->synergy();
     const Eigen::VectorXd q = configuration();
@@ -484,7 +642,9 @@ struct Simulation::Impl {
     reset_contacts();
     if (object_space) {
       dSpaceCollide2(reinterpret_cast<dGeomID>(hand_space), reinterpret_cast<dGeomID>(object_space), this, &Impl::near_callback);
+      flush_hand_object_contacts();
       dSpaceCollide2(reinterpret_cast<dGeomID>(object_space), table, this, &Impl::near_callback);
+      flush_plane_contacts();
     }
     dSpaceCollide2(reinterpret_cast<dGeomID>(hand_space), table, this, &Impl::near_callback);
     if (dSpaceGetNumGeoms(obstacle_space) > 0) {
@@ -497,6 +657,7 @@ struct Simulation::Impl {
     dJointGroupEmpty(contact_group);
     wrist_current = wrist_target;
     set_body_pose(wrist, wrist_current.position, wrist_current.rotation);
+    sync_chain_bases();
     time += h;
     ++steps;
     check_stability();

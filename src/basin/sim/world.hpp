@@ -21,8 +21,20 @@
 //     and through the palm), and the kinematic wrist body does not collide with the table.
 //
 // Contacts. Every step the broad phase (ODE spaces) finds hand–object, hand–table,
-// object–table and obstacle pairs; at most `max_contacts_per_pair` contact joints per pair
-// are created in one joint group that is emptied after the step. Contact parameters:
+// object–table and obstacle pairs; dCollide reports at most `max_contacts_per_pair` points
+// per pair, and contact joints are created in one joint group that is emptied after the
+// step. Two kinds of redundant points are dropped before that (each costs three LCP rows,
+// and dWorldStep's cost grows with the cube of the rows of an island):
+//   * object on the table: all its points share the table's normal, so beyond
+//     `max_object_table_contacts` (16) only the deepest and the extreme points along 15
+//     evenly spaced horizontal directions are kept — the support polygon keeps ≥ 0.978 of
+//     its inradius (the colander's foot ring gave 84 points, ~1.3 ms a step at rest; every
+//     other catalogue object gives ≤ 8 and is unaffected);
+//   * hand on the object: a point within `merge_contact_distance` (1 mm) of an earlier one
+//     of the same link, with a normal within `merge_contact_angle` (0.1 rad), is the same
+//     contact reported twice (two adjacent primitives sharing an edge): the deeper is kept.
+// The deepest point of the step (instability check) is taken before either. ContactSummary
+// counts the contact joints created. Contact parameters:
 // Coulomb friction μ (`friction`, default: the object's suggested Object::friction; the
 // friction pyramid approximation dContactApprox1), soft contact CFM `contact_cfm` and ERP
 // `contact_erp`, no bounce; world ERP/CFM for the joints `joint_erp`/`joint_cfm`; ODE's
@@ -33,8 +45,15 @@
 // The hand as rigid bodies. The wrist link and every link attached to it by fixed joints
 // form one KINEMATIC body (dBodySetKinematic): it follows the wrist pose set with
 // set_wrist_target exactly, with the velocity that carries it there in one step, and it
-// is not moved by contacts. Every other link is a dynamic body joined to its parent body
-// by a hinge with the joint's limits — one hinge per synergy coordinate:
+// is not moved by contacts. Islands: ODE solves one LCP per island of bodies connected by
+// joints, and it walks through kinematic bodies too, so one wrist body carrying all five
+// chains made the whole hand one 114-row island at every step. Each chain (thumb, each
+// finger) therefore hangs from its own geometry-less kinematic twin of the wrist body (same
+// pose and velocity, set every step); the palm geometry stays on the wrist body, which has
+// no joints. The dynamics are the same (a kinematic body has no inverse mass, so the LCP
+// matrix had no coupling through it), but chains not touching the object are solved apart
+// (free space: 64 → 18 µs a step). Every other link is a dynamic body joined to its parent
+// body by a hinge with the joint's limits — one hinge per synergy coordinate:
 //   * a plain revolute joint becomes a hinge at the URDF joint with angle φ = q_k;
 //   * a ROLLING joint — an actuated hinge, a frameless link ("roll" link, no geometry) and
 //     a mimic hinge of the same coordinate (multiplier 1, offset 0) with a parallel axis a
@@ -108,6 +127,14 @@ struct WorldOptions {
   double surface_layer = 1e-4;         ///< m, ODE contact surface layer
   double max_correcting_velocity = 0.5;///< m/s, ODE contact max correcting velocity
   int max_contacts_per_pair = 8;
+  /// At most this many contact joints between the object and the table per step (the
+  /// deepest contact and the extreme points of the support polygon, see the header
+  /// comment); 0: no limit. In [4, 1024] otherwise.
+  int max_object_table_contacts = 16;
+  /// Hand–object contacts between the same link and the object closer than this (m), with
+  /// normals within merge_contact_angle (rad), are merged into the deeper one; 0: no merging.
+  double merge_contact_distance = 0.001;
+  double merge_contact_angle = 0.1;
   /// 0: dWorldStep (exact LCP, the default); n > 0: dWorldQuickStep with n iterations
   /// (faster, less accurate: check that the grasps you care about still hold).
   int quickstep_iterations = 0;
