@@ -259,14 +259,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   if (!o.objects.empty()) {
     names = catalogue_selection(o.objects);
   } else {
-    std::error_code ec;
-    if (!std::filesystem::is_directory(o.meshes, ec)) throw FileError(o.meshes, "not a folder");
-    for (const auto& entry : std::filesystem::directory_iterator(o.meshes)) {
-      const std::string ext = file_extension(entry.path().string());
-      if (entry.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply")) paths.push_back(entry.path().string());
-    }
-    std::sort(paths.begin(), paths.end());
-    if (paths.empty()) throw FileError(o.meshes, "holds no .obj, .stl or .ply mesh");
+    paths = mesh_files_in(o.meshes);
     names = paths;
   }
 

@@ -37,4 +37,8 @@ std::vector<std::string> split_list(const std::string& list);
 /// ones; a list naming no object throws UsageError.
 std::vector<std::string> catalogue_selection(const std::string& list);
 
+/// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
+/// if `folder` is not a folder or holds no such file.
+std::vector<std::string> mesh_files_in(const std::string& folder);
+
 }  // namespace basin::cli

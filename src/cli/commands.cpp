@@ -2,8 +2,12 @@
 
 #include "command.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
+#include "basin/core/error.hpp"
+#include "basin/core/io.hpp"
 #include "basin/objects/object.hpp"
 
 namespace basin::cli {
@@ -32,6 +36,19 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
   }
   if (names.empty()) throw UsageError("the object list '" + list + "' names no object");
   return names;
+}
+
+std::vector<std::string> mesh_files_in(const std::string& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) throw FileError(folder, "not a folder");
+  std::vector<std::string> paths;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    const std::string ext = file_extension(entry.path().string());
+    if (entry.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply")) paths.push_back(entry.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  if (paths.empty()) throw FileError(folder, "holds no .obj, .stl or .ply mesh");
+  return paths;
 }
 
 void register_commands(CLI::App& app) {
