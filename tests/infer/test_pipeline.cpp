@@ -2,6 +2,7 @@
 // lands on its sample), reachability, annealing to a known optimum, the whole pipeline on a
 // flat patch whose optimum is known, determinism and a valid grasp plan on the SoftHand, and
 // clear errors for bad inputs. The shipped-models test skips until data/demos exists.
+#include <limits>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -341,6 +342,11 @@ TEST(Infer, BadInputsGiveClearErrors) {
   EXPECT_THROW(infer(d.models, d.cloud, d.hand, o, rng), std::invalid_argument);
   o = small_options();
   o.seeds = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = small_options();
+  o.surface_match_weight = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.surface_match_weight = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 

@@ -56,6 +56,8 @@ void SearchOptions::validate() const {
 
 void InferOptions::validate() const {
   const char* w = "InferOptions";
+  if (!(surface_match_weight >= 0) || !std::isfinite(surface_match_weight))
+    bad(w, "surface_match_weight must be finite and >= 0, got " + std::to_string(surface_match_weight));
   try {
     opt::search_method_from_name(optimizer);
   } catch (const std::invalid_argument& e) {
@@ -361,6 +363,11 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       g.terms = L.terms(c.x);
       for (const QueryDensity& q : type_queries[static_cast<std::size_t>(s.example)]) g.query_links.push_back(q.link_name());
       g.cost = g.terms.normalised();
+      if (options.surface_match_weight > 0) {
+        double mismatch = 0.0;
+        for (const QueryDensity& q : type_queries[static_cast<std::size_t>(s.example)]) mismatch -= q.log_mass();
+        g.cost += options.surface_match_weight * g.terms.query_weight * mismatch;
+      }
       if (std::isnan(g.cost)) g.cost = std::numeric_limits<double>::infinity();
       g.warped = L.warped(c.x);
       const bool ok = reachable(hand, g.warped, options.reachability, workspace_centre);

@@ -158,6 +158,11 @@ struct InferOptions {
   /// With "sa" a smaller budget truncates the annealing.
   std::int64_t budget = 0;
   SearchOptions search;
+  /// An experiment, off by default (0 = the paper): w > 0 adds w · (N_Q^max/N_Q^g) ·
+  /// Σ_i −QueryDensity::log_mass() of the candidate's example to the final cross-type ranking
+  /// cost, so that an object whose surface resembles no part of a type's training surfaces
+  /// (e.g. a handle type on a cup) cannot rank that type on the normalised densities alone.
+  double surface_match_weight = 0.0;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
