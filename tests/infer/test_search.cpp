@@ -22,25 +22,18 @@
 #include "basin/optimizers/population_search.hpp"
 #include "basin/sim/grasp_plan.hpp"
 #include "tiny_hand.hpp"
+#include "tip_models.hpp"
 
 namespace basin::infer {
 namespace {
 
+using testing::flat_cloud;
+using testing::kDown;
+using testing::straight_reach;
+using testing::tiny_models;
 using testing::tiny_wrist_T_tip;
 
-const Eigen::Quaterniond kDown(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
 
-learn::ReachTrajectory straight_reach(int n, double q_end) {
-  learn::ReachTrajectory tr;
-  tr.duration = 1.0;
-  for (int k = 0; k < n; ++k) {
-    const double f = double(k) / (n - 1);
-    tr.final_T_wrist.push_back(Pose(Eigen::Vector3d(0, 0, -0.05 * (1 - f)), Eigen::Quaterniond::Identity()));
-    tr.configuration.push_back(Eigen::VectorXd::Constant(1, q_end * f));
-    tr.motor.push_back(f);
-  }
-  return tr;
-}
 
 /// Counts the calls made to the problem it wraps, whoever makes them.
 class CallCounter final : public opt::Problem {
@@ -395,45 +388,7 @@ TEST(CeresManifold, GradientMatchesCentralDifferencesOnTheSoftHand) {
 
 // --- the pipeline with each optimiser ---------------------------------------------------------
 
-/// One grasp type for the tiny hand: the tip 2 cm above flat features, facing down, q = 0.3.
-learn::GraspModels tiny_models(const hand::HandModel& hand) {
-  learn::GraspModels m;
-  m.hand = hand.name();
-  m.joint_names = {"tip_joint"};
-  for (const hand::Link& l : hand.links()) m.link_names.push_back(l.name);
-  for (const char* name : {"tip", "tip_again"}) {
-    learn::TypeModel type;
-    type.name = name;
-    type.configuration_sigma = 0.1;
-    learn::ExampleModel ex;
-    ex.index = 0;
-    ex.configuration = Eigen::VectorXd::Constant(1, 0.3);
-    std::vector<density::Feature> k;
-    Rng rng(1);
-    for (int j = 0; j < 40; ++j) {
-      density::Feature f;
-      f.pose = Pose(Eigen::Vector3d(0, 0, 0.02) + 0.001 * rng.normal_vector<3>(), kDown);
-      f.r = Eigen::Vector2d(rng.normal(), rng.normal());
-      k.push_back(f);
-    }
-    density::Bandwidth bw;
-    bw.descriptor = 3.0;
-    const std::vector<double> raw(40, 1.0);
-    ex.contact_models.push_back(learn::ContactModel{hand.link_index("tip"), "tip", 40, raw, density::FeatureDensity(k, raw, bw)});
-    ex.trajectories = {straight_reach(10, 0.3), straight_reach(10, 0.35)};
-    type.examples.push_back(ex);
-    m.types.push_back(type);
-  }
-  return m;
-}
 
-cloud::PointCloud flat_cloud(double z0) {
-  cloud::PointCloud c;
-  for (int i = -25; i <= 25; ++i)
-    for (int j = -25; j <= 25; ++j) c.points.push_back(Eigen::Vector3d(0.002 * i, 0.002 * j, z0));
-  c.viewpoint = Eigen::Vector3d(0, 0, 1);
-  return c;
-}
 
 InferOptions small_options(const std::string& optimizer) {
   InferOptions o;
@@ -447,7 +402,7 @@ InferOptions small_options(const std::string& optimizer) {
 
 TEST(InferWithOptimizer, EveryOptimizerKeepsTheBudgetAndIsIndependentOfThreads) {
   const hand::HandModel hand = testing::tiny_hand();
-  const learn::GraspModels models = tiny_models(hand);
+  const learn::GraspModels models = tiny_models(hand, {"tip", "tip_again"});
   const cloud::PointCloud cloud = flat_cloud(0.05);
   const std::int64_t sa_total = opt::stage_plan(60, 60, {1, 50}, 0.1).annealing_total;  // 60 + 60 + 6·49 + 1·10
   ASSERT_EQ(sa_total, 424);
@@ -483,7 +438,7 @@ TEST(InferWithOptimizer, EveryOptimizerKeepsTheBudgetAndIsIndependentOfThreads) 
 
 TEST(InferWithOptimizer, TheDefaultIsTheAnnealingAndItsBudgetChangesNothing) {
   const hand::HandModel hand = testing::tiny_hand();
-  const learn::GraspModels models = tiny_models(hand);
+  const learn::GraspModels models = tiny_models(hand, {"tip", "tip_again"});
   const cloud::PointCloud cloud = flat_cloud(0.05);
   InferOptions o = small_options("sa");
   Rng a(8), b(8);
