@@ -263,28 +263,16 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
     names = paths;
   }
 
-  infer::InferOptions options;
-  options.seeds = o.seeds_per_type;
-  options.query.kernels = o.query_kernels;
-  options.steps = o.steps;
-  options.threads = o.threads;
-  options.query.threads = o.threads > 0 ? o.threads : 2;
+  infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
-  options.likelihood.collision_alpha = o.collision_alpha;
   options.budget = o.budget;
-  std::vector<int> selection;
-  for (int s : options.selection_steps)
-    if (s <= options.steps) selection.push_back(s);
-  options.selection_steps = selection;
   options.validate();
   sim::TrialOptions trial_options;
   trial_options.disturbances = !o.no_disturbances;
   trial_options.record_interval = 0.0;
   trial_options.validate();
 
-  std::string models_path = o.models;
-  if (models_path.size() < 5 || models_path.substr(models_path.size() - 5) != ".json") models_path += "/models.json";
-  const learn::GraspModels models = learn::load_models(models_path);
+  const learn::GraspModels models = learn::load_models(models_file(o.models));
   const hand::HandModel hand = hand::HandModel::softhand();
   infer::check_models_match_hand(models, hand);
 

@@ -76,18 +76,8 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
     names = paths;
   }
 
-  infer::InferOptions options;
-  options.seeds = o.seeds;
-  options.query.kernels = o.query_kernels;
-  options.steps = o.steps;
-  options.threads = o.threads;
-  options.query.threads = o.threads > 0 ? o.threads : 2;
+  infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
-  options.likelihood.collision_alpha = o.collision_alpha;
-  std::vector<int> selection;
-  for (int s : options.selection_steps)
-    if (s <= options.steps) selection.push_back(s);
-  options.selection_steps = selection;
   options.validate();
   eval::EvaluationOptions eo;
   eo.infer = options;
@@ -96,9 +86,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.seed = o.seed;
   eo.validate();
 
-  std::string models_path = o.models;
-  if (models_path.size() < 5 || models_path.substr(models_path.size() - 5) != ".json") models_path += "/models.json";
-  const learn::GraspModels models = learn::load_models(models_path);
+  const learn::GraspModels models = learn::load_models(models_file(o.models));
   const hand::HandModel hand = hand::HandModel::softhand();
   infer::check_models_match_hand(models, hand);
 

@@ -50,30 +50,14 @@ struct InferCliOptions {
   bool quiet = false;
 };
 
-std::string models_file(const std::string& path) {
-  if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return path;
-  return path + "/models.json";
-}
-
 void run_infer(const InferCliOptions& o) {
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
-  infer::InferOptions options;
+  infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = o.top;
-  options.seeds = o.seeds;
-  options.query.kernels = o.query_kernels;
-  options.query.threads = o.threads > 0 ? o.threads : 2;
   options.query.cutoff_sigmas = o.cutoff;
-  options.steps = o.steps;
-  options.threads = o.threads;
   options.types = o.types;
   options.likelihood.objective = infer::objective_from_string(o.objective);
-  options.likelihood.collision_alpha = o.collision_alpha;
-  // Keep the default selection steps valid for short runs.
-  std::vector<int> selection;
-  for (int s : options.selection_steps)
-    if (s <= options.steps) selection.push_back(s);
-  options.selection_steps = selection;
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));

@@ -24,9 +24,7 @@ void add_models_command(CLI::App& app) {
   sub->add_option("--show", opt->dir, "folder holding models.json (or the file itself)")->required();
   sub->add_flag("--json", opt->json, "print a JSON summary instead of the table");
   sub->callback([opt] {
-    std::string path = opt->dir;
-    if (path.size() < 5 || path.substr(path.size() - 5) != ".json") path += "/models.json";
-    const learn::GraspModels models = learn::load_models(path);
+    const learn::GraspModels models = learn::load_models(models_file(opt->dir));
     std::cout << (opt->json ? learn::models_summary_json(models) : learn::models_table(models));
   });
 }

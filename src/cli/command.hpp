@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "basin/infer/pipeline.hpp"
+
 namespace basin::cli {
 
 /// Bad usage (a value out of range, an unknown name): exit 2.
@@ -36,6 +38,16 @@ std::vector<std::string> split_list(const std::string& list);
 /// extra, all), in order. An unknown name throws std::invalid_argument listing the valid
 /// ones; a list naming no object throws UsageError.
 std::vector<std::string> catalogue_selection(const std::string& list);
+
+/// The models file of a --models argument: the path itself if it ends in .json, else
+/// PATH/models.json (basin learn's output folder).
+std::string models_file(const std::string& path);
+
+/// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
+/// (0: one per grasp type; the query densities use the same count, or 2) and the collision
+/// α; the default selection steps beyond `steps` are dropped so short runs stay valid.
+/// Not validated (callers set more fields first).
+infer::InferOptions workload_options(int seeds, int query_kernels, int steps, int threads, double collision_alpha);
 
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.

@@ -38,6 +38,26 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
   return names;
 }
 
+std::string models_file(const std::string& path) {
+  if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return path;
+  return path + "/models.json";
+}
+
+infer::InferOptions workload_options(int seeds, int query_kernels, int steps, int threads, double collision_alpha) {
+  infer::InferOptions options;
+  options.seeds = seeds;
+  options.query.kernels = query_kernels;
+  options.query.threads = threads > 0 ? threads : 2;
+  options.steps = steps;
+  options.threads = threads;
+  options.likelihood.collision_alpha = collision_alpha;
+  std::vector<int> selection;
+  for (int s : options.selection_steps)
+    if (s <= options.steps) selection.push_back(s);
+  options.selection_steps = selection;
+  return options;
+}
+
 std::vector<std::string> mesh_files_in(const std::string& folder) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) throw FileError(folder, "not a folder");
