@@ -155,11 +155,8 @@ TEST(GraspLikelihood, CollisionExpertSumsRisingWeightsOverTheLastWaypoints) {
               0.75 * std::expm1(0.2) + std::expm1(0.3), 1e-9);
 }
 
-TEST(GraspLikelihood, CollisionWaypointsAreTheEndOfTheReachAndTheEquilibrium) {
-  // The wrist arrives at waypoint 5 of 10 and holds while the hand closes: W scores the
-  // last n − 1 waypoints of the reach and the final one.
-  TinyScene s;
-  s.set_points({Eigen::Vector3d(5, 5, 5)});
+/// 10 waypoints over 2 s: the wrist arrives at waypoint 5 and holds while the hand closes.
+learn::ReachTrajectory arrive_then_close() {
   learn::ReachTrajectory tr;
   tr.duration = 2;
   for (int k = 0; k < 10; ++k) {
@@ -167,6 +164,15 @@ TEST(GraspLikelihood, CollisionWaypointsAreTheEndOfTheReachAndTheEquilibrium) {
     tr.configuration.push_back(Eigen::VectorXd::Constant(1, 0.03 * k));
     tr.motor.push_back(0.1 * k);
   }
+  return tr;
+}
+
+TEST(GraspLikelihood, CollisionWaypointsAreTheEndOfTheReachAndTheEquilibrium) {
+  // The wrist arrives at waypoint 5 of 10 and holds while the hand closes: W scores the
+  // last n − 1 waypoints of the reach and the final one.
+  TinyScene s;
+  s.set_points({Eigen::Vector3d(5, 5, 5)});
+  const learn::ReachTrajectory tr = arrive_then_close();
   LikelihoodOptions o;
   o.collision_waypoints = 3;
   const auto w = GraspLikelihood(s.context(), tr, s.reference, o).collision_waypoints();
@@ -188,13 +194,7 @@ TEST(GraspLikelihood, CollisionWaypointsAreTheEndOfTheReachAndTheEquilibrium) {
 TEST(GraspLikelihood, DefaultCollisionWaypointsAreTheWholeTrajectory) {
   TinyScene s;
   s.set_points({Eigen::Vector3d(5, 5, 5)});
-  learn::ReachTrajectory tr;
-  tr.duration = 2;
-  for (int k = 0; k < 10; ++k) {
-    tr.final_T_wrist.push_back(Pose(Eigen::Vector3d(0.01 * std::max(0, 5 - k), 0, 0), Eigen::Quaterniond::Identity()));
-    tr.configuration.push_back(Eigen::VectorXd::Constant(1, 0.03 * k));
-    tr.motor.push_back(0.1 * k);
-  }
+  const learn::ReachTrajectory tr = arrive_then_close();
   const LikelihoodOptions o;
   EXPECT_EQ(o.collision_waypoints, 0);
   const auto w = GraspLikelihood(s.context(), tr, s.reference, o).collision_waypoints();
