@@ -35,6 +35,10 @@
 //       --no-trials or without a grasp); evals_to_sa_final: the first trace row whose best is
 //       at or below the final best of the "sa" run of the same object and seed (empty if
 //       never, or without an sa run); objective_best: the trace's final best; budget: per type.
+// --resume keeps the rows of an existing DIR/summary.csv and runs only the (optimizer, object,
+// seed) runs it lacks, so a long sweep can be stopped and continued (the streams depend only
+// on the seed and the object's index in the list, not on what ran before). The kept rows must
+// have this run's budget per type (else: one line naming the file and the value, exit 1).
 // A table of medians over seeds (all objects pooled, then per object) is printed at the end.
 // Progress goes to stderr. Unknown optimiser names: one line, exit 2.
 #include <algorithm>
@@ -88,6 +92,7 @@ struct BenchOptions {
   int threads = 0;
   bool no_disturbances = false;
   bool no_trials = false;
+  bool resume = false;
   std::string out;
 };
 
@@ -173,6 +178,91 @@ std::string summary_csv(const std::vector<Row>& rows) {
       << (trial ? num(r.rotation_deg) : "") << ',' << field(r.reason) << '\n';
   }
   return s.str();
+}
+
+/// One line of a CSV file split into fields (RFC 4180 quoting; no newlines inside fields).
+std::vector<std::string> csv_fields(const std::string& line, const std::string& path) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"' && out.back().empty()) {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  if (quoted) throw FileError(path, "unterminated quoted field in '" + line + "'");
+  return out;
+}
+
+/// The rows of a summary.csv this command wrote (for --resume); traces are not read back.
+std::vector<Row> read_summary(const std::string& path) {
+  const std::string text = read_file(path);
+  std::istringstream in(text);
+  std::string line;
+  const std::string header = summary_csv({});
+  if (!std::getline(in, line) || line + "\n" != header)
+    throw FileError(path, "not a basin bench summary (header '" + line.substr(0, 80) + "')");
+  auto real = [&](const std::string& v, const char* key, double empty) {
+    if (v.empty()) return empty;
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.size() || !std::isfinite(x)) throw FileError(path, std::string(key) + " = '" + v + "' is not a finite number");
+    return x;
+  };
+  auto integer = [&](const std::string& v, const char* key, std::int64_t empty) {
+    const double x = real(v, key, double(empty));
+    if (x != std::floor(x) || std::abs(x) > 9e15) throw FileError(path, std::string(key) + " = '" + v + "' is not an integer");
+    return static_cast<std::int64_t>(x);
+  };
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = csv_fields(line, path);
+    if (f.size() != 18) throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected 18: '" + line + "'");
+    Row r;
+    r.optimizer = f[0];
+    r.object = f[1];
+    const std::int64_t seed = integer(f[2], "seed", -1);
+    if (seed < 0) throw FileError(path, "seed = '" + f[2] + "' is not a seed");
+    r.seed = static_cast<std::uint64_t>(seed);
+    r.evaluations = integer(f[3], "evaluations", 0);
+    r.wall_s = real(f[4], "wall_s", 0);
+    r.has_grasp = !f[5].empty();
+    r.best_nll = real(f[5], "best_nll", kInf);
+    r.executed = !f[6].empty();
+    r.success_lift = integer(f[6], "success_lift", 0) != 0;
+    r.success_strict = integer(f[7], "success_strict", 0) != 0;
+    r.evals_to_sa_final = integer(f[8], "evals_to_sa_final", -1);
+    r.objective_best = real(f[9], "objective_best", kInf);
+    r.gradient_evaluations = integer(f[10], "gradient_evaluations", 0);
+    r.budget = integer(f[11], "budget", 0);
+    r.infer_s = real(f[12], "infer_s", 0);
+    r.trial_s = real(f[13], "trial_s", 0);
+    r.grasp_type = f[14];
+    r.displacement_m = real(f[15], "displacement_m", kInf);
+    r.rotation_deg = real(f[16], "rotation_deg", kInf);
+    r.reason = f[17];
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 /// A file-name-safe object name: [A-Za-z0-9_.-], no "__" (the trace names' separator).
@@ -282,7 +372,27 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   if (ec) throw FileError(traces_dir.string(), "cannot create the folder: " + ec.message());
   const std::string summary_path = (out_dir / "summary.csv").string();
 
+  const std::int64_t budget =
+      o.budget > 0 ? o.budget
+                   : opt::stage_plan(static_cast<std::size_t>(options.seeds), options.steps, options.selection_steps,
+                                     options.selection_keep)
+                         .annealing_total;
   std::vector<Row> rows;
+  std::set<std::string> have;  // optimizer|object|seed of the kept rows
+  auto key = [](const std::string& optimizer, const std::string& object, std::uint64_t seed) {
+    return optimizer + "|" + object + "|" + std::to_string(seed);
+  };
+  if (o.resume && std::filesystem::exists(summary_path)) {
+    rows = read_summary(summary_path);
+    for (const Row& r : rows) {
+      if (r.budget != budget)
+        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
+                                          ") has budget " + std::to_string(r.budget) + ", this run's is " +
+                                          std::to_string(budget) + "; use another --out");
+      have.insert(key(r.optimizer, r.object, r.seed));
+    }
+    std::fprintf(stderr, "bench: --resume: %zu runs kept from %s\n", rows.size(), summary_path.c_str());
+  }
   const int total = static_cast<int>(names.size()) * o.repetitions * static_cast<int>(optimizers.size());
   int done = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -297,6 +407,10 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
       std::vector<Row> group;
       for (const std::string& optimizer : optimizers) {
+        if (have.count(key(optimizer, object_name, seed)) > 0) {
+          ++done;
+          continue;
+        }
         Row row;
         row.optimizer = optimizer;
         row.object = object_name;
@@ -311,10 +425,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
             row.evaluations += t.annealing.evaluations;
             row.gradient_evaluations += t.annealing.gradient_evaluations;
           }
-          row.budget = o.budget > 0 ? o.budget
-                                    : opt::stage_plan(static_cast<std::size_t>(io.seeds), io.steps, io.selection_steps,
-                                                      io.selection_keep)
-                                          .annealing_total;
+          row.budget = budget;
           row.wall_s = result.anneal_s;
           row.infer_s = result.total_s;
           row.trace = merged_trace(result);
@@ -354,9 +465,13 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
                      row.executed ? (row.success_lift ? "yes" : "no") : "-", row.trial_s);
         group.push_back(std::move(row));
       }
-      // Evaluations to reach the annealing's final best, same object and seed.
-      const auto sa = std::find_if(group.begin(), group.end(), [](const Row& r) { return r.optimizer == "sa"; });
-      if (sa != group.end() && std::isfinite(sa->objective_best)) {
+      // Evaluations to reach the annealing's final best, same object and seed (the sa run of
+      // this group, or a kept one).
+      auto is_sa = [&](const Row& r) { return r.optimizer == "sa" && r.object == object_name && r.seed == seed; };
+      const Row* sa = nullptr;
+      if (auto it = std::find_if(group.begin(), group.end(), is_sa); it != group.end()) sa = &*it;
+      if (auto it = std::find_if(rows.begin(), rows.end(), is_sa); sa == nullptr && it != rows.end()) sa = &*it;
+      if (sa != nullptr && std::isfinite(sa->objective_best)) {
         const double target = sa->objective_best + 1e-9 * std::max(1.0, std::abs(sa->objective_best));
         for (Row& r : group)
           for (const opt::TraceRow& t : r.trace)
@@ -365,6 +480,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
               break;
             }
       }
+      if (group.empty()) continue;
       for (Row& r : group) {
         r.trace.clear();
         rows.push_back(std::move(r));
@@ -424,6 +540,7 @@ void add_bench_command(CLI::App& app) {
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "trials: lift test only");
   sub->add_flag("--no-trials", opts->no_trials, "do not execute the grasps (success columns empty)");
+  sub->add_flag("--resume", opts->resume, "keep OUT/summary.csv's rows and run only the missing ones");
   sub->add_option("--out", opts->out, "output folder")->required();
   sub->callback([opts, sub] { run_bench(*opts, *sub); });
 }

@@ -46,6 +46,49 @@ endforeach()
 if(NOT out MATCHES "all objects:" OR NOT out MATCHES "\n  sa +1 " OR NOT out MATCHES "\n  ceres +1 ")
   message(FATAL_ERROR "no table of medians:\n${out}")
 endif()
+# --resume keeps the two rows and runs only the missing optimiser; the kept rows are unchanged.
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --seeds 1
+                        --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
+                        --out ${OUT}/bench
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "--resume: 2 runs kept")
+  message(FATAL_ERROR "bench --resume failed (${rc}):\n${out}\n${err}")
+endif()
+if(err MATCHES "seed 3 sa:" OR err MATCHES "seed 3 ceres:" OR NOT err MATCHES "seed 3 multistart-ceres:")
+  message(FATAL_ERROR "--resume reran a kept run or skipped the missing one:\n${err}")
+endif()
+file(STRINGS ${OUT}/bench/summary.csv resumed)
+list(LENGTH resumed n)
+list(GET resumed 1 sa2)
+list(GET resumed 2 ceres2)
+if(NOT n EQUAL 4 OR NOT sa2 STREQUAL sa OR NOT ceres2 STREQUAL ceres)
+  message(FATAL_ERROR "summary after --resume (${n} lines):\n${resumed}")
+endif()
+list(GET resumed 3 ms)
+if(NOT ms MATCHES "^multistart-ceres,mug_round,3,")
+  message(FATAL_ERROR "multistart-ceres row: ${ms}")
+endif()
+# A kept row of another budget: one line naming the file and the values, exit 1, file untouched.
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+                        --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --budget 999 --resume
+                        --out ${OUT}/bench
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(STRIP "${err}" err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "summary.csv" OR NOT err MATCHES "this run's is 999" OR err MATCHES "\n")
+  message(FATAL_ERROR "--resume with another budget: exit ${rc}, ${err}")
+endif()
+file(STRINGS ${OUT}/bench/summary.csv after)
+if(NOT after STREQUAL resumed)
+  message(FATAL_ERROR "--resume with another budget changed summary.csv")
+endif()
+# A malformed summary: one line naming the file and the value, exit 1.
+file(WRITE ${OUT}/broken/summary.csv "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason\nsa,mug_round,3,12x,1,,,,,1,0,0,0,,,,,\n")
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+                        --seeds-per-type 40 --query-kernels 300 --steps 60 --no-trials --resume --out ${OUT}/broken
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "broken/summary.csv" OR NOT err MATCHES "evaluations = '12x'")
+  message(FATAL_ERROR "--resume on a malformed summary: exit ${rc}, ${err}")
+endif()
 # Usage errors: exit 2, a one-line message naming the value, no output folder.
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,nosuch --out ${OUT}/bad
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
