@@ -35,6 +35,7 @@ namespace {
 struct InferCliOptions {
   std::string models;
   std::string cloud;
+  std::string collision_cloud;
   std::uint64_t seed = 1;
   std::string trace;
   std::string out;
@@ -62,6 +63,11 @@ void run_infer(const InferCliOptions& o) {
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
   const cloud::PointCloud cloud = cloud::load_cloud(o.cloud);
+  cloud::PointCloud collision_cloud;
+  if (!o.collision_cloud.empty()) {
+    collision_cloud = cloud::load_cloud(o.collision_cloud);
+    options.collision_cloud = &collision_cloud;
+  }
   const hand::HandModel hand = hand::HandModel::softhand();
   Rng rng(o.seed);
   const infer::Progress progress = [&o](const std::string& line) {
@@ -108,6 +114,8 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
+  sub->add_option("--collision-cloud", opts->collision_cloud,
+                  "score the collision expert against this cloud (.pcd or .ply, same frame) instead of --cloud");
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")

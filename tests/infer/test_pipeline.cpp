@@ -12,6 +12,7 @@
 
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
+#include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
@@ -190,6 +191,47 @@ TEST(Infer, FlatPatchGraspPutsTheTipAtTheLearnedOffset) {
   EXPECT_EQ(g.terms.collision, 0.0);  // the tip's face stays 5 mm above the patch
   for (std::size_t i = 1; i < r.grasps.size(); ++i) EXPECT_LE(r.grasps[i - 1].cost, r.grasps[i].cost);
   EXPECT_NEAR(g.cost, g.terms.normalised(), 1e-12);
+}
+
+TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
+  // W scores penetration against InferOptions::collision_cloud when it is given. Oracles:
+  // the sensed cloud itself as the collision cloud changes nothing, bit for bit; a plane of
+  // points through the tip's learned place (2 cm above the patch), which the plain grasp
+  // penetrates, makes the search keep the tip clear of it.
+  const hand::HandModel hand = testing::tiny_hand();
+  const learn::GraspModels models = tiny_models(hand);
+  InferOptions o = small_options();
+  o.steps = 200;
+  o.seeds = 300;
+  const cloud::PointCloud patch = flat_cloud(0.05);
+  Rng a(5), b(5), c(5);
+  const InferResult plain = infer(models, patch, hand, o, a);
+  o.collision_cloud = &patch;
+  const InferResult same = infer(models, patch, hand, o, b);
+  EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(plain, hand)), sim::grasp_plan_to_json(to_grasp_plan(same, hand)));
+  const cloud::PointCloud plane = flat_cloud(0.07);
+  o.collision_cloud = &plane;
+  const InferResult blocked = infer(models, patch, hand, o, c);
+  ASSERT_FALSE(plain.grasps.empty());
+  ASSERT_FALSE(blocked.grasps.empty());
+  EXPECT_EQ(plain.grasps.front().terms.collision, 0.0);
+  // The plain grasp puts the tip through the plane; with the plane as the collision cloud
+  // the grasp found keeps clear of it (its W, computed against the plane, is 1).
+  hand::HandData data(hand);
+  auto through_plane = [&](const RankedGrasp& g) {
+    hand::forward_kinematics(hand, data, g.world_T_wrist, g.configuration);
+    return hand::max_penetration(hand, data, plane.points).depth;
+  };
+  EXPECT_GT(through_plane(plain.grasps.front()), 0.005);
+  EXPECT_EQ(through_plane(blocked.grasps.front()), 0.0);
+  EXPECT_EQ(blocked.grasps.front().terms.collision, 0.0);
+  // An empty or non-finite collision cloud is an error.
+  cloud::PointCloud bad;
+  o.collision_cloud = &bad;
+  Rng d(5);
+  EXPECT_THROW(infer(models, patch, hand, o, d), std::invalid_argument);
+  bad.points.assign(3, Eigen::Vector3d(0, 0, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_THROW(infer(models, patch, hand, o, d), std::invalid_argument);
 }
 
 struct SoftHandData {

@@ -89,6 +89,33 @@ execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round 
 if(NOT rc EQUAL 1 OR NOT err MATCHES "broken/summary.csv" OR NOT err MATCHES "evaluations = '12x'")
   message(FATAL_ERROR "--resume on a malformed summary: exit ${rc}, ${err}")
 endif()
+# basin infer --collision-cloud: the sensed cloud itself gives the same plan as without it,
+# bit for bit; a missing collision cloud is one line naming the file, exit 1, nothing written.
+execute_process(COMMAND ${EXE} sense --object mug_round --out ${OUT}/mug.pcd RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "basin sense failed (${rc})")
+endif()
+set(tiny --seeds 40 --query-kernels 300 --steps 60 --quiet)
+execute_process(COMMAND ${EXE} infer --models ${OUT}/models --cloud ${OUT}/mug.pcd ${tiny} --out ${OUT}/plain.json
+                RESULT_VARIABLE rc1 OUTPUT_QUIET ERROR_VARIABLE e1)
+execute_process(COMMAND ${EXE} infer --models ${OUT}/models --cloud ${OUT}/mug.pcd --collision-cloud ${OUT}/mug.pcd ${tiny}
+                        --out ${OUT}/same.json
+                RESULT_VARIABLE rc2 OUTPUT_QUIET ERROR_VARIABLE e2)
+if(NOT rc1 EQUAL 0 OR NOT rc2 EQUAL 0)
+  message(FATAL_ERROR "basin infer failed (${rc1}, ${rc2}):\n${e1}\n${e2}")
+endif()
+file(READ ${OUT}/plain.json plain)
+file(READ ${OUT}/same.json same)
+if(NOT plain STREQUAL same)
+  message(FATAL_ERROR "--collision-cloud = --cloud changed the grasp plan")
+endif()
+execute_process(COMMAND ${EXE} infer --models ${OUT}/models --cloud ${OUT}/mug.pcd --collision-cloud ${OUT}/nosuch.pcd ${tiny}
+                        --out ${OUT}/missing.json
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+string(STRIP "${err}" err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "nosuch.pcd" OR err MATCHES "\n" OR EXISTS ${OUT}/missing.json)
+  message(FATAL_ERROR "--collision-cloud missing file: exit ${rc}, ${err}")
+endif()
 # Usage errors: exit 2, a one-line message naming the value, no output folder.
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,nosuch --out ${OUT}/bad
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

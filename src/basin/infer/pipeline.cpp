@@ -250,7 +250,12 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
   say("infer: " + std::to_string(total_queries) + " query densities of " + std::to_string(options.query.kernels) +
       " kernels, N_Q^max = " + std::to_string(result.n_q_max) + fmt(" (%.2f s)", result.query_s));
 
-  const hand::PointGrid grid(cloud.points, 0.01);
+  if (options.collision_cloud != nullptr) {
+    if (options.collision_cloud->points.empty()) bad("infer", "the collision cloud has no points");
+    for (const Eigen::Vector3d& p : options.collision_cloud->points)
+      if (!p.allFinite()) bad("infer", "the collision cloud has a non-finite point");
+  }
+  const hand::PointGrid grid(options.collision_cloud != nullptr ? options.collision_cloud->points : cloud.points, 0.01);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Eigen::Vector3d& p : cloud.points) {
     lo = lo.cwiseMin(p);

@@ -147,6 +147,11 @@ struct InferOptions {
   /// The soft collision expert W of Eq. 22 at the selection steps; false (an ablation) makes
   /// W = 1 everywhere.
   bool use_collision_expert = true;
+  /// The points W scores penetration against; null (the paper): the sensed cloud itself.
+  /// Another cloud (several views, a completed or known shape, in the same world frame) lets
+  /// W see the parts one view misses; query densities and reachability still use the sensed
+  /// cloud. Must outlive infer(); at least one finite point.
+  const cloud::PointCloud* collision_cloud = nullptr;
   int threads = 0;                      ///< grasp types annealed in parallel; 0: one thread per type
   std::size_t min_cloud_points = 100;
   std::vector<std::string> types;       ///< grasp types to search; empty = all
