@@ -20,7 +20,8 @@ def shard(root, name, opt, runs, bests, trials=True):
         f.write(HEAD)
         for (obj, seed), nll in runs.items():
             lift = ("1" if nll < -10 else "0") if trials else ""
-            f.write(f"{opt},{obj},{seed},1000,1.5,{nll},{lift},{lift},,{nll},0,500,1,1,handle,0,0,\n")
+            final = bests[(obj, seed)][-1]  # objective_best: the trace's final best, as bench writes it
+            f.write(f"{opt},{obj},{seed},1000,1.5,{nll},{lift},{lift},,{final},0,500,1,1,handle,0,0,\n")
             with open(os.path.join(d, "traces", f"{opt}__{obj}__seed{seed}.csv"), "w") as t:
                 t.write(THEAD)
                 for i, b in enumerate(bests[(obj, seed)]):
@@ -51,6 +52,25 @@ with tempfile.TemporaryDirectory() as root:
     assert table["sa"]["lift"] == "2/3", table["sa"]
     assert table["ceres"]["lift"] == "not run", table["ceres"]
     assert table["ceres"]["reached_sa_final"] == "2/3", table["ceres"]
+    # A sweep merged in parts: sa alone first (thinned traces kept), then that output as a
+    # shard beside ceres. Without sa's full trace the target is its summary's objective_best,
+    # and the sa rows keep the values of the first merge: the same numbers as in one go.
+    part = os.path.join(root, "part")
+    r = subprocess.run([sys.executable, script, a, "--out", part, "--no-plots", "--keep-traces", "2"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    thinned = os.listdir(os.path.join(part, "traces-thinned"))
+    assert sorted(thinned) == sorted(f"sa__{o}__seed{s}.csv" for o, s in runs), thinned
+    for f in thinned:
+        t = list(csv.DictReader(open(os.path.join(part, "traces-thinned", f))))
+        assert len(t) == 2 and t[0]["evaluations"] == "100" and t[1]["evaluations"] == "300", t
+    whole = os.path.join(root, "whole")
+    r = subprocess.run([sys.executable, script, part, b, "--out", whole, "--no-plots"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    again = {(r["optimizer"], r["object"], r["seed"]): r["evals_to_sa_final"]
+             for r in csv.DictReader(open(os.path.join(whole, "summary.csv")))}
+    assert again == got, (again, got)
+    r = subprocess.run([sys.executable, script, a, "--out", part, "--no-plots", "--keep-traces", "1"], capture_output=True, text=True)
+    assert r.returncode == 1 and "--keep-traces" in r.stderr, r.stderr
     # the same run in two shards
     r = subprocess.run([sys.executable, script, a, a, "--out", out, "--no-plots"], capture_output=True, text=True)
     assert r.returncode == 1 and "twice" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
