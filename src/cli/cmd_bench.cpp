@@ -93,6 +93,7 @@ struct BenchOptions {
   bool no_disturbances = false;
   bool no_trials = false;
   bool resume = false;
+  std::string motor = "after-arrival";
   std::string out;
 };
 
@@ -362,6 +363,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   trial_options.record_interval = 0.0;
   trial_options.validate();
 
+  const sim::MotorProfile motor = motor_profile_option(o.motor);
   const learn::GraspModels models = learn::load_models(models_file(o.models));
   const hand::HandModel hand = hand::HandModel::softhand();
   infer::check_models_match_hand(models, hand);
@@ -434,7 +436,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
             row.has_grasp = true;
             row.best_nll = result.grasps.front().cost;
             row.grasp_type = result.grasps.front().type;
-            grasp = infer::to_grasp_plan(result, hand, object_name).grasps.front();
+            grasp = infer::to_grasp_plan(result, hand, object_name, motor).grasps.front();
           } else {
             row.reason = "no reachable grasp found";
           }
@@ -540,6 +542,9 @@ void add_bench_command(CLI::App& app) {
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "trials: lift test only");
   sub->add_flag("--no-trials", opts->no_trials, "do not execute the grasps (success columns empty)");
+  sub->add_option("--motor", opts->motor,
+                  "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
+      ->capture_default_str();
   sub->add_flag("--resume", opts->resume, "keep OUT/summary.csv's rows and run only the missing ones");
   sub->add_option("--out", opts->out, "output folder")->required();
   sub->callback([opts, sub] { run_bench(*opts, *sub); });

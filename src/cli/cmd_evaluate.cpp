@@ -51,6 +51,7 @@ struct EvaluateOptions {
   double scale = 1.0;
   int placements = 1;
   std::uint64_t seed = 1;
+  std::string motor = "after-arrival";
   int seeds = 10000;
   int query_kernels = 10000;
   int steps = 500;
@@ -84,6 +85,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.trial.disturbances = !o.no_disturbances;
   eo.placements = o.placements;
   eo.seed = o.seed;
+  eo.motor_profile = motor_profile_option(o.motor);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -134,6 +136,9 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of placements, sensing noise and inference")->capture_default_str();
+  sub->add_option("--motor", opts->motor,
+                  "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
+      ->capture_default_str();
   sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();

@@ -49,11 +49,13 @@ struct InferCliOptions {
   std::vector<std::string> types;
   std::string objective = "eq21";
   bool quiet = false;
+  std::string motor = "after-arrival";
 };
 
 void run_infer(const InferCliOptions& o) {
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
+  const sim::MotorProfile motor = motor_profile_option(o.motor);
   infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = o.top;
   options.query.cutoff_sigmas = o.cutoff;
@@ -74,7 +76,7 @@ void run_infer(const InferCliOptions& o) {
     if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
-  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand);
+  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
   write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
   if (!o.trace.empty()) {
     std::ostringstream csv;
@@ -114,6 +116,9 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
+  sub->add_option("--motor", opts->motor,
+                  "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
+      ->capture_default_str();
   sub->add_option("--collision-cloud", opts->collision_cloud,
                   "score the collision expert against this cloud (.pcd or .ply, same frame) instead of --cloud");
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")

@@ -65,6 +65,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string optimizer = "sa";
     std::int64_t budget = 0;
     bool no_scenes = false;
+    std::string motor = "after-arrival";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -82,6 +83,9 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--budget", opt->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
       ->capture_default_str();
+  sub->add_option("--motor", opt->motor,
+                  "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
+      ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -96,6 +100,7 @@ void add_reproduce_command(CLI::App& app) {
       }
     }
     if (opt->budget < 0) throw UsageError("--budget must be >= 0, got " + std::to_string(opt->budget));
+    const sim::MotorProfile motor = motor_profile_option(opt->motor);
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
@@ -117,6 +122,7 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
+    eo.motor_profile = motor;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
@@ -147,6 +153,7 @@ void add_reproduce_command(CLI::App& app) {
                            {"seed", opt->seed},
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},
+                           {"motor", opt->motor},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

@@ -43,6 +43,9 @@ std::vector<std::string> catalogue_selection(const std::string& list);
 /// PATH/models.json (basin learn's output folder).
 std::string models_file(const std::string& path);
 
+/// A --motor value (sim::motor_profile_from_string); an unknown one throws UsageError naming it.
+sim::MotorProfile motor_profile_option(const std::string& name);
+
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
 /// (0: one per grasp type; the query densities use the same count, or 2) and the collision
 /// α; the default selection steps beyond `steps` are dropped so short runs stay valid.

@@ -38,6 +38,14 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
   return names;
 }
 
+sim::MotorProfile motor_profile_option(const std::string& name) {
+  try {
+    return sim::motor_profile_from_string(name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--motor: ") + e.what());
+  }
+}
+
 std::string models_file(const std::string& path) {
   if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return path;
   return path + "/models.json";

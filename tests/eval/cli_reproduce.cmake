@@ -19,14 +19,23 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/repro
   message(FATAL_ERROR "unknown object: exit ${rc}, ${err}")
 endif()
 # Another optimiser through the same strategy: the summary records it.
-execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --no-scenes --out ${OUT}/ceres
+execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
+                        --out ${OUT}/ceres
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "basin reproduce --optimizer ceres failed (${rc}):\n${out}\n${err}")
 endif()
 file(READ ${OUT}/ceres/summary.json summary)
-if(NOT summary MATCHES "\"optimizer\": \"ceres\"")
-  message(FATAL_ERROR "summary.json does not record the optimiser:\n${summary}")
+if(NOT summary MATCHES "\"optimizer\": \"ceres\"" OR NOT summary MATCHES "\"motor\": \"recorded\"")
+  message(FATAL_ERROR "summary.json does not record the optimiser and the motor profile:\n${summary}")
+endif()
+file(READ ${OUT}/summary.json summary)
+if(NOT summary MATCHES "\"motor\": \"after-arrival\"")
+  message(FATAL_ERROR "summary.json does not record the default motor profile:\n${summary}")
+endif()
+execute_process(COMMAND ${EXE} reproduce --objects jug --motor late --out ${OUT}/badmotor RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--motor: unknown motor profile 'late'" OR EXISTS ${OUT}/badmotor/reproduce.csv)
+  message(FATAL_ERROR "unknown motor profile: exit ${rc}, ${err}")
 endif()
 execute_process(COMMAND ${EXE} reproduce --objects jug --optimizer simplex --out ${OUT}/badopt RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "simplex" OR EXISTS ${OUT}/badopt/reproduce.csv)

@@ -69,6 +69,50 @@ TEST(GraspPlan, Interpolation) {
   EXPECT_DOUBLE_EQ(g.motor_at(5.0), 1.0);
 }
 
+TEST(GraspPlan, MotorProfileAfterArrivalHoldsOpenThenRamps) {
+  // The wrist moves for 0.4 s (waypoints at 0, 0.2, 0.4), then holds (0.6, 0.8, 1.0); the
+  // recorded motor rises from the start. After arrival (t = 0.4) the signal is 0 before,
+  // then the straight line from 0 at 0.4 to the recorded final value at the end.
+  Grasp g;
+  g.type = "pinch";
+  const Pose end(Eigen::Vector3d(0, 0, 0.1), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY())));
+  for (int k = 0; k <= 5; ++k) {
+    const double t = 0.2 * k;
+    Pose p = end;
+    if (k < 2) p.position.z() += 0.05 * (2 - k);
+    g.wrist_trajectory.push_back({t, p});
+    g.motor.push_back({t, std::min(1.0, 0.15 * k + 0.1)});
+  }
+  const double final_sigma = g.motor.back().sigma;
+  const Grasp same = with_motor_profile(g, MotorProfile::kRecorded);
+  for (std::size_t k = 0; k < g.motor.size(); ++k) EXPECT_EQ(same.motor[k].sigma, g.motor[k].sigma);
+  const Grasp late = with_motor_profile(g, MotorProfile::kCloseAfterArrival);
+  ASSERT_EQ(late.motor.size(), g.motor.size());
+  for (std::size_t k = 0; k < late.motor.size(); ++k) {
+    const double t = late.motor[k].t;
+    EXPECT_EQ(t, g.motor[k].t);
+    const double expected = t < 0.4 - 1e-12 ? 0.0 : final_sigma * (t - 0.4) / (1.0 - 0.4);
+    EXPECT_NEAR(late.motor[k].sigma, expected, 1e-12) << "t = " << t;
+  }
+  EXPECT_EQ(late.motor.back().sigma, final_sigma);
+  EXPECT_NO_THROW(late.validate());
+  for (int k = 0; k <= 5; ++k) EXPECT_EQ(late.wrist_at(0.2 * k).position, g.wrist_at(0.2 * k).position);
+  // A wrist that moves to the very end: open throughout, the final value at the last waypoint.
+  Grasp moving = g;
+  moving.wrist_trajectory.back().world_T_wrist.position.z() -= 0.01;
+  const Grasp m = with_motor_profile(moving, MotorProfile::kCloseAfterArrival);
+  for (std::size_t k = 0; k + 1 < m.motor.size(); ++k) EXPECT_EQ(m.motor[k].sigma, 0.0);
+  EXPECT_EQ(m.motor.back().sigma, final_sigma);
+  // Names.
+  EXPECT_EQ(motor_profile_from_string("recorded"), MotorProfile::kRecorded);
+  EXPECT_EQ(motor_profile_from_string("after-arrival"), MotorProfile::kCloseAfterArrival);
+  EXPECT_STREQ(to_string(MotorProfile::kCloseAfterArrival), "after-arrival");
+  EXPECT_THROW(motor_profile_from_string("late"), std::invalid_argument);
+  // An invalid grasp is refused.
+  Grasp empty;
+  EXPECT_THROW(with_motor_profile(empty, MotorProfile::kCloseAfterArrival), std::invalid_argument);
+}
+
 TEST(GraspPlan, RefusesBadFiles) {
   const std::string good_grasp =
       R"({"type":"rim","wrist_trajectory":[{"t":0,"position":[0,0,0],"quaternion":[1,0,0,0]}],"motor":[{"t":0,"sigma":0}]})";

@@ -142,7 +142,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         return rec;
       }
       rec.grasps = result.grasps.size();
-      grasp = infer::to_grasp_plan(result, hand, object.name).grasps.front();
+      grasp = infer::to_grasp_plan(result, hand, object.name, options.motor_profile).grasps.front();
       rec.grasp_type = result.grasps.front().type;
       rec.example = result.grasps.front().example_id;
       rec.likelihood = result.grasps.front().likelihood();

@@ -57,6 +57,8 @@ struct EvaluationOptions {
   int placements = 1;
   std::uint64_t seed = 1;
   Planner planner = Planner::kInference;
+  /// How the inferred grasp's motor signal is executed (sim/grasp_plan.hpp).
+  sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
   void validate() const;
 };
 

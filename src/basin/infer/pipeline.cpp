@@ -431,7 +431,8 @@ nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::js
 
 }  // namespace
 
-sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object) {
+sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object,
+                             sim::MotorProfile motor) {
   sim::GraspPlan plan;
   std::vector<std::string> joint_names;
   for (int k = 0; k < hand.num_dofs(); ++k) joint_names.push_back(hand.dof_name(k));
@@ -473,7 +474,7 @@ sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& h
     out.extra.emplace_back("terms", terms.dump());
     out.extra.emplace_back("wrist_pose", wrist.dump());
     out.extra.emplace_back("seed", nlohmann::json{{"index", g.seed}, {"link", hand.link(g.seed_link).name}}.dump());
-    plan.grasps.push_back(std::move(out));
+    plan.grasps.push_back(with_motor_profile(std::move(out), motor));
   }
   return plan;
 }

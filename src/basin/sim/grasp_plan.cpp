@@ -103,6 +103,39 @@ json pose_json(double t, const Pose& p) {
 
 }  // namespace
 
+const char* to_string(MotorProfile profile) {
+  return profile == MotorProfile::kRecorded ? "recorded" : "after-arrival";
+}
+
+MotorProfile motor_profile_from_string(const std::string& name) {
+  if (name == "recorded") return MotorProfile::kRecorded;
+  if (name == "after-arrival") return MotorProfile::kCloseAfterArrival;
+  throw std::invalid_argument("unknown motor profile '" + name + "' (recorded, after-arrival)");
+}
+
+Grasp with_motor_profile(Grasp grasp, MotorProfile profile) {
+  grasp.validate();
+  if (profile == MotorProfile::kRecorded) return grasp;
+  const Pose& last = grasp.wrist_trajectory.back().world_T_wrist;
+  double arrival = grasp.wrist_trajectory.back().t;
+  for (const WristWaypoint& w : grasp.wrist_trajectory)
+    if ((w.world_T_wrist.position - last.position).norm() <= 1e-3 &&
+        rotation_angle(w.world_T_wrist.rotation, last.rotation) <= 1e-2) {
+      arrival = w.t;
+      break;
+    }
+  const double end = grasp.motor.back().t, final_sigma = grasp.motor.back().sigma;
+  for (MotorWaypoint& m : grasp.motor) {
+    if (m.t < arrival || end <= arrival) {
+      m.sigma = 0.0;
+    } else {
+      m.sigma = final_sigma * (m.t - arrival) / (end - arrival);
+    }
+  }
+  grasp.motor.back().sigma = final_sigma;
+  return grasp;
+}
+
 double Grasp::duration() const {
   double d = 0.0;
   if (!wrist_trajectory.empty()) d = std::max(d, wrist_trajectory.back().t);

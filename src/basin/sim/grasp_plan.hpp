@@ -83,6 +83,24 @@ struct GraspPlan {
   std::vector<Grasp> grasps;
 };
 
+/// How an inferred grasp's motor signal is executed.
+///  * kRecorded: the warped demonstration's motor signal as it is (Sec. VI.F: "the wrist pose
+///    trajectory, and the motor signal trajectory").
+///  * kCloseAfterArrival (basin's default, a deviation): the hand is held open (σ = 0) until
+///    the wrist reaches its final pose — the first wrist waypoint within 1 mm and 0.01 rad of
+///    the last — and from there the motor ramps linearly to the recorded final value at the
+///    plan's end (the trial then closes it fully). The demonstrations pre-shape the hand during
+///    the reach, and on a new object that pre-shaped hand meets the object before the wrist
+///    arrives and pushes it (NOTES.md, "Where the gap is", session 3).
+enum class MotorProfile { kRecorded, kCloseAfterArrival };
+/// "recorded" | "after-arrival".
+const char* to_string(MotorProfile profile);
+/// Parses "recorded" | "after-arrival" (std::invalid_argument otherwise, naming the value).
+MotorProfile motor_profile_from_string(const std::string& name);
+/// `grasp` with its motor signal replaced per `profile` (same waypoint times). Throws
+/// std::invalid_argument for an invalid grasp.
+Grasp with_motor_profile(Grasp grasp, MotorProfile profile);
+
 /// Reads a plan (throws basin::FileError, see the header comment).
 GraspPlan load_grasp_plan(const std::string& path);
 /// Parses a plan from text; `name` stands for the file in error messages.
