@@ -169,14 +169,20 @@ InferOptions small_options() {
   return o;
 }
 
+/// The workload of the flat-patch tests: 300 seeds, 200 steps.
+InferOptions flat_patch_options() {
+  InferOptions o = small_options();
+  o.steps = 200;
+  o.seeds = 300;
+  return o;
+}
+
 TEST(Infer, FlatPatchGraspPutsTheTipAtTheLearnedOffset) {
   // The whole pipeline on a cloud whose answer is known: a flat patch at z = 5 cm and a
   // contact model holding the tip 2 cm above flat features, facing down, configuration 0.3.
   const hand::HandModel hand = testing::tiny_hand();
   const learn::GraspModels models = tiny_models(hand);
-  InferOptions o = small_options();
-  o.steps = 200;
-  o.seeds = 300;
+  InferOptions o = flat_patch_options();
   Rng rng(5);
   const InferResult r = infer(models, flat_cloud(0.05), hand, o, rng);
   ASSERT_FALSE(r.grasps.empty());
@@ -200,9 +206,7 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
   // penetrates, makes the search keep the tip clear of it.
   const hand::HandModel hand = testing::tiny_hand();
   const learn::GraspModels models = tiny_models(hand);
-  InferOptions o = small_options();
-  o.steps = 200;
-  o.seeds = 300;
+  InferOptions o = flat_patch_options();
   const cloud::PointCloud patch = flat_cloud(0.05);
   Rng a(5), b(5), c(5);
   const InferResult plain = infer(models, patch, hand, o, a);
