@@ -60,7 +60,18 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "| ceres | 1 | 80 | 2.00 | -6.000 [-6.000, -6.000] | 1/1 | 40 | 0/1 | 0/1 |" in text, text
-    assert "2 runs: 1 objects × 1 seeds" in text, text
+    assert "2 runs over 1 objects × 1 seeds" in text, text
+    assert "### At a reduced workload" in text and "### At the default budget" not in text, text
+    # a default-budget folder beside it gets its own table, first
+    import shutil
+    shutil.copytree(os.path.join(res, "bench"), os.path.join(res, "bench-default"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert text.index("### At the default budget") < text.index("### At a reduced workload"), text
+    assert text.count("| ceres | 1 | 80 | 2.00 |") == 2 and "results/bench-default/summary.csv" in text, text
+    # the motor profile of the run is stated
+    assert "Motor signal: `recorded`" in text, text
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")
