@@ -56,6 +56,7 @@ struct EvaluateOptions {
   int query_kernels = 10000;
   int steps = 500;
   double collision_alpha = 100.0;
+  double reach_alpha = 0.0;
   int threads = 0;
   bool no_disturbances = false;
   std::string scenes;
@@ -86,6 +87,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.placements = o.placements;
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
+  eo.reach_alpha = o.reach_alpha;
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -143,6 +145,9 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
+      ->capture_default_str();
+  sub->add_option("--reach-alpha", opts->reach_alpha,
+                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");

@@ -50,6 +50,7 @@ struct InferCliOptions {
   std::string objective = "eq21";
   bool quiet = false;
   std::string motor = "after-arrival";
+  double reach_alpha = 0.0;
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -61,6 +62,7 @@ void run_infer(const InferCliOptions& o) {
   options.query.cutoff_sigmas = o.cutoff;
   options.types = o.types;
   options.likelihood.objective = infer::objective_from_string(o.objective);
+  options = infer::matched_to_motor(options, motor, o.reach_alpha);
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -122,6 +124,9 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--collision-cloud", opts->collision_cloud,
                   "score the collision expert against this cloud (.pcd or .ply, same frame) instead of --cloud");
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
+      ->capture_default_str();
+  sub->add_option("--reach-alpha", opts->reach_alpha,
+                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")
       ->capture_default_str();

@@ -11,3 +11,8 @@ basin_cli_test(help 0 "Subcommands:" --help)
 basin_cli_test(no_subcommand 2 "subcommand is required")
 basin_cli_test(unknown_subcommand 2 "nosuch" nosuch)
 basin_cli_test(unknown_option 2 "--bogus" --bogus)
+# The open-reach collision expert's alpha (after-arrival motor): checked before any file is read.
+basin_cli_test(infer_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
+               infer --models none --cloud none.pcd --out g.json --reach-alpha -1)
+basin_cli_test(evaluate_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
+               evaluate --models none --objects jug --out r.csv --reach-alpha nan)

@@ -238,6 +238,27 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
   EXPECT_THROW(infer(models, patch, hand, o, d), std::invalid_argument);
 }
 
+TEST(Infer, MatchedToMotorSetsTheReachHandOfTheCollisionExpert) {
+  // After-arrival executes the reach with the open hand: with α > 0, W poses the open hand
+  // there with that α; α = 0 or the recorded profile keep the paper's W. Nothing else changes.
+  InferOptions o = flat_patch_options();
+  o.likelihood.collision_alpha = 250;
+  const InferOptions open = matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, 1000);
+  EXPECT_EQ(open.likelihood.reach_hand, ReachHand::kOpen);
+  EXPECT_EQ(open.likelihood.reach_alpha, 1000);
+  EXPECT_EQ(open.likelihood.collision_alpha, 250);
+  EXPECT_EQ(open.seeds, o.seeds);
+  EXPECT_EQ(matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, 300).likelihood.reach_alpha, 300);
+  const InferOptions off = matched_to_motor(open, sim::MotorProfile::kCloseAfterArrival, 0);
+  EXPECT_EQ(off.likelihood.reach_hand, ReachHand::kWarped);
+  EXPECT_EQ(off.likelihood.reach_alpha, 0.0);
+  const InferOptions paper = matched_to_motor(open, sim::MotorProfile::kRecorded, 1000);
+  EXPECT_EQ(paper.likelihood.reach_hand, ReachHand::kWarped);
+  EXPECT_EQ(paper.likelihood.reach_alpha, 0.0);
+  EXPECT_THROW(matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, -1), std::invalid_argument);
+  EXPECT_THROW(matched_to_motor(o, sim::MotorProfile::kRecorded, std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
+
 struct SoftHandData {
   hand::HandModel hand = hand::HandModel::softhand();
   learn::GraspModels models = testing::synthetic_models(hand, 2, 10, 1, 0.004);

@@ -70,6 +70,22 @@ with tempfile.TemporaryDirectory() as d:
     text = open(out).read()
     assert text.index("### At the default budget") < text.index("### At a reduced workload"), text
     assert text.count("| ceres | 1 | 80 | 2.00 |") == 2 and "results/bench-default/summary.csv" in text, text
+    # a five-placement run beside it: its rates join the success table, with its motor profile
+    os.makedirs(os.path.join(res, "placements5"))
+    json.dump({"objects": ["jug"], "placements": 5, "seed": 3, "motor": "after-arrival",
+               "lift": {"successes": 2, "trials": 5, "rate": 0.4, "wilson95": [0.1176, 0.7693]},
+               "strict": {"successes": 1, "trials": 5, "rate": 0.2, "wilson95": [0.0362, 0.6245]}},
+              open(os.path.join(res, "placements5", "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "| basin, lift + hold, 5 placements per object (motor `after-arrival`) | 2/5 | 40 % | [12 %, 77 %] |" in text, text
+    assert "| basin, strict, 5 placements per object (motor `after-arrival`) | 1/5 | 20 % | [4 %, 62 %] |" in text, text
+    with open(os.path.join(res, "placements5", "summary.json"), "w") as f:
+        f.write('{"lift": 3}')
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode != 0 and "placements5/summary.json" in r.stderr, (r.returncode, r.stderr)
+    shutil.rmtree(os.path.join(res, "placements5"))
     # the motor profile of the run is stated
     assert "Motor signal: `recorded`" in text, text
     # a malformed scene fails the report with a line naming it

@@ -36,6 +36,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void EvaluationOptions::validate() const {
   infer.validate();
+  infer::matched_to_motor(infer, motor_profile, reach_alpha).validate();
   trial.validate();
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));
@@ -135,7 +136,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
       predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
       predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
     } else {
-      const infer::InferResult result = infer::infer(models, sensed.cloud, hand, options.infer, plan_rng, progress);
+      const infer::InferResult result =
+          infer::infer(models, sensed.cloud, hand, infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha),
+                       plan_rng, progress);
       if (result.grasps.empty()) {
         rec.reason = "no reachable grasp found";
         rec.infer_s = seconds_since(t0);

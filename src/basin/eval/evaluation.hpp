@@ -59,6 +59,10 @@ struct EvaluationOptions {
   Planner planner = Planner::kInference;
   /// How the inferred grasp's motor signal is executed (sim/grasp_plan.hpp).
   sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
+  /// An experiment, 0 (off) by default: > 0 with kCloseAfterArrival makes W pose the open
+  /// hand at the reach waypoints with this α (1/m; infer::matched_to_motor, applied to
+  /// `infer` before inference).
+  double reach_alpha = 0.0;
   void validate() const;
 };
 

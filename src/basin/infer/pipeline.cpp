@@ -423,6 +423,19 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
   return result;
 }
 
+InferOptions matched_to_motor(InferOptions options, sim::MotorProfile motor, double reach_alpha) {
+  if (!(reach_alpha >= 0) || !std::isfinite(reach_alpha))
+    throw std::invalid_argument("InferOptions: reach_alpha must be finite and >= 0 (0: off), got " + std::to_string(reach_alpha));
+  if (motor == sim::MotorProfile::kCloseAfterArrival && reach_alpha > 0) {
+    options.likelihood.reach_hand = ReachHand::kOpen;
+    options.likelihood.reach_alpha = reach_alpha;
+  } else {
+    options.likelihood.reach_hand = ReachHand::kWarped;
+    options.likelihood.reach_alpha = 0.0;
+  }
+  return options;
+}
+
 // --- output ----------------------------------------------------------------------------------
 
 namespace {

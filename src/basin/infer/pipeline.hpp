@@ -267,6 +267,14 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
 sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object = "",
                              sim::MotorProfile motor = sim::MotorProfile::kCloseAfterArrival);
 
+/// `options` with the collision expert matched to how the grasps will be executed, an
+/// experiment (off with reach_alpha = 0, the default everywhere): under kCloseAfterArrival
+/// with reach_alpha > 0 the hand is open until the wrist arrives, so W poses the open hand
+/// at the reach waypoints with α = reach_alpha (LikelihoodOptions::reach_hand,
+/// reach_alpha; 1000 /m makes 5 mm cost e⁵ − 1 ≈ 147 nats). Otherwise the paper's W (the
+/// warped configuration, α = collision_alpha). NOTES.md (session 4) has what it measured.
+InferOptions matched_to_motor(InferOptions options, sim::MotorProfile motor, double reach_alpha);
+
 /// The annealing traces: header `type,step,temperature,evaluations,best,median`, one row
 /// per type per step (step 0: the initial population); best and median are −log L of the
 /// annealing objective. No wall times, so the same seed gives the same file.
