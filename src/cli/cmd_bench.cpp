@@ -354,7 +354,6 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
     names = paths;
   }
 
-  const sim::MotorProfile motor = motor_profile_option(o.motor);
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.budget = o.budget;
@@ -364,6 +363,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   trial_options.record_interval = 0.0;
   trial_options.validate();
 
+  const sim::MotorProfile motor = motor_profile_option(o.motor);
   const learn::GraspModels models = learn::load_models(models_file(o.models));
   const hand::HandModel hand = hand::HandModel::softhand();
   infer::check_models_match_hand(models, hand);

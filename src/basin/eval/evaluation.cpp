@@ -35,8 +35,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 void EvaluationOptions::validate() const {
-  infer.validate();
-  infer::matched_to_motor(infer, motor_profile, reach_alpha).validate();
+  infer::matched_to_motor(infer, motor_profile, reach_alpha).validate();  // the options inference will run with
   trial.validate();
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));

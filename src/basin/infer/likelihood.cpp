@@ -197,7 +197,7 @@ GraspLikelihood::GraspLikelihood(const LikelihoodContext& context, const learn::
       break;
     }
   reach_end_ = std::min(arrival + 1, n - 1);
-  open_hand_ = hand::free_space_closing(*context.hand, 0.0);
+  if (options.reach_hand == ReachHand::kOpen) open_hand_ = hand::free_space_closing(*context.hand, 0.0);
   std::vector<std::size_t> ks;
   if (options.collision_waypoints == 0) {
     // The whole trajectory (the default, the paper's "entire reach to grasp trajectory").

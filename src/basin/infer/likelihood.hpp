@@ -227,7 +227,7 @@ class GraspLikelihood {
   int dofs_ = 0;
   std::vector<std::pair<std::size_t, double>> collision_waypoints_;
   std::size_t reach_end_ = 0;   ///< waypoints k < reach_end_ are the reach (see the header comment)
-  Eigen::VectorXd open_hand_;   ///< free-space closing at σ = 0
+  Eigen::VectorXd open_hand_;   ///< free-space closing at σ = 0 (set only for ReachHand::kOpen)
 };
 
 /// One candidate as an opt::Problem: value = GraspLikelihood::cost, gradient by automatic
