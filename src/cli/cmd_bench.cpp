@@ -91,6 +91,7 @@ struct BenchOptions {
   double collision_alpha = 100.0;
   int threads = 0;
   bool no_disturbances = false;
+  PadFriction pad;
   bool no_trials = false;
   bool resume = false;
   std::string motor = "after-arrival";
@@ -360,6 +361,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   options.validate();
   sim::TrialOptions trial_options;
   trial_options.disturbances = !o.no_disturbances;
+  apply_pad_options(o.pad, &trial_options.world);
   trial_options.record_interval = 0.0;
   trial_options.validate();
 
@@ -541,6 +543,7 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "trials: lift test only");
+  add_pad_options(sub, &opts->pad);
   sub->add_flag("--no-trials", opts->no_trials, "do not execute the grasps (success columns empty)");
   sub->add_option("--motor", opts->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")

@@ -59,6 +59,7 @@ struct EvaluateOptions {
   double reach_alpha = 0.0;
   int threads = 0;
   bool no_disturbances = false;
+  PadFriction pad;
   std::string scenes;
   std::string out;
 };
@@ -84,6 +85,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eval::EvaluationOptions eo;
   eo.infer = options;
   eo.trial.disturbances = !o.no_disturbances;
+  apply_pad_options(o.pad, &eo.trial.world);
   eo.placements = o.placements;
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
@@ -151,6 +153,7 @@ void add_evaluate_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
+  add_pad_options(sub, &opts->pad);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
   sub->callback([opts, sub] { run_evaluate(*opts, *sub); });

@@ -34,6 +34,7 @@ struct ExecuteOptions {
   std::string out;
   bool no_disturbances = false;
   double friction = -1.0;
+  PadFriction pad;
   double record_interval = 0.01;
 };
 
@@ -42,6 +43,12 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (!o.object.empty() && sub.count("--scale") > 0) throw UsageError("execute: --scale applies to --mesh only");
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
+  sim::TrialOptions options;
+  options.disturbances = !o.no_disturbances;
+  options.world.friction = o.friction;
+  apply_pad_options(o.pad, &options.world);
+  options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
+  options.validate();
   const sim::GraspPlan plan = sim::load_grasp_plan(o.grasp);
   if (plan.grasps.empty()) throw FileError(o.grasp, "the plan holds no grasp");
   if (o.index < 0 || o.index >= static_cast<int>(plan.grasps.size()))
@@ -50,11 +57,6 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   const sim::Grasp& grasp = plan.grasps[static_cast<std::size_t>(o.index)];
   const objects::Object object = o.object.empty() ? objects::object_from_mesh(o.mesh, o.scale) : objects::make_object(o.object);
   const hand::HandModel hand = hand::HandModel::softhand();
-  sim::TrialOptions options;
-  options.disturbances = !o.no_disturbances;
-  options.world.friction = o.friction;
-  options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
-  options.validate();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   const sim::TrialResult result = sim::run_trial(hand, object, grasp, options);
   write_file_atomic(o.out, sim::trial_to_json(result, hand, object.name, grasp.type, o.index));
@@ -88,6 +90,7 @@ void add_execute_command(CLI::App& app) {
   sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --mesh: multiply lengths by this")->capture_default_str();
   sub->add_option("--friction", opts->friction, "hand-object friction coefficient (default: the object's)");
+  add_pad_options(sub, &opts->pad);
   sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");
   sub->add_option("--record-interval", opts->record_interval, "seconds between recorded samples")->capture_default_str();

@@ -66,6 +66,7 @@ void add_reproduce_command(CLI::App& app) {
     std::int64_t budget = 0;
     bool no_scenes = false;
     std::string motor = "after-arrival";
+    PadFriction pad;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -86,6 +87,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
+  add_pad_options(sub, &opt->pad);
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -101,6 +103,8 @@ void add_reproduce_command(CLI::App& app) {
     }
     if (opt->budget < 0) throw UsageError("--budget must be >= 0, got " + std::to_string(opt->budget));
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
+    sim::WorldOptions world;
+    apply_pad_options(opt->pad, &world);
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
@@ -123,6 +127,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
     eo.motor_profile = motor;
+    eo.trial.world = world;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };

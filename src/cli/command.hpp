@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "basin/infer/pipeline.hpp"
+#include "basin/sim/world.hpp"
 
 namespace basin::cli {
 
@@ -45,6 +46,16 @@ std::string models_file(const std::string& path);
 
 /// A --motor value (sim::motor_profile_from_string); an unknown one throws UsageError naming it.
 sim::MotorProfile motor_profile_option(const std::string& name);
+
+/// The simulated hand's soft-pad friction (sim::WorldOptions::pad_rolling_friction and
+/// pad_spinning_friction), as --pad-rolling / --pad-spinning (metres; 0 0: rigid contacts).
+struct PadFriction {
+  double rolling = sim::WorldOptions{}.pad_rolling_friction;
+  double spinning = sim::WorldOptions{}.pad_spinning_friction;
+};
+void add_pad_options(CLI::App* sub, PadFriction* pad);
+/// Copies the pad friction into `world`; a negative or non-finite value throws UsageError naming it.
+void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
 /// (0: one per grasp type; the query densities use the same count, or 2) and the collision

@@ -3,6 +3,7 @@
 #include "command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -44,6 +45,25 @@ sim::MotorProfile motor_profile_option(const std::string& name) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--motor: ") + e.what());
   }
+}
+
+void add_pad_options(CLI::App* sub, PadFriction* pad) {
+  sub->add_option("--pad-rolling", pad->rolling,
+                  "soft-pad rolling friction of hand-object contacts, m (moment per newton of normal force; 0 with "
+                  "--pad-spinning 0: rigid point contacts)")
+      ->capture_default_str();
+  sub->add_option("--pad-spinning", pad->spinning, "soft-pad spinning (torsional) friction of hand-object contacts, m")
+      ->capture_default_str();
+}
+
+void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
+  auto check = [](double v, const char* flag) {
+    if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+  };
+  check(pad.rolling, "--pad-rolling");
+  check(pad.spinning, "--pad-spinning");
+  world->pad_rolling_friction = pad.rolling;
+  world->pad_spinning_friction = pad.spinning;
 }
 
 std::string models_file(const std::string& path) {

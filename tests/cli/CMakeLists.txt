@@ -16,3 +16,9 @@ basin_cli_test(infer_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
                infer --models none --cloud none.pcd --out g.json --reach-alpha -1)
 basin_cli_test(evaluate_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
                evaluate --models none --objects jug --out r.csv --reach-alpha nan)
+basin_cli_test(execute_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
+               execute --grasp none.json --object jug --out t.json --pad-rolling -0.001)
+basin_cli_test(evaluate_bad_pad_spinning 2 "--pad-spinning must be finite and >= 0"
+               evaluate --models none --objects jug --out r.csv --pad-spinning nan)
+basin_cli_test(reproduce_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
+               reproduce --out never --pad-rolling inf)

@@ -251,6 +251,73 @@ TEST(Simulation, UserMeshRestsOnTable) {
   EXPECT_GT(sim.contacts().object_table_contacts, 0);
 }
 
+// Soft-pad friction (WorldOptions::pad_rolling_friction): a ball of radius r on the palm,
+// tilted by θ. With rigid point contacts nothing stops it rolling (ρ = 0: it rolls off at
+// 4°); with rolling friction ρ the contact resists a moment up to ρ·N, so the ball stays
+// while m·g·r·sin θ ≤ ρ·m·g·cos θ, i.e. tan θ ≤ ρ/r (5.7° for ρ = 3 mm, r = 3 cm) — it stays
+// at 4° (a limit that did not scale with N would let it go at 2.9°) and rolls at 8°. Over
+// 0.2 s a free ball rolls ½·(5/7)·g·sin θ·t² = 9.8 mm at 4°, and 5.6 mm at 8° against ρ
+// (its acceleration is (5/7)·g·(sin θ − (ρ/r)·cos θ)); the palm's edge stops it ~14 mm on.
+TEST(Simulation, PadRollingFrictionHoldsABallBelowTheAnalyticTilt) {
+  const hand::HandModel& hand = softhand();
+  const int palm = hand.palm_link();
+  ASSERT_GE(palm, 0);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
+  const Pose wrist0(Eigen::Vector3d(0, 0, 0.5), Eigen::Quaterniond::Identity());
+  const Pose world_T_palm = simulated_link_poses(hand, wrist0, q0)[static_cast<std::size_t>(palm)];
+  const hand::Shape* box = nullptr;
+  for (const hand::Shape& s : hand.link(palm).shapes)
+    if (s.type == hand::ShapeType::kBox) box = &s;
+  ASSERT_NE(box, nullptr);
+  const Pose world_T_box = world_T_palm * box->link_T_shape;
+  const Eigen::Vector3d inner = world_T_palm.rotation * Eigen::Vector3d::UnitX();  // the palm's inner side
+  const Eigen::Matrix3d Rb = world_T_box.rotation.toRotationMatrix();
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(Rb.col(a).dot(inner)) > std::abs(Rb.col(axis).dot(inner))) axis = a;
+  const double side = Rb.col(axis).dot(inner) > 0 ? 1.0 : -1.0;
+  const Eigen::Vector3d face = world_T_box.position + side * box->half_extents[axis] * Rb.col(axis);
+
+  const double r = 0.03, m = 0.2;
+  objects::Object ball;
+  ball.name = "ball";
+  ball.set = "user";
+  ball.shapes.push_back(objects::make_sphere(Eigen::Vector3d::Zero(), r));
+  ball.mass_kg = m;
+  ball.inertia = 0.4 * m * r * r * Eigen::Matrix3d::Identity();
+  ball.bounds_min = Eigen::Vector3d::Constant(-r);
+  ball.bounds_max = Eigen::Vector3d::Constant(r);
+
+  auto travel = [&](double tilt_deg, double rho) {
+    const double t = tilt_deg * M_PI / 180.0;
+    const Eigen::Vector3d up(std::sin(t), 0.0, std::cos(t));
+    const Eigen::Quaterniond R = Eigen::Quaterniond::FromTwoVectors(inner, up);
+    const Pose wrist(wrist0.position, R * wrist0.rotation);
+    const Eigen::Vector3d centre = wrist0.position + R * (face - wrist0.position) + (r + 0.0002) * up;
+    const Pose world_T_ball(centre, Eigen::Quaterniond::Identity());
+    WorldOptions o;
+    o.friction = 0.9;
+    o.pad_rolling_friction = rho;
+    o.pad_spinning_friction = 0.0;
+    Simulation sim(hand, &ball, o, wrist, 0.0, &world_T_ball);
+    for (int k = 0; k < 200; ++k) {
+      sim.set_wrist_target(wrist);
+      EXPECT_TRUE(sim.step()) << sim.failure_reason();
+    }
+    return (sim.object_pose().position - centre).norm();
+  };
+  const double free4 = travel(4.0, 0.0), pad4 = travel(4.0, 0.003), pad8 = travel(8.0, 0.003);
+  EXPECT_NEAR(free4, 0.0098, 0.002);
+  EXPECT_LT(pad4, 0.0005);
+  EXPECT_NEAR(pad8, 0.0056, 0.0015);
+  WorldOptions bad;
+  bad.pad_rolling_friction = -0.001;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.pad_rolling_friction = 0.0;
+  bad.pad_spinning_friction = std::nan("");
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(Simulation, RejectsBadInput) {
   const hand::HandModel& hand = softhand();
   WorldOptions bad;

@@ -160,6 +160,8 @@ void WorldOptions::validate() const {
   check_nonnegative(gravity, "gravity");
   if (!std::isfinite(friction)) throw std::invalid_argument("WorldOptions: friction must be finite");
   check_nonnegative(table_friction, "table_friction");
+  check_nonnegative(pad_rolling_friction, "pad_rolling_friction");
+  check_nonnegative(pad_spinning_friction, "pad_spinning_friction");
   check_positive(contact_cfm, "contact_cfm");
   check_positive(contact_erp, "contact_erp");
   if (contact_erp > 1.0) throw std::invalid_argument("WorldOptions: contact_erp must be <= 1");
@@ -508,7 +510,8 @@ struct Simulation::Impl {
     }
     double mu = options.table_friction;
     if (hand_tag && other->kind == GeomKind::kObject) mu = friction;
-    for (int i = 0; i < n; ++i) add_contact(geoms[i], b1, b2, mu);
+    const bool pad = hand_tag && other->kind == GeomKind::kObject;
+    for (int i = 0; i < n; ++i) add_contact(geoms[i], b1, b2, mu, pad);
     if (hand_tag) {
       const std::size_t l = static_cast<std::size_t>(hand_tag->link);
       if (other->kind == GeomKind::kObject) contacts.object_contacts_per_link[l] += n;
@@ -521,10 +524,16 @@ struct Simulation::Impl {
     }
   }
 
-  void add_contact(const dContactGeom& g, dBodyID b1, dBodyID b2, double mu) {
+  /// `pad`: a hand–object contact (the soft-pad rolling and spinning friction apply).
+  void add_contact(const dContactGeom& g, dBodyID b1, dBodyID b2, double mu, bool pad = false) {
     dContact c{};
     c.surface.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
     c.surface.mu = mu;
+    if (pad && (options.pad_rolling_friction > 0.0 || options.pad_spinning_friction > 0.0)) {
+      c.surface.mode |= dContactRolling;
+      c.surface.rho = c.surface.rho2 = options.pad_rolling_friction;
+      c.surface.rhoN = options.pad_spinning_friction;
+    }
     c.surface.soft_cfm = options.contact_cfm;
     c.surface.soft_erp = options.contact_erp;
     c.geom = g;
@@ -570,7 +579,7 @@ struct Simulation::Impl {
     }
     for (std::size_t k : kept_hand_object) {
       const HandObjectContact& c = hand_object_contacts[k];
-      add_contact(c.geom, c.b1, c.b2, friction);
+      add_contact(c.geom, c.b1, c.b2, friction, true);
       ++contacts.object_contacts_per_link[static_cast<std::size_t>(c.link)];
     }
     hand_object_contacts.clear();

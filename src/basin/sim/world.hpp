@@ -120,6 +120,16 @@ struct WorldOptions {
   double gravity = 9.81;               ///< m/s², along −z
   double friction = -1.0;              ///< μ hand–object; < 0: the object's suggested friction
   double table_friction = 0.5;         ///< μ against the table (object and fingers)
+  /// Soft-pad friction of hand–object contacts (the soft-finger contact model): the moment
+  /// a contact resists per newton of its normal force (m), about the two tangent axes
+  /// (rolling) and about the normal (spinning; ODE's dContactRolling, rho = rho2 and rhoN).
+  /// The SoftHand's phalanges carry soft pads whose contact patch (radius a ≈ 5 mm assumed)
+  /// resists rolling and twisting, which a rigid box-on-wall point contact does not: a
+  /// uniform-pressure patch twists at (2/3)·μ·a·N (2 mm at μ = 0.6) and its pressure centre
+  /// can shift by about a/2 before it peels (rolling 3 mm, rounded up). 0 and 0: rigid point
+  /// contacts (basin before session 5). Measured effect: NOTES.md, "The soft-pad contact".
+  double pad_rolling_friction = 0.003;
+  double pad_spinning_friction = 0.002;
   double contact_cfm = 1e-5;           ///< soft contact constraint-force mixing
   double contact_erp = 0.3;            ///< soft contact error reduction
   double joint_erp = 0.2;              ///< world ERP (hinges, limits)
