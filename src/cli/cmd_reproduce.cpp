@@ -159,6 +159,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},
                            {"motor", opt->motor},
+                           {"pad_rolling_m", world.pad_rolling_friction},
+                           {"pad_spinning_m", world.pad_spinning_friction},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

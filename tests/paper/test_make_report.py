@@ -9,6 +9,17 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_fixture  # noqa: E402
 
 script = sys.argv[1]
+
+
+def write_placements5(res, **extra):
+    """A five-placement run's summary.json (2/5 lift, 1/5 strict) in RES/placements5/."""
+    s5 = {"objects": ["jug"], "placements": 5, "seed": 3, "motor": "after-arrival",
+          "lift": {"successes": 2, "trials": 5, "rate": 0.4, "wilson95": [0.1176, 0.7693]},
+          "strict": {"successes": 1, "trials": 5, "rate": 0.2, "wilson95": [0.0362, 0.6245]}}
+    s5.update(extra)
+    json.dump(s5, open(os.path.join(res, "placements5", "summary.json"), "w"))
+
+
 header = ("object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
           "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n")
 with tempfile.TemporaryDirectory() as d:
@@ -72,10 +83,7 @@ with tempfile.TemporaryDirectory() as d:
     assert text.count("| ceres | 1 | 80 | 2.00 |") == 2 and "results/bench-default/summary.csv" in text, text
     # a five-placement run beside it: its rates join the success table, with its motor profile
     os.makedirs(os.path.join(res, "placements5"))
-    json.dump({"objects": ["jug"], "placements": 5, "seed": 3, "motor": "after-arrival",
-               "lift": {"successes": 2, "trials": 5, "rate": 0.4, "wilson95": [0.1176, 0.7693]},
-               "strict": {"successes": 1, "trials": 5, "rate": 0.2, "wilson95": [0.0362, 0.6245]}},
-              open(os.path.join(res, "placements5", "summary.json"), "w"))
+    write_placements5(res)
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     text = open(out).read()
@@ -85,9 +93,23 @@ with tempfile.TemporaryDirectory() as d:
         f.write('{"lift": 3}')
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode != 0 and "placements5/summary.json" in r.stderr, (r.returncode, r.stderr)
+    # ... and a five-placement run with another contact model says which
+    os.makedirs(os.path.join(res, "placements5"), exist_ok=True)
+    write_placements5(res, pad_rolling_m=0.003, pad_spinning_m=0.002)
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "5 placements per object (motor `after-arrival`, soft pads) | 2/5 |" in text, text
     shutil.rmtree(os.path.join(res, "placements5"))
-    # the motor profile of the run is stated
+    # the motor profile and the contact model of the run are stated (no pad keys: rigid)
     assert "Motor signal: `recorded`" in text, text
+    assert "- Hand–object contacts: rigid point contacts." in text, text
+    summary["pad_rolling_m"], summary["pad_spinning_m"] = 0.003, 0.002
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "- Hand–object contacts: soft pads (rolling 3 mm, spinning 2 mm per newton;" in text, text
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")

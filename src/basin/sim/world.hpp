@@ -36,7 +36,10 @@
 // The deepest point of the step (instability check) is taken before either. ContactSummary
 // counts the contact joints created. Contact parameters:
 // Coulomb friction μ (`friction`, default: the object's suggested Object::friction; the
-// friction pyramid approximation dContactApprox1), soft contact CFM `contact_cfm` and ERP
+// friction pyramid approximation dContactApprox1); on hand–object contacts also the
+// soft-pad rolling and spinning friction (`pad_rolling_friction`, `pad_spinning_friction`:
+// three more LCP rows a contact, bounded by ρ times its normal force — the soft-finger
+// contact model; trials cost about twice as much); soft contact CFM `contact_cfm` and ERP
 // `contact_erp`, no bounce; world ERP/CFM for the joints `joint_erp`/`joint_cfm`; ODE's
 // contact surface layer `surface_layer` and maximum correcting velocity
 // `max_correcting_velocity`. The solver is dWorldStep (the exact "big matrix" LCP; ODE's
@@ -127,7 +130,7 @@ struct WorldOptions {
   /// resists rolling and twisting, which a rigid box-on-wall point contact does not: a
   /// uniform-pressure patch twists at (2/3)·μ·a·N (2 mm at μ = 0.6) and its pressure centre
   /// can shift by about a/2 before it peels (rolling 3 mm, rounded up). 0 and 0: rigid point
-  /// contacts (basin before session 5). Measured effect: NOTES.md, "The soft-pad contact".
+  /// contacts, as the simulator had before. Measured effect: NOTES.md, "The soft-pad contact".
   double pad_rolling_friction = 0.003;
   double pad_spinning_friction = 0.002;
   double contact_cfm = 1e-5;           ///< soft contact constraint-force mixing
