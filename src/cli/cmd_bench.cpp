@@ -28,17 +28,20 @@
 //       once every type has one. paper/scripts/plot-traces DIR plots them.
 //   DIR/summary.csv  optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,
 //       success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,
-//       trial_s,grasp_type,displacement_m,rotation_deg,reason
+//       trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m
 //       evaluations: likelihood evaluations over all types (one value+gradient = one);
 //       wall_s: the search (seeds, optimisation, selection; infer's anneal_s); best_nll: −log‖L‖
 //       (Eq. 24 with W) of the top grasp, the one executed; success_*: 1/0 (empty with
 //       --no-trials or without a grasp); evals_to_sa_final: the first trace row whose best is
 //       at or below the final best of the "sa" run of the same object and seed (empty if
-//       never, or without an sa run); objective_best: the trace's final best; budget: per type.
+//       never, or without an sa run); objective_best: the trace's final best; budget: per type;
+//       pad_*: the trials' soft-pad friction (sim::WorldOptions; summaries written before the
+//       pads existed lack the two columns and are not read by --resume).
 // --resume keeps the rows of an existing DIR/summary.csv and runs only the (optimizer, object,
 // seed) runs it lacks, so a long sweep can be stopped and continued (the streams depend only
 // on the seed and the object's index in the list, not on what ran before). The kept rows must
-// have this run's budget per type (else: one line naming the file and the value, exit 1).
+// have this run's budget per type and pad friction (else: one line naming the file and the
+// value, exit 1).
 // A table of medians over seeds (all objects pooled, then per object) is printed at the end.
 // Progress goes to stderr. Unknown optimiser names: one line, exit 2.
 #include <algorithm>
@@ -108,6 +111,7 @@ struct Row {
   std::int64_t evals_to_sa_final = -1;
   std::string grasp_type, reason;
   double displacement_m = kInf, rotation_deg = kInf;
+  double pad_rolling_m = 0, pad_spinning_m = 0;
   std::vector<opt::TraceRow> trace;
 };
 
@@ -168,7 +172,8 @@ std::string field(const std::string& t) {
 std::string summary_csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s << "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
-       "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason\n";
+       "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,"
+       "pad_spinning_m\n";
   for (const Row& r : rows) {
     const bool trial = r.executed;
     s << r.optimizer << ',' << field(r.object) << ',' << r.seed << ',' << r.evaluations << ',' << num(r.wall_s, "%.4f") << ','
@@ -177,7 +182,8 @@ std::string summary_csv(const std::vector<Row>& rows) {
       << (r.evals_to_sa_final >= 0 ? std::to_string(r.evals_to_sa_final) : "") << ',' << num(r.objective_best, "%.9g") << ','
       << r.gradient_evaluations << ',' << r.budget << ',' << num(r.infer_s, "%.4f") << ','
       << (trial ? num(r.trial_s, "%.3f") : "") << ',' << r.grasp_type << ',' << (trial ? num(r.displacement_m) : "") << ','
-      << (trial ? num(r.rotation_deg) : "") << ',' << field(r.reason) << '\n';
+      << (trial ? num(r.rotation_deg) : "") << ',' << field(r.reason) << ',' << num(r.pad_rolling_m, "%.6g") << ','
+      << num(r.pad_spinning_m, "%.6g") << '\n';
   }
   return s.str();
 }
@@ -238,7 +244,7 @@ std::vector<Row> read_summary(const std::string& path) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csv_fields(line, path);
-    if (f.size() != 18) throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected 18: '" + line + "'");
+    if (f.size() != 20) throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected 20: '" + line + "'");
     Row r;
     r.optimizer = f[0];
     r.object = f[1];
@@ -262,6 +268,8 @@ std::vector<Row> read_summary(const std::string& path) {
     r.displacement_m = real(f[15], "displacement_m", kInf);
     r.rotation_deg = real(f[16], "rotation_deg", kInf);
     r.reason = f[17];
+    r.pad_rolling_m = real(f[18], "pad_rolling_m", 0);
+    r.pad_spinning_m = real(f[19], "pad_spinning_m", 0);
     rows.push_back(std::move(r));
   }
   return rows;
@@ -393,6 +401,12 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
         throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
                                           ") has budget " + std::to_string(r.budget) + ", this run's is " +
                                           std::to_string(budget) + "; use another --out");
+      if (num(r.pad_rolling_m) != num(trial_options.world.pad_rolling_friction) ||
+          num(r.pad_spinning_m) != num(trial_options.world.pad_spinning_friction))  // as written (%.6g)
+        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
+                                          ") has pad friction " + num(r.pad_rolling_m, "%.6g") + "/" + num(r.pad_spinning_m, "%.6g") +
+                                          " m, this run's is " + num(trial_options.world.pad_rolling_friction, "%.6g") + "/" +
+                                          num(trial_options.world.pad_spinning_friction, "%.6g") + "; use another --out");
       have.insert(key(r.optimizer, r.object, r.seed));
     }
     std::fprintf(stderr, "bench: --resume: %zu runs kept from %s\n", rows.size(), summary_path.c_str());
@@ -416,6 +430,8 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
           continue;
         }
         Row row;
+        row.pad_rolling_m = trial_options.world.pad_rolling_friction;
+        row.pad_spinning_m = trial_options.world.pad_spinning_friction;
         row.optimizer = optimizer;
         row.object = object_name;
         row.seed = seed;

@@ -68,6 +68,17 @@ list(GET resumed 3 ms)
 if(NOT ms MATCHES "^multistart-ceres,mug_round,3,")
   message(FATAL_ERROR "multistart-ceres row: ${ms}")
 endif()
+# every row records the trials' pad friction (the defaults here); --resume with other pads is refused
+if(NOT ms MATCHES ",0.003,0.002$")
+  message(FATAL_ERROR "multistart-ceres row lacks the default pad friction: ${ms}")
+endif()
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1
+                        --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
+                        --pad-rolling 0 --pad-spinning 0 --out ${OUT}/bench
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "bench/summary.csv" OR NOT err MATCHES "pad friction 0.003/0.002 m, this run's is 0/0")
+  message(FATAL_ERROR "--resume with other pads: exit ${rc}, ${err}")
+endif()
 # A kept row of another budget: one line naming the file and the values, exit 1, file untouched.
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --budget 999 --resume
@@ -82,7 +93,7 @@ if(NOT after STREQUAL resumed)
   message(FATAL_ERROR "--resume with another budget changed summary.csv")
 endif()
 # A malformed summary: one line naming the file and the value, exit 1.
-file(WRITE ${OUT}/broken/summary.csv "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason\nsa,mug_round,3,12x,1,,,,,1,0,0,0,,,,,\n")
+file(WRITE ${OUT}/broken/summary.csv "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m\nsa,mug_round,3,12x,1,,,,,1,0,0,0,,,,,,0.003,0.002\n")
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-trials --resume --out ${OUT}/broken
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

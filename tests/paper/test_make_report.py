@@ -110,6 +110,8 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "- Hand–object contacts: soft pads (rolling 3 mm, spinning 2 mm per newton;" in text, text
+    # the bench rows (no pad columns: written before the pads) are flagged as another contact model
+    assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")
