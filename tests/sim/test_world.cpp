@@ -307,6 +307,7 @@ TEST(Simulation, PadRollingFrictionHoldsABallBelowTheAnalyticTilt) {
     return (sim.object_pose().position - centre).norm();
   };
   const double free4 = travel(4.0, 0.0), pad4 = travel(4.0, 0.003), pad8 = travel(8.0, 0.003);
+  RecordProperty("travel_mm", std::to_string(1000 * free4) + " " + std::to_string(1000 * pad4) + " " + std::to_string(1000 * pad8));
   EXPECT_NEAR(free4, 0.0098, 0.002);
   EXPECT_LT(pad4, 0.0005);
   EXPECT_NEAR(pad8, 0.0056, 0.0015);
