@@ -159,6 +159,7 @@ void add_reproduce_command(CLI::App& app) {
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},
                            {"motor", opt->motor},
+                           {"ablations", opt->ablations},
                            {"pad_rolling_m", world.pad_rolling_friction},
                            {"pad_spinning_m", world.pad_spinning_friction},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},

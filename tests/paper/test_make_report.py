@@ -110,6 +110,11 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "- Hand–object contacts: soft pads (rolling 3 mm, spinning 2 mm per newton;" in text, text
+    summary["ablations"] = False
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "(the main run alone; the ablations, if shown, came from a run of their own): 42 s" in open(out).read()
     # the bench rows (no pad columns: written before the pads) are flagged as another contact model
     assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
     # a malformed scene fails the report with a line naming it
