@@ -73,6 +73,20 @@ with tempfile.TemporaryDirectory() as d:
     assert "| ceres | 1 | 80 | 2.00 | -6.000 [-6.000, -6.000] | 1/1 | 40 | 0/1 | 0/1 |" in text, text
     assert "2 runs over 1 objects × 1 seeds" in text, text
     assert "### At a reduced workload" in text and "### At the default budget" not in text, text
+    # lifts paired with the annealing on the same object and seed; every optimiser complete
+    assert "ceres +0/−1 of 1 (p = 1.000)" in text and "Not complete yet" not in text, text
+    # a second seed for sa only: ceres is short of objects × seeds and is named
+    with open(os.path.join(res, "bench", "summary.csv"), "a") as f:
+        f.write("sa,cup,2,100,1.0,-5.0,0,0,100,50\n")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "Not complete yet (2 runs each expected): ceres (1);" in text, text
+    assert "ceres +0/−1 of 1 (p = 1.000)" in text, text  # seed 2 has no ceres run to pair with
+    with open(os.path.join(res, "bench", "summary.csv")) as f:
+        lines = f.readlines()
+    with open(os.path.join(res, "bench", "summary.csv"), "w") as f:
+        f.writelines(lines[:-1])
     # a default-budget folder beside it gets its own table, first
     import shutil
     shutil.copytree(os.path.join(res, "bench"), os.path.join(res, "bench-default"))
@@ -126,4 +140,9 @@ with tempfile.TemporaryDirectory() as d:
     os.remove(os.path.join(res, "summary.json"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "summary.json" in r.stderr, (r.returncode, r.stderr)
+# the sign test against its definition: 2·Σ_{i≤4} C(19, i) / 2^19 = 2·5036/524288
+from importlib.machinery import SourceFileLoader
+report = SourceFileLoader("make_report", script).load_module()
+assert abs(report.sign_test_p(15, 4) - 2 * 5036 / 2 ** 19) < 1e-12
+assert report.sign_test_p(3, 3) == 1.0 and report.sign_test_p(0, 0) == 1.0
 print("ok")
