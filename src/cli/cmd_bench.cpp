@@ -530,8 +530,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
 void add_bench_command(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
   CLI::App* sub = app.add_subcommand("bench", "optimisers compared on the grasp likelihood: objects x seeds x optimisers");
-  std::string known;
-  for (const std::string& n : opt::search_method_names()) known += (known.empty() ? "" : ", ") + n;
+  const std::string known = optimizer_names();
   sub->footer(
       "Each object is sensed once; for every seed and optimiser, grasps are inferred with the same cloud,\n"
       "query densities, seeds, selection steps and budget per grasp type (infer/pipeline.hpp, step 4), and the\n"

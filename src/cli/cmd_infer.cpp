@@ -2,16 +2,20 @@
 //
 //   basin infer --models DIR --cloud FILE [--seed S] [--trace FILE.csv] [--top K]
 //               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
-//               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A] [--quiet] --out grasps.json
+//               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
+//               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
+//               [--quiet] --out grasps.json
 //
 // Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped
 // SoftHand: object model, query densities (Alg. 1), seeds, the paper's simulated annealing
-// with selection at steps 1 and 50, ranking by the normalised likelihood (Eq. 24),
-// reachability pruning. The output is a grasp plan (sim/grasp_plan.hpp) that
+// with selection at steps 1 and 50 (or another optimiser inside the same population
+// strategy, --optimizer, as `basin bench` and `basin reproduce` run them), ranking by the
+// normalised likelihood (Eq. 24), reachability pruning. The output is a grasp plan (sim/grasp_plan.hpp) that
 // `basin execute` plays, best grasp first, with each grasp's type, example, likelihood,
 // terms, wrist pose, configuration and joint names. The cloud's frame is the world frame
 // with the table top at z = 0 (as `basin sense` writes clouds). --trace writes one row per
 // annealing step and grasp type. Progress goes to stderr; the same seed gives the same file.
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -51,6 +55,8 @@ struct InferCliOptions {
   bool quiet = false;
   std::string motor = "after-arrival";
   double reach_alpha = 0.0;
+  std::string optimizer = "sa";
+  std::int64_t budget = 0;
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -63,6 +69,9 @@ void run_infer(const InferCliOptions& o) {
   options.types = o.types;
   options.likelihood.objective = infer::objective_from_string(o.objective);
   options = infer::matched_to_motor(options, motor, o.reach_alpha);
+  options.optimizer = optimizer_option(o.optimizer);
+  if (o.budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
+  options.budget = o.budget;
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -127,6 +136,11 @@ void add_infer_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
+      ->capture_default_str();
+  sub->add_option("--optimizer", opts->optimizer,
+                  "optimiser inside the population strategy: " + optimizer_names() + " (sa: the paper's annealing)")
+      ->capture_default_str();
+  sub->add_option("--budget", opts->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")
       ->capture_default_str();

@@ -93,14 +93,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
-    {
-      const std::vector<std::string> known = opt::search_method_names();
-      if (std::find(known.begin(), known.end(), opt->optimizer) == known.end()) {
-        std::string list;
-        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw UsageError("--optimizer: unknown optimiser '" + opt->optimizer + "' (known: " + list + ")");
-      }
-    }
+    optimizer_option(opt->optimizer);
     if (opt->budget < 0) throw UsageError("--budget must be >= 0, got " + std::to_string(opt->budget));
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;

@@ -47,6 +47,12 @@ std::string models_file(const std::string& path);
 /// A --motor value (sim::motor_profile_from_string); an unknown one throws UsageError naming it.
 sim::MotorProfile motor_profile_option(const std::string& name);
 
+/// An --optimizer value: one of opt::search_method_names(), else UsageError listing them.
+/// Returns the name.
+const std::string& optimizer_option(const std::string& name);
+/// "sa, crs2, ..." (opt::search_method_names(), for help texts).
+std::string optimizer_names();
+
 /// The simulated hand's soft-pad friction (sim::WorldOptions::pad_rolling_friction and
 /// pad_spinning_friction), as --pad-rolling / --pad-spinning (metres; 0 0: rigid contacts).
 struct PadFriction {

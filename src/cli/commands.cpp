@@ -10,6 +10,7 @@
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/optimizers/population_search.hpp"
 
 namespace basin::cli {
 
@@ -45,6 +46,19 @@ sim::MotorProfile motor_profile_option(const std::string& name) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--motor: ") + e.what());
   }
+}
+
+std::string optimizer_names() {
+  std::string list;
+  for (const std::string& k : opt::search_method_names()) list += (list.empty() ? "" : ", ") + k;
+  return list;
+}
+
+const std::string& optimizer_option(const std::string& name) {
+  const std::vector<std::string> known = opt::search_method_names();
+  if (std::find(known.begin(), known.end(), name) == known.end())
+    throw UsageError("--optimizer: unknown optimiser '" + name + "' (known: " + optimizer_names() + ")");
+  return name;
 }
 
 void add_pad_options(CLI::App* sub, PadFriction* pad) {

@@ -22,3 +22,10 @@ basin_cli_test(evaluate_bad_pad_spinning 2 "--pad-spinning must be finite and >=
                evaluate --models none --objects jug --out r.csv --pad-spinning nan)
 basin_cli_test(reproduce_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                reproduce --out never --pad-rolling inf)
+# --optimizer names one of the population strategy's optimisers; checked before any file is read.
+basin_cli_test(infer_unknown_optimizer 2 "unknown optimiser 'anneal'"
+               infer --models none --cloud none.pcd --out g.json --optimizer anneal)
+basin_cli_test(infer_bad_budget 2 "--budget must be >= 0"
+               infer --models none --cloud none.pcd --out g.json --optimizer ceres --budget -5)
+basin_cli_test(reproduce_unknown_optimizer 2 "unknown optimiser 'lbfgs'"
+               reproduce --out never --optimizer lbfgs)
