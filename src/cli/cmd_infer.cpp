@@ -57,6 +57,8 @@ struct InferCliOptions {
   double reach_alpha = 0.0;
   std::string optimizer = "sa";
   std::int64_t budget = 0;
+  double upright_weight = 0.0;
+  double upright_kappa = infer::InferOptions{}.upright_kappa;
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -72,6 +74,8 @@ void run_infer(const InferCliOptions& o) {
   options.optimizer = optimizer_option(o.optimizer);
   if (o.budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
   options.budget = o.budget;
+  options.upright_weight = o.upright_weight;
+  options.upright_kappa = o.upright_kappa;
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -141,6 +145,12 @@ void add_infer_command(CLI::App& app) {
                   "optimiser inside the population strategy: " + optimizer_names() + " (sa: the paper's annealing)")
       ->capture_default_str();
   sub->add_option("--budget", opts->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
+      ->capture_default_str();
+  sub->add_option("--upright-weight", opts->upright_weight,
+                  "an experiment: > 0 adds this many times the upright expert (the wrist's relation to gravity "
+                  "against the type's examples) to the selection and ranking costs; 0: the paper")
+      ->capture_default_str();
+  sub->add_option("--upright-kappa", opts->upright_kappa, "the upright expert's von Mises-Fisher concentration")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")
       ->capture_default_str();

@@ -58,6 +58,10 @@ void InferOptions::validate() const {
   const char* w = "InferOptions";
   if (!(surface_match_weight >= 0) || !std::isfinite(surface_match_weight))
     bad(w, "surface_match_weight must be finite and >= 0, got " + std::to_string(surface_match_weight));
+  if (!(upright_weight >= 0) || !std::isfinite(upright_weight))
+    bad(w, "upright_weight must be finite and >= 0, got " + std::to_string(upright_weight));
+  if (!(upright_kappa > 0) || !std::isfinite(upright_kappa))
+    bad(w, "upright_kappa must be finite and > 0, got " + std::to_string(upright_kappa));
   try {
     opt::search_method_from_name(optimizer);
   } catch (const std::invalid_argument& e) {
@@ -85,6 +89,22 @@ void InferOptions::validate() const {
 }
 
 // --- seeds and trajectories (Sec. VI.B–C) ------------------------------------------------------
+
+double upright_cost(const learn::TypeModel& type, const Pose& world_T_wrist, double kappa) {
+  if (type.examples.empty()) throw std::invalid_argument("upright_cost: type '" + type.name + "' has no example");
+  if (!(kappa > 0) || !std::isfinite(kappa)) throw std::invalid_argument("upright_cost: kappa must be finite and > 0");
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d u = world_T_wrist.rotation.conjugate() * up;
+  // log-sum-exp of κ(u·u_b − 1) ≤ 0, stable for any κ
+  std::vector<double> e;
+  e.reserve(type.examples.size());
+  for (const learn::ExampleModel& ex : type.examples)
+    e.push_back(kappa * (u.dot(ex.object_T_wrist.rotation.conjugate() * up) - 1.0));
+  const double m = *std::max_element(e.begin(), e.end());
+  double sum = 0.0;
+  for (double v : e) sum += std::exp(v - m);
+  return -(m + std::log(sum / double(e.size())));
+}
 
 std::vector<TrajectoryRef> type_trajectories(const learn::TypeModel& type) {
   std::vector<TrajectoryRef> out;
@@ -332,7 +352,10 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre))
         return std::numeric_limits<double>::infinity();
       // Eq. 24 with W (Sec. VI.E); under Eq. 21 the candidate's cost already holds config + query.
-      return cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+      double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+      if (options.upright_weight > 0)
+        c += options.upright_weight * upright_cost(type, L.world_T_wrist(x), options.upright_kappa);
+      return c;
     };
     opt::PopulationSearchOptions so;
     so.method = opt::search_method_from_name(options.optimizer);
@@ -373,6 +396,8 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
         for (const QueryDensity& q : type_queries[static_cast<std::size_t>(s.example)]) mismatch -= q.log_mass();
         g.cost += options.surface_match_weight * g.terms.query_weight * mismatch;
       }
+      if (options.upright_weight > 0)
+        g.cost += options.upright_weight * upright_cost(type, g.world_T_wrist, options.upright_kappa);
       if (std::isnan(g.cost)) g.cost = std::numeric_limits<double>::infinity();
       g.warped = L.warped(c.x);
       const bool ok = reachable(hand, g.warped, options.reachability, workspace_centre);

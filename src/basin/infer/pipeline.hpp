@@ -168,9 +168,24 @@ struct InferOptions {
   /// cost, so that an object whose surface resembles no part of a type's training surfaces
   /// (e.g. a handle type on a cup) cannot rank that type on the normalised densities alone.
   double surface_match_weight = 0.0;
+  /// An experiment, off by default (0 = the paper): the upright expert. w > 0 adds
+  /// w · upright_cost(type, world_T_wrist, upright_kappa) (below) to the selection cost at the
+  /// selection steps and to the final ranking cost, so that the wrist keeps the relation to
+  /// gravity the examples of its type had (a rim grasp from above stays from above).
+  double upright_weight = 0.0;
+  double upright_kappa = 8.0;           ///< concentration of its von Mises–Fisher kernels
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
+
+/// The upright expert's cost (nats, ≥ 0 up to rounding): with u = world_R_wristᵀ·ẑ the
+/// world's up direction seen from the wrist, and u_b = object_R_wristᵀ·ẑ that of example b
+/// at its equilibrium (the training object rests upright, its z axis the world's up),
+///     U = −log( (1/B) Σ_b exp(κ·(u·u_b − 1)) ),
+/// a von Mises–Fisher kernel density over the examples scaled to 1 at a kernel's centre.
+/// 0 when u equals every u_b; κ·(1 − cos θ) for one example at angle θ. Throws
+/// std::invalid_argument for a type without examples or κ ≤ 0.
+double upright_cost(const learn::TypeModel& type, const Pose& world_T_wrist, double kappa);
 
 /// One reach-to-grasp trajectory of a type: example and index in its bundle.
 struct TrajectoryRef {
