@@ -1,6 +1,6 @@
 // `basin demonstrate` — regenerate the demonstration set in simulation.
 //
-//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] --out DIR
+//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--pad-rolling M --pad-spinning M] --out DIR
 //
 // Runs the scripted teacher (sim/teacher.hpp): 3 grasp types × 3 examples on the training
 // objects, each with a bundle of reach-to-grasp trajectories, and writes DIR/demos.json
@@ -32,6 +32,7 @@ struct DemonstrateOptions {
   int trajectories = 10;
   int max_tries = 24;
   int threads = 2;
+  PadFriction pad;
   std::string out;
 };
 
@@ -47,12 +48,18 @@ void run_demonstrate(const DemonstrateOptions& o) {
   options.trajectories = o.trajectories;
   options.max_tries = o.max_tries;
   options.threads = o.threads;
+  apply_pad_options(o.pad, &options.trial.world);
   options.validate();
   const sim::Progress progress = [](const std::string& line) {
     std::fprintf(stderr, "demonstrate: %s\n", line.c_str());
     std::fflush(stderr);
   };
   sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
+  // The contact model is part of how the set was made (the shipped set predates the flags:
+  // its generator line has none, and it was made with rigid contacts).
+  char pads[96];
+  std::snprintf(pads, sizeof pads, " --pad-rolling %g --pad-spinning %g", o.pad.rolling, o.pad.spinning);
+  set.generator += pads;
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;
@@ -98,13 +105,16 @@ void add_demonstrate_command(CLI::App& app) {
       "saucepan), three examples per type, each with a bundle of reach-to-grasp trajectories from\n"
       "perturbed start poses; only trajectories whose trial holds and whose equilibrium matches the\n"
       "example's are kept. Writes DIR/demos.json and DIR/<object>_view<k>.pcd. Deterministic per seed.\n"
+      "The contact model (--pad-rolling/--pad-spinning, default: the simulator's soft pads) is appended\n"
+      "to the set's generator line. See NOTES.md for how the shipped data/demos was made.\n"
       "Example:\n"
-      "  basin demonstrate --seed 1 --out data/demos");
+      "  basin demonstrate --seed 1 --out demos");
   sub->add_option("--seed", opts->seed, "seed of the start-pose perturbations and the camera noise")->capture_default_str();
   sub->add_option("--trajectories", opts->trajectories, "trajectories to keep per example")->capture_default_str();
   sub->add_option("--max-tries", opts->max_tries, "perturbed reaches simulated at most per example")->capture_default_str();
   sub->add_option("--threads", opts->threads, "examples simulated in parallel (the result does not depend on it)")
       ->capture_default_str();
+  add_pad_options(sub, &opts->pad);
   sub->add_option("--out", opts->out, "output folder")->required();
   sub->callback([opts] { run_demonstrate(*opts); });
 }

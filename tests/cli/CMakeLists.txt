@@ -29,3 +29,5 @@ basin_cli_test(infer_bad_budget 2 "--budget must be >= 0"
                infer --models none --cloud none.pcd --out g.json --optimizer ceres --budget -5)
 basin_cli_test(reproduce_unknown_optimizer 2 "unknown optimiser 'lbfgs'"
                reproduce --out never --optimizer lbfgs)
+basin_cli_test(demonstrate_bad_pad_spinning 2 "--pad-spinning must be finite and >= 0"
+               demonstrate --out never --pad-spinning -1)
