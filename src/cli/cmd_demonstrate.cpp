@@ -55,11 +55,11 @@ void run_demonstrate(const DemonstrateOptions& o) {
     std::fflush(stderr);
   };
   sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
-  // The contact model is part of how the set was made (the shipped set predates the flags:
-  // its generator line has none, and it was made with rigid contacts).
-  char pads[96];
-  std::snprintf(pads, sizeof pads, " --pad-rolling %g --pad-spinning %g", o.pad.rolling, o.pad.spinning);
-  set.generator += pads;
+  // The generator line records the flags that change the set (the threads do not).
+  char flags[160];
+  std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g", o.trajectories,
+                o.max_tries, o.pad.rolling, o.pad.spinning);
+  set.generator += flags;
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;

@@ -14,7 +14,13 @@ namespace {
 
 using nlohmann::json;
 
-double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+// To a multiple of `unit` (a power of ten ≤ 1), as the nearest double to that decimal:
+// dividing by the integer 1/unit (exact) instead of multiplying by `unit` (inexact) keeps
+// the file's numbers short ("0.0104", not "0.010400000000000001").
+double round_to(double v, double unit) {
+  const double scale = std::round(1.0 / unit);
+  return std::round(v * scale) / scale;
+}
 
 json pose7(const Pose& p) {
   const Pose n = p.normalized();
