@@ -71,8 +71,8 @@ void run_infer(const InferCliOptions& o) {
   options.types = o.types;
   options.likelihood.objective = infer::objective_from_string(o.objective);
   options = infer::matched_to_motor(options, motor, o.reach_alpha);
-  options.optimizer = optimizer_option(o.optimizer);
-  if (o.budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
+  check_optimizer_options(o.optimizer, o.budget);
+  options.optimizer = o.optimizer;
   options.budget = o.budget;
   options.upright_weight = o.upright_weight;
   options.upright_kappa = o.upright_kappa;
@@ -141,11 +141,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
-  sub->add_option("--optimizer", opts->optimizer,
-                  "optimiser inside the population strategy: " + optimizer_names() + " (sa: the paper's annealing)")
-      ->capture_default_str();
-  sub->add_option("--budget", opts->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
-      ->capture_default_str();
+  add_optimizer_options(sub, &opts->optimizer, &opts->budget);
   sub->add_option("--upright-weight", opts->upright_weight,
                   "an experiment: > 0 adds this many times the upright expert (the wrist's relation to gravity "
                   "against the type's examples) to the selection and ranking costs; 0: the paper")

@@ -78,12 +78,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
-  sub->add_option("--optimizer", opt->optimizer,
-                  "optimiser inside the population strategy: sa (the paper's annealing), crs2, isres, esch, direct, "
-                  "mlsl, ceres, sa+ceres, multistart-ceres")
-      ->capture_default_str();
-  sub->add_option("--budget", opt->budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
-      ->capture_default_str();
+  add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
@@ -93,8 +88,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
-    optimizer_option(opt->optimizer);
-    if (opt->budget < 0) throw UsageError("--budget must be >= 0, got " + std::to_string(opt->budget));
+    check_optimizer_options(opt->optimizer, opt->budget);
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
     apply_pad_options(opt->pad, &world);

@@ -6,6 +6,7 @@
 // one-line reason on stderr naming the file or value.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +53,10 @@ sim::MotorProfile motor_profile_option(const std::string& name);
 const std::string& optimizer_option(const std::string& name);
 /// "sa, crs2, ..." (opt::search_method_names(), for help texts).
 std::string optimizer_names();
+/// --optimizer NAME and --budget N (likelihood evaluations per grasp type, 0: the annealing's).
+void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* budget);
+/// optimizer_option(name), and a negative budget throws UsageError naming it.
+void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 
 /// The simulated hand's soft-pad friction (sim::WorldOptions::pad_rolling_friction and
 /// pad_spinning_friction), as --pad-rolling / --pad-spinning (metres; 0 0: rigid contacts).

@@ -61,6 +61,19 @@ const std::string& optimizer_option(const std::string& name) {
   return name;
 }
 
+void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* budget) {
+  sub->add_option("--optimizer", *optimizer,
+                  "optimiser inside the population strategy: " + optimizer_names() + " (sa: the paper's annealing)")
+      ->capture_default_str();
+  sub->add_option("--budget", *budget, "likelihood evaluations per grasp type (0: what the annealing spends)")
+      ->capture_default_str();
+}
+
+void check_optimizer_options(const std::string& optimizer, std::int64_t budget) {
+  optimizer_option(optimizer);
+  if (budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(budget));
+}
+
 void add_pad_options(CLI::App* sub, PadFriction* pad) {
   sub->add_option("--pad-rolling", pad->rolling,
                   "soft-pad rolling friction of hand-object contacts, m (moment per newton of normal force; 0 with "
