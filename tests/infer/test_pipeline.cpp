@@ -372,6 +372,22 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
   }
 }
 
+TEST(Infer, UprightExpertAddsItsWeightedCostToTheRanking) {
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  o.upright_weight = 2.0;
+  Rng rng(11);
+  const InferResult r = infer(d.models, d.cloud, d.hand, o, rng);
+  ASSERT_FALSE(r.grasps.empty());
+  bool some_nonzero = false;
+  for (const RankedGrasp& g : r.grasps) {
+    const double u = upright_cost(*d.models.type(g.type), g.world_T_wrist, o.upright_kappa);
+    EXPECT_NEAR(g.cost, g.terms.normalised() + 2.0 * u, 1e-9) << g.type;
+    some_nonzero = some_nonzero || u > 1e-6;
+  }
+  EXPECT_TRUE(some_nonzero);
+}
+
 TEST(Infer, BadInputsGiveClearErrors) {
   const SoftHandData& d = softhand_data();
   InferOptions o = small_options();
