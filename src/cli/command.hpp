@@ -48,14 +48,12 @@ std::string models_file(const std::string& path);
 /// A --motor value (sim::motor_profile_from_string); an unknown one throws UsageError naming it.
 sim::MotorProfile motor_profile_option(const std::string& name);
 
-/// An --optimizer value: one of opt::search_method_names(), else UsageError listing them.
-/// Returns the name.
-const std::string& optimizer_option(const std::string& name);
 /// "sa, crs2, ..." (opt::search_method_names(), for help texts).
 std::string optimizer_names();
 /// --optimizer NAME and --budget N (likelihood evaluations per grasp type, 0: the annealing's).
 void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* budget);
-/// optimizer_option(name), and a negative budget throws UsageError naming it.
+/// An --optimizer name opt::search_method_from_name does not know, or a negative --budget,
+/// throws UsageError naming it (the optimiser's with the known names).
 void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 
 /// The simulated hand's soft-pad friction (sim::WorldOptions::pad_rolling_friction and

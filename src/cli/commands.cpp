@@ -54,13 +54,6 @@ std::string optimizer_names() {
   return list;
 }
 
-const std::string& optimizer_option(const std::string& name) {
-  const std::vector<std::string> known = opt::search_method_names();
-  if (std::find(known.begin(), known.end(), name) == known.end())
-    throw UsageError("--optimizer: unknown optimiser '" + name + "' (known: " + optimizer_names() + ")");
-  return name;
-}
-
 void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* budget) {
   sub->add_option("--optimizer", *optimizer,
                   "optimiser inside the population strategy: " + optimizer_names() + " (sa: the paper's annealing)")
@@ -70,7 +63,11 @@ void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* 
 }
 
 void check_optimizer_options(const std::string& optimizer, std::int64_t budget) {
-  optimizer_option(optimizer);
+  try {
+    opt::search_method_from_name(optimizer);  // the library's list of names is the one authority
+  } catch (const std::invalid_argument&) {
+    throw UsageError("--optimizer: unknown optimiser '" + optimizer + "' (known: " + optimizer_names() + ")");
+  }
   if (budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(budget));
 }
 
