@@ -1,6 +1,6 @@
 // `basin demonstrate` — regenerate the demonstration set in simulation.
 //
-//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--pad-rolling M --pad-spinning M] --out DIR
+//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--friction MU] [--pad-rolling M --pad-spinning M] --out DIR
 //
 // Runs the scripted teacher (sim/teacher.hpp): 3 grasp types × 3 examples on the training
 // objects, each with a bundle of reach-to-grasp trajectories, and writes DIR/demos.json
@@ -56,10 +56,14 @@ void run_demonstrate(const DemonstrateOptions& o) {
   };
   sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
   // The generator line records the flags that change the set (the threads do not).
-  char flags[160];
+  char flags[200];
   std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g", o.trajectories,
                 o.max_tries, o.pad.rolling, o.pad.spinning);
   set.generator += flags;
+  if (o.pad.friction > 0.0) {  // the objects' own μ otherwise
+    std::snprintf(flags, sizeof flags, " --friction %g", o.pad.friction);
+    set.generator += flags;
+  }
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;
@@ -105,8 +109,9 @@ void add_demonstrate_command(CLI::App& app) {
       "saucepan), three examples per type, each with a bundle of reach-to-grasp trajectories from\n"
       "perturbed start poses; only trajectories whose trial holds and whose equilibrium matches the\n"
       "example's are kept. Writes DIR/demos.json and DIR/<object>_view<k>.pcd. Deterministic per seed.\n"
-      "The contact model (--pad-rolling/--pad-spinning, default: the simulator's soft pads) is appended\n"
-      "to the set's generator line. See NOTES.md for how the shipped data/demos was made.\n"
+      "The contact model (--pad-rolling/--pad-spinning, default: the simulator's soft pads; --friction\n"
+      "if given, default: the objects' own) is appended to the set's generator line. The shipped\n"
+      "data/demos was made with rigid contacts at mu 0.5: see its README and NOTES.md.\n"
       "Example:\n"
       "  basin demonstrate --seed 1 --out demos");
   sub->add_option("--seed", opts->seed, "seed of the start-pose perturbations and the camera noise")->capture_default_str();

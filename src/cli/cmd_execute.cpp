@@ -33,7 +33,6 @@ struct ExecuteOptions {
   std::string record;
   std::string out;
   bool no_disturbances = false;
-  double friction = -1.0;
   PadFriction pad;
   double record_interval = 0.01;
 };
@@ -45,7 +44,6 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
   sim::TrialOptions options;
   options.disturbances = !o.no_disturbances;
-  options.world.friction = o.friction;
   apply_pad_options(o.pad, &options.world);
   options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
   options.validate();
@@ -89,7 +87,6 @@ void add_execute_command(CLI::App& app) {
   sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
   sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --mesh: multiply lengths by this")->capture_default_str();
-  sub->add_option("--friction", opts->friction, "hand-object friction coefficient (default: the object's)");
   add_pad_options(sub, &opts->pad);
   sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");

@@ -147,6 +147,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"budget", opt->budget},
                            {"motor", opt->motor},
                            {"ablations", opt->ablations},
+                           // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
+                           {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},
                            {"pad_rolling_m", world.pad_rolling_friction},
                            {"pad_spinning_m", world.pad_spinning_friction},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},

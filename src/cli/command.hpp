@@ -56,14 +56,18 @@ void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* 
 /// throws UsageError naming it (the optimiser's with the known names).
 void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 
-/// The simulated hand's soft-pad friction (sim::WorldOptions::pad_rolling_friction and
-/// pad_spinning_friction), as --pad-rolling / --pad-spinning (metres; 0 0: rigid contacts).
+/// The simulated hand's pad friction: the hand–object Coulomb μ (sim::WorldOptions::friction,
+/// as --friction; < 0, the default: the object's Object::friction) and the soft-pad rolling
+/// and spinning friction (pad_rolling_friction, pad_spinning_friction, as --pad-rolling /
+/// --pad-spinning, metres; 0 0: rigid point contacts).
 struct PadFriction {
+  double friction = sim::WorldOptions{}.friction;
   double rolling = sim::WorldOptions{}.pad_rolling_friction;
   double spinning = sim::WorldOptions{}.pad_spinning_friction;
 };
 void add_pad_options(CLI::App* sub, PadFriction* pad);
-/// Copies the pad friction into `world`; a negative or non-finite value throws UsageError naming it.
+/// Copies the pad friction into `world`; a non-finite value, a negative pad length or a given
+/// --friction that is not > 0 throws UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads

@@ -72,6 +72,8 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget) 
 }
 
 void add_pad_options(CLI::App* sub, PadFriction* pad) {
+  sub->add_option("--friction", pad->friction,
+                  "hand-object Coulomb friction coefficient (default: the object's, 1.0 for the SoftHand's pads)");
   sub->add_option("--pad-rolling", pad->rolling,
                   "soft-pad rolling friction of hand-object contacts, m (moment per newton of normal force; 0 with "
                   "--pad-spinning 0: rigid point contacts)")
@@ -84,6 +86,11 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   auto check = [](double v, const char* flag) {
     if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
   };
+  // --friction at its default (-1) means the object's own; any other value must be a μ > 0.
+  if (pad.friction != sim::WorldOptions{}.friction && !(std::isfinite(pad.friction) && pad.friction > 0.0))
+    throw UsageError("--friction must be finite and > 0 (omit it for the object's own), got " +
+                     std::to_string(pad.friction));
+  world->friction = pad.friction;
   check(pad.rolling, "--pad-rolling");
   check(pad.spinning, "--pad-spinning");
   world->pad_rolling_friction = pad.rolling;

@@ -117,13 +117,21 @@ with tempfile.TemporaryDirectory() as d:
     shutil.rmtree(os.path.join(res, "placements5"))
     # the motor profile and the contact model of the run are stated (no pad keys: rigid)
     assert "Motor signal: `recorded`" in text, text
-    assert "- Hand–object contacts: rigid point contacts." in text, text
-    summary["pad_rolling_m"], summary["pad_spinning_m"] = 0.003, 0.002
+    assert ("- Hand–object contacts: rigid point contacts; Coulomb friction each object's catalogue value of "
+            "the time (0.5–0.8 by material).") in text, text
+    summary["pad_rolling_m"], summary["pad_spinning_m"], summary["friction"] = 0.003, 0.002, "object"
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "- Hand–object contacts: soft pads (rolling 3 mm, spinning 2 mm per newton;" in text, text
+    assert "Coulomb friction each object's own (1.0 for every catalogue object" in text, text
+    summary["friction"] = 0.8  # a --friction run names its value
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "Coulomb friction μ = 0.8 for every object (`--friction`)." in text, text
     summary["ablations"] = False
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)

@@ -220,15 +220,14 @@ class Assembly {
 };
 
 Object meta(const std::string& name, const std::string& description,
-            std::vector<std::string> grasps, const std::string& material, double wall, double friction) {
+            std::vector<std::string> grasps, const std::string& material, double wall) {
   Object o;
   o.name = name;
   o.description = description;
   o.grasp_types = std::move(grasps);
   o.material = material;
   o.wall_thickness_m = wall;
-  o.friction = friction;
-  return o;
+  return o;  // o.friction: Object's default, the SoftHand's pads against any catalogue surface
 }
 
 // A D-shaped handle on a revolved wall from height z_top down to z_bottom at angle phi,
@@ -298,7 +297,7 @@ Object colander() {
                         "loop handles",
                         {"rim", "pinch", "handle"},
                         "0.6 mm stainless sheet modelled as a 3 mm wall (effective 1580 kg/m^3); 8 mm steel rod handles",
-                        t, 0.5));
+                        t));
 }
 
 // Saucepan: an 18 cm aluminium pot, 10 cm tall, 3 mm walls, one long phenolic handle
@@ -314,8 +313,7 @@ Object saucepan() {
   const Polyline path = rounded_polyline({a.point, bend, bend + 0.17 * Eigen::Vector3d(std::cos(rise), 0, std::sin(rise))}, 0.03, 5);
   as.tube(path, 0.011, kPhenolic, true, false);
   return as.finish(meta("saucepan", "open: an aluminium saucepan without its lid, 18 cm across, 10 cm deep, one long handle",
-                        {"handle", "rim"}, "3 mm aluminium walls (2700 kg/m^3); solid phenolic handle (1300 kg/m^3)", t,
-                        0.5));
+                        {"handle", "rim"}, "3 mm aluminium walls (2700 kg/m^3); solid phenolic handle (1300 kg/m^3)", t));
 }
 
 // ---- test objects ----------------------------------------------------------------------
@@ -328,7 +326,7 @@ Object mug_round() {
   as.wall(mid, t, 48, kCeramic);
   as.tube(d_handle(mid, 0.075, 0.027, 0.0, 0.05), 0.0055, kCeramic, true, true);
   return as.finish(meta("mug_round", "open: a straight-sided stoneware mug, 8.2 cm across, 9.5 cm tall, D handle",
-                        {"handle", "rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"handle", "rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t));
 }
 
 // Tapered mug: a flared stoneware mug, 7 cm across the foot and 9 cm across the rim,
@@ -340,7 +338,7 @@ Object mug_tapered() {
   as.wall(mid, t, 48, kCeramic);
   as.tube(d_handle(mid, 0.10, 0.025, 0.0, 0.04), 0.006, kCeramic, true, true);
   return as.finish(meta("mug_tapered", "open: a flared stoneware mug, 9 cm across the rim, 12 cm tall, tall loop handle",
-                        {"handle", "rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"handle", "rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t));
 }
 
 // Cup: a tall drinking glass, 6 cm across the base, 7.4 cm across the rim, 14 cm tall.
@@ -350,7 +348,7 @@ Object cup() {
   Assembly as;
   as.wall(mid, t, 48, kGlass);
   return as.finish(meta("cup", "open: a tall drinking glass without handle, 7.4 cm across the rim, 14 cm tall",
-                        {"rim", "pinch"}, "soda-lime glass, 3 mm walls (2500 kg/m^3)", t, 0.5));
+                        {"rim", "pinch"}, "soda-lime glass, 3 mm walls (2500 kg/m^3)", t));
 }
 
 // Soup bowl: a stoneware bowl 15 cm across, 6.5 cm deep, elliptical profile.
@@ -365,7 +363,7 @@ Object bowl_small() {
   Assembly as;
   as.wall(mid, t, 56, kCeramic);
   return as.finish(meta("bowl_small", "open: a stoneware soup bowl, 15 cm across, 6.5 cm deep",
-                        {"rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t));
 }
 
 // Mixing bowl: a melamine bowl 29 cm across and 13 cm deep with a flat rolled lip.
@@ -381,7 +379,7 @@ Object bowl_large() {
   Assembly as;
   as.wall(mid, t, 64, kMelamine);
   return as.finish(meta("bowl_large", "open: a melamine mixing bowl, 29 cm across, 13 cm deep, narrow flat lip",
-                        {"rim", "pinch"}, "melamine, 4 mm walls (1500 kg/m^3)", t, 0.5));
+                        {"rim", "pinch"}, "melamine, 4 mm walls (1500 kg/m^3)", t));
 }
 
 // Stock pot: a 24 cm steel stock pot, 25 cm tall, two U handles of 12 mm rod.
@@ -393,7 +391,7 @@ Object stock_pot() {
   for (double phi : {0.0, kPi}) as.tube(u_handle(mid, 0.22, phi, 0.32, 0.045), 0.006, kSteelWire, true, true);
   return as.finish(meta("stock_pot", "open: a large steel stock pot without its lid, 24 cm across, 25 cm tall, two side loop handles",
                         {"handle", "rim"}, "1 mm steel modelled as a 3 mm wall (effective 2633 kg/m^3); 12 mm steel rod handles",
-                        t, 0.5));
+                        t));
 }
 
 // Jug: a stoneware pitcher, 13 cm across the belly, 20.5 cm tall, large D handle.
@@ -406,7 +404,7 @@ Object jug() {
   as.wall(mid, t, 56, kCeramic);
   as.tube(d_handle(mid, 0.175, 0.06, 0.0, 0.065), 0.008, kCeramic, true, true);
   return as.finish(meta("jug", "open: a stoneware water jug, 13 cm across the belly, 20.5 cm tall, large D handle",
-                        {"handle", "rim"}, "stoneware, 3 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"handle", "rim"}, "stoneware, 3 mm walls (2400 kg/m^3)", t));
 }
 
 // Kettle: a closed stovetop kettle, 19 cm across, 18.5 cm tall body with a lid knob, an
@@ -435,7 +433,7 @@ Object kettle() {
   return as.finish(meta("kettle",
                         "sealed: a stovetop kettle with its lid on, 19 cm across, arched handle over the lid, spout at the front",
                         {"handle"}, "0.6 mm stainless sheet as a 3 mm wall (effective 1580 kg/m^3); phenolic handle and knob",
-                        t, 0.5));
+                        t));
 }
 
 // Bucket: a 10-litre polypropylene bucket, 23 cm across the top, 29 cm tall, with a raised
@@ -448,7 +446,7 @@ Object bucket() {
   as.tube(arch_handle(attach_on_wall(mid, 0.265, 0.5 * kPi), attach_on_wall(mid, 0.265, -0.5 * kPi), 0.012, 0.40, 0.015),
           0.0035, kSteelWire, true, true, 10);
   return as.finish(meta("bucket", "open: a plastic bucket, 23 cm across the top, 29 cm tall, raised wire bail handle",
-                        {"handle", "rim"}, "polypropylene, 3 mm walls (900 kg/m^3); 7 mm steel wire bail", t, 0.5));
+                        {"handle", "rim"}, "polypropylene, 3 mm walls (900 kg/m^3); 7 mm steel wire bail", t));
 }
 
 // Frying pan: a 26 cm aluminium pan, 5.5 cm deep with flared sides, 20 cm phenolic handle.
@@ -464,7 +462,7 @@ Object frying_pan() {
   as.tube(rounded_polyline({a.point, bend, bend + 0.2 * Eigen::Vector3d(std::cos(rise), 0, std::sin(rise))}, 0.03, 5),
           0.012, kPhenolic, true, false);
   return as.finish(meta("frying_pan", "open: an aluminium frying pan, 26 cm across, 5.5 cm deep, long handle",
-                        {"handle"}, "3.5 mm aluminium walls (2700 kg/m^3); solid phenolic handle (1300 kg/m^3)", t, 0.5));
+                        {"handle"}, "3.5 mm aluminium walls (2700 kg/m^3); solid phenolic handle (1300 kg/m^3)", t));
 }
 
 // Plate: a stoneware dinner plate, 27 cm across, 2.6 cm tall, 5 mm thick.
@@ -475,7 +473,7 @@ Object plate() {
   Assembly as;
   as.wall(mid, t, 72, kCeramic);
   return as.finish(meta("plate", "open: a stoneware dinner plate, 27 cm across", {"pinch", "rim"},
-                        "stoneware, 5 mm thick (2400 kg/m^3)", t, 0.6));
+                        "stoneware, 5 mm thick (2400 kg/m^3)", t));
 }
 
 // Box: an empty paperboard box (a cereal box), 20 × 8 × 25 cm.
@@ -489,7 +487,7 @@ Object box() {
   Assembly as;
   as.add_sealed(material, outer, kPaperboard, {make_box(centre, size)});
   return as.finish(meta("box", "sealed: an empty closed paperboard box, 20 x 8 x 25 cm", {"pinch"},
-                        "0.5 mm paperboard modelled as a 2 mm wall (effective 175 kg/m^3), hollow", t, 0.7));
+                        "0.5 mm paperboard modelled as a 2 mm wall (effective 175 kg/m^3), hollow", t));
 }
 
 // Bottle: an empty, capped 0.5 l PET water bottle, 6.6 cm across, 21.5 cm tall.
@@ -503,7 +501,7 @@ Object bottle() {
   Assembly as;
   as.wall(mid, t, 48, kPet);
   return as.finish(meta("bottle", "sealed: an empty capped 0.5 l plastic water bottle, 6.6 cm across, 21.5 cm tall",
-                        {"pinch"}, "0.3 mm PET modelled as a 1.5 mm wall (effective 276 kg/m^3), hollow", t, 0.5));
+                        {"pinch"}, "0.3 mm PET modelled as a 1.5 mm wall (effective 276 kg/m^3), hollow", t));
 }
 
 // Can: an empty sealed steel food can, 6.6 cm across, 12.2 cm tall (the analytic check:
@@ -514,7 +512,7 @@ Object can() {
   Assembly as;
   as.wall(mid, t, 48, kTinplate);
   return as.finish(meta("can", "sealed: an empty sealed steel food can, 6.6 cm across, 12.2 cm tall", {"pinch"},
-                        "0.25 mm tinplate modelled as a 1.5 mm wall (effective 1308 kg/m^3), hollow", t, 0.5));
+                        "0.25 mm tinplate modelled as a 1.5 mm wall (effective 1308 kg/m^3), hollow", t));
 }
 
 // Vase: a stoneware vase, 15 cm across the belly, 25 cm tall, a narrow neck and a lip.
@@ -526,7 +524,7 @@ Object vase() {
   Assembly as;
   as.wall(mid, t, 56, kCeramic);
   return as.finish(meta("vase", "open: a stoneware vase, 15 cm across the belly, 25 cm tall, narrow neck with a lip",
-                        {"rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"rim", "pinch"}, "stoneware, 4 mm walls (2400 kg/m^3)", t));
 }
 
 // Basket: a rectangular wicker basket, 32 × 22 × 12 cm, 6 mm walls, with an arched handle
@@ -549,7 +547,7 @@ Object basket() {
   as.tube(arch_handle(a, b, 0.015, 0.25, 0.02), 0.008, kCane, true, true);
   return as.finish(meta("basket", "open: a rectangular wicker basket, 32 x 22 x 12 cm, arched handle across the top",
                         {"handle", "rim"}, "woven rattan, 6 mm panels (bulk 300 kg/m^3); solid cane handle (600 kg/m^3)",
-                        t, 0.8));
+                        t));
 }
 
 // Teapot: a closed stoneware teapot, 15 cm across the belly, 13 cm tall with its lid and
@@ -572,7 +570,7 @@ Object teapot() {
   as.tube(bezier(s.point, s.point + 0.05 * s.normal, s.point + Eigen::Vector3d(0.06, 0, 0.07), s.point + Eigen::Vector3d(0.085, 0, 0.095), 14),
           0.009, kCeramic * (1.0 - 25.0 / 81.0), true, false);
   return as.finish(meta("teapot", "sealed: a stoneware teapot with its lid on, 15 cm across, knob, side handle, spout",
-                        {"handle"}, "stoneware, 4 mm walls (2400 kg/m^3), hollow", t, 0.6));
+                        {"handle"}, "stoneware, 4 mm walls (2400 kg/m^3), hollow", t));
 }
 
 // Watering can: a 5-litre plastic can, 16 cm across, 22 cm tall, whose top is a flat
@@ -597,7 +595,7 @@ Object watering_can() {
                         "open: a plastic watering can, 16 cm across, 22 cm tall, 10 cm filling opening in the top, long "
                         "spout, carrying handle over the opening",
                         {"handle", "rim"}, "polypropylene, 3 mm walls (900 kg/m^3); spout a 3 mm tube (effective 450 kg/m^3)",
-                        t, 0.5));
+                        t));
 }
 
 // Jerrycan: an empty 10-litre plastic jerrycan, 25 × 13 × 30 cm, a carrying handle moulded
@@ -620,8 +618,7 @@ Object jerrycan() {
   as.add(transformed(revolve(cap, 24), corner), kPolypropylene,
          {make_cylinder(Eigen::Vector3d(0.095, 0, z_top), Eigen::Vector3d(0.095, 0, size.z() + 0.03), 0.02)});
   return as.finish(meta("jerrycan", "sealed: an empty capped plastic jerrycan, 25 x 13 x 30 cm, carrying handle along the top",
-                        {"handle"}, "1.5 mm HDPE modelled as a 3 mm wall (effective 475 kg/m^3), hollow; solid handle", t,
-                        0.5));
+                        {"handle"}, "1.5 mm HDPE modelled as a 3 mm wall (effective 475 kg/m^3), hollow; solid handle", t));
 }
 
 // Paint tin: an empty, closed 4-litre tin, 17 cm across, 19 cm tall, a chime rim around the
@@ -644,8 +641,7 @@ Object paint_tin() {
                       height + 0.10, 0.012),
           0.0025, kSteelWire, true, true, 8);
   return as.finish(meta("paint_tin", "sealed: a closed (lidded) paint tin, 17 cm across, 19 cm tall, chime rim, raised wire bail",
-                        {"handle", "pinch"}, "0.3 mm tinplate modelled as a 2 mm wall (effective 1178 kg/m^3), hollow", t,
-                        0.5));
+                        {"handle", "pinch"}, "0.3 mm tinplate modelled as a 2 mm wall (effective 1178 kg/m^3), hollow", t));
 }
 
 // Jar: an open glass storage jar, 10 cm across, 16.5 cm tall, with a 7 cm threaded mouth.
@@ -657,7 +653,7 @@ Object jar() {
   Assembly as;
   as.wall(mid, t, 48, kGlass);
   return as.finish(meta("jar", "open: a glass storage jar without its lid, 10 cm across, 16.5 cm tall, threaded 7 cm mouth",
-                        {"rim", "pinch"}, "soda-lime glass, 4 mm walls (2500 kg/m^3)", t, 0.5));
+                        {"rim", "pinch"}, "soda-lime glass, 4 mm walls (2500 kg/m^3)", t));
 }
 
 // ---- further open test objects: deep vessels -------------------------------------------
@@ -672,7 +668,7 @@ Object coffee_tin() {
   Assembly as;
   as.wall(mid, t, 56, kTinplateTin);
   return as.finish(meta("coffee_tin", "open: an opened coffee tin without its lid, 10 cm across, 15 cm tall",
-                        {"rim", "pinch"}, "0.3 mm tinplate modelled as a 2 mm wall (effective 1178 kg/m^3)", t, 0.5));
+                        {"rim", "pinch"}, "0.3 mm tinplate modelled as a 2 mm wall (effective 1178 kg/m^3)", t));
 }
 
 // Flower pot: a tall ("long tom") terracotta pot, 10 cm across the base, 13.2 cm across
@@ -684,7 +680,7 @@ Object flower_pot() {
   Assembly as;
   as.wall(mid, t, 56, kTerracotta);
   return as.finish(meta("flower_pot", "open: a tall terracotta flower pot, 13 cm across the collar, 17.5 cm tall",
-                        {"rim", "pinch"}, "terracotta, 6 mm walls (1800 kg/m^3)", t, 0.7));
+                        {"rim", "pinch"}, "terracotta, 6 mm walls (1800 kg/m^3)", t));
 }
 
 // Pitcher: a 1.5-litre glass water pitcher, 11 cm across the base, 24 cm tall, slightly
@@ -696,7 +692,7 @@ Object pitcher() {
   as.wall(mid, t, 56, kGlass);
   as.tube(d_handle(mid, 0.205, 0.06, 0.0, 0.075), 0.009, kGlass, true, true);
   return as.finish(meta("pitcher", "open: a glass water pitcher, 11 cm across, 24 cm tall, large D handle",
-                        {"handle", "rim"}, "soda-lime glass, 3 mm walls (2500 kg/m^3); solid glass handle", t, 0.5));
+                        {"handle", "rim"}, "soda-lime glass, 3 mm walls (2500 kg/m^3); solid glass handle", t));
 }
 
 // Waste bin: a round polypropylene waste-paper bin, 17 cm across the base, 21 cm across the
@@ -707,7 +703,7 @@ Object waste_bin() {
   Assembly as;
   as.wall(mid, t, 72, kPolypropylene);
   return as.finish(meta("waste_bin", "open: a plastic waste-paper bin, 21 cm across the top, 32 cm tall, outward lip",
-                        {"rim", "pinch"}, "polypropylene, 3 mm walls (900 kg/m^3)", t, 0.6));
+                        {"rim", "pinch"}, "polypropylene, 3 mm walls (900 kg/m^3)", t));
 }
 
 // Beer stein: a half-litre stoneware stein, 8.4 cm across the foot, 9 cm across the rim,
@@ -719,7 +715,7 @@ Object beer_stein() {
   as.wall(mid, t, 48, kCeramic);
   as.tube(d_handle(mid, 0.13, 0.04, 0.0, 0.06), 0.008, kCeramic, true, true);
   return as.finish(meta("beer_stein", "open: a stoneware beer stein, 9 cm across, 15.5 cm tall, thick D handle",
-                        {"handle", "rim"}, "stoneware, 5 mm walls (2400 kg/m^3)", t, 0.6));
+                        {"handle", "rim"}, "stoneware, 5 mm walls (2400 kg/m^3)", t));
 }
 
 // Measuring jug: a 1-litre polypropylene measuring jug, 11 cm across the base, 12.4 cm
@@ -731,7 +727,7 @@ Object measuring_jug() {
   as.wall(mid, t, 56, kPolypropylene);
   as.tube(d_handle(mid, 0.13, 0.035, 0.0, 0.06), 0.0085, kPolypropylene, true, true);
   return as.finish(meta("measuring_jug", "open: a plastic 1-litre measuring jug, 12.4 cm across the rim, 15 cm tall, D handle",
-                        {"handle", "rim"}, "polypropylene, 3 mm walls (900 kg/m^3); solid handle", t, 0.5));
+                        {"handle", "rim"}, "polypropylene, 3 mm walls (900 kg/m^3); solid handle", t));
 }
 
 // Ice bucket: a stainless-steel ice bucket, 15 cm across the base, 18 cm across the rim,
@@ -744,7 +740,7 @@ Object ice_bucket() {
   for (double phi : {0.0, kPi}) as.tube(u_handle(mid, 0.165, phi, 0.25, 0.04), 0.003, kSteelWire, true, true, 10);
   return as.finish(meta("ice_bucket", "open: a stainless-steel ice bucket, 18 cm across, 20 cm tall, two side ring handles",
                         {"handle", "rim"}, "0.6 mm stainless sheet modelled as a 3 mm wall (effective 1580 kg/m^3); 6 mm steel rod handles",
-                        t, 0.5));
+                        t));
 }
 
 // Utensil crock: a stoneware utensil holder, 12 cm across the belly, 17.5 cm tall, slightly
@@ -755,7 +751,7 @@ Object crock() {
   Assembly as;
   as.wall(mid, t, 56, kCeramic);
   return as.finish(meta("crock", "open: a stoneware utensil crock, 12 cm across, 17.5 cm tall", {"rim", "pinch"},
-                        "stoneware, 6 mm walls (2400 kg/m^3)", t, 0.6));
+                        "stoneware, 6 mm walls (2400 kg/m^3)", t));
 }
 
 // Carafe: a glass coffee carafe, 13 cm across the belly, 18 cm tall, an 8.5 cm neck with a
@@ -768,8 +764,7 @@ Object carafe() {
   as.wall(mid, t, 56, kGlass);
   as.tube(d_handle(mid, 0.155, 0.06, 0.0, 0.07), 0.008, kPolypropylene, true, true);
   return as.finish(meta("carafe", "open: a glass coffee carafe, 13 cm across the belly, 18 cm tall, narrow neck, D handle",
-                        {"handle", "rim"}, "soda-lime glass, 3 mm walls (2500 kg/m^3); solid plastic handle (900 kg/m^3)", t,
-                        0.5));
+                        {"handle", "rim"}, "soda-lime glass, 3 mm walls (2500 kg/m^3); solid plastic handle (900 kg/m^3)", t));
 }
 
 using Recipe = Object (*)();

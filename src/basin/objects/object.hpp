@@ -114,7 +114,12 @@ struct Object {
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();  ///< object frame, m
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         ///< about the centre of mass, object frame, kg·m²
   double wall_thickness_m = 0.0;  ///< modelled thickness of the thin walls (0: none)
-  double friction = 0.6;          ///< suggested Coulomb friction against a rubber fingertip (advisory)
+  /// Coulomb friction μ of this surface against the SoftHand's silicone pads: the simulator's
+  /// hand–object μ unless sim::WorldOptions::friction overrides it. 1.0 for every catalogue
+  /// object and user mesh (silicone rubber on dry ceramic, glass, metal, plastic or wicker is
+  /// about 1; chosen on validation objects in session 7, NOTES.md "The experiment"). The
+  /// demonstration set was made at 0.5 (its generator line says so).
+  double friction = 1.0;
 
   Pose table_T_object;  ///< the rest pose (table frame = world frame, table top z = 0)
 

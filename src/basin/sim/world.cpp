@@ -690,7 +690,7 @@ Simulation::Simulation(const hand::HandModel& hand, const objects::Object* objec
   m.object = object;
   m.options = options;
   m.layout = HandLayout::build(hand);
-  m.friction = options.friction >= 0.0 ? options.friction : (object ? object->friction : 0.5);
+  m.friction = options.friction >= 0.0 ? options.friction : (object ? object->friction : objects::Object{}.friction);
 
   m.world = dWorldCreate();
   // ODE's built-in default job queue is shared by all worlds of the process; give each

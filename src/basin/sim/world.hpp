@@ -35,7 +35,7 @@
 //     contact reported twice (two adjacent primitives sharing an edge): the deeper is kept.
 // The deepest point of the step (instability check) is taken before either. ContactSummary
 // counts the contact joints created. Contact parameters:
-// Coulomb friction μ (`friction`, default: the object's suggested Object::friction; the
+// Coulomb friction μ (`friction`, default: the object's Object::friction, 1.0: the pads; the
 // friction pyramid approximation dContactApprox1); on hand–object contacts also the
 // soft-pad rolling and spinning friction (`pad_rolling_friction`, `pad_spinning_friction`:
 // three more LCP rows a contact, bounded by ρ times its normal force — the soft-finger
@@ -121,7 +121,7 @@ struct WorldOptions {
   double time_step = 0.001;            ///< s, fixed; (0, 0.001] unless allow_large_step
   bool allow_large_step = false;       ///< accept any positive step (to test instability detection)
   double gravity = 9.81;               ///< m/s², along −z
-  double friction = -1.0;              ///< μ hand–object; < 0: the object's suggested friction
+  double friction = -1.0;              ///< μ hand–object; < 0: the object's Object::friction
   double table_friction = 0.5;         ///< μ against the table (object and fingers)
   /// Soft-pad friction of hand–object contacts (the soft-finger contact model): the moment
   /// a contact resists per newton of its normal force (m), about the two tangent axes
