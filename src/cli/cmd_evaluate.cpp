@@ -58,6 +58,7 @@ struct EvaluateOptions {
   double collision_alpha = 100.0;
   double reach_alpha = 0.0;
   int threads = 0;
+  int jobs = 2;
   bool no_disturbances = false;
   PadFriction pad;
   std::string scenes;
@@ -69,6 +70,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   if (!o.objects.empty() && sub.count("--scale") > 0) throw UsageError("evaluate: --scale applies to --meshes only");
   if (file_extension(o.out) != ".csv") throw UsageError("--out must end in .csv, got '" + o.out + "'");
   if (o.placements < 1) throw UsageError("--placements must be >= 1");
+  if (o.jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(o.jobs));
 
   // The objects, by name or from mesh files (read lazily, one at a time).
   std::vector<std::string> names, paths;
@@ -87,6 +89,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.trial.disturbances = !o.no_disturbances;
   apply_pad_options(o.pad, &eo.trial.world);
   eo.placements = o.placements;
+  eo.jobs = o.jobs;
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
   eo.reach_alpha = o.reach_alpha;
@@ -139,6 +142,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();
+  sub->add_option("--jobs", opts->jobs, "placements run at once (the results do not depend on it)")->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of placements, sensing noise and inference")->capture_default_str();
   sub->add_option("--motor", opts->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")

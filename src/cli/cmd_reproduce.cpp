@@ -59,6 +59,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string demos;
     std::string objects;
     int placements = 1;
+    int jobs = 2;
     std::uint64_t seed = 1;
     int seeds_per_type = 0;
     bool ablations = false;
@@ -76,6 +77,8 @@ void add_reproduce_command(CLI::App& app) {
                                              "default: the first 15 test objects");
   sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
       ->capture_default_str();
+  sub->add_option("--jobs", opt->jobs, "placements run at once, each with its own threads (the results do not depend on it)")
+      ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
@@ -88,6 +91,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
+    if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
@@ -109,6 +113,7 @@ void add_reproduce_command(CLI::App& app) {
 
     eval::EvaluationOptions eo;
     eo.placements = opt->placements;
+    eo.jobs = opt->jobs;
     eo.seed = opt->seed;
     if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
     eo.infer.optimizer = opt->optimizer;
@@ -142,6 +147,7 @@ void add_reproduce_command(CLI::App& app) {
 
     nlohmann::json summary{{"objects", names},
                            {"placements", opt->placements},
+                           {"jobs", opt->jobs},
                            {"seed", opt->seed},
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},

@@ -38,3 +38,8 @@ basin_cli_test(reproduce_nan_friction 2 "--friction must be finite and > 0"
                reproduce --out never --friction nan)
 basin_cli_test(demonstrate_negative_friction 2 "--friction must be finite and > 0"
                demonstrate --out never --friction -0.5)
+# --jobs: placements run at once (results do not depend on it), >= 1.
+basin_cli_test(reproduce_zero_jobs 2 "--jobs must be >= 1"
+               reproduce --out never --jobs 0)
+basin_cli_test(evaluate_zero_jobs 2 "--jobs must be >= 1"
+               evaluate --models none --objects jug --out r.csv --jobs 0)

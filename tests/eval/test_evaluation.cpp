@@ -134,6 +134,8 @@ TEST(Transfer, TheSaucepanGetsAHandleGraspThatHolds) {
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -316,6 +318,64 @@ TEST(Scene, ObserverSeesEveryRandomTrial) {
   // Placement 1 turns the object: the scene's rest pose is the placed one.
   EXPECT_EQ(seen[1].second.world_T_object_rest.position,
             place_object(objects::make_object("coffee_tin"), 1, o.seed).table_T_object.position);
+}
+
+// Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
+// order, as one at a time; only the wall times differ. The observer is called in order from
+// the calling thread, and an observer's exception stops the run and comes out of evaluate.
+TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o;
+  o.planner = Planner::kRandom;
+  o.placements = 2;
+  o.trial.disturbances = false;
+  o.seed = 3;
+  const std::vector<objects::Object> objs = {objects::make_object("coffee_tin"), objects::make_object("cup")};
+  auto without_times = [](std::vector<TrialRecord> records) {
+    for (TrialRecord& r : records) r.infer_s = r.trial_s = 0.0;
+    return records_csv(records);
+  };
+  const std::vector<TrialRecord> serial = evaluate(learn::GraspModels{}, hand, objs, o);
+  ASSERT_EQ(serial.size(), 4u);
+  o.jobs = 3;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<std::string> order;
+  const std::vector<TrialRecord> concurrent =
+      evaluate(learn::GraspModels{}, hand, objs, o, {}, [&](const TrialRecord& r, const TrialDetail&) {
+        EXPECT_EQ(std::this_thread::get_id(), caller);
+        order.push_back(r.object + "/" + std::to_string(r.placement));
+      });
+  EXPECT_EQ(without_times(concurrent), without_times(serial));
+  EXPECT_EQ(order, (std::vector<std::string>{"coffee_tin/0", "coffee_tin/1", "cup/0", "cup/1"}));
+
+  // ... and so do inferred grasps (inference's own threads inside each job).
+  EvaluationOptions small;
+  small.infer.seeds = 200;
+  small.infer.query.kernels = 1000;
+  small.infer.steps = 20;
+  small.infer.selection_steps = {1};
+  small.trial.disturbances = false;
+  small.trial.hold_duration = 0.2;
+  small.trial.lift_duration = 0.2;
+  small.placements = 2;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const std::vector<objects::Object> mug = {objects::make_object("mug_round")};
+  const std::vector<TrialRecord> inferred = evaluate(models, hand, mug, small);
+  small.jobs = 2;
+  EXPECT_EQ(without_times(evaluate(models, hand, mug, small)), without_times(inferred));
+  ASSERT_EQ(inferred.size(), 2u);
+  EXPECT_FALSE(inferred[0].grasp_type.empty());
+
+  o.jobs = 2;
+  int calls = 0;
+  EXPECT_THROW(evaluate(learn::GraspModels{}, hand, objs, o, {},
+                        [&](const TrialRecord&, const TrialDetail&) {
+                          if (++calls == 2) throw std::runtime_error("observer failed");
+                        }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 2);
+  o.jobs = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,13 +2,20 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <utility>
 
 #include "basin/core/rng.hpp"
 #include "basin/hand/kinematics.hpp"
@@ -39,6 +46,7 @@ void EvaluationOptions::validate() const {
   trial.validate();
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));
+  if (jobs < 1) throw std::invalid_argument("evaluation: jobs must be >= 1, got " + std::to_string(jobs));
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -184,23 +192,90 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
                                   const std::vector<objects::Object>& objects, const EvaluationOptions& options,
                                   const Progress& progress, const TrialObserver& observer) {
   options.validate();
-  std::vector<TrialRecord> out;
-  const int total = static_cast<int>(objects.size()) * options.placements;
+  std::vector<std::pair<const objects::Object*, int>> tasks;  // (object, placement), in order
   for (const objects::Object& object : objects)
-    for (int k = 0; k < options.placements; ++k) {
-      TrialDetail detail;
-      TrialRecord r = run_placement(models, hand, object, k, options, progress, observer ? &detail : nullptr);
-      if (observer) observer(r, detail);
-      if (progress) {
-        char line[256];
-        std::snprintf(line, sizeof line, "[%d/%d] %s placement %d: %s, lift %s, strict %s (infer %.1f s, trial %.1f s)",
-                      static_cast<int>(out.size()) + 1, total, r.object.c_str(), k,
-                      r.grasp_type.empty() ? "no grasp" : r.grasp_type.c_str(), r.success_lift ? "yes" : "no",
-                      r.success_strict ? "yes" : "no", r.infer_s, r.trial_s);
-        progress(line);
-      }
-      out.push_back(std::move(r));
+    for (int k = 0; k < options.placements; ++k) tasks.emplace_back(&object, k);
+  const int total = static_cast<int>(tasks.size());
+
+  std::mutex progress_mutex;
+  Progress locked;
+  if (progress)
+    locked = [&](const std::string& line) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(line);
+    };
+  std::vector<TrialRecord> out;
+  out.reserve(tasks.size());
+  auto report = [&](TrialRecord r, const TrialDetail& detail) {
+    if (observer) observer(r, detail);
+    if (locked) {
+      char line[256];
+      std::snprintf(line, sizeof line, "[%d/%d] %s placement %d: %s, lift %s, strict %s (infer %.1f s, trial %.1f s)",
+                    static_cast<int>(out.size()) + 1, total, r.object.c_str(), r.placement,
+                    r.grasp_type.empty() ? "no grasp" : r.grasp_type.c_str(), r.success_lift ? "yes" : "no",
+                    r.success_strict ? "yes" : "no", r.infer_s, r.trial_s);
+      locked(line);
     }
+    out.push_back(std::move(r));
+  };
+  auto run = [&](int i, TrialDetail* detail) {
+    return run_placement(models, hand, *tasks[static_cast<std::size_t>(i)].first, tasks[static_cast<std::size_t>(i)].second,
+                         options, locked, detail);
+  };
+
+  const int jobs = std::min(options.jobs, total);
+  if (jobs <= 1) {
+    for (int i = 0; i < total; ++i) {
+      TrialDetail detail;
+      TrialRecord r = run(i, observer ? &detail : nullptr);
+      report(std::move(r), detail);
+    }
+    return out;
+  }
+
+  // Workers take placements in order; the calling thread reports them in order as they finish.
+  std::vector<std::optional<std::pair<TrialRecord, TrialDetail>>> done(tasks.size());
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (int i = next++; i < total; i = next++) {
+      try {
+        TrialDetail detail;
+        TrialRecord r = run(i, observer ? &detail : nullptr);
+        std::lock_guard<std::mutex> lock(mutex);
+        done[static_cast<std::size_t>(i)].emplace(std::move(r), std::move(detail));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        next = total;  // no new placements
+      }
+      finished.notify_all();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
+  for (int i = 0; i < total; ++i) {
+    std::pair<TrialRecord, TrialDetail> result;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      finished.wait(lock, [&] { return done[static_cast<std::size_t>(i)].has_value() || error; });
+      if (!done[static_cast<std::size_t>(i)]) break;  // an error, and this placement will not come
+      result = std::move(*done[static_cast<std::size_t>(i)]);
+      done[static_cast<std::size_t>(i)].reset();
+    }
+    try {
+      report(std::move(result.first), result.second);
+    } catch (...) {  // the observer failed (e.g. a scene it could not write): stop the workers
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      next = total;
+      break;
+    }
+  }
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   return out;
 }
 

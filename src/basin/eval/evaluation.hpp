@@ -63,6 +63,11 @@ struct EvaluationOptions {
   /// hand at the reach waypoints with this α (1/m; infer::matched_to_motor, applied to
   /// `infer` before inference).
   double reach_alpha = 0.0;
+  /// Placements run concurrently by evaluate (each on its own thread, with inference's own
+  /// threads inside it); ≥ 1. The records, the observer's calls and the per-trial progress
+  /// line come out in the same order, and are the same, whatever the count (only the
+  /// wall times infer_s and trial_s differ).
+  int jobs = 1;
   void validate() const;
 };
 
@@ -122,7 +127,10 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
 /// Called after each trial with its record and detail (e.g. to write its scene).
 using TrialObserver = std::function<void(const TrialRecord&, const TrialDetail&)>;
 
-/// Every object at every placement, objects in order. `observer`, if set, sees every trial.
+/// Every object at every placement, objects in order, `options.jobs` at a time. `observer`,
+/// if set, sees every trial, in that order, from the calling thread; `progress` may be
+/// called from worker threads (one call at a time). An exception in a trial stops the
+/// remaining ones and is rethrown.
 std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::HandModel& hand,
                                   const std::vector<objects::Object>& objects, const EvaluationOptions& options,
                                   const Progress& progress = {}, const TrialObserver& observer = {});
