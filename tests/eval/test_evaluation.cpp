@@ -291,13 +291,19 @@ TEST(Scene, InferredTrialSceneIsConsistent) {
 
 // The random baseline through evaluate's observer: one call per trial with its own record;
 // the predicted hand is the last wrist waypoint with the free-space closing of the last motor.
-TEST(Scene, ObserverSeesEveryRandomTrial) {
-  const hand::HandModel hand = hand::HandModel::softhand();
+// Two placements per object of the random baseline, lift test only: a cheap evaluate.
+EvaluationOptions random_lift_options(std::uint64_t seed) {
   EvaluationOptions o;
   o.planner = Planner::kRandom;
   o.placements = 2;
   o.trial.disturbances = false;
-  o.seed = 5;
+  o.seed = seed;
+  return o;
+}
+
+TEST(Scene, ObserverSeesEveryRandomTrial) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  const EvaluationOptions o = random_lift_options(5);
   std::vector<std::pair<TrialRecord, Scene>> seen;
   const auto records = evaluate(learn::GraspModels{}, hand, {objects::make_object("coffee_tin")}, o, {},
                                 [&](const TrialRecord& r, const TrialDetail& d) {
@@ -325,11 +331,7 @@ TEST(Scene, ObserverSeesEveryRandomTrial) {
 // the calling thread, and an observer's exception stops the run and comes out of evaluate.
 TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   const hand::HandModel hand = hand::HandModel::softhand();
-  EvaluationOptions o;
-  o.planner = Planner::kRandom;
-  o.placements = 2;
-  o.trial.disturbances = false;
-  o.seed = 3;
+  EvaluationOptions o = random_lift_options(3);
   const std::vector<objects::Object> objs = {objects::make_object("coffee_tin"), objects::make_object("cup")};
   auto without_times = [](std::vector<TrialRecord> records) {
     for (TrialRecord& r : records) r.infer_s = r.trial_s = 0.0;
