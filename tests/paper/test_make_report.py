@@ -42,6 +42,21 @@ with tempfile.TemporaryDirectory() as d:
     assert "| basin, strict | 1/3 | 33 % |" in text, text
     assert "| cup | 0 | rim | 99.0 | no | no | 0.280 | moved 20.0 cm during the hold |" in text, text
     assert "Not run (`basin reproduce --ablations`)" in text
+    # ablations from another run (their full row differs from the success table) are flagged
+    with open(os.path.join(res, "ablations.csv"), "w") as f:
+        f.write("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n")
+        f.write("full,1,0,3,0.3333,0.0615,0.7923,0.0\nrandom_grasp,0,0,3,0.0,0.0,0.5615,0.0\n")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "These ablations come from another run: its full method lifted 1/3, the success table above 2/3." \
+        in open(out).read()
+    with open(os.path.join(res, "ablations.csv"), "w") as f:
+        f.write("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n")
+        f.write("full,2,1,3,0.6667,0.2077,0.9385,0.3333\n")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "| full | 2/3 (67 %) |" in open(out).read() and "come from another run" not in open(out).read()
+    os.remove(os.path.join(res, "ablations.csv"))
     assert os.path.getsize(os.path.join(res, "figures", "outcomes.png")) > 1000
     # results without scenes (older runs): said so
     assert "## Test grasps" in text and "No pictures" in text, text
@@ -132,11 +147,12 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "Coulomb friction μ = 0.8 for every object (`--friction`)." in text, text
-    summary["ablations"] = False
+    summary["ablations"], summary["jobs"] = False, 2
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert "(the main run alone; the ablations, if shown, came from a run of their own): 42 s" in open(out).read()
+    assert ("(the main run alone; the ablations, if shown, came from a run of their own): 42 s on 2 cores, "
+            "2 placement(s) at a time (`--jobs`).") in open(out).read()
     # the bench rows (no pad columns: written before the pads) are flagged as another contact model
     assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
     # a malformed scene fails the report with a line naming it
