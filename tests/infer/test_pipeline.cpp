@@ -14,6 +14,7 @@
 #include "basin/core/io.hpp"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
+#include "basin/hand/synergy.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
@@ -113,6 +114,49 @@ TEST(Reachability, TheHandBelowTheTableOrOutsideTheWorkspaceIsUnreachable) {
   EXPECT_NE(why.find("workspace"), std::string::npos) << why;
   o.enabled = false;
   EXPECT_TRUE(reachable(hand, w, o, Eigen::Vector3d::Zero()));
+}
+
+TEST(Reachability, APlanThatStartsWithTheCloudInsideTheOpenHandIsUnreachable) {
+  // The tip box (half extents 10, 8, 15 mm) of the open hand (σ = 0) at each waypoint, its
+  // centre written out by hand: wrist · (0, 0, 0.05) · Rot(x, q0). Oracles: a point at the
+  // start's tip centre is 8 mm deep (the smallest half extent), one 14.5 mm along the tip's
+  // own z axis is 0.5 mm deep; a point inside the hand at a LATER waypoint only is allowed.
+  const hand::HandModel hand = testing::tiny_hand();
+  const double q0 = hand::free_space_closing(hand, 0.0)[0];
+  WarpedTrajectory w;
+  for (int k = 0; k < 3; ++k) {
+    w.t.push_back(k);
+    w.world_T_wrist.push_back(Pose(Eigen::Vector3d(0, 0, 0.3 - 0.05 * k), kDown));
+    w.configuration.push_back(Eigen::VectorXd::Constant(1, 0.5));  // not what the start poses
+    w.motor.push_back(0.5 * k);
+  }
+  auto tip_at = [&](int k) { return w.world_T_wrist[k] * tiny_wrist_T_tip(q0); };
+  auto grid_of = [](const Eigen::Vector3d& p) { return hand::PointGrid(std::vector<Eigen::Vector3d>{p}); };
+  ReachabilityOptions o;
+  std::string why;
+  const Eigen::Vector3d centre(0, 0, 0.1);
+  const hand::PointGrid deep = grid_of(tip_at(0).position);
+  EXPECT_FALSE(reachable(hand, w, o, centre, &why, &deep));
+  EXPECT_NE(why.find("starts in collision"), std::string::npos) << why;
+  EXPECT_NE(why.find("8.0 mm inside tip"), std::string::npos) << why;
+  EXPECT_TRUE(reachable(hand, w, o, centre, nullptr, nullptr)) << "no cloud: not checked";
+  const hand::PointGrid shallow = grid_of(tip_at(0) * Eigen::Vector3d(0, 0, 0.0145));
+  EXPECT_TRUE(reachable(hand, w, o, centre, &why, &shallow)) << "0.5 mm is within the 1 mm tolerance";
+  o.start_penetration = 0.0004;
+  EXPECT_FALSE(reachable(hand, w, o, centre, &why, &shallow));
+  o.start_penetration = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(reachable(hand, w, o, centre, &why, &deep)) << "infinite tolerance: not checked";
+  o = {};
+  const hand::PointGrid later = grid_of(tip_at(2).position);
+  EXPECT_GT(tip_at(0).position.z() - tip_at(2).position.z(), 0.09);
+  EXPECT_TRUE(reachable(hand, w, o, centre, &why, &later)) << "only the start is checked";
+  o.enabled = false;
+  EXPECT_TRUE(reachable(hand, w, o, centre, &why, &deep));
+  o = {};
+  o.start_penetration = -0.001;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.start_penetration = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 TEST(Upright, VonMisesFisherCostOfTheWristsUpDirectionAgainstTheExamples) {
@@ -280,6 +324,35 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
   EXPECT_THROW(infer(models, patch, hand, o, d), std::invalid_argument);
 }
 
+TEST(Infer, PlansThatStartInsideTheCloudArePruned) {
+  // Every flat-patch reach starts with the tip 5 cm above its final place (2 cm above the
+  // patch at z = 5 cm): near z = 12 cm. With W's cloud a plane there, the check keeps only
+  // plans whose open hand at the first waypoint holds no plane point deeper than 1 mm
+  // (depth by hand::max_penetration, the oracle written out in the Reachability test);
+  // without it (∞) the same search returns plans that start inside the plane.
+  const hand::HandModel hand = testing::tiny_hand();
+  const learn::GraspModels models = tiny_models(hand);
+  InferOptions o = flat_patch_options();
+  const cloud::PointCloud patch = flat_cloud(0.05);
+  const cloud::PointCloud start_plane = flat_cloud(0.12);
+  o.collision_cloud = &start_plane;
+  hand::HandData data(hand);
+  auto start_depth = [&](const RankedGrasp& g) {
+    hand::forward_kinematics(hand, data, g.warped.world_T_wrist[0], hand::free_space_closing(hand, 0.0));
+    return hand::max_penetration(hand, data, start_plane.points).depth;
+  };
+  Rng a(5), b(5);
+  const InferResult checked = infer(models, patch, hand, o, a);
+  ASSERT_FALSE(checked.grasps.empty());
+  for (const RankedGrasp& g : checked.grasps) EXPECT_LE(start_depth(g), 0.001);
+  o.reachability.start_penetration = std::numeric_limits<double>::infinity();
+  const InferResult unchecked = infer(models, patch, hand, o, b);
+  ASSERT_FALSE(unchecked.grasps.empty());
+  double deepest = 0.0;
+  for (const RankedGrasp& g : unchecked.grasps) deepest = std::max(deepest, start_depth(g));
+  EXPECT_GT(deepest, 0.005);
+}
+
 TEST(Infer, MatchedToMotorSetsTheReachHandOfTheCollisionExpert) {
   // After-arrival executes the reach with the open hand: with α > 0, W poses the open hand
   // there with that α; α = 0 or the recorded profile keep the paper's W. Nothing else changes.
@@ -342,6 +415,7 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
   EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 1 + 3 * 81);
   // A valid plan that `basin execute` reads back: ranked, with the documented extras.
   ASSERT_FALSE(ra.grasps.empty());
+  const hand::PointGrid grid(d.cloud.points);
   const sim::GraspPlan plan = sim::parse_grasp_plan(ja);
   ASSERT_EQ(plan.grasps.size(), ra.grasps.size());
   for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
@@ -363,8 +437,9 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
     for (const auto& [k, v] : g.extra) keys.push_back(k);
     for (const char* k : {"example", "trajectory", "likelihood", "terms", "wrist_pose", "seed"})
       EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-    // Reachable: the hand never below the table by more than the margin.
-    EXPECT_TRUE(reachable(d.hand, ra.grasps[i].warped, o.reachability, Eigen::Vector3d(0, 0, 0.05)));
+    // Reachable: the hand never below the table by more than the margin, and it starts
+    // clear of the cloud.
+    EXPECT_TRUE(reachable(d.hand, ra.grasps[i].warped, o.reachability, Eigen::Vector3d(0, 0, 0.05), nullptr, &grid));
   }
   for (const TypeReport& t : ra.types) {
     EXPECT_EQ(t.seeds, 200);

@@ -17,6 +17,7 @@
 #include "basin/core/log_math.hpp"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
+#include "basin/hand/synergy.hpp"
 #include "basin/optimizers/annealing.hpp"
 #include "basin/optimizers/population_search.hpp"
 
@@ -43,6 +44,7 @@ void ReachabilityOptions::validate() const {
   if (!std::isfinite(table_z)) bad(w, "table_z must be finite");
   if (!(table_margin >= 0) || !std::isfinite(table_margin)) bad(w, "table_margin must be finite and >= 0");
   if (!(workspace_radius > 0)) bad(w, "workspace_radius must be > 0 (may be infinite)");
+  if (!(start_penetration >= 0)) bad(w, "start_penetration must be >= 0 (may be infinite)");
 }
 
 void SearchOptions::validate() const {
@@ -168,9 +170,19 @@ std::vector<Seed> make_seeds(const hand::HandModel& hand, const learn::TypeModel
 }
 
 bool reachable(const hand::HandModel& hand, const WarpedTrajectory& trajectory, const ReachabilityOptions& options,
-               const Eigen::Vector3d& workspace_centre, std::string* reason) {
+               const Eigen::Vector3d& workspace_centre, std::string* reason, const hand::PointGrid* cloud) {
   if (!options.enabled) return true;
   hand::HandData data(hand);
+  if (cloud != nullptr && trajectory.size() > 0 && std::isfinite(options.start_penetration)) {
+    hand::forward_kinematics(hand, data, trajectory.world_T_wrist[0], hand::free_space_closing(hand, 0.0));
+    const hand::Penetration p = hand::max_penetration(hand, data, *cloud);
+    if (p.depth > options.start_penetration) {
+      if (reason)
+        *reason = fmt("waypoint 0: the plan starts in collision, the cloud is %.1f mm inside ", 1e3 * p.depth) +
+                  hand.links()[static_cast<std::size_t>(p.link)].name;
+      return false;
+    }
+  }
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     const double r = (trajectory.world_T_wrist[k].position - workspace_centre).norm();
     if (!(r <= options.workspace_radius)) {
@@ -349,7 +361,7 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     const bool cost_is_eq21 = options.likelihood.objective == Objective::kEq21;
     const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
       const GraspLikelihood& L = problems[origin].likelihood();
-      if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre))
+      if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre, nullptr, &grid))
         return std::numeric_limits<double>::infinity();
       // Eq. 24 with W (Sec. VI.E); under Eq. 21 the candidate's cost already holds config + query.
       double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
@@ -400,7 +412,7 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
         g.cost += options.upright_weight * upright_cost(type, g.world_T_wrist, options.upright_kappa);
       if (std::isnan(g.cost)) g.cost = std::numeric_limits<double>::infinity();
       g.warped = L.warped(c.x);
-      const bool ok = reachable(hand, g.warped, options.reachability, workspace_centre);
+      const bool ok = reachable(hand, g.warped, options.reachability, workspace_centre, nullptr, &grid);
       if (!ok) ++out.report.unreachable;
       out.reachable.push_back(ok);
       out.grasps.push_back(std::move(g));

@@ -62,7 +62,15 @@
 //      trajectory the hand's lowest point is below the table plane z = table_z by more than
 //      table_margin (the cloud's frame is the world frame, table top at z = 0, as
 //      `basin sense` writes it), or the wrist is farther than workspace_radius from the
-//      centre of the cloud's bounding box;
+//      centre of the cloud's bounding box; or the plan STARTS in collision: at the first
+//      waypoint the open hand (σ = 0, as every demonstration starts and as the default motor
+//      profile executes it) holds a point of the cloud (W's cloud) deeper than
+//      start_penetration (1 mm). Deviation: the paper's W only penalises that softly (the
+//      first waypoint weighs 1/N, and a box's depth saturates at its half-width: ≈ 0.04 nats
+//      for 6 mm), but a trial cannot start there — the simulator has the object inside the
+//      hand at t = 0 ("deep interpenetration") or pushes it away, and a robot could not get
+//      there. Session 8 (NOTES.md): on the validation objects all 12 of 162 plans whose start
+//      held a cloud point (3–19 mm) failed, and every other start held none;
 //   6. the best `top` grasps, best first.
 //
 // Cost at the default workload: ≈ 345 000 likelihood evaluations (≈ 30–40 µs each on one
@@ -112,6 +120,9 @@ struct ReachabilityOptions {
   double table_z = 0.0;           ///< m, the table plane (world z)
   double table_margin = 0.005;    ///< m the hand may reach below the table plane
   double workspace_radius = 0.6;  ///< m, wrist distance from the cloud's bounding-box centre
+  /// m: the deepest the cloud may reach into the open hand (σ = 0) at the trajectory's FIRST
+  /// waypoint, where a trial starts it (see step 5); ∞: not checked. ≥ 0.
+  double start_penetration = 0.001;
   void validate() const;
 };
 
@@ -218,8 +229,10 @@ std::vector<Seed> make_seeds(const hand::HandModel& hand, const learn::TypeModel
                              const Rng& rng);
 
 /// Whether a warped trajectory is reachable (see step 5); `reason` names the failure.
+/// `cloud` (may be null: not checked) is what the start pose must be clear of.
 bool reachable(const hand::HandModel& hand, const WarpedTrajectory& trajectory, const ReachabilityOptions& options,
-               const Eigen::Vector3d& workspace_centre, std::string* reason = nullptr);
+               const Eigen::Vector3d& workspace_centre, std::string* reason = nullptr,
+               const hand::PointGrid* cloud = nullptr);
 
 struct RankedGrasp {
   std::string type;
