@@ -64,6 +64,10 @@ void run_demonstrate(const DemonstrateOptions& o) {
     std::snprintf(flags, sizeof flags, " --friction %g", o.pad.friction);
     set.generator += flags;
   }
+  if (o.pad.tendon_max != sim::WorldOptions{}.max_tendon_tension) {  // the default cap otherwise
+    std::snprintf(flags, sizeof flags, " --tendon-max %g", o.pad.tendon_max);
+    set.generator += flags;
+  }
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;

@@ -157,6 +157,9 @@ void add_reproduce_command(CLI::App& app) {
                            {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},
                            {"pad_rolling_m", world.pad_rolling_friction},
                            {"pad_spinning_m", world.pad_spinning_friction},
+                           {"tendon_max_nm", world.max_tendon_tension},
+                           // plans whose open hand at the first waypoint holds the cloud deeper are pruned
+                           {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

@@ -60,14 +60,18 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 /// as --friction; < 0, the default: the object's Object::friction) and the soft-pad rolling
 /// and spinning friction (pad_rolling_friction, pad_spinning_friction, as --pad-rolling /
 /// --pad-spinning, metres; 0 0: rigid point contacts).
+/// Also the grip: the tendon tension's cap λ_max (max_tendon_tension, as --tendon-max, N·m),
+/// the motor's torque limit, which sets how hard the closed hand squeezes.
 struct PadFriction {
   double friction = sim::WorldOptions{}.friction;
   double rolling = sim::WorldOptions{}.pad_rolling_friction;
   double spinning = sim::WorldOptions{}.pad_spinning_friction;
+  double tendon_max = sim::WorldOptions{}.max_tendon_tension;
 };
 void add_pad_options(CLI::App* sub, PadFriction* pad);
-/// Copies the pad friction into `world`; a non-finite value, a negative pad length or a given
-/// --friction that is not > 0 throws UsageError naming it.
+/// Copies the pad friction and the tendon cap into `world`; a non-finite value, a negative pad
+/// length, a given --friction that is not > 0 or a --tendon-max that is not > 0 throws
+/// UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads

@@ -80,6 +80,9 @@ void add_pad_options(CLI::App* sub, PadFriction* pad) {
       ->capture_default_str();
   sub->add_option("--pad-spinning", pad->spinning, "soft-pad spinning (torsional) friction of hand-object contacts, m")
       ->capture_default_str();
+  sub->add_option("--tendon-max", pad->tendon_max,
+                  "the tendon tension's cap (the motor's torque limit), N m: how hard the closed hand squeezes")
+      ->capture_default_str();
 }
 
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
@@ -95,6 +98,9 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   check(pad.spinning, "--pad-spinning");
   world->pad_rolling_friction = pad.rolling;
   world->pad_spinning_friction = pad.spinning;
+  if (!(std::isfinite(pad.tendon_max) && pad.tendon_max > 0.0))
+    throw UsageError("--tendon-max must be finite and > 0, got " + std::to_string(pad.tendon_max));
+  world->max_tendon_tension = pad.tendon_max;
 }
 
 std::string models_file(const std::string& path) {

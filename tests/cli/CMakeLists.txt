@@ -43,6 +43,11 @@ basin_cli_test(reproduce_nan_friction 2 "--friction must be finite and > 0"
                reproduce --out never --friction nan)
 basin_cli_test(demonstrate_negative_friction 2 "--friction must be finite and > 0"
                demonstrate --out never --friction -0.5)
+# --tendon-max (the tendon's cap, with the pad flags): > 0.
+basin_cli_test(execute_zero_tendon_max 2 "--tendon-max must be finite and > 0"
+               execute --grasp none.json --object jug --out t.json --tendon-max 0)
+basin_cli_test(reproduce_inf_tendon_max 2 "--tendon-max must be finite and > 0"
+               reproduce --out never --tendon-max inf)
 # --jobs: placements run at once (results do not depend on it), >= 1.
 basin_cli_test(reproduce_zero_jobs 2 "--jobs must be >= 1"
                reproduce --out never --jobs 0)

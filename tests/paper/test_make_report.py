@@ -147,6 +147,21 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "Coulomb friction μ = 0.8 for every object (`--friction`)." in text, text
+    assert "start in collision" not in text and "Grip:" not in text, text  # older summaries: no such lines
+    summary["start_penetration_m"], summary["tendon_max_nm"] = 0.001, 4.0
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = open(out).read()
+    assert "the open hand at the first waypoint may hold no cloud point deeper than 1 mm." in text, text
+    assert "- Grip: the tendon tension is capped at 4 N·m (`--tendon-max`)." in text, text
+    summary["start_penetration_m"] = None  # --start-penetration inf: JSON null
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "are pruned with the unreachable ones (a deviation from the paper): not checked in this run." \
+        in open(out).read()
+    del summary["start_penetration_m"], summary["tendon_max_nm"]
     summary["ablations"], summary["jobs"] = False, 2
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
