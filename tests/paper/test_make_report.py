@@ -20,6 +20,14 @@ def write_placements5(res, **extra):
     json.dump(s5, open(os.path.join(res, "placements5", "summary.json"), "w"))
 
 
+def report_with(summary, res, out):
+    """Writes SUMMARY as RES/summary.json, runs make-report and returns the report's text."""
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return open(out).read()
+
+
 header = ("object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
           "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n")
 with tempfile.TemporaryDirectory() as d:
@@ -135,39 +143,24 @@ with tempfile.TemporaryDirectory() as d:
     assert ("- Hand–object contacts: rigid point contacts; Coulomb friction each object's catalogue value of "
             "the time (0.5–0.8 by material).") in text, text
     summary["pad_rolling_m"], summary["pad_spinning_m"], summary["friction"] = 0.003, 0.002, "object"
-    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    text = open(out).read()
+    text = report_with(summary, res, out)
     assert "- Hand–object contacts: soft pads (rolling 3 mm, spinning 2 mm per newton;" in text, text
     assert "Coulomb friction each object's own (1.0 for every catalogue object" in text, text
     summary["friction"] = 0.8  # a --friction run names its value
-    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    text = open(out).read()
+    text = report_with(summary, res, out)
     assert "Coulomb friction μ = 0.8 for every object (`--friction`)." in text, text
     assert "start in collision" not in text and "Grip:" not in text, text  # older summaries: no such lines
     summary["start_penetration_m"], summary["tendon_max_nm"] = 0.001, 4.0
-    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    text = open(out).read()
+    text = report_with(summary, res, out)
     assert "the open hand at the first waypoint may hold no cloud point deeper than 1 mm." in text, text
     assert "- Grip: the tendon tension is capped at 4 N·m (`--tendon-max`)." in text, text
     summary["start_penetration_m"] = None  # --start-penetration inf: JSON null
-    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
     assert "are pruned with the unreachable ones (a deviation from the paper): not checked in this run." \
-        in open(out).read()
+        in report_with(summary, res, out)
     del summary["start_penetration_m"], summary["tendon_max_nm"]
     summary["ablations"], summary["jobs"] = False, 2
-    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
     assert ("(the main run alone; the ablations, if shown, came from a run of their own): 42 s on 2 cores, "
-            "2 placement(s) at a time (`--jobs`).") in open(out).read()
+            "2 placement(s) at a time (`--jobs`).") in report_with(summary, res, out)
     # the bench rows (no pad columns: written before the pads) are flagged as another contact model
     assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
     # a malformed scene fails the report with a line naming it
