@@ -27,6 +27,8 @@ basin_cli_test(infer_bad_start_penetration 2 "start_penetration must be >= 0"
                infer --models none --cloud none.pcd --out g.json --start-penetration -0.001)
 basin_cli_test(evaluate_nan_start_penetration 2 "start_penetration must be >= 0"
                evaluate --models none --objects jug --out r.csv --start-penetration nan)
+basin_cli_test(reproduce_bad_start_penetration 2 "start_penetration must be >= 0"
+               reproduce --out never --start-penetration -1)
 # --optimizer names one of the population strategy's optimisers; checked before any file is read.
 basin_cli_test(infer_unknown_optimizer 2 "unknown optimiser 'anneal'"
                infer --models none --cloud none.pcd --out g.json --optimizer anneal)
