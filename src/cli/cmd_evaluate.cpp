@@ -84,6 +84,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
 
   infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
+  check_start_penetration(o.start_penetration);
   options.reachability.start_penetration = o.start_penetration;
   options.validate();
   eval::EvaluationOptions eo;
@@ -157,9 +158,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
-  sub->add_option("--start-penetration", opts->start_penetration,
-                  "the deepest (m) the cloud may reach into the open hand where the plan starts (its first waypoint); deeper starts are pruned; inf: not checked")
-      ->capture_default_str();
+  add_start_penetration_option(sub, &opts->start_penetration);
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
   add_pad_options(sub, &opts->pad);

@@ -77,6 +77,7 @@ void run_infer(const InferCliOptions& o) {
   options.budget = o.budget;
   options.upright_weight = o.upright_weight;
   options.upright_kappa = o.upright_kappa;
+  check_start_penetration(o.start_penetration);
   options.reachability.start_penetration = o.start_penetration;
   options.validate();  // std::invalid_argument → exit 2
 
@@ -143,9 +144,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
-  sub->add_option("--start-penetration", opts->start_penetration,
-                  "the deepest (m) the cloud may reach into the open hand where the plan starts (its first waypoint); deeper starts are pruned; inf: not checked")
-      ->capture_default_str();
+  add_start_penetration_option(sub, &opts->start_penetration);
   add_optimizer_options(sub, &opts->optimizer, &opts->budget);
   sub->add_option("--upright-weight", opts->upright_weight,
                   "an experiment: > 0 adds this many times the upright expert (the wrist's relation to gravity "

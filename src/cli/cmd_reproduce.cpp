@@ -82,9 +82,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
-  sub->add_option("--start-penetration", opt->start_penetration,
-                  "the deepest (m) the cloud may reach into the open hand where a plan starts; deeper starts are pruned (a deviation; inf: not checked, as in the paper)")
-      ->capture_default_str();
+  add_start_penetration_option(sub, &opt->start_penetration);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
@@ -97,11 +95,7 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
-    {
-      infer::ReachabilityOptions reach;  // checked before the models are learned
-      reach.start_penetration = opt->start_penetration;
-      reach.validate();
-    }
+    check_start_penetration(opt->start_penetration);  // before the models are learned
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
     apply_pad_options(opt->pad, &world);

@@ -74,6 +74,12 @@ void add_pad_options(CLI::App* sub, PadFriction* pad);
 /// UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
+/// Adds --start-penetration (m, ≥ 0, inf: not checked) to `sub`: the deepest the cloud may
+/// reach into the open hand where a plan starts (infer::ReachabilityOptions::start_penetration).
+/// check_start_penetration throws UsageError naming a bad value.
+void add_start_penetration_option(CLI::App* sub, double* start_penetration);
+void check_start_penetration(double start_penetration);
+
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
 /// (0: one per grasp type; the query densities use the same count, or 2) and the collision
 /// α; the default selection steps beyond `steps` are dropped so short runs stay valid.

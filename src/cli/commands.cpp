@@ -103,6 +103,18 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   world->max_tendon_tension = pad.tendon_max;
 }
 
+void add_start_penetration_option(CLI::App* sub, double* start_penetration) {
+  sub->add_option("--start-penetration", *start_penetration,
+                  "the deepest (m) the cloud may reach into the open hand where a plan starts (its first waypoint); "
+                  "deeper starts are pruned (a deviation from the paper; inf: not checked, as in the paper)")
+      ->capture_default_str();
+}
+
+void check_start_penetration(double start_penetration) {
+  if (!(start_penetration >= 0.0))
+    throw UsageError("--start-penetration must be >= 0 (may be inf), got " + std::to_string(start_penetration));
+}
+
 std::string models_file(const std::string& path) {
   if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return path;
   return path + "/models.json";

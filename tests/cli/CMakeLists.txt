@@ -23,11 +23,11 @@ basin_cli_test(evaluate_bad_pad_spinning 2 "--pad-spinning must be finite and >=
 basin_cli_test(reproduce_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                reproduce --out never --pad-rolling inf)
 # --start-penetration: how deep the cloud may be inside the open hand where a plan starts, >= 0 (inf: unchecked).
-basin_cli_test(infer_bad_start_penetration 2 "start_penetration must be >= 0"
+basin_cli_test(infer_bad_start_penetration 2 "--start-penetration must be >= 0"
                infer --models none --cloud none.pcd --out g.json --start-penetration -0.001)
-basin_cli_test(evaluate_nan_start_penetration 2 "start_penetration must be >= 0"
+basin_cli_test(evaluate_nan_start_penetration 2 "--start-penetration must be >= 0"
                evaluate --models none --objects jug --out r.csv --start-penetration nan)
-basin_cli_test(reproduce_bad_start_penetration 2 "start_penetration must be >= 0"
+basin_cli_test(reproduce_bad_start_penetration 2 "--start-penetration must be >= 0"
                reproduce --out never --start-penetration -1)
 # --optimizer names one of the population strategy's optimisers; checked before any file is read.
 basin_cli_test(infer_unknown_optimizer 2 "unknown optimiser 'anneal'"
