@@ -33,6 +33,11 @@ void add_learn_command(CLI::App& app) {
   sub->add_option("--synergy", opt->synergy, "hand synergy file (with --hand)");
   sub->add_option("--cutoff", opt->learn.contact.cutoff_m, "contact cut-off delta, m (Eq. 14)")->capture_default_str();
   sub->add_option("--lambda", opt->learn.contact.lambda, "contact weight lambda, 1/m^2 (0: 3/delta^2)")->capture_default_str();
+  sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
+                  "contact-model (and query-density) position bandwidth sigma_p, m (Eq. 16)")
+      ->capture_default_str();
+  sub->add_option("--kappa", opt->learn.contact.kappa, "contact-model orientation concentration sigma_q (Eq. 16)")
+      ->capture_default_str();
   sub->add_option("--min-features", opt->learn.contact.min_features, "fewest features for a contact model")->capture_default_str();
   sub->add_option("--sigma-config", opt->learn.configuration.sigma, "configuration-model bandwidth, rad (Eq. 17)")->capture_default_str();
   sub->add_option("--waypoints", opt->learn.waypoints, "waypoints per resampled trajectory")->capture_default_str();

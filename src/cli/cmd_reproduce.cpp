@@ -164,6 +164,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"tendon_max_nm", world.max_tendon_tension},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
+                           // the contact models' position bandwidth (5 mm in every run before session 9)
+                           {"contact_sigma_position_m", models.options.contact.sigma_position},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

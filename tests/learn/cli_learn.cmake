@@ -17,3 +17,14 @@ execute_process(COMMAND ${EXE} models --show ${OUT}/trunc.json RESULT_VARIABLE r
 if(NOT rc EQUAL 1 OR NOT err MATCHES "trunc.json")
   message(FATAL_ERROR "basin models on a truncated file: exit ${rc}, stderr ${err}")
 endif()
+# The bandwidth flags reach the model file; bad values name the option and the value.
+execute_process(COMMAND ${EXE} learn --demos ${DEMOS} --out ${OUT}/bw --sigma-position 0.004 --kappa 150
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+file(READ ${OUT}/bw/models.json bw)
+if(NOT rc EQUAL 0 OR NOT bw MATCHES "\"sigma_position\":0.004" OR NOT bw MATCHES "\"kappa\":150")
+  message(FATAL_ERROR "basin learn --sigma-position 0.004 --kappa 150: exit ${rc}, ${err}")
+endif()
+execute_process(COMMAND ${EXE} learn --demos ${DEMOS} --out ${OUT}/bw0 --sigma-position 0 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR EXISTS ${OUT}/bw0/models.json OR NOT err MATCHES "sigma_position must be finite and > 0, got 0")
+  message(FATAL_ERROR "basin learn --sigma-position 0: exit ${rc}, stderr ${err}")
+endif()

@@ -133,6 +133,9 @@ TEST(ModelFile, RefusesOtherVersionsAndDamagedFiles) {
   ASSERT_NE(end, std::string::npos);
   empty_type.replace(ex, end + 1 - ex, "\"examples\":[]");
   expect_error(empty_type, "grasp type 'rim' has no examples");
+  std::string not_bool = good;
+  not_bool.replace(not_bool.find("\"symmetrise_half_turn\":true"), 27, "\"symmetrise_half_turn\":3");
+  expect_error(not_bool, "options.contact.symmetrise_half_turn: expected true or false, got 3");
   std::string no_types = good;
   no_types.replace(no_types.find("\"types\":["), 9, "\"types\":[],\"x\":[");
   expect_error(no_types, "no grasp types");

@@ -137,6 +137,13 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "5 placements per object (motor `after-arrival`, soft pads) | 2/5 |" in text, text
+    assert "- Contact models: position bandwidth σ_p = 5 mm" in text, text  # no key: before session 9
+    # the contact models' σ_p is stated, and a five-placement run made with another one says so
+    summary["contact_sigma_position_m"] = 0.012
+    text = report_with(summary, res, out)
+    assert "- Contact models: position bandwidth σ_p = 12 mm (`basin learn --sigma-position`)." in text, text
+    assert "5 placements per object (motor `after-arrival`, soft pads, σ_p 5 mm) | 2/5 |" in text, text
+    del summary["contact_sigma_position_m"]
     shutil.rmtree(os.path.join(res, "placements5"))
     # the motor profile and the contact model of the run are stated (no pad keys: rigid)
     assert "Motor signal: `recorded`" in text, text

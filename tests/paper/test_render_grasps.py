@@ -96,4 +96,12 @@ with tempfile.TemporaryDirectory() as d:
             os.path.join(d, "sheet.png"))
     assert r.returncode == 0, r.stderr
     assert os.path.exists(os.path.join(d, "out", "cube__p0.png")) and os.path.exists(os.path.join(d, "sheet.png"))
+    # --scenes and --out without --sheet: the sheet goes to SCENES/../figures/grasps.png, created if missing
+    lone = os.path.join(d, "lone", "scenes")
+    os.makedirs(lone)
+    scene_fixture.write(os.path.join(lone, "cube__p0.json"))
+    r = run("--scenes", lone, "--out", os.path.join(d, "lone_png"))
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(os.path.join(d, "lone_png", "cube__p0.png"))
+    assert os.path.exists(os.path.join(d, "lone", "figures", "grasps.png"))
 print("ok")

@@ -14,10 +14,10 @@ void ContactOptions::validate() const {
   if (!(cutoff_m > 0) || !std::isfinite(cutoff_m)) bad("cutoff_m must be finite and > 0, got " + std::to_string(cutoff_m));
   if (!(lambda >= 0) || !std::isfinite(lambda)) bad("lambda must be finite and >= 0, got " + std::to_string(lambda));
   if (min_features < 1) bad("min_features must be >= 1, got " + std::to_string(min_features));
-  if (!(sigma_position > 0) || !std::isfinite(sigma_position)) bad("sigma_position must be finite and > 0");
-  if (!(kappa > 0) || !std::isfinite(kappa)) bad("kappa must be finite and > 0");
-  if (!(sigma_descriptor >= 0) || !std::isfinite(sigma_descriptor)) bad("sigma_descriptor must be finite and >= 0");
-  if (!(min_sigma_descriptor > 0) || !std::isfinite(min_sigma_descriptor)) bad("min_sigma_descriptor must be finite and > 0");
+  if (!(sigma_position > 0) || !std::isfinite(sigma_position)) bad("sigma_position must be finite and > 0, got " + std::to_string(sigma_position));
+  if (!(kappa > 0) || !std::isfinite(kappa)) bad("kappa must be finite and > 0, got " + std::to_string(kappa));
+  if (!(sigma_descriptor >= 0) || !std::isfinite(sigma_descriptor)) bad("sigma_descriptor must be finite and >= 0, got " + std::to_string(sigma_descriptor));
+  if (!(min_sigma_descriptor > 0) || !std::isfinite(min_sigma_descriptor)) bad("min_sigma_descriptor must be finite and > 0, got " + std::to_string(min_sigma_descriptor));
 }
 
 double contact_weight(double distance, const ContactOptions& options) {

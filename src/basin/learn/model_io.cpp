@@ -102,6 +102,11 @@ struct Reader {
   double number(const json& j, const char* key, const std::string& where) const {
     return number(at(j, key, where), where + "." + key);
   }
+  bool boolean(const json& j, const char* key, const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (!v.is_boolean()) fail(where + "." + key, "expected true or false, got " + v.dump());
+    return v.get<bool>();
+  }
   std::string text(const json& j, const char* key, const std::string& where) const {
     const json& v = at(j, key, where);
     if (!v.is_string()) fail(where + "." + key, "expected a string");
@@ -216,7 +221,7 @@ GraspModels load_models(const std::string& path) {
   o.contact.kappa = rd.number(jc, "kappa", "options.contact");
   o.contact.sigma_descriptor = rd.number(jc, "sigma_descriptor", "options.contact");
   o.contact.min_sigma_descriptor = rd.number(jc, "min_sigma_descriptor", "options.contact");
-  o.contact.symmetrise_half_turn = rd.at(jc, "symmetrise_half_turn", "options.contact").get<bool>();
+  o.contact.symmetrise_half_turn = rd.boolean(jc, "symmetrise_half_turn", "options.contact");
   o.contact.truncation.cutoff_sigmas = rd.number(jc, "cutoff_sigmas", "options.contact");
   o.configuration.sigma = rd.number(rd.at(jo, "configuration", "options"), "sigma", "options.configuration");
   const json& jf = rd.at(jo, "features", "options");
