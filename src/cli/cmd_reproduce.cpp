@@ -69,6 +69,7 @@ void add_reproduce_command(CLI::App& app) {
     bool no_scenes = false;
     std::string motor = "after-arrival";
     PadFriction pad;
+    double sigma_position = learn::ContactOptions{}.sigma_position;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -88,6 +89,9 @@ void add_reproduce_command(CLI::App& app) {
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
   add_pad_options(sub, &opt->pad);
+  sub->add_option("--sigma-position", opt->sigma_position,
+                  "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
+      ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -96,6 +100,13 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
     check_start_penetration(opt->start_penetration);  // before the models are learned
+    learn::LearnOptions learn_options;
+    learn_options.contact.sigma_position = opt->sigma_position;
+    try {
+      learn_options.contact.validate();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--sigma-position: ") + e.what());
+    }
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
     apply_pad_options(opt->pad, &world);
@@ -112,7 +123,7 @@ void add_reproduce_command(CLI::App& app) {
     const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
     const hand::HandModel hand = hand::HandModel::softhand();
     std::cerr << "basin reproduce: learning from " << demos << "\n";
-    const learn::GraspModels models = learn::learn_models(demos, hand);
+    const learn::GraspModels models = learn::learn_models(demos, hand, learn_options);
 
     eval::EvaluationOptions eo;
     eo.placements = opt->placements;

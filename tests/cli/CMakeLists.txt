@@ -50,6 +50,11 @@ basin_cli_test(execute_zero_tendon_max 2 "--tendon-max must be finite and > 0"
                execute --grasp none.json --object jug --out t.json --tendon-max 0)
 basin_cli_test(reproduce_inf_tendon_max 2 "--tendon-max must be finite and > 0"
                reproduce --out never --tendon-max inf)
+# The contact models' position bandwidth of the models reproduce learns: checked before learning.
+basin_cli_test(reproduce_bad_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got -0.001"
+               reproduce --out never --sigma-position -0.001)
+basin_cli_test(reproduce_nan_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got nan"
+               reproduce --out never --sigma-position nan)
 # --jobs: placements run at once (results do not depend on it), >= 1.
 basin_cli_test(reproduce_zero_jobs 2 "--jobs must be >= 1"
                reproduce --out never --jobs 0)

@@ -20,14 +20,16 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/repro
 endif()
 # Another optimiser through the same strategy: the summary records it.
 execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
+                        --sigma-position 0.008
                         --out ${OUT}/ceres
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "basin reproduce --optimizer ceres failed (${rc}):\n${out}\n${err}")
 endif()
 file(READ ${OUT}/ceres/summary.json summary)
-if(NOT summary MATCHES "\"optimizer\": \"ceres\"" OR NOT summary MATCHES "\"motor\": \"recorded\"")
-  message(FATAL_ERROR "summary.json does not record the optimiser and the motor profile:\n${summary}")
+if(NOT summary MATCHES "\"optimizer\": \"ceres\"" OR NOT summary MATCHES "\"motor\": \"recorded\""
+   OR NOT summary MATCHES "\"contact_sigma_position_m\": 0.008")
+  message(FATAL_ERROR "summary.json does not record the optimiser, the motor profile and sigma_p:\n${summary}")
 endif()
 file(READ ${OUT}/summary.json summary)
 if(NOT summary MATCHES "\"motor\": \"after-arrival\"")

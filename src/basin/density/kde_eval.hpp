@@ -9,7 +9,7 @@
 //   pass 2: Σ_j e^{t_j − m} (+ e^{t_j − 2κ|d_j| − m} for the antipodal half when any
 //           2κ|d_j| < 40), with m the running maximum (the log-sum-exp shift).
 // Chunks whose maximum is below m − 60 are skipped; the exponential is a branch-free
-// polynomial (Cody–Waite reduction, degree-13 Taylor, relative error ≤ 2e-16) that returns 0
+// polynomial (Cody–Waite reduction, degree-13 Taylor in Estrin form, relative error ≤ 2e-16) that returns 0
 // below e^{−700}. Both builds perform the same IEEE operations in the same order, so
 // they return bitwise identical results.
 #pragma once
