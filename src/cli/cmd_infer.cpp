@@ -49,7 +49,7 @@ struct InferCliOptions {
   int steps = 500;
   double collision_alpha = 100.0;
   int threads = 0;
-  double cutoff = 5.0;
+  double cutoff = infer::QueryOptions{}.cutoff_sigmas;
   std::vector<std::string> types;
   std::string objective = "eq21";
   bool quiet = false;

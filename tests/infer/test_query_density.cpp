@@ -112,6 +112,7 @@ TEST(QueryDensity, FlatPatchPutsTheLinkAtTheModelsOffsetAboveThePlane) {
   const learn::ContactModel contact = two_kernel_contact_model();
   QueryOptions o;
   o.kernels = 4000;
+  o.negligible_mass = 0;  // keep every sample (the default drops up to e^{−n²/2} of the weight)
   Rng rng(3);
   const QueryDensity q = make_query_density(contact, object, o, rng);
   EXPECT_EQ(q.link(), 1);
@@ -174,9 +175,10 @@ TEST(QueryDensity, NegligibleKernelsAreDroppedWithinTheCutOffsBound) {
   Rng a(21), b(21);
   const QueryDensity q_all = make_query_density(contact, object, all, a);
   const QueryDensity q = make_query_density(contact, object, some, b);
-  const double delta = std::exp(-12.5);
+  const double n_cut = some.cutoff_sigmas;  // the default cut-off; δ = e^{−n²/2} follows it
+  const double delta = std::exp(-0.5 * n_cut * n_cut);
   ASSERT_EQ(q_all.size(), 3000u);
-  EXPECT_LT(q.size(), 2900u) << "some kernels carry (together) less than e^-12.5 of the weight";
+  EXPECT_LT(q.size(), 2900u) << "some kernels carry (together) less than e^{-n^2/2} of the weight";
   // The dropped weight: the kernels of q_all missing from q.
   double kept = 0;
   std::size_t i = 0;
@@ -195,7 +197,7 @@ TEST(QueryDensity, NegligibleKernelsAreDroppedWithinTheCutOffsBound) {
   for (int n = 0; n < 50; ++n) {
     const Pose s = q_all.density().sample(rng);
     const double pa = std::exp(q_all.log_pdf(s)), pq = std::exp(q.log_pdf(s));
-    EXPECT_LE(std::abs(pa - pq), (delta + 2 * std::exp(-12.5)) * sup_k + delta * pa / (1 - delta)) << n;
+    EXPECT_LE(std::abs(pa - pq), (delta + 2 * std::exp(-0.5 * n_cut * n_cut)) * sup_k + delta * pa / (1 - delta)) << n;
   }
 }
 
@@ -212,7 +214,8 @@ TEST(QueryDensity, TruncatedEvaluationAndFallbackAgreeWithBruteForce) {
   o.fallback_kernels = 64;
   const double sigma = 0.005, kappa = 200;
   const QueryDensity q(kernels, weights, sigma, kappa, 0, "link", o);
-  // Near the kernels: 0 ≤ Q − Q_5 ≤ e^{−12.5} sup K.
+  // Near the kernels: 0 ≤ Q − Q_n ≤ e^{−n²/2} sup K, n the default cut-off.
+  const double n_cut = o.cutoff_sigmas;
   const double sup_k = std::exp(-1.5 * std::log(2 * M_PI * sigma * sigma) +
                                 testing::brute_log_theta(Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), kappa));
   for (int i = 0; i < 100; ++i) {
@@ -222,7 +225,7 @@ TEST(QueryDensity, TruncatedEvaluationAndFallbackAgreeWithBruteForce) {
     ASSERT_TRUE(std::isfinite(v));
     const double gap = std::exp(exact) - std::exp(v);
     EXPECT_GE(gap, -1e-9 * std::exp(exact));
-    EXPECT_LE(gap, std::exp(-12.5) * sup_k * (1 + 1e-9));
+    EXPECT_LE(gap, std::exp(-0.5 * n_cut * n_cut) * sup_k * (1 + 1e-9));
   }
   // Far from every kernel: the truncated Q is 0 and the value is the exact sum over the
   // fallback's subsample (equal weights).
