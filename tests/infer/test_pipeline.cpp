@@ -256,10 +256,9 @@ InferOptions small_options() {
 }
 
 /// The workload of the flat-patch tests: 300 seeds, 200 steps, query densities cut off at
-/// 5 σ_p. The fixture is sparse (K_Q = 800 on 10 × 10 cm at σ_p = 5 mm: a 3 σ_p ball holds
-/// ~50 kernels), and at the default 3 σ_p the final tip's tilt is larger (median 10.6° against
-/// 7.9° over seeds 1–12, session 10), beyond these tests' tolerances; the real models' 12 mm
-/// bandwidth puts (36/15)² ≈ 6× more kernels in the ball at the same surface density.
+/// 5 σ_p (the default, set here so that the tolerances below stay tied to it). The fixture is
+/// sparse (K_Q = 800 on 10 × 10 cm at σ_p = 5 mm); at a 3 σ_p cut-off (~50 kernels in the ball)
+/// the final tip's tilt is larger (median 10.6° against 7.9° over seeds 1–12, session 10).
 InferOptions flat_patch_options() {
   InferOptions o = small_options();
   o.steps = 200;

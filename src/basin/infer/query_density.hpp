@@ -16,11 +16,11 @@
 // in the log domain and normalised by their maximum before exponentiation, so a sample set
 // whose curvatures all lie far from the model's gets finite, normalised weights. Then the
 // lightest samples that together carry at most δ of the total weight are dropped (δ =
-// negligible_mass, by default e^{−n²/2}: 1.1e-2 for the n = 3 cut-off, 3.7e-6 for n = 5) and the rest
+// negligible_mass, by default e^{−n²/2} = 3.7e-6 for the n = 5 cut-off) and the rest
 // renormalised: the density changes by at most δ·sup K in absolute terms — the cut-off's
 // own bound — and by a factor ≤ 1/(1 − δ) upwards. Alg. 1's weights M_i(r̂) span many
 // orders of magnitude (samples on surface patches whose curvature the model never saw),
-// so at n = 5 this dropped about a third of the 10 000 kernels on the shipped models (measured on
+// so this drops about a third of the 10 000 kernels on the shipped models (measured on
 // the catalogue mug and stock pot: 32 % and 35 %): the likelihood's evaluations got about
 // 20 % faster (bench_infer).
 //
@@ -35,10 +35,7 @@
 // data/demos (1.5 against 3.1 µs per sample, all 73 contact models, the catalogue mug's view).
 //
 // Evaluation. Q is evaluated truncated: kernels beyond n σ_p of the query are skipped
-// (n = cutoff_sigmas = 3 by default; density/kde.hpp: 0 ≤ Q − Q_n ≤ e^{−n²/2} sup K, 1.1 % of
-// a kernel's peak at n = 3). It was 5 until session 10: with σ_p = 12 mm a 5 σ_p ball (6 cm)
-// made inference ~3× slower than at 5 mm; 3 σ_p (36 mm) costs what 5 σ_p did at 5 mm, and on
-// the validation objects its lifts (three seeds) matched 5 σ_p's (NOTES.md "Learning").
+// (n = cutoff_sigmas = 5 by default; density/kde.hpp: 0 ≤ Q − Q_n ≤ e^{−n²/2} sup K).
 // (An orientation partition of the kernels was tried to skip kernels turned far from the
 // query, and dropped: the kernels of one link on one object cover SO(3) broadly — principal
 // directions are unsigned and contact models are half-turn symmetrised — so 16 cells had
@@ -57,8 +54,8 @@
 //     not be among them);
 //   * it is discontinuous where the truncated support ends: there the value jumps from the
 //     truncated sum (a few kernels' tails, each ≤ e^{−n²/2} sup K) to the subsample's
-//     value. Both sides are at least n²/2 nats (4.5 at n = 3) below a kernel's peak, so the jump
-//     sits away from the optima (which lie near kernels); it gives optimisers a slope towards the kernels
+//     value. Both sides are at least n²/2 = 12.5 nats below a kernel's peak, so the jump
+//     sits in a region no optimum lives in; it gives optimisers a slope towards the kernels
 //     instead of a flat +∞.
 // The templated path (double, ceres::Jet) makes every choice (kernels, fallback) on
 // the value and differentiates the smooth sum over what it kept.
@@ -87,7 +84,7 @@ namespace basin::infer {
 
 struct QueryOptions {
   int kernels = 10000;            ///< K_Q, samples drawn per query density (DESIGN.md)
-  double cutoff_sigmas = 3.0;     ///< truncation of evaluation, in σ_p (> 0)
+  double cutoff_sigmas = 5.0;     ///< truncation of evaluation, in σ_p (> 0)
   int fallback_kernels = 256;     ///< exact subsample used beyond the truncated support (≥ 1)
   /// δ: the lightest kernels carrying together at most this fraction of the weight are
   /// dropped; < 0: e^{−n²/2} with n = cutoff_sigmas; 0: keep every kernel.
@@ -135,7 +132,7 @@ class QueryDensity {
  private:
   density::PoseDensity density_;
   density::PoseDensity fallback_;
-  double cutoff_sigmas_ = 3.0;
+  double cutoff_sigmas_ = 5.0;
   int link_ = -1;
   std::string link_name_;
   double effective_sample_size_ = 0.0;

@@ -15,9 +15,8 @@
 // Choices (DESIGN.md's table; all settable and written into model files):
 //   * δ = 0.01 m; λ = 3/δ² by default (3·10⁴ /m²), so the weight is e⁻³ ≈ 0.05 at the
 //     cut-off and falls off smoothly before it;
-//   * σ_p = 12 mm (a deviation from DESIGN.md's 5 mm, chosen on the validation objects over
-//     three inference seeds each, session 10: NOTES.md "Learning"; the paper chose its
-//     bandwidths "empirically"), κ = 200 (`basin learn --sigma-position`, `--kappa`); σ_r from the spread of the model's own curvatures
+//   * σ_p = 5 mm (DESIGN.md), κ = 200 (`basin learn --sigma-position`, `--kappa`; the sweep of
+//     session 9 is in NOTES.md "Learning"); σ_r from the spread of the model's own curvatures
 //     (cloud::descriptor_bandwidth_from_spread: Silverman's rule, at least 1 /m);
 //   * a link with fewer than 30 features within δ gets no model (N_M ≤ N_L);
 //   * principal directions have no sign (cloud/features.hpp), so a feature's frame is known
@@ -40,7 +39,7 @@ struct ContactOptions {
   double cutoff_m = 0.01;          ///< δ, metres (> 0)
   double lambda = 0.0;             ///< λ, 1/m²; 0 → 3/δ²
   int min_features = 30;           ///< fewer features within δ → no model
-  double sigma_position = 0.012;   ///< σ_p, metres (the query densities inherit it)
+  double sigma_position = 0.005;   ///< σ_p, metres (the query densities inherit it)
   double kappa = 200.0;            ///< σ_q
   double sigma_descriptor = 0.0;   ///< σ_r, 1/m; 0 → from the spread of the model's curvatures
   double min_sigma_descriptor = 1.0;  ///< lower bound of the spread rule, 1/m
