@@ -69,7 +69,7 @@ void add_reproduce_command(CLI::App& app) {
     bool no_scenes = false;
     std::string motor = "after-arrival";
     PadFriction pad;
-    double sigma_position = learn::ContactOptions{}.sigma_position;
+    learn::LearnOptions learn;  // only --sigma-position is exposed
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -89,7 +89,7 @@ void add_reproduce_command(CLI::App& app) {
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
   add_pad_options(sub, &opt->pad);
-  sub->add_option("--sigma-position", opt->sigma_position,
+  sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
@@ -100,10 +100,8 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
     check_start_penetration(opt->start_penetration);  // before the models are learned
-    learn::LearnOptions learn_options;
-    learn_options.contact.sigma_position = opt->sigma_position;
     try {
-      learn_options.contact.validate();
+      opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--sigma-position: ") + e.what());
     }
@@ -123,7 +121,7 @@ void add_reproduce_command(CLI::App& app) {
     const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
     const hand::HandModel hand = hand::HandModel::softhand();
     std::cerr << "basin reproduce: learning from " << demos << "\n";
-    const learn::GraspModels models = learn::learn_models(demos, hand, learn_options);
+    const learn::GraspModels models = learn::learn_models(demos, hand, opt->learn);
 
     eval::EvaluationOptions eo;
     eo.placements = opt->placements;
