@@ -2,6 +2,7 @@
 //
 //   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa] [--budget N]
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
+//                   [--sigma-position M] [--cutoff N]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -70,6 +71,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string motor = "after-arrival";
     PadFriction pad;
     learn::LearnOptions learn;  // only --sigma-position is exposed
+    double cutoff = infer::QueryOptions{}.cutoff_sigmas;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -92,6 +94,8 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
+  sub->add_option("--cutoff", opt->cutoff, "query-density kernel cut-off, in sigma_p (as infer --cutoff)")
+      ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -104,6 +108,15 @@ void add_reproduce_command(CLI::App& app) {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--sigma-position: ") + e.what());
+    }
+    {
+      infer::QueryOptions query;
+      query.cutoff_sigmas = opt->cutoff;
+      try {
+        query.validate();
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--cutoff: ") + e.what());
+      }
     }
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
@@ -131,6 +144,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.reachability.start_penetration = opt->start_penetration;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
+    eo.infer.query.cutoff_sigmas = opt->cutoff;
     eo.motor_profile = motor;
     eo.trial.world = world;
     eo.validate();
@@ -175,6 +189,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            // the contact models' position bandwidth (5 mm in every run before session 9)
                            {"contact_sigma_position_m", models.options.contact.sigma_position},
+                           // the query densities' kernel cut-off, in σ_p (5 in every run before session 11)
+                           {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

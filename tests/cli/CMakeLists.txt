@@ -55,6 +55,11 @@ basin_cli_test(reproduce_bad_sigma_position 2 "--sigma-position: .*sigma_positio
                reproduce --out never --sigma-position -0.001)
 basin_cli_test(reproduce_nan_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got nan"
                reproduce --out never --sigma-position nan)
+# The query densities' cut-off (in sigma_p): checked before learning.
+basin_cli_test(reproduce_zero_cutoff 2 "--cutoff: .*cutoff_sigmas must be finite and > 0, got 0"
+               reproduce --out never --cutoff 0)
+basin_cli_test(reproduce_nan_cutoff 2 "--cutoff: .*cutoff_sigmas must be finite and > 0, got nan"
+               reproduce --out never --cutoff nan)
 # --jobs: placements run at once (results do not depend on it), >= 1.
 basin_cli_test(reproduce_zero_jobs 2 "--jobs must be >= 1"
                reproduce --out never --jobs 0)

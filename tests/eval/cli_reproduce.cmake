@@ -20,7 +20,7 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/repro
 endif()
 # Another optimiser through the same strategy: the summary records it.
 execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
-                        --sigma-position 0.008
+                        --sigma-position 0.008 --cutoff 4
                         --out ${OUT}/ceres
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -28,8 +28,9 @@ if(NOT rc EQUAL 0)
 endif()
 file(READ ${OUT}/ceres/summary.json summary)
 if(NOT summary MATCHES "\"optimizer\": \"ceres\"" OR NOT summary MATCHES "\"motor\": \"recorded\""
-   OR NOT summary MATCHES "\"contact_sigma_position_m\": 0.008")
-  message(FATAL_ERROR "summary.json does not record the optimiser, the motor profile and sigma_p:\n${summary}")
+   OR NOT summary MATCHES "\"contact_sigma_position_m\": 0.008"
+   OR NOT summary MATCHES "\"query_cutoff_sigmas\": 4.0")
+  message(FATAL_ERROR "summary.json does not record the optimiser, the motor profile, sigma_p and the cut-off:\n${summary}")
 endif()
 file(READ ${OUT}/summary.json summary)
 if(NOT summary MATCHES "\"motor\": \"after-arrival\"")
