@@ -5,6 +5,7 @@
 #include <limits>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -267,58 +268,111 @@ InferOptions flat_patch_options() {
   return o;
 }
 
+/// The inference seeds the flat-patch tests run. One search lands wherever the sparse query
+/// density's bumps put it: over seeds 1–24 (session 11, K_Q = 800) the final tip's height
+/// error has a median of 1.9 mm but reaches 12 mm, its tilt a median of 0.16 rad but reaches
+/// 0.33, and four of 24 touch the patch; 800 annealing steps instead of 200 do not narrow
+/// this. So the tests assert medians over nine seeds (a property of the search, not of one
+/// draw) and wide bounds on every run.
+constexpr int kFlatPatchRuns = 9;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 TEST(Infer, FlatPatchGraspPutsTheTipAtTheLearnedOffset) {
   // The whole pipeline on a cloud whose answer is known: a flat patch at z = 5 cm and a
   // contact model holding the tip 2 cm above flat features, facing down, configuration 0.3.
   const hand::HandModel hand = testing::tiny_hand();
   const learn::GraspModels models = tiny_models(hand);
+  // A smoother density than the shared workload's (K_Q = 4000): over eight windows of nine
+  // seeds (1–72) the medians below stayed at ≤ 3.5 mm, ≤ 0.17 rad and ≤ 0.045; at K_Q = 800
+  // one window's height median was 5.3 mm.
   InferOptions o = flat_patch_options();
-  Rng rng(5);
-  const InferResult r = infer(models, flat_cloud(0.05), hand, o, rng);
-  ASSERT_FALSE(r.grasps.empty());
-  EXPECT_EQ(r.n_q_max, 1);
-  const RankedGrasp& g = r.grasps.front();
-  const Pose tip = g.world_T_wrist * tiny_wrist_T_tip(g.configuration[0]);
-  EXPECT_NEAR(tip.position.z(), 0.07, 0.003);
-  EXPECT_GT((tip.rotation * Eigen::Vector3d::UnitZ()).dot(-Eigen::Vector3d::UnitZ()), std::cos(0.15));
-  EXPECT_LT(std::abs(tip.position.x()), 0.05);
-  EXPECT_LT(std::abs(tip.position.y()), 0.05);
-  EXPECT_NEAR(g.configuration[0], 0.3, 0.1);  // q's Boltzmann spread at T = 0.1 is 0.03
-  EXPECT_EQ(g.terms.collision, 0.0);  // the tip's face stays 5 mm above the patch
-  for (std::size_t i = 1; i < r.grasps.size(); ++i) EXPECT_LE(r.grasps[i - 1].cost, r.grasps[i].cost);
-  EXPECT_NEAR(g.cost, g.terms.normalised(), 1e-12);
+  o.query.kernels = 4000;
+  std::vector<double> dz, tilt, dq, collision;
+  for (int seed = 1; seed <= kFlatPatchRuns; ++seed) {
+    SCOPED_TRACE("inference seed " + std::to_string(seed));
+    Rng rng(seed);
+    const InferResult r = infer(models, flat_cloud(0.05), hand, o, rng);
+    ASSERT_FALSE(r.grasps.empty());
+    EXPECT_EQ(r.n_q_max, 1);
+    const RankedGrasp& g = r.grasps.front();
+    const Pose tip = g.world_T_wrist * tiny_wrist_T_tip(g.configuration[0]);
+    dz.push_back(std::abs(tip.position.z() - 0.07));
+    tilt.push_back(std::acos(std::clamp((tip.rotation * Eigen::Vector3d::UnitZ()).dot(-Eigen::Vector3d::UnitZ()), -1.0, 1.0)));
+    dq.push_back(std::abs(g.configuration[0] - 0.3));
+    collision.push_back(g.terms.collision);
+    // Every run: over the patch (±5 cm, plus 2 σ_p: the kernels of edge features reach past
+    // it), above it, facing down within 30°, q near the example's.
+    EXPECT_LT(std::abs(tip.position.x()), 0.06);
+    EXPECT_LT(std::abs(tip.position.y()), 0.06);
+    EXPECT_LT(dz.back(), 0.02) << "the tip's height " << tip.position.z();
+    EXPECT_LT(tilt.back(), 0.5);
+    EXPECT_LT(dq.back(), 0.15);
+    for (std::size_t i = 1; i < r.grasps.size(); ++i) EXPECT_LE(r.grasps[i - 1].cost, r.grasps[i].cost);
+    EXPECT_NEAR(g.cost, g.terms.normalised(), 1e-12);
+  }
+  // The search's typical answer: the tip within σ_p = 5 mm of the learned 2 cm offset, facing
+  // down, q within C^g's σ = 0.1 of the example's 0.3 (most within 0.07), and clear of the
+  // patch (the tip's face stays 5 mm above it at the offset).
+  EXPECT_LT(median(dz), 0.005);
+  EXPECT_LT(median(tilt), 0.25);
+  EXPECT_LT(median(dq), 0.07);
+  EXPECT_EQ(median(collision), 0.0);
 }
 
 TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
   // W scores penetration against InferOptions::collision_cloud when it is given. Oracles:
   // the sensed cloud itself as the collision cloud changes nothing, bit for bit; a plane of
   // points through the tip's learned place (2 cm above the patch), which the plain grasp
-  // penetrates, makes the search keep the tip clear of it.
+  // penetrates, makes the search keep the tip out of it.
   const hand::HandModel hand = testing::tiny_hand();
   const learn::GraspModels models = tiny_models(hand);
   InferOptions o = flat_patch_options();
   const cloud::PointCloud patch = flat_cloud(0.05);
-  Rng a(5), b(5), c(5);
-  const InferResult plain = infer(models, patch, hand, o, a);
-  o.collision_cloud = &patch;
-  const InferResult same = infer(models, patch, hand, o, b);
-  EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(plain, hand)), sim::grasp_plan_to_json(to_grasp_plan(same, hand)));
   const cloud::PointCloud plane = flat_cloud(0.07);
-  o.collision_cloud = &plane;
-  const InferResult blocked = infer(models, patch, hand, o, c);
-  ASSERT_FALSE(plain.grasps.empty());
-  ASSERT_FALSE(blocked.grasps.empty());
-  EXPECT_EQ(plain.grasps.front().terms.collision, 0.0);
-  // The plain grasp puts the tip through the plane; with the plane as the collision cloud
-  // the grasp found keeps clear of it (its W, computed against the plane, is 1).
   hand::HandData data(hand);
   auto through_plane = [&](const RankedGrasp& g) {
     hand::forward_kinematics(hand, data, g.world_T_wrist, g.configuration);
     return hand::max_penetration(hand, data, plane.points).depth;
   };
-  EXPECT_GT(through_plane(plain.grasps.front()), 0.005);
-  EXPECT_EQ(through_plane(blocked.grasps.front()), 0.0);
-  EXPECT_EQ(blocked.grasps.front().terms.collision, 0.0);
+  {
+    Rng a(5), b(5);
+    const InferResult plain = infer(models, patch, hand, o, a);
+    InferOptions same_cloud = o;
+    same_cloud.collision_cloud = &patch;
+    const InferResult same = infer(models, patch, hand, same_cloud, b);
+    EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(plain, hand)), sim::grasp_plan_to_json(to_grasp_plan(same, hand)));
+  }
+  // W is soft (a cost, not a constraint): at the default α = 100 /m a 7 mm penetration costs
+  // ~1 nat, less than the query density pays for the learned place, so on a smooth density
+  // (K_Q = 4000) the grasp found stays ~7.4 mm through the plane at every seed (session 11);
+  // only the sparse fixture's bumps let some runs find a clear spot. The search-level claim is
+  // therefore made with a stiff W, α = 3000 /m (7 mm: e^21 nats): the plain grasp is then still
+  // through the plane, and the blocked one mostly clear (checked over seeds 1–54).
+  o.likelihood.collision_alpha = 3000.0;
+  std::vector<double> plain_depth, blocked_depth;
+  o.collision_cloud = nullptr;
+  InferOptions with_plane = o;
+  with_plane.collision_cloud = &plane;
+  for (int seed = 1; seed <= kFlatPatchRuns; ++seed) {
+    SCOPED_TRACE("inference seed " + std::to_string(seed));
+    Rng a(seed), c(seed);
+    const InferResult plain = infer(models, patch, hand, o, a);
+    const InferResult blocked = infer(models, patch, hand, with_plane, c);
+    ASSERT_FALSE(plain.grasps.empty());
+    ASSERT_FALSE(blocked.grasps.empty());
+    plain_depth.push_back(through_plane(plain.grasps.front()));
+    blocked_depth.push_back(through_plane(blocked.grasps.front()));
+    // The blocked grasp's W is computed against the plane, and W covers the final waypoint:
+    // through the plane means W > 1 (the converse need not hold: W also scores the reach).
+    if (blocked_depth.back() > 0.0) EXPECT_GT(blocked.grasps.front().terms.collision, 0.0);
+  }
+  EXPECT_GT(median(plain_depth), 0.005);
+  EXPECT_LT(median(blocked_depth), 0.5 * median(plain_depth));
   // An empty or non-finite collision cloud is an error.
   cloud::PointCloud bad;
   o.collision_cloud = &bad;
