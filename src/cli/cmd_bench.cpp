@@ -543,7 +543,7 @@ void add_bench_command(CLI::App& app) {
       "              --seeds-per-type 1000 --query-kernels 2000 --no-disturbances --out bench-small\n"
       "  basin bench --models models --meshes scans/ --scale 0.001 --optimizers sa,crs2 --budget 50000 --out bench-scans");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | all");
+  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | validation | all");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
   sub->add_option("--optimizers", opts->optimizers, "comma separated: " + known)->capture_default_str();

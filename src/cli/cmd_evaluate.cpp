@@ -141,7 +141,7 @@ void add_evaluate_command(CLI::App& app) {
       "  basin evaluate --models models --objects mug_round,jug --placements 3 --seed 2 --out results.csv\n"
       "  basin evaluate --models models --meshes scans/ --scale 0.001 --out results.csv");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | all");
+  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | validation | all");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();

@@ -77,8 +77,9 @@ void add_reproduce_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
   sub->add_option("--out", opt->out, "folder for reproduce.csv, summary.json, ablations.csv")->capture_default_str();
   sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
-  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, all); "
-                                             "default: the first 15 test objects");
+  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, validation, all); "
+                                             "default: the paper's 15, the first 15 test objects; validation: the "
+                                             "others (train, extra, the rest of test), for deciding on changes");
   sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
       ->capture_default_str();
   sub->add_option("--jobs", opt->jobs, "placements run at once, each with its own threads (the results do not depend on it)")
@@ -124,8 +125,7 @@ void add_reproduce_command(CLI::App& app) {
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
-      names = objects::catalogue_names("test");
-      if (names.size() > 15) names.resize(15);
+      names = objects::paper_test_names();
     } else {
       names = catalogue_selection(opt->objects);  // names and set names (test, extra, ...)
     }

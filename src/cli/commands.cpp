@@ -30,6 +30,8 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
       for (const std::string& c : objects::catalogue_names()) names.push_back(c);
     } else if (n == "train" || n == "test" || n == "extra") {
       for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
+    } else if (n == "validation") {
+      for (const std::string& c : objects::validation_names()) names.push_back(c);
     } else if (objects::is_catalogue_name(n)) {
       names.push_back(n);
     } else {

@@ -23,6 +23,9 @@ set(o ${objects_cli_out})
 basin_objects_cli_test(help 0 MATCH "--export" ARGS objects --help)
 basin_objects_cli_test(list 0 MATCH "colander +train.*mug_round +test" ARGS objects --list)
 basin_objects_cli_test(list_json 0 MATCH "\"name\": \"saucepan\"" ARGS objects --list --set train --json)
+# validation: the objects reproduce's default does not use (train, extra, the test set's last).
+basin_objects_cli_test(list_validation 0 MATCH "^name[^\n]*\ncolander [^\n]*\nsaucepan [^\n]*\nbowl_small .*\nice_bucket +test"
+                       ARGS objects --list --set validation)
 basin_objects_cli_test(list_bad_set 2 MATCH "--set" ARGS objects --list --set nosuch)
 basin_objects_cli_test(no_action 2 MATCH "--list" ARGS objects)
 basin_objects_cli_test(export_ply 0 MATCH "triangles" PRODUCES ${o}/jug.ply SETUP objects_jug_ply

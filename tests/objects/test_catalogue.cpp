@@ -272,6 +272,21 @@ TEST(Catalogue, SetsNamesAndCounts) {
   EXPECT_FALSE(is_catalogue_name("Colander"));
 }
 
+TEST(Catalogue, ThePapersTestObjectsAndTheValidationSetPartitionTheCatalogue) {
+  // paper_test_names: the first 15 test objects, in catalogue order; validation_names: every
+  // other object, training objects first. Together they are the catalogue, with no overlap.
+  const std::vector<std::string> paper = paper_test_names(), validation = validation_names();
+  const std::vector<std::string> test = catalogue_names("test");
+  ASSERT_EQ(paper.size(), kPaperTestObjects);
+  EXPECT_TRUE(std::equal(paper.begin(), paper.end(), test.begin()));
+  EXPECT_EQ(std::vector<std::string>(validation.begin(), validation.begin() + 2), catalogue_names("train"));
+  std::set<std::string> both(paper.begin(), paper.end());
+  for (const std::string& n : validation) EXPECT_TRUE(both.insert(n).second) << n << " is in both";
+  const auto& all = catalogue_names();
+  EXPECT_EQ(both, std::set<std::string>(all.begin(), all.end()));
+  EXPECT_EQ(validation.size() + paper.size(), all.size());
+}
+
 TEST(Catalogue, UnknownNameListsTheValidOnes) {
   try {
     make_object("teacup");

@@ -21,3 +21,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_merge_bench.py ${PROJECT_SOURCE_DIR}/paper/scripts/merge-bench)
   set_tests_properties(paper.merge_bench PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.compare_runs
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_runs.py ${PROJECT_SOURCE_DIR}/paper/scripts/compare-runs)
+  set_tests_properties(paper.compare_runs PROPERTIES LABELS paper TIMEOUT 120)
+endif()

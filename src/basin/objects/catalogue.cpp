@@ -814,6 +814,20 @@ std::vector<std::string> catalogue_names(const std::string& set) {
   return out;
 }
 
+std::vector<std::string> paper_test_names() {
+  std::vector<std::string> out = catalogue_names("test");
+  if (out.size() > kPaperTestObjects) out.resize(kPaperTestObjects);
+  return out;
+}
+
+std::vector<std::string> validation_names() {
+  std::vector<std::string> out = catalogue_names("train");
+  for (const std::string& n : catalogue_names("extra")) out.push_back(n);
+  const std::vector<std::string> test = catalogue_names("test");
+  for (std::size_t i = kPaperTestObjects; i < test.size(); ++i) out.push_back(test[i]);
+  return out;
+}
+
 bool is_catalogue_name(const std::string& name) {
   const auto& names = catalogue_names();
   return std::find(names.begin(), names.end(), name) != names.end();

@@ -82,6 +82,7 @@
 // −centre_of_mass (dGeomSetOffsetPosition), with dMass built from mass_kg and inertia.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,16 @@ const std::vector<std::string>& catalogue_names();
 std::vector<std::string> catalogue_names(const std::string& set);
 /// True if `name` is in the catalogue.
 bool is_catalogue_name(const std::string& name);
+
+/// How many test objects the paper's experiment uses: `basin reproduce` takes the first
+/// kPaperTestObjects of catalogue_names("test").
+inline constexpr std::size_t kPaperTestObjects = 15;
+/// The paper's 15 novel test objects: the first kPaperTestObjects of the test set.
+std::vector<std::string> paper_test_names();
+/// The objects for deciding on changes without touching the paper's 15: the training
+/// objects, the extra ones, and the test objects after the first kPaperTestObjects (in that
+/// order). No name is in paper_test_names().
+std::vector<std::string> validation_names();
 
 /// Builds a catalogue object (deterministic: the same name gives the same object). Throws
 /// std::invalid_argument "unknown object 'NAME'; valid names: a, b, ..." for another name.

@@ -1,0 +1,111 @@
+"""compare-runs on synthetic reproduce.csv files: the paired counts and the sign test's p
+against a brute-force enumeration, the Wilson interval against its closed form at a known
+point, and the refusals (other trials, other poses, malformed values, missing files), each a
+one-line error naming the file, exit 2, and no JSON left behind."""
+import itertools
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+script = sys.argv[1]
+HEAD = ("object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,"
+        "likelihood,success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n")
+
+
+def run_csv(root, name, trials):
+    """trials: [(object, placement, azimuth, type, lift, strict)]."""
+    path = os.path.join(root, name + ".csv")
+    with open(path, "w") as f:
+        f.write(HEAD)
+        for o, p, az, t, lift, strict in trials:
+            f.write(f"{o},{p},{az},0.01,-0.02,0.25,1000,10,{t},0,100.5,{lift},{strict},0.01,2,,10,20\n")
+    return path
+
+
+def call(*args):
+    return subprocess.run([sys.executable, script, *args], capture_output=True, text=True)
+
+
+def brute_sign_p(gained, lost):
+    """Two-sided sign test by enumerating every outcome of n fair coins."""
+    n = gained + lost
+    k = min(gained, lost)
+    tail = sum(1 for bits in itertools.product((0, 1), repeat=n) if sum(bits) <= k)
+    return min(1.0, 2 * tail / 2 ** n)
+
+
+with tempfile.TemporaryDirectory() as root:
+    objects = [f"obj{i}" for i in range(6)]
+    base_trials, cand_trials = [], []
+    # 12 trials: baseline lifts 4; the candidate gains 5 and loses 1 (11 paired outcomes).
+    outcomes = [(0, 1), (0, 1), (0, 1), (0, 1), (0, 1), (1, 0), (1, 1), (1, 1), (1, 1), (0, 0), (0, 0), (0, 0)]
+    for i, (b, c) in enumerate(outcomes):
+        o, p = objects[i // 2], i % 2
+        base_trials.append((o, p, 30 * i, "rim", b, b))
+        cand_trials.append((o, p, 30 * i, "handle" if i < 3 else "rim", c, 0))
+    base = run_csv(root, "base", base_trials)
+    cand = run_csv(root, "cand", cand_trials)
+    out = os.path.join(root, "cmp.json")
+    r = call(base, cand, "--json", out)
+    assert r.returncode == 0, r.stderr
+    assert "+5/-1 of 12" in r.stdout, r.stdout
+    res = json.load(open(out))
+    c = res["candidates"][0]
+    assert len(c["gained"]) == 5 and len(c["lost"]) == 1, c
+    assert abs(c["sign_test_p"] - brute_sign_p(5, 1)) < 1e-12, (c["sign_test_p"], brute_sign_p(5, 1))
+    assert abs(c["sign_test_p"] - 0.21875) < 1e-12  # 2 · (1 + 6) / 64
+    assert c["lift"]["successes"] == 8 and c["strict"]["successes"] == 0
+    assert res["baseline"]["lift"]["successes"] == 4
+    assert c["types"] == {"handle": {"chosen": 3, "lifted": 3}, "rim": {"chosen": 9, "lifted": 5}}, c["types"]
+    assert c["type_changed"] == 3
+    # Wilson at 8/12 (closed form evaluated independently): centre and half-width.
+    z = 1.959963984540054
+    n, p = 12, 8 / 12
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / (1 + z * z / n)
+    lo, hi = c["lift"]["wilson95"]
+    assert abs(lo - (centre - half)) < 1e-12 and abs(hi - (centre + half)) < 1e-12
+    assert 0.390 < lo < 0.391 and 0.861 < hi < 0.862, (lo, hi)  # 8/12: [39.1 %, 86.2 %]
+    # A run against itself: nothing gained or lost, p = 1. A folder works as the argument.
+    os.makedirs(os.path.join(root, "same"))
+    os.replace(run_csv(root, "copy", base_trials), os.path.join(root, "same", "reproduce.csv"))
+    r = call(base, os.path.join(root, "same"))
+    assert r.returncode == 0 and "+0/-0 of 12" in r.stdout and "p = 1.000" in r.stdout, r.stdout + r.stderr
+
+    def refused(args, *needles):
+        bad_json = os.path.join(root, "bad.json")
+        r = call(*args, "--json", bad_json)
+        assert r.returncode == 2, (args, r.returncode, r.stdout, r.stderr)
+        line = r.stderr.strip()
+        assert "\n" not in line, line
+        for n in needles:
+            assert n in line, (n, line)
+        assert not os.path.exists(bad_json), "a JSON file was left behind"
+
+    # Other trials: one trial missing.
+    refused([base, run_csv(root, "short", cand_trials[:-1])], "short.csv", "obj5 placement 1", "same trials")
+    # Other poses: the same names at another azimuth (another --seed).
+    moved = [(o, p, az + 1, t, l, s) for o, p, az, t, l, s in cand_trials]
+    refused([base, run_csv(root, "moved", moved)], "moved.csv", "another pose", "--seed")
+    # Malformed values and files.
+    refused([base, run_csv(root, "nan", [(o, p, "nan", t, l, s) for o, p, az, t, l, s in cand_trials])],
+            "nan.csv:2", "azimuth_deg", "'nan'")
+    refused([base, run_csv(root, "two", [(o, p, az, t, 2 if i == 3 else l, s)
+                                         for i, (o, p, az, t, l, s) in enumerate(cand_trials)])],
+            "two.csv:5", "success_lift", "'2'")
+    refused([base, run_csv(root, "dup", cand_trials + cand_trials[:1])], "dup.csv", "appears twice")
+    empty = os.path.join(root, "empty.csv")
+    open(empty, "w").close()
+    refused([base, empty], "empty.csv", "no trials")
+    other = os.path.join(root, "other.csv")
+    with open(other, "w") as f:
+        f.write("a,b\n1,2\n")
+    refused([base, other], "other.csv", "no column 'object'")
+    refused([base, os.path.join(root, "missing.csv")], "missing.csv", "cannot read")
+    binary = os.path.join(root, "binary.csv")
+    with open(binary, "wb") as f:
+        f.write(b"\xff\xfe\x00object\n")
+    refused([base, binary], "binary.csv")
+print("compare-runs: ok")
