@@ -69,14 +69,14 @@ if(NOT ms MATCHES "^multistart-ceres,mug_round,3,")
   message(FATAL_ERROR "multistart-ceres row: ${ms}")
 endif()
 # every row records the trials' pad friction (the defaults here); --resume with other pads is refused
-if(NOT ms MATCHES ",0.003,0.002$")
+if(NOT ms MATCHES ",0.003,0.003$")
   message(FATAL_ERROR "multistart-ceres row lacks the default pad friction: ${ms}")
 endif()
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1
                         --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
                         --pad-rolling 0 --pad-spinning 0 --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 1 OR NOT err MATCHES "bench/summary.csv" OR NOT err MATCHES "pad friction 0.003/0.002 m, this run's is 0/0")
+if(NOT rc EQUAL 1 OR NOT err MATCHES "bench/summary.csv" OR NOT err MATCHES "pad friction 0.003/0.003 m, this run's is 0/0")
   message(FATAL_ERROR "--resume with other pads: exit ${rc}, ${err}")
 endif()
 # A kept row of another budget: one line naming the file and the values, exit 1, file untouched.

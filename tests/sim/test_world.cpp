@@ -319,6 +319,78 @@ TEST(Simulation, PadRollingFrictionHoldsABallBelowTheAnalyticTilt) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// Spinning friction alone, against its analytic bound: a ball (r = 3 cm, 0.2 kg) rests on the
+// horizontal palm, and the palm turns at ω = 1 rad/s about the vertical through the contact.
+// A point contact on the axis has no moment about the normal, so without spinning friction
+// the ball does not turn; with ρN its spin is driven by at most ρN·m·g, an angular
+// acceleration α = ρN·g / (0.4·r²) (2.7 rad/s² at ρN = 0.1 mm: after t = 0.3 s the ball has
+// turned ½·α·t² = 0.123 rad; at 3 mm it catches the palm within 12 ms and turns
+// 0.3 − ω²/(2α) = 0.294 rad). Rolling friction alone must not turn it: the two are separate
+// axes (ODE reads rhoN only with dContactAxisDep, which the simulator once left out).
+TEST(Simulation, PadSpinningFrictionTurnsABallAtTheAnalyticRate) {
+  const hand::HandModel& hand = softhand();
+  const int palm = hand.palm_link();
+  ASSERT_GE(palm, 0);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
+  const Pose wrist0(Eigen::Vector3d(0, 0, 0.5), Eigen::Quaterniond::Identity());
+  const Pose world_T_palm = simulated_link_poses(hand, wrist0, q0)[static_cast<std::size_t>(palm)];
+  const hand::Shape* box = nullptr;
+  for (const hand::Shape& sh : hand.link(palm).shapes)
+    if (sh.type == hand::ShapeType::kBox) box = &sh;
+  ASSERT_NE(box, nullptr);
+  const Pose world_T_box = world_T_palm * box->link_T_shape;
+  const Eigen::Vector3d inner = world_T_palm.rotation * Eigen::Vector3d::UnitX();
+  const Eigen::Matrix3d Rb = world_T_box.rotation.toRotationMatrix();
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(Rb.col(a).dot(inner)) > std::abs(Rb.col(axis).dot(inner))) axis = a;
+  const double side = Rb.col(axis).dot(inner) > 0 ? 1.0 : -1.0;
+  const Eigen::Vector3d face = world_T_box.position + side * box->half_extents[axis] * Rb.col(axis);
+
+  const double r = 0.03, m = 0.2, g = 9.81, omega = 1.0, duration = 0.3;
+  objects::Object ball;
+  ball.name = "ball";
+  ball.set = "user";
+  ball.shapes.push_back(objects::make_sphere(Eigen::Vector3d::Zero(), r));
+  ball.mass_kg = m;
+  ball.inertia = 0.4 * m * r * r * Eigen::Matrix3d::Identity();
+  ball.bounds_min = Eigen::Vector3d::Constant(-r);
+  ball.bounds_max = Eigen::Vector3d::Constant(r);
+
+  // The palm's inner side up; the ball just above its face; the wrist turned about the
+  // vertical through the ball's centre (and so through the contact).
+  const Eigen::Quaterniond up = Eigen::Quaterniond::FromTwoVectors(inner, Eigen::Vector3d::UnitZ());
+  const Pose wrist_level(wrist0.position, up * wrist0.rotation);
+  const Eigen::Vector3d centre = wrist0.position + up * (face - wrist0.position) + (r + 0.0002) * Eigen::Vector3d::UnitZ();
+  auto turned = [&](double rolling, double spinning) {
+    WorldOptions o;
+    o.friction = 0.9;
+    o.pad_rolling_friction = rolling;
+    o.pad_spinning_friction = spinning;
+    const Pose world_T_ball(centre, Eigen::Quaterniond::Identity());
+    Simulation sim(hand, &ball, o, wrist_level, 0.0, &world_T_ball);
+    const int steps = static_cast<int>(std::lround(duration / o.time_step));
+    for (int k = 1; k <= steps; ++k) {
+      const Eigen::Quaterniond R(Eigen::AngleAxisd(omega * k * o.time_step, Eigen::Vector3d::UnitZ()));
+      sim.set_wrist_target(Pose(centre + R * (wrist_level.position - centre), R * wrist_level.rotation));
+      EXPECT_TRUE(sim.step()) << sim.failure_reason();
+    }
+    EXPECT_LT((sim.object_pose().position - centre).norm(), 0.002) << "the ball stays on the axis";
+    const Eigen::AngleAxisd turn(sim.object_pose().rotation);
+    return turn.angle() * (turn.axis().z() >= 0 ? 1.0 : -1.0);
+  };
+  const double none = turned(0.0, 0.0), rolling_only = turned(0.003, 0.0);
+  const double slow = turned(0.0, 0.0001), full = turned(0.0, 0.003);
+  RecordProperty("turn_rad", std::to_string(none) + " " + std::to_string(rolling_only) + " " + std::to_string(slow) + " " +
+                                 std::to_string(full));
+  const double alpha_slow = 0.0001 * g / (0.4 * r * r);
+  EXPECT_LT(std::abs(none), 0.01);
+  EXPECT_LT(std::abs(rolling_only), 0.01);
+  EXPECT_NEAR(slow, 0.5 * alpha_slow * duration * duration, 0.015);
+  const double alpha_full = 0.003 * g / (0.4 * r * r);
+  EXPECT_NEAR(full, omega * duration - omega * omega / (2 * alpha_full), 0.015);
+}
+
 TEST(Simulation, RejectsBadInput) {
   const hand::HandModel& hand = softhand();
   WorldOptions bad;

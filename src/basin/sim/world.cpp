@@ -530,7 +530,12 @@ struct Simulation::Impl {
     c.surface.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
     c.surface.mu = mu;
     if (pad && (options.pad_rolling_friction > 0.0 || options.pad_spinning_friction > 0.0)) {
-      c.surface.mode |= dContactRolling;
+      // ODE reads rho2 and rhoN only with dContactAxisDep; without it rho bounds all three
+      // axes (so before session 11 the spinning value was ignored and spinning ran at the
+      // rolling one). dContactAxisDep is the same bit as dContactMu2, so mu2 must be set
+      // too: the second sliding direction keeps the same μ.
+      c.surface.mode |= dContactRolling | dContactAxisDep;
+      c.surface.mu2 = mu;
       c.surface.rho = c.surface.rho2 = options.pad_rolling_friction;
       c.surface.rhoN = options.pad_spinning_friction;
     }

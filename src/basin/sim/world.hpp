@@ -128,11 +128,14 @@ struct WorldOptions {
   /// (rolling) and about the normal (spinning; ODE's dContactRolling, rho = rho2 and rhoN).
   /// The SoftHand's phalanges carry soft pads whose contact patch (radius a ≈ 5 mm assumed)
   /// resists rolling and twisting, which a rigid box-on-wall point contact does not: a
-  /// uniform-pressure patch twists at (2/3)·μ·a·N (2 mm at μ = 0.6) and its pressure centre
-  /// can shift by about a/2 before it peels (rolling 3 mm, rounded up). 0 and 0: rigid point
-  /// contacts, as the simulator had before. Measured effect: NOTES.md, "The soft-pad contact".
+  /// uniform-pressure patch twists at (2/3)·μ·a·N (3.3 mm at the pads' μ = 1.0) and its
+  /// pressure centre can shift by about a/2 before it peels (rolling 3 mm, rounded up). 0 and
+  /// 0: rigid point contacts, as the simulator had before. Measured effect: NOTES.md, "The
+  /// soft-pad contact". Spinning is 3 mm: until session 11 the simulator set rhoN without
+  /// ODE's dContactAxisDep, which makes ODE ignore it and bound spinning by rho, so every
+  /// trial since the pads came in (session 5) ran at 3 mm; it was documented as 2 mm.
   double pad_rolling_friction = 0.003;
-  double pad_spinning_friction = 0.002;
+  double pad_spinning_friction = 0.003;
   double contact_cfm = 1e-5;           ///< soft contact constraint-force mixing
   double contact_erp = 0.3;            ///< soft contact error reduction
   double joint_erp = 0.2;              ///< world ERP (hinges, limits)
