@@ -2,7 +2,7 @@
 //
 //   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa] [--budget N]
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
-//                   [--sigma-position M] [--cutoff N]
+//                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -15,6 +15,9 @@
 // 4. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
 //    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
+// 5. --plans-out DIR keeps each trial's plan (eval::PlanRecord); --replay DIR executes those
+//    plans again instead of inferring (the same objects, placements and seed), e.g. under
+//    other trial options (--pad-*, --friction, --tendon-max, --motor), without inference.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -72,6 +75,8 @@ void add_reproduce_command(CLI::App& app) {
     PadFriction pad;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
+    std::string plans_out;
+    std::string replay;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -97,6 +102,10 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--cutoff", opt->cutoff, "query-density kernel cut-off, in sigma_p (as infer --cutoff)")
       ->capture_default_str();
+  sub->add_option("--plans-out", opt->plans_out, "keep each trial's plan in this folder (for --replay)");
+  sub->add_option("--replay", opt->replay,
+                  "execute the plans an earlier run kept (--plans-out) instead of inferring: same objects, "
+                  "placements and seed; other trial options allowed");
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -119,6 +128,10 @@ void add_reproduce_command(CLI::App& app) {
         throw UsageError(std::string("--cutoff: ") + e.what());
       }
     }
+    if (!opt->replay.empty() && opt->ablations)
+      throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
+    if (!opt->replay.empty() && !std::filesystem::is_directory(opt->replay))
+      throw UsageError("--replay: '" + opt->replay + "' is not a folder");
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
     sim::WorldOptions world;
     apply_pad_options(opt->pad, &world);
@@ -145,10 +158,13 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
     eo.infer.query.cutoff_sigmas = opt->cutoff;
+    eo.plans_out = opt->plans_out;
+    eo.replay_plans = opt->replay;
     eo.motor_profile = motor;
     eo.trial.world = world;
     eo.validate();
     std::filesystem::create_directories(opt->out);
+    if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
     auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
     // One scene file per trial, written as the trial ends.
     auto scenes_to = [&](const std::string& dir) -> eval::TrialObserver {
@@ -191,6 +207,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"contact_sigma_position_m", models.options.contact.sigma_position},
                            // the query densities' kernel cut-off, in σ_p (5 in every run before session 11)
                            {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
+                           // the plans executed were an earlier run's (--replay), not inferred here
+                           {"replay", opt->replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->replay)},
                            {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},

@@ -382,3 +382,80 @@ TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
 
 }  // namespace
 }  // namespace basin::eval
+
+namespace basin::eval {
+namespace {
+
+// A plan record survives its JSON bit for bit (the replay executes exactly the kept plan),
+// a record without a plan keeps its reason, and bad content names the file.
+TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
+  PlanRecord r;
+  r.object = "jug";
+  r.placement = 3;
+  r.seed = 7;
+  r.planner = "inference";
+  r.grasps = 10;
+  r.grasp_type = "handle";
+  r.example = 2;
+  r.likelihood = 115.58812345678901;
+  r.predicted_world_T_wrist = Pose(Eigen::Vector3d(0.1, -0.2, 0.3),
+                                   Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+  r.predicted_configuration = Eigen::VectorXd::LinSpaced(19, 0.0, 1.0 / 3.0);
+  sim::Grasp g;
+  g.type = "handle";
+  for (int k = 0; k < 5; ++k) {
+    const double t = 0.1 * k + 1e-3 / 3.0;
+    g.wrist_trajectory.push_back({t, Pose(Eigen::Vector3d(0.01 * k, 0.02, 0.3 - 0.001 * k / 3.0),
+                                          Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * k + 0.05, Eigen::Vector3d::UnitZ())))});
+    g.motor.push_back({t, 0.2 * k / 3.0});
+  }
+  r.grasp = g;
+  // The first read renormalises the quaternions (a last-bit change); from then on the record
+  // is a fixed point, which is what run_placement executes when it keeps plans.
+  const PlanRecord once = parse_plan_record(plan_record_json(r), "p.json");
+  const std::string text = plan_record_json(once);
+  const PlanRecord back = parse_plan_record(text, "p.json");
+  EXPECT_EQ(plan_record_json(back), text);
+  g = *once.grasp;
+  EXPECT_EQ(back.likelihood, r.likelihood);
+  EXPECT_EQ(back.predicted_configuration, r.predicted_configuration);
+  ASSERT_TRUE(back.grasp.has_value());
+  ASSERT_EQ(back.grasp->wrist_trajectory.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(back.grasp->wrist_trajectory[k].t, g.wrist_trajectory[k].t);
+    EXPECT_EQ(back.grasp->wrist_trajectory[k].world_T_wrist.position, g.wrist_trajectory[k].world_T_wrist.position);
+    EXPECT_EQ(back.grasp->wrist_trajectory[k].world_T_wrist.rotation.coeffs(),
+              g.wrist_trajectory[k].world_T_wrist.rotation.coeffs());
+    EXPECT_EQ(back.grasp->motor[k].sigma, g.motor[k].sigma);
+  }
+
+  PlanRecord none;
+  none.object = "plate";
+  none.planner = "inference";
+  none.reason = "no reachable grasp found";
+  const PlanRecord none_back = parse_plan_record(plan_record_json(none), "n.json");
+  EXPECT_FALSE(none_back.grasp.has_value());
+  EXPECT_EQ(none_back.reason, "no reachable grasp found");
+
+  auto refused = [](const std::string& text, const std::string& needle) {
+    try {
+      parse_plan_record(text, "bad.json");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  refused("", "not JSON");
+  refused("[1, 2]", "not a plan record");
+  refused("{\"format_version\": 2}", "format_version 2");
+  refused("{\"format_version\": 1, \"object\": \"jug\"}", "not a plan record");
+  std::string nan_text = text;
+  const std::size_t at = nan_text.find("\"world_T_wrist\": [");
+  ASSERT_NE(at, std::string::npos);
+  nan_text.replace(at, std::string("\"world_T_wrist\": [").size(), "\"world_T_wrist\": [NaN, ");
+  refused(nan_text, "bad.json");
+}
+
+}  // namespace
+}  // namespace basin::eval

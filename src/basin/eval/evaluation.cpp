@@ -17,6 +17,9 @@
 #include <thread>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
+#include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/hand/synergy.hpp"
@@ -47,6 +50,8 @@ void EvaluationOptions::validate() const {
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));
   if (jobs < 1) throw std::invalid_argument("evaluation: jobs must be >= 1, got " + std::to_string(jobs));
+  if (!plans_out.empty() && !replay_plans.empty() && plans_out == replay_plans)
+    throw std::invalid_argument("evaluation: plans_out and replay_plans are the same folder '" + plans_out + "'");
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -133,38 +138,95 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   }
   Pose predicted_wrist;
   Eigen::VectorXd predicted_configuration;
+  const std::string planner = options.planner == Planner::kRandom ? "random" : "inference";
+  PlanRecord kept;  // what plans_out keeps of this trial
+  kept.object = object.name;
+  kept.placement = placement;
+  kept.seed = options.seed;
+  kept.planner = planner;
+  auto keep = [&](const std::string& reason) {
+    if (options.plans_out.empty() || !options.replay_plans.empty()) return;
+    kept.reason = reason;
+    write_file_atomic(options.plans_out + "/" + scene_file_name(object.name, placement), plan_record_json(kept));
+  };
+
+  // With plans kept, execute what a replay will read back: the plan file renormalises each
+  // quaternion (a last-bit change that a long trial could amplify), so read it back here too.
+  auto as_kept = [&](sim::Grasp g) {
+    if (options.plans_out.empty()) return g;
+    sim::GraspPlan one;
+    one.grasps.push_back(std::move(g));
+    return sim::parse_grasp_plan(sim::grasp_plan_to_json(one), "plan").grasps.front();
+  };
 
   const auto t0 = std::chrono::steady_clock::now();
   sim::Grasp grasp;
-  try {
-    if (options.planner == Planner::kRandom) {
-      grasp = random_grasp(hand, sensed.cloud, plan_rng);
-      rec.grasp_type = "random";
-      predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
-      predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
-    } else {
-      const infer::InferResult result =
-          infer::infer(models, sensed.cloud, hand, infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha),
-                       plan_rng, progress);
-      if (result.grasps.empty()) {
-        rec.reason = "no reachable grasp found";
-        rec.infer_s = seconds_since(t0);
-        return rec;
-      }
-      rec.grasps = result.grasps.size();
-      grasp = infer::to_grasp_plan(result, hand, object.name, options.motor_profile).grasps.front();
-      rec.grasp_type = result.grasps.front().type;
-      rec.example = result.grasps.front().example_id;
-      rec.likelihood = result.grasps.front().likelihood();
-      predicted_wrist = result.grasps.front().world_T_wrist;
-      predicted_configuration = result.grasps.front().configuration;
+  if (!options.replay_plans.empty()) {
+    const std::string path = options.replay_plans + "/" + scene_file_name(object.name, placement);
+    const PlanRecord r = parse_plan_record(read_file(path), path);
+    auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
+      throw std::invalid_argument(path + ": a plan for " + what + " " + theirs + ", this run's is " + ours);
+    };
+    if (r.object != object.name) mismatch("object", r.object, object.name);
+    if (r.placement != placement) mismatch("placement", std::to_string(r.placement), std::to_string(placement));
+    if (r.seed != options.seed) mismatch("seed", std::to_string(r.seed), std::to_string(options.seed));
+    if (r.planner != planner) mismatch("planner", r.planner, planner);
+    rec.grasps = r.grasps;
+    if (!r.grasp) {
+      rec.reason = r.reason.empty() ? "no plan" : r.reason;
+      return rec;
     }
-  } catch (const std::invalid_argument& e) {
-    rec.reason = std::string("planning failed: ") + e.what();
-    rec.infer_s = seconds_since(t0);
-    return rec;
+    rec.grasp_type = r.grasp_type;
+    rec.example = r.example;
+    rec.likelihood = r.likelihood;
+    predicted_wrist = r.predicted_world_T_wrist;
+    predicted_configuration = r.predicted_configuration;
+    grasp = options.planner == Planner::kRandom ? *r.grasp : sim::with_motor_profile(*r.grasp, options.motor_profile);
+  } else {
+    try {
+      if (options.planner == Planner::kRandom) {
+        grasp = as_kept(random_grasp(hand, sensed.cloud, plan_rng));
+        rec.grasp_type = "random";
+        predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
+        predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
+        kept.grasp = grasp;
+      } else {
+        const infer::InferResult result =
+            infer::infer(models, sensed.cloud, hand, infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha),
+                         plan_rng, progress);
+        if (result.grasps.empty()) {
+          rec.reason = "no reachable grasp found";
+          rec.infer_s = seconds_since(t0);
+          keep(rec.reason);
+          return rec;
+        }
+        rec.grasps = result.grasps.size();
+        // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
+        sim::Grasp recorded = infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded).grasps.front();
+        recorded = as_kept(std::move(recorded));
+        grasp = sim::with_motor_profile(recorded, options.motor_profile);
+        kept.grasp = recorded;
+        rec.grasp_type = result.grasps.front().type;
+        rec.example = result.grasps.front().example_id;
+        rec.likelihood = result.grasps.front().likelihood();
+        predicted_wrist = result.grasps.front().world_T_wrist;
+        predicted_configuration = result.grasps.front().configuration;
+      }
+    } catch (const std::invalid_argument& e) {
+      rec.reason = std::string("planning failed: ") + e.what();
+      rec.infer_s = seconds_since(t0);
+      keep(rec.reason);
+      return rec;
+    }
+    kept.grasps = rec.grasps;
+    kept.grasp_type = rec.grasp_type;
+    kept.example = rec.example;
+    kept.likelihood = rec.likelihood;
+    kept.predicted_world_T_wrist = predicted_wrist;
+    kept.predicted_configuration = predicted_configuration;
+    keep("");
   }
-  rec.infer_s = seconds_since(t0);
+  rec.infer_s = options.replay_plans.empty() ? seconds_since(t0) : 0.0;
 
   const auto t1 = std::chrono::steady_clock::now();
   sim::TrialOptions trial = options.trial;
@@ -585,6 +647,78 @@ std::string scene_file_name(const std::string& object, int placement) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
   if (name.empty()) name = "object";
   return name + "__p" + std::to_string(placement) + ".json";
+}
+
+namespace {
+
+nlohmann::json pose_json(const Pose& p) {
+  return {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()};
+}
+
+}  // namespace
+
+std::string plan_record_json(const PlanRecord& r) {
+  nlohmann::json j;
+  j["format_version"] = 1;
+  j["object"] = r.object;
+  j["placement"] = r.placement;
+  j["seed"] = r.seed;
+  j["planner"] = r.planner;
+  j["grasps"] = r.grasps;
+  j["reason"] = r.reason;
+  if (r.grasp) {
+    j["grasp_type"] = r.grasp_type;
+    j["example"] = r.example;
+    j["likelihood"] = r.likelihood;
+    j["predicted"] = {{"world_T_wrist", pose_json(r.predicted_world_T_wrist)},
+                      {"configuration", std::vector<double>(r.predicted_configuration.data(),
+                                                            r.predicted_configuration.data() + r.predicted_configuration.size())}};
+    sim::GraspPlan plan;
+    plan.grasps.push_back(*r.grasp);
+    j["plan"] = nlohmann::json::parse(sim::grasp_plan_to_json(plan));
+  }
+  return j.dump(1) + "\n";
+}
+
+PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
+  auto bad = [&](const std::string& what) { throw std::invalid_argument(name + ": " + what); };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    bad(std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object()) bad("not a plan record (a JSON object expected)");
+  PlanRecord r;
+  try {
+    if (j.at("format_version").get<int>() != 1) bad("format_version " + j.at("format_version").dump() + " is not 1");
+    r.object = j.at("object").get<std::string>();
+    r.placement = j.at("placement").get<int>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.planner = j.at("planner").get<std::string>();
+    r.grasps = j.at("grasps").get<std::size_t>();
+    r.reason = j.at("reason").get<std::string>();
+    if (j.contains("plan")) {
+      r.grasp_type = j.at("grasp_type").get<std::string>();
+      r.example = j.at("example").get<int>();
+      r.likelihood = j.at("likelihood").get<double>();
+      const std::vector<double> w = j.at("predicted").at("world_T_wrist").get<std::vector<double>>();
+      const std::vector<double> q = j.at("predicted").at("configuration").get<std::vector<double>>();
+      if (w.size() != 7) bad("predicted.world_T_wrist has " + std::to_string(w.size()) + " values, not 7");
+      for (double v : w)
+        if (!std::isfinite(v)) bad("predicted.world_T_wrist holds a non-finite value");
+      for (double v : q)
+        if (!std::isfinite(v)) bad("predicted.configuration holds a non-finite value");
+      r.predicted_world_T_wrist = Pose(Eigen::Vector3d(w[0], w[1], w[2]), Eigen::Quaterniond(w[3], w[4], w[5], w[6]));
+      r.predicted_configuration = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+      const sim::GraspPlan plan = sim::parse_grasp_plan(j.at("plan").dump(), name);
+      if (plan.grasps.size() != 1) bad("plan holds " + std::to_string(plan.grasps.size()) + " grasps, not 1");
+      r.grasp = plan.grasps.front();
+    }
+  } catch (const nlohmann::json::exception& e) {
+    bad(std::string("not a plan record: ") + e.what());
+  }
+  return r;
 }
 
 }  // namespace basin::eval

@@ -33,6 +33,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,17 @@ struct EvaluationOptions {
   /// line come out in the same order, and are the same, whatever the count (only the
   /// wall times infer_s and trial_s differ).
   int jobs = 1;
+  /// A folder to keep each trial's plan in (`<dir>/<scene_file_name>`, see plan_record_json),
+  /// so that the same plans can be executed again under other trial options; empty: none.
+  /// The plan executed is then the one kept as read back from its JSON (quaternions
+  /// renormalised: at most a last-bit change from the run without plans_out).
+  std::string plans_out;
+  /// A folder of such plans (an earlier run's plans_out) to execute instead of planning:
+  /// sensing and the trial run as usual, inference does not (infer_s is 0). Each record
+  /// must be for the same object, placement, seed and planner (else std::invalid_argument
+  /// naming the file); a missing file is a FileError. The motor profile is applied to the
+  /// recorded plan, so a replay may use another one. Empty: plan.
+  std::string replay_plans;
   void validate() const;
 };
 
@@ -229,5 +241,28 @@ std::string scene_json(const Scene& scene, const hand::HandModel& hand);
 /// "<object>__p<placement>.json", the object's name reduced to [A-Za-z0-9_.-] (its file
 /// name only, when it is a path).
 std::string scene_file_name(const std::string& object, int placement);
+
+/// One trial's plan as EvaluationOptions::plans_out keeps it, JSON (format_version 1):
+/// "object", "placement", "seed", "planner", "grasps" (how many were ranked), "reason" (why
+/// there is no plan, else ""), "grasp_type", "example", "likelihood", "predicted"
+/// ({"world_T_wrist": [x y z qw qx qy qz], "configuration": [...]}) and "plan" (a grasp plan,
+/// sim/grasp_plan.hpp, holding the executed grasp with the RECORDED motor signal, or none).
+struct PlanRecord {
+  std::string object;
+  int placement = 0;
+  std::uint64_t seed = 0;
+  std::string planner;
+  std::size_t grasps = 0;
+  std::string reason;
+  std::string grasp_type;
+  int example = -1;
+  double likelihood = 0.0;
+  Pose predicted_world_T_wrist;
+  Eigen::VectorXd predicted_configuration;
+  std::optional<sim::Grasp> grasp;
+};
+std::string plan_record_json(const PlanRecord& record);
+/// Parses plan_record_json's output; std::invalid_argument naming `name` for bad content.
+PlanRecord parse_plan_record(const std::string& json_text, const std::string& name);
 
 }  // namespace basin::eval
