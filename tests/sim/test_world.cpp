@@ -251,6 +251,46 @@ TEST(Simulation, UserMeshRestsOnTable) {
   EXPECT_GT(sim.contacts().object_table_contacts, 0);
 }
 
+// The open hand's palm as a table for the soft-pad tests: the wrist pose, the palm's inner
+// direction and the centre of its box face there; and a uniform ball of radius r, mass m.
+struct PalmFace {
+  Pose wrist;
+  Eigen::Vector3d inner, face;
+};
+PalmFace palm_face(const hand::HandModel& hand) {
+  const int palm = hand.palm_link();
+  EXPECT_GE(palm, 0);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
+  PalmFace out{Pose(Eigen::Vector3d(0, 0, 0.5), Eigen::Quaterniond::Identity()), Eigen::Vector3d::Zero(),
+               Eigen::Vector3d::Zero()};
+  const Pose world_T_palm = simulated_link_poses(hand, out.wrist, q0)[static_cast<std::size_t>(palm)];
+  const hand::Shape* box = nullptr;
+  for (const hand::Shape& sh : hand.link(palm).shapes)
+    if (sh.type == hand::ShapeType::kBox) box = &sh;
+  EXPECT_NE(box, nullptr);
+  if (!box) return out;
+  const Pose world_T_box = world_T_palm * box->link_T_shape;
+  out.inner = world_T_palm.rotation * Eigen::Vector3d::UnitX();  // the palm's inner side
+  const Eigen::Matrix3d Rb = world_T_box.rotation.toRotationMatrix();
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(Rb.col(a).dot(out.inner)) > std::abs(Rb.col(axis).dot(out.inner))) axis = a;
+  const double side = Rb.col(axis).dot(out.inner) > 0 ? 1.0 : -1.0;
+  out.face = world_T_box.position + side * box->half_extents[axis] * Rb.col(axis);
+  return out;
+}
+objects::Object ball_object(double r, double m) {
+  objects::Object ball;
+  ball.name = "ball";
+  ball.set = "user";
+  ball.shapes.push_back(objects::make_sphere(Eigen::Vector3d::Zero(), r));
+  ball.mass_kg = m;
+  ball.inertia = 0.4 * m * r * r * Eigen::Matrix3d::Identity();
+  ball.bounds_min = Eigen::Vector3d::Constant(-r);
+  ball.bounds_max = Eigen::Vector3d::Constant(r);
+  return ball;
+}
+
 // Soft-pad friction (WorldOptions::pad_rolling_friction): a ball of radius r on the palm,
 // tilted by θ. With rigid point contacts nothing stops it rolling (ρ = 0: it rolls off at
 // 4°); with rolling friction ρ the contact resists a moment up to ρ·N, so the ball stays
@@ -260,33 +300,11 @@ TEST(Simulation, UserMeshRestsOnTable) {
 // (its acceleration is (5/7)·g·(sin θ − (ρ/r)·cos θ)); the palm's edge stops it ~14 mm on.
 TEST(Simulation, PadRollingFrictionHoldsABallBelowTheAnalyticTilt) {
   const hand::HandModel& hand = softhand();
-  const int palm = hand.palm_link();
-  ASSERT_GE(palm, 0);
-  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
-  const Pose wrist0(Eigen::Vector3d(0, 0, 0.5), Eigen::Quaterniond::Identity());
-  const Pose world_T_palm = simulated_link_poses(hand, wrist0, q0)[static_cast<std::size_t>(palm)];
-  const hand::Shape* box = nullptr;
-  for (const hand::Shape& s : hand.link(palm).shapes)
-    if (s.type == hand::ShapeType::kBox) box = &s;
-  ASSERT_NE(box, nullptr);
-  const Pose world_T_box = world_T_palm * box->link_T_shape;
-  const Eigen::Vector3d inner = world_T_palm.rotation * Eigen::Vector3d::UnitX();  // the palm's inner side
-  const Eigen::Matrix3d Rb = world_T_box.rotation.toRotationMatrix();
-  int axis = 0;
-  for (int a = 1; a < 3; ++a)
-    if (std::abs(Rb.col(a).dot(inner)) > std::abs(Rb.col(axis).dot(inner))) axis = a;
-  const double side = Rb.col(axis).dot(inner) > 0 ? 1.0 : -1.0;
-  const Eigen::Vector3d face = world_T_box.position + side * box->half_extents[axis] * Rb.col(axis);
-
+  const PalmFace palm = palm_face(hand);
+  const Pose& wrist0 = palm.wrist;
+  const Eigen::Vector3d &inner = palm.inner, &face = palm.face;
   const double r = 0.03, m = 0.2;
-  objects::Object ball;
-  ball.name = "ball";
-  ball.set = "user";
-  ball.shapes.push_back(objects::make_sphere(Eigen::Vector3d::Zero(), r));
-  ball.mass_kg = m;
-  ball.inertia = 0.4 * m * r * r * Eigen::Matrix3d::Identity();
-  ball.bounds_min = Eigen::Vector3d::Constant(-r);
-  ball.bounds_max = Eigen::Vector3d::Constant(r);
+  const objects::Object ball = ball_object(r, m);
 
   auto travel = [&](double tilt_deg, double rho) {
     const double t = tilt_deg * M_PI / 180.0;
@@ -329,33 +347,11 @@ TEST(Simulation, PadRollingFrictionHoldsABallBelowTheAnalyticTilt) {
 // axes (ODE reads rhoN only with dContactAxisDep, which the simulator once left out).
 TEST(Simulation, PadSpinningFrictionTurnsABallAtTheAnalyticRate) {
   const hand::HandModel& hand = softhand();
-  const int palm = hand.palm_link();
-  ASSERT_GE(palm, 0);
-  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
-  const Pose wrist0(Eigen::Vector3d(0, 0, 0.5), Eigen::Quaterniond::Identity());
-  const Pose world_T_palm = simulated_link_poses(hand, wrist0, q0)[static_cast<std::size_t>(palm)];
-  const hand::Shape* box = nullptr;
-  for (const hand::Shape& sh : hand.link(palm).shapes)
-    if (sh.type == hand::ShapeType::kBox) box = &sh;
-  ASSERT_NE(box, nullptr);
-  const Pose world_T_box = world_T_palm * box->link_T_shape;
-  const Eigen::Vector3d inner = world_T_palm.rotation * Eigen::Vector3d::UnitX();
-  const Eigen::Matrix3d Rb = world_T_box.rotation.toRotationMatrix();
-  int axis = 0;
-  for (int a = 1; a < 3; ++a)
-    if (std::abs(Rb.col(a).dot(inner)) > std::abs(Rb.col(axis).dot(inner))) axis = a;
-  const double side = Rb.col(axis).dot(inner) > 0 ? 1.0 : -1.0;
-  const Eigen::Vector3d face = world_T_box.position + side * box->half_extents[axis] * Rb.col(axis);
-
+  const PalmFace palm = palm_face(hand);
+  const Pose& wrist0 = palm.wrist;
+  const Eigen::Vector3d &inner = palm.inner, &face = palm.face;
   const double r = 0.03, m = 0.2, g = 9.81, omega = 1.0, duration = 0.3;
-  objects::Object ball;
-  ball.name = "ball";
-  ball.set = "user";
-  ball.shapes.push_back(objects::make_sphere(Eigen::Vector3d::Zero(), r));
-  ball.mass_kg = m;
-  ball.inertia = 0.4 * m * r * r * Eigen::Matrix3d::Identity();
-  ball.bounds_min = Eigen::Vector3d::Constant(-r);
-  ball.bounds_max = Eigen::Vector3d::Constant(r);
+  const objects::Object ball = ball_object(r, m);
 
   // The palm's inner side up; the ball just above its face; the wrist turned about the
   // vertical through the ball's centre (and so through the contact).
