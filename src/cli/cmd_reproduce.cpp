@@ -130,6 +130,8 @@ void add_reproduce_command(CLI::App& app) {
     }
     if (!opt->replay.empty() && opt->ablations)
       throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
+    if (!opt->replay.empty() && !opt->plans_out.empty())
+      throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + opt->replay + ")");
     if (!opt->replay.empty() && !std::filesystem::is_directory(opt->replay))
       throw UsageError("--replay: '" + opt->replay + "' is not a folder");
     const sim::MotorProfile motor = motor_profile_option(opt->motor);

@@ -56,6 +56,11 @@ execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/brokenpla
 if(NOT rc EQUAL 2 OR NOT err MATCHES "brokenplans/jug__p0.json: not a plan record" OR EXISTS ${OUT}/replay4/reproduce.csv)
   message(FATAL_ERROR "--replay of a broken record: exit ${rc}, ${err}")
 endif()
+execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --plans-out ${OUT}/plans2 --out ${OUT}/replay6
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--replay and --plans-out" OR EXISTS ${OUT}/replay6/reproduce.csv)
+  message(FATAL_ERROR "--replay with --plans-out: exit ${rc}, ${err}")
+endif()
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --ablations --out ${OUT}/replay5
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--replay" OR EXISTS ${OUT}/replay5/reproduce.csv)

@@ -50,8 +50,9 @@ void EvaluationOptions::validate() const {
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));
   if (jobs < 1) throw std::invalid_argument("evaluation: jobs must be >= 1, got " + std::to_string(jobs));
-  if (!plans_out.empty() && !replay_plans.empty() && plans_out == replay_plans)
-    throw std::invalid_argument("evaluation: plans_out and replay_plans are the same folder '" + plans_out + "'");
+  if (!plans_out.empty() && !replay_plans.empty())
+    throw std::invalid_argument("evaluation: plans_out and replay_plans are both set (a replay keeps no plans: its "
+                                "plans are in '" + replay_plans + "')");
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -145,7 +146,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   kept.seed = options.seed;
   kept.planner = planner;
   auto keep = [&](const std::string& reason) {
-    if (options.plans_out.empty() || !options.replay_plans.empty()) return;
+    if (options.plans_out.empty()) return;
     kept.reason = reason;
     write_file_atomic(options.plans_out + "/" + scene_file_name(object.name, placement), plan_record_json(kept));
   };

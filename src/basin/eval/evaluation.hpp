@@ -78,7 +78,7 @@ struct EvaluationOptions {
   /// sensing and the trial run as usual, inference does not (infer_s is 0). Each record
   /// must be for the same object, placement, seed and planner (else std::invalid_argument
   /// naming the file); a missing file is a FileError. The motor profile is applied to the
-  /// recorded plan, so a replay may use another one. Empty: plan.
+  /// recorded plan, so a replay may use another one. Empty: plan. Not with plans_out.
   std::string replay_plans;
   void validate() const;
 };
