@@ -450,11 +450,14 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   refused("[1, 2]", "not a plan record");
   refused("{\"format_version\": 2}", "format_version 2");
   refused("{\"format_version\": 1, \"object\": \"jug\"}", "not a plan record");
-  std::string nan_text = text;
-  const std::size_t at = nan_text.find("\"world_T_wrist\": [");
+  const std::string key = "\"world_T_wrist\": [";
+  const std::size_t at = text.find(key);
   ASSERT_NE(at, std::string::npos);
-  nan_text.replace(at, std::string("\"world_T_wrist\": [").size(), "\"world_T_wrist\": [NaN, ");
-  refused(nan_text, "bad.json");
+  std::string huge = text, short_pose = text;
+  huge.replace(at, key.size(), key + "1e999, ");  // 8 values, the first one overflowing
+  refused(huge, "1e999");
+  short_pose.replace(at, key.size() + text.substr(at + key.size()).find(',') + 1, key);  // the first value dropped
+  refused(short_pose, "6 values, not 7");
 }
 
 }  // namespace

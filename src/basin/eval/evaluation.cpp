@@ -140,14 +140,25 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   Pose predicted_wrist;
   Eigen::VectorXd predicted_configuration;
   const std::string planner = options.planner == Planner::kRandom ? "random" : "inference";
-  PlanRecord kept;  // what plans_out keeps of this trial
-  kept.object = object.name;
-  kept.placement = placement;
-  kept.seed = options.seed;
-  kept.planner = planner;
-  auto keep = [&](const std::string& reason) {
+  // What plans_out keeps of this trial: the record's fields so far, the raw plan (recorded
+  // motor signal) if there is one, and why there is none otherwise.
+  auto keep = [&](const std::string& reason, const sim::Grasp* recorded) {
     if (options.plans_out.empty()) return;
+    PlanRecord kept;
+    kept.object = object.name;
+    kept.placement = placement;
+    kept.seed = options.seed;
+    kept.planner = planner;
+    kept.grasps = rec.grasps;
     kept.reason = reason;
+    if (recorded) {
+      kept.grasp = *recorded;
+      kept.grasp_type = rec.grasp_type;
+      kept.example = rec.example;
+      kept.likelihood = rec.likelihood;
+      kept.predicted_world_T_wrist = predicted_wrist;
+      kept.predicted_configuration = predicted_configuration;
+    }
     write_file_atomic(options.plans_out + "/" + scene_file_name(object.name, placement), plan_record_json(kept));
   };
 
@@ -161,7 +172,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   };
 
   const auto t0 = std::chrono::steady_clock::now();
-  sim::Grasp grasp;
+  sim::Grasp grasp, recorded;  // recorded: the plan with its recorded motor signal, as kept
   if (!options.replay_plans.empty()) {
     const std::string path = options.replay_plans + "/" + scene_file_name(object.name, placement);
     const PlanRecord r = parse_plan_record(read_file(path), path);
@@ -172,6 +183,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     if (r.placement != placement) mismatch("placement", std::to_string(r.placement), std::to_string(placement));
     if (r.seed != options.seed) mismatch("seed", std::to_string(r.seed), std::to_string(options.seed));
     if (r.planner != planner) mismatch("planner", r.planner, planner);
+    if (r.grasp && r.predicted_configuration.size() != hand.num_dofs())
+      mismatch("a hand of", std::to_string(r.predicted_configuration.size()) + " joints", std::to_string(hand.num_dofs()));
     rec.grasps = r.grasps;
     if (!r.grasp) {
       rec.reason = r.reason.empty() ? "no plan" : r.reason;
@@ -186,11 +199,10 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   } else {
     try {
       if (options.planner == Planner::kRandom) {
-        grasp = as_kept(random_grasp(hand, sensed.cloud, plan_rng));
+        grasp = recorded = as_kept(random_grasp(hand, sensed.cloud, plan_rng));
         rec.grasp_type = "random";
         predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
         predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
-        kept.grasp = grasp;
       } else {
         const infer::InferResult result =
             infer::infer(models, sensed.cloud, hand, infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha),
@@ -198,15 +210,13 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         if (result.grasps.empty()) {
           rec.reason = "no reachable grasp found";
           rec.infer_s = seconds_since(t0);
-          keep(rec.reason);
+          keep(rec.reason, nullptr);
           return rec;
         }
         rec.grasps = result.grasps.size();
         // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
-        sim::Grasp recorded = infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded).grasps.front();
-        recorded = as_kept(std::move(recorded));
+        recorded = as_kept(infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded).grasps.front());
         grasp = sim::with_motor_profile(recorded, options.motor_profile);
-        kept.grasp = recorded;
         rec.grasp_type = result.grasps.front().type;
         rec.example = result.grasps.front().example_id;
         rec.likelihood = result.grasps.front().likelihood();
@@ -216,16 +226,10 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     } catch (const std::invalid_argument& e) {
       rec.reason = std::string("planning failed: ") + e.what();
       rec.infer_s = seconds_since(t0);
-      keep(rec.reason);
+      keep(rec.reason, nullptr);
       return rec;
     }
-    kept.grasps = rec.grasps;
-    kept.grasp_type = rec.grasp_type;
-    kept.example = rec.example;
-    kept.likelihood = rec.likelihood;
-    kept.predicted_world_T_wrist = predicted_wrist;
-    kept.predicted_configuration = predicted_configuration;
-    keep("");
+    keep("", &recorded);
   }
   rec.infer_s = options.replay_plans.empty() ? seconds_since(t0) : 0.0;
 
@@ -705,11 +709,8 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
       r.likelihood = j.at("likelihood").get<double>();
       const std::vector<double> w = j.at("predicted").at("world_T_wrist").get<std::vector<double>>();
       const std::vector<double> q = j.at("predicted").at("configuration").get<std::vector<double>>();
+      // (JSON holds no NaN, and the parser refuses an overflow such as 1e999: all finite)
       if (w.size() != 7) bad("predicted.world_T_wrist has " + std::to_string(w.size()) + " values, not 7");
-      for (double v : w)
-        if (!std::isfinite(v)) bad("predicted.world_T_wrist holds a non-finite value");
-      for (double v : q)
-        if (!std::isfinite(v)) bad("predicted.configuration holds a non-finite value");
       r.predicted_world_T_wrist = Pose(Eigen::Vector3d(w[0], w[1], w[2]), Eigen::Quaterniond(w[3], w[4], w[5], w[6]));
       r.predicted_configuration = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
       const sim::GraspPlan plan = sim::parse_grasp_plan(j.at("plan").dump(), name);
