@@ -5,9 +5,10 @@
 //
 // Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
 // six disturbances of the object's weight) with the shipped SoftHand, and writes the
-// verdict: success_lift, success_strict, displacement_m, rotation_deg, reason, the
-// equilibrium state and timings. --record writes the recorded trajectory (every 10 ms) as
+// verdict: success_lift, success_strict, displacement_m, rotation_deg, the held diagnostic
+// (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and timings. --record writes the recorded trajectory (every 10 ms) as
 // CSV. The last line printed is "success_lift: true|false  success_strict: true|false".
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -63,6 +64,9 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
               result.reason.empty() ? "all tests passed" : result.reason.c_str(), result.simulated_time_s, result.steps,
               result.wall_time_s);
   if (!o.record.empty()) std::printf("wrote %s: %zu samples\n", o.record.c_str(), result.trajectory.size());
+  if (std::isfinite(result.seat_displacement_m))
+    std::printf("held (diagnostic, re-seating during the lift allowed): %s; the lift re-seated the object by %.1f cm, %.1f deg\n",
+                result.held ? "true" : "false", 100.0 * result.seat_displacement_m, result.seat_rotation_deg);
   std::printf("success_lift: %s  success_strict: %s\n", result.success_lift ? "true" : "false",
               result.success_strict ? "true" : "false");
   std::fflush(stdout);
@@ -78,7 +82,10 @@ void add_execute_command(CLI::App& app) {
       "and motor signal, closes fully, settles, lifts 0.2 m, holds 2 s, and (unless --no-disturbances)\n"
       "resists forces equal to the object's weight along +-x, +-y, +-z for 2 s each. success_lift: the\n"
       "object moved < 5 cm and turned < 15 deg relative to the palm during the hold; success_strict:\n"
-      "likewise under every disturbance. The grasp plan format is documented in sim/grasp_plan.hpp.\n"
+      "likewise under every disturbance (both from the object's pose in the hand at the equilibrium, on the\n"
+      "table). held, a diagnostic: the object came up with the hand and moved < 5 cm, turned < 15 deg over\n"
+      "the hold from its pose in the hand when the hold began (re-seating during the lift allowed; the\n"
+      "paper's lifted-and-held). The grasp plan format is documented in sim/grasp_plan.hpp.\n"
       "Examples:\n"
       "  basin execute --grasp plan.json --object saucepan --out trial.json\n"
       "  basin execute --grasp plan.json --index 2 --mesh scan.stl --scale 0.001 --record run.csv --out trial.json");

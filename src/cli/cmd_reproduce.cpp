@@ -183,12 +183,14 @@ void add_reproduce_command(CLI::App& app) {
         eval::evaluate(models, hand, objs, eo, progress, scenes_to(opt->out + "/scenes"));
     write_file_atomic(opt->out + "/reproduce.csv", eval::records_csv(records));
 
-    std::printf("%-14s %-4s %-7s %10s %5s %7s %9s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage");
+    std::printf("%-14s %-4s %-7s %10s %5s %7s %9s %5s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage",
+                "held");
     for (const eval::TrialRecord& r : records)
-      std::printf("%-14s %-4d %-7s %10.2f %5s %7s %9.3f\n", r.object.c_str(), r.placement,
+      std::printf("%-14s %-4d %-7s %10.2f %5s %7s %9.3f %5s\n", r.object.c_str(), r.placement,
                   r.grasp_type.empty() ? "-" : r.grasp_type.c_str(), r.likelihood, r.success_lift ? "yes" : "no",
-                  r.success_strict ? "yes" : "no", r.coverage);
+                  r.success_strict ? "yes" : "no", r.coverage, r.held ? "yes" : "no");
     const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
+    const eval::Rate held = eval::held_rate(records);
 
     nlohmann::json summary{{"objects", names},
                            {"placements", opt->placements},
@@ -215,6 +217,10 @@ void add_reproduce_command(CLI::App& app) {
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},
                                        {"wilson95", {strict.low, strict.high}}}},
+                           // a diagnostic, not a verdict: lifted and held still over the hold, re-seating
+                           // during the lift allowed (sim/trial.hpp)
+                           {"held", {{"successes", held.successes}, {"trials", held.trials}, {"rate", held.rate},
+                                     {"wilson95", {held.low, held.high}}}},
                            {"paper", {{"successes", 12}, {"trials", 15}, {"rate", 0.8}}}};
 
     if (opt->ablations) {
@@ -257,6 +263,8 @@ void add_reproduce_command(CLI::App& app) {
     summary["wall_s"] = wall;
     write_file_atomic(opt->out + "/summary.json", summary.dump(2) + "\n");
     std::printf("wall time %.1f s; wrote %s/reproduce.csv and %s/summary.json\n", wall, opt->out.c_str(), opt->out.c_str());
+    std::printf("held (diagnostic: lifted and held, re-seating during the lift allowed): %s %s\n", percent(held).c_str(),
+                interval(held).c_str());
     std::printf("strict (disturbance test): %s %s\n", percent(strict).c_str(), interval(strict).c_str());
     std::printf("success: %s %s  (paper: 12/15 (80%%))\n", percent(lift).c_str(),
                 opt->placements > 1 ? ("95% Wilson " + interval(lift)).c_str() : "");

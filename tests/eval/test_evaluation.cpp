@@ -101,7 +101,8 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
   const std::string csv = records_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
-            "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s");
+            "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
+            "seat_rotation_deg");
   EXPECT_NE(csv.find("\"moved 0.2 m, then \"\"dropped\"\"\""), std::string::npos);
 }
 

@@ -170,6 +170,26 @@ with tempfile.TemporaryDirectory() as d:
             "2 placement(s) at a time (`--jobs`).") in report_with(summary, res, out)
     # the bench rows (no pad columns: written before the pads) are flagged as another contact model
     assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
+    # the held diagnostic (session 12 on): a row beside the verdicts, its explanation, and per
+    # trial the held column and the re-seat; absent from older results (no row, no column)
+    assert "held" not in text.split("## Ablations")[0].lower().replace("lift + hold", ""), text
+    with open(os.path.join(res, "reproduce.csv"), "w") as f:
+        f.write(header.rstrip("\n") + ",held,seat_displacement_m,seat_rotation_deg\n")
+        f.write("jug,0,0,0,0,0.25,5000,10,handle,1,121.2,1,1,0.01,2,,8,4,1,0.004,1.5\n")
+        f.write("cup,0,0,0,0,0.28,5000,10,rim,0,99.0,0,0,0.047,18.5,turned 18.5 deg during the hold,8,1,1,0.047,18.5\n")
+        f.write("vase,0,0,0,0,0.24,5000,10,pinch,2,98.0,0,0,,,trial stopped,8,4,0,,\n")
+    summary["held"] = {"successes": 2, "trials": 3, "rate": 2 / 3, "wilson95": [0.2077, 0.9385]}
+    text = report_with(summary, res, out)
+    assert "| basin, held (diagnostic, not the verdict: see below) | 2/3 | 67 % | [21 %, 94 %] |" in text, text
+    assert "*Held* is a diagnostic beside it, not a verdict" in text, text
+    assert "| cup | 0 | rim | 99.0 | no | no | 0.280 | turned 18.5 deg during the hold | yes | 4.7 cm, 18.5° |" in text, text
+    assert "| vase | 0 | pinch | 98.0 | no | no | 0.240 | trial stopped | no | – |" in text, text
+    summary["held"] = {"successes": "two"}
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode != 0 and "held" in r.stderr, (r.returncode, r.stderr)
+    del summary["held"]
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")

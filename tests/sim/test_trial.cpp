@@ -1,6 +1,7 @@
 // Grasp trials: a known-good handle grasp holds (and strictly), the open hand does not,
 // same inputs give the same trajectory bit for bit, random reaches near an object never
 // produce NaN or a crash, an absurd time step is reported as a failed trial.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -44,6 +45,10 @@ TEST(Trial, HandleGraspHoldsUnderDisturbances) {
   EXPECT_DOUBLE_EQ(r.equilibrium.motor, 1.0);
   // The object went up with the hand: 0.2 m above its rest height at the end.
   EXPECT_NEAR(r.trajectory.back().world_T_object.position.z() - saucepan().table_T_object.position.z(), 0.2, 0.03);
+  // Held too (the diagnostic), and the lift re-seated the pan by little.
+  EXPECT_TRUE(r.held);
+  EXPECT_LT(r.seat_displacement_m, 0.05);
+  EXPECT_LT(r.seat_rotation_deg, 15.0);
   // Phases ran for their durations: 1 + 0.5 + 0.5 + 1 + 2 + 6 × 2 s.
   EXPECT_EQ(r.steps, 17000);
   EXPECT_NEAR(r.simulated_time_s, 17.0, 1e-9);
@@ -61,6 +66,75 @@ TEST(Trial, OpenHandDoesNotHoldSaucepan) {
   EXPECT_FALSE(r.success_strict);
   EXPECT_GT(r.displacement_m, 0.1);  // the hand rose 0.2 m without it
   EXPECT_NE(r.reason.find("during the hold"), std::string::npos) << r.reason;
+  // Not held either: over the hold the pan lies still relative to the still palm, so only
+  // the rise condition tells a pan left on the table from a held one.
+  EXPECT_FALSE(r.held);
+  EXPECT_GT(r.seat_displacement_m, 0.1);
+}
+
+// The held diagnostic against a brute-force oracle: the same trial recorded at every step,
+// the re-seat and the hold's motion recomputed from the samples (the object's centre of
+// mass and orientation in the wrist frame). The saucepan gripped near the handle's root
+// with the tendon capped at 2 N·m turns about 12° in the hand as the lift takes the table's
+// support away, then holds still; with the rotation limit at 10° that fails success_lift
+// (from the equilibrium) and is held (from the hold's start). With stop_on_failure (the
+// default) the trial goes on through the hold only because held is still possible, and
+// rotation_deg stays where success_lift failed.
+TEST(Trial, HeldAllowsTheReSeatDuringTheLiftAndMatchesTheRecordedMotion) {
+  const objects::Object& pan = saucepan();
+  for (const bool stop : {true, false}) {
+    TrialOptions options;
+    options.disturbances = false;
+    options.world.max_tendon_tension = 2.0;
+    options.max_rotation_deg = 10.0;
+    options.stop_on_failure = stop;
+    options.record_interval = options.world.time_step;
+    const TrialResult r = run_trial(softhand(), pan, test::saucepan_handle_grasp(0.02), options);
+    ASSERT_TRUE(r.stable) << r.reason;
+    ASSERT_TRUE(r.equilibrium.valid);
+    // Oracle: the samples in the wrist frame.
+    auto com_in_wrist = [&](const TrialSample& s) {
+      return Eigen::Vector3d(s.world_T_wrist.inverse() * (s.world_T_object * pan.centre_of_mass));
+    };
+    auto rot_in_wrist = [&](const TrialSample& s) { return (s.world_T_wrist.inverse() * s.world_T_object).rotation; };
+    auto angle_deg = [](const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+      return 180.0 / M_PI * a.angularDistance(b);
+    };
+    const TrialSample* equilibrium = nullptr;
+    const TrialSample* hold_start = nullptr;
+    double lift_r = 0.0, hold_d = 0.0, hold_r = 0.0;
+    for (const TrialSample& s : r.trajectory) {
+      if (s.phase == TrialPhase::kSettle) equilibrium = &s;
+      if (s.phase == TrialPhase::kLift) hold_start = &s;
+      if (s.phase != TrialPhase::kHold) continue;
+      ASSERT_NE(equilibrium, nullptr);
+      ASSERT_NE(hold_start, nullptr);
+      lift_r = std::max(lift_r, angle_deg(rot_in_wrist(s), rot_in_wrist(*equilibrium)));
+      hold_d = std::max(hold_d, (com_in_wrist(s) - com_in_wrist(*hold_start)).norm());
+      hold_r = std::max(hold_r, angle_deg(rot_in_wrist(s), rot_in_wrist(*hold_start)));
+    }
+    ASSERT_NE(hold_start, nullptr);
+    EXPECT_NEAR(r.seat_displacement_m, (com_in_wrist(*hold_start) - com_in_wrist(*equilibrium)).norm(), 1e-9);
+    EXPECT_NEAR(r.seat_rotation_deg, angle_deg(rot_in_wrist(*hold_start), rot_in_wrist(*equilibrium)), 1e-6);
+    // Re-seated by more than the 10° allowed, then still.
+    EXPECT_GT(r.seat_rotation_deg, 10.0) << "stop_on_failure " << stop;
+    EXPECT_FALSE(r.success_lift);
+    EXPECT_LT(hold_d, 0.05);
+    EXPECT_LT(hold_r, 10.0);
+    EXPECT_TRUE(r.held) << "stop_on_failure " << stop;
+    // The whole hold ran (held stayed possible), and the pan rose with the hand.
+    EXPECT_EQ(r.trajectory.back().phase, TrialPhase::kHold);
+    EXPECT_NEAR(r.trajectory.back().t, 5.0, 1e-9);
+    EXPECT_GT(r.trajectory.back().world_T_object.position.z() - equilibrium->world_T_object.position.z(), 0.1);
+    if (stop) {
+      // rotation_deg is the value at the step where success_lift failed: at least 10°, and
+      // no more than the largest recorded (the recorded maximum goes on over the hold).
+      EXPECT_GE(r.rotation_deg, 10.0);
+      EXPECT_LE(r.rotation_deg, lift_r + 1e-6);
+    } else {
+      EXPECT_NEAR(r.rotation_deg, lift_r, 1e-6);
+    }
+  }
 }
 
 // Same inputs → the same verdict and trajectory, bit for bit.

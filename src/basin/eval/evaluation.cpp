@@ -244,6 +244,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   rec.success_strict = verdict.success_strict;
   rec.displacement_m = verdict.displacement_m;
   rec.rotation_deg = verdict.rotation_deg;
+  rec.held = verdict.held;
+  rec.seat_displacement_m = verdict.seat_displacement_m;
+  rec.seat_rotation_deg = verdict.seat_rotation_deg;
   rec.reason = verdict.reason;
   if (detail) {
     detail->executed = true;
@@ -361,13 +364,15 @@ std::string records_csv(const std::vector<TrialRecord>& records) {
   };
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
-       "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s\n";
+       "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
+       "seat_rotation_deg\n";
   for (const TrialRecord& r : records)
     s << field(r.object) << ',' << r.placement << ',' << num(r.azimuth_deg) << ',' << num(r.shift_x_m) << ','
       << num(r.shift_y_m) << ',' << num(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ',' << r.grasp_type
       << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ',' << (r.grasp_type.empty() ? "" : num(r.likelihood))
       << ',' << (r.success_lift ? 1 : 0) << ',' << (r.success_strict ? 1 : 0) << ',' << num(r.displacement_m) << ','
-      << num(r.rotation_deg) << ',' << field(r.reason) << ',' << num(r.infer_s) << ',' << num(r.trial_s) << '\n';
+      << num(r.rotation_deg) << ',' << field(r.reason) << ',' << num(r.infer_s) << ',' << num(r.trial_s) << ','
+      << (r.held ? 1 : 0) << ',' << num(r.seat_displacement_m) << ',' << num(r.seat_rotation_deg) << '\n';
   return s.str();
 }
 
@@ -394,6 +399,12 @@ Rate lift_rate(const std::vector<TrialRecord>& records) {
 Rate strict_rate(const std::vector<TrialRecord>& records) {
   int s = 0;
   for (const TrialRecord& r : records) s += r.success_strict ? 1 : 0;
+  return wilson(s, static_cast<int>(records.size()));
+}
+
+Rate held_rate(const std::vector<TrialRecord>& records) {
+  int s = 0;
+  for (const TrialRecord& r : records) s += r.held ? 1 : 0;
   return wilson(s, static_cast<int>(records.size()));
 }
 

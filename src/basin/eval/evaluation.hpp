@@ -33,6 +33,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -99,6 +100,11 @@ struct TrialRecord {
   bool success_strict = false;
   double displacement_m = 0.0;
   double rotation_deg = 0.0;
+  /// The trial's `held` diagnostic (sim/trial.hpp: lifted and held still over the hold,
+  /// re-seating during the lift allowed) and the re-seat (NaN if the hold was not reached).
+  bool held = false;
+  double seat_displacement_m = std::numeric_limits<double>::quiet_NaN();
+  double seat_rotation_deg = std::numeric_limits<double>::quiet_NaN();
   std::string reason;            ///< why the trial failed ("" on strict success)
   double infer_s = 0.0;
   double trial_s = 0.0;
@@ -149,7 +155,9 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
 
 /// results.csv: header `object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,
 /// cloud_points,grasps,grasp_type,example,likelihood,success_lift,success_strict,
-/// displacement_m,rotation_deg,reason,infer_s,trial_s` (successes 1/0; empty where undefined).
+/// displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,
+/// seat_rotation_deg` (successes and held 1/0; empty where undefined; the diagnostic columns
+/// last, so readers of the older header keep working).
 std::string records_csv(const std::vector<TrialRecord>& records);
 
 /// Successes over trials with the 95 % Wilson score interval.
@@ -161,6 +169,8 @@ struct Rate {
 Rate wilson(int successes, int trials, double z = 1.959963984540054);
 Rate lift_rate(const std::vector<TrialRecord>& records);
 Rate strict_rate(const std::vector<TrialRecord>& records);
+/// The `held` diagnostic's rate (not a verdict of the protocol).
+Rate held_rate(const std::vector<TrialRecord>& records);
 
 /// Model ablations (paper claims ii and iii): keep only the first trajectory of every
 /// bundle; keep only the first example of every grasp type.

@@ -70,13 +70,19 @@ struct Runner {
     return ok;
   }
 
-  /// Current displacement (m) and rotation (deg) of the object relative to the wrist.
+  /// Current displacement (m) and rotation (deg) of the object relative to the wrist, from
+  /// the equilibrium reference.
   void relative_motion(double& displacement, double& rotation_deg) const {
+    relative_motion_from(wrist_T_object_ref, wrist_p_com_ref, displacement, rotation_deg);
+  }
+  /// The same from another reference (the object's pose and centre of mass in the wrist frame).
+  void relative_motion_from(const Pose& wrist_T_object_from, const Eigen::Vector3d& wrist_p_com_from,
+                            double& displacement, double& rotation_deg) const {
     const Pose wrist_T_world = sim.wrist_pose().inverse();
     const Eigen::Vector3d p = wrist_T_world * sim.object_com();
     const Pose wrist_T_object = wrist_T_world * sim.object_pose();
-    displacement = (p - wrist_p_com_ref).norm();
-    rotation_deg = rotation_angle(wrist_T_object.rotation, wrist_T_object_ref.rotation) * 180.0 / kPi;
+    displacement = (p - wrist_p_com_from).norm();
+    rotation_deg = rotation_angle(wrist_T_object.rotation, wrist_T_object_from.rotation) * 180.0 / kPi;
   }
 
   long steps_for(double duration) const { return std::lround(duration / options.world.time_step); }
@@ -133,7 +139,7 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     begin_phase(run.phase);
     if (!sim.ok()) {
       result.stable = false;
-      result.success_lift = result.success_strict = false;
+      result.success_lift = result.success_strict = result.held = false;
       result.reason = "unstable simulation: " + sim.failure_reason();
     }
     if (run.record_every > 0 && (result.trajectory.empty() || result.trajectory.back().t != sim.time())) run.record();
@@ -180,6 +186,7 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   eq.wrist_T_object = eq.world_T_wrist.inverse() * eq.world_T_object;
   run.wrist_T_object_ref = eq.wrist_T_object;
   run.wrist_p_com_ref = eq.world_T_wrist.inverse() * sim.object_com();
+  const double com_z_equilibrium = sim.object_com().z();
   if (done_after(TrialPhase::kSettle)) {
     result.reason = "trial stopped after settling (no lift test)";
     return finish();
@@ -201,19 +208,34 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   // 5. hold
   begin_phase(TrialPhase::kHold);
   const long hold_steps = run.steps_for(options.hold_duration);
-  double max_d = 0.0, max_r = 0.0;
+  // `held`'s reference: the object in the hand as the hold begins (header comment).
+  const Pose wrist_T_object_seat = sim.wrist_pose().inverse() * sim.object_pose();
+  const Eigen::Vector3d wrist_p_com_seat = sim.wrist_pose().inverse() * sim.object_com();
+  run.relative_motion(result.seat_displacement_m, result.seat_rotation_deg);
+  auto exceeds = [&](double d, double r) { return d >= options.max_displacement || r >= options.max_rotation_deg; };
+  double max_d = 0.0, max_r = 0.0;    // from the equilibrium: success_lift
+  double hold_d = 0.0, hold_r = 0.0;  // from the hold's start: held
+  bool lift_failed = false, held_failed = false;
   for (long k = 0; k < hold_steps; ++k) {
     if (!run.step()) return finish();
     double d = 0.0, r = 0.0;
-    run.relative_motion(d, r);
-    max_d = std::max(max_d, d);
-    max_r = std::max(max_r, r);
-    if (options.stop_on_failure && (max_d >= options.max_displacement || max_r >= options.max_rotation_deg)) break;
+    if (!(options.stop_on_failure && lift_failed)) {  // frozen where success_lift failed
+      run.relative_motion(d, r);
+      max_d = std::max(max_d, d);
+      max_r = std::max(max_r, r);
+      lift_failed = exceeds(max_d, max_r);
+    }
+    run.relative_motion_from(wrist_T_object_seat, wrist_p_com_seat, d, r);
+    hold_d = std::max(hold_d, d);
+    hold_r = std::max(hold_r, r);
+    held_failed = exceeds(hold_d, hold_r);
+    if (options.stop_on_failure && lift_failed && held_failed) break;
   }
   if (hold_steps == 0) run.relative_motion(max_d, max_r);
   result.displacement_m = max_d;
   result.rotation_deg = max_r;
-  result.success_lift = max_d < options.max_displacement && max_r < options.max_rotation_deg;
+  result.success_lift = !exceeds(max_d, max_r);
+  result.held = !held_failed && sim.object_com().z() - com_z_equilibrium >= 0.5 * options.lift_height;
   if (!result.success_lift) {
     result.reason = max_d >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * max_d) + " during the hold"
                                                       : "turned " + fmt("%.1f deg", max_r) + " during the hold";
@@ -286,6 +308,9 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   j["success_strict"] = r.success_strict;
   j["displacement_m"] = num(r.displacement_m);
   j["rotation_deg"] = num(r.rotation_deg);
+  j["held"] = r.held;
+  j["seat_displacement_m"] = num(r.seat_displacement_m);
+  j["seat_rotation_deg"] = num(r.seat_rotation_deg);
   j["reason"] = r.reason;
   j["stable"] = r.stable;
   j["last_phase"] = phase_name(r.last_phase_run);

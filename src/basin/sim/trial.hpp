@@ -23,6 +23,21 @@
 //                     < max_rotation_deg (15°). (Slip during the lift shows at the hold's
 //                     first step; a dropped object stays behind on the table and fails.)
 //   * success_strict: success_lift and, under each of the six disturbances, the same.
+//   * held (a diagnostic beside the verdicts, not part of the protocol): the object came up
+//                     with the hand (its centre of mass ends the hold at least half of
+//                     `lift_height` above where it was at the equilibrium) and, relative to
+//                     the palm, moved < max_displacement and turned < max_rotation_deg over
+//                     the hold itself, measured from its pose in the hand when the hold
+//                     began. So an object that re-seats in the hand while the lift takes the
+//                     table's support away, and is then held still, is held but fails
+//                     success_lift, whose reference is the equilibrium on the table. This is
+//                     the paper's real-robot notion of a success (the object was lifted and
+//                     held); seat_displacement_m / seat_rotation_deg give the re-seat (the
+//                     object's motion relative to the palm from the equilibrium to the hold's
+//                     start). Computing it never changes the verdicts or displacement_m /
+//                     rotation_deg: with stop_on_failure the hold goes on after success_lift
+//                     has failed only while held is still possible, and those two maxima
+//                     stay at their values when success_lift failed.
 // `reason` is empty when success_strict holds; else it names the first failure (an
 // instability from the simulator, "moved 7.2 cm during the hold", "disturbance -y: turned
 // 21 deg", ...). With stop_on_failure the trial ends at the first failed criterion (the
@@ -109,6 +124,13 @@ struct TrialResult {
   /// Maximum displacement (m) and rotation (deg) during the hold; NaN if the hold was not run.
   double displacement_m = std::numeric_limits<double>::quiet_NaN();
   double rotation_deg = std::numeric_limits<double>::quiet_NaN();
+  /// The diagnostic of the header comment; false if the hold was not run or the simulation
+  /// was unstable.
+  bool held = false;
+  /// The object's motion relative to the palm from the equilibrium to the start of the hold
+  /// (what the lift did); NaN if the hold was not reached.
+  double seat_displacement_m = std::numeric_limits<double>::quiet_NaN();
+  double seat_rotation_deg = std::numeric_limits<double>::quiet_NaN();
   std::vector<DisturbanceResult> disturbances;
   EquilibriumState equilibrium;
   std::vector<TrialSample> trajectory;  ///< every record_interval, plus the first and last states
@@ -126,7 +148,7 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
                       const TrialOptions& options = {});
 
 /// The verdict as JSON (format_version 1): success_lift, success_strict, displacement_m,
-/// rotation_deg, reason, stable, disturbances, equilibrium (wrist pose, configuration by
+/// rotation_deg, held, seat_displacement_m, seat_rotation_deg, reason, stable, disturbances, equilibrium (wrist pose, configuration by
 /// joint name, motor, contacts by link name, object pose), steps, times. NaN → null.
 std::string trial_to_json(const TrialResult& result, const hand::HandModel& hand, const std::string& object_name,
                           const std::string& grasp_type, int grasp_index);
