@@ -108,4 +108,24 @@ with tempfile.TemporaryDirectory() as root:
     with open(binary, "wb") as f:
         f.write(b"\xff\xfe\x00object\n")
     refused([base, binary], "binary.csv")
+
+    # The held diagnostic (reproduce.csv from session 12 on): counted when every run has it,
+    # validated like the verdicts, and absent from older runs' output.
+    def held_csv(name, helds):
+        path = os.path.join(root, name + ".csv")
+        with open(path, "w") as f:
+            f.write(HEAD.rstrip("\n") + ",held,seat_displacement_m,seat_rotation_deg\n")
+            for (o, p, az, t, lift, strict), h in zip(base_trials, helds):
+                f.write(f"{o},{p},{az},0.01,-0.02,0.25,1000,10,{t},0,100.5,{lift},{strict},0.01,2,,10,20,{h},0.01,3\n")
+        return path
+    helds = [1 if i % 3 else 0 for i in range(len(base_trials))]
+    r = call(held_csv("held_a", helds), held_csv("held_b", helds), "--json", os.path.join(root, "held.json"))
+    assert r.returncode == 0, r.stderr
+    want = f"held (diagnostic) {sum(helds)}/{len(helds)}; "
+    assert r.stdout.count(want) == 2, (want, r.stdout)
+    js = json.load(open(os.path.join(root, "held.json")))
+    assert js["baseline"]["held"]["successes"] == sum(helds) and js["candidates"][0]["held"]["trials"] == len(helds)
+    r = call(base, held_csv("held_c", helds))  # one run without the column: no held count for it
+    assert r.returncode == 0 and r.stdout.count("held (diagnostic)") == 1, r.stdout
+    refused([base, held_csv("held_bad", [2] + helds[1:])], "held_bad.csv:2", "held", "'2'")
 print("compare-runs: ok")
