@@ -36,8 +36,10 @@
 //                     object's motion relative to the palm from the equilibrium to the hold's
 //                     start). Computing it never changes the verdicts or displacement_m /
 //                     rotation_deg: with stop_on_failure the hold goes on after success_lift
-//                     has failed only while held is still possible, and those two maxima
-//                     stay at their values when success_lift failed.
+//                     has failed only while the motion since the hold's start stays within
+//                     the limits (so an object left on the table now costs the whole 2 s
+//                     hold, 2 000 cheap steps of a free hand and a resting object), and
+//                     those two maxima stay at their values when success_lift failed.
 // `reason` is empty when success_strict holds; else it names the first failure (an
 // instability from the simulator, "moved 7.2 cm during the hold", "disturbance -y: turned
 // 21 deg", ...). With stop_on_failure the trial ends at the first failed criterion (the
