@@ -6,8 +6,8 @@
 // Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
 // six disturbances of the object's weight) with the shipped SoftHand, and writes the
 // verdict: success_lift, success_strict, displacement_m, rotation_deg, the held diagnostic
-// (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and timings. --record writes the recorded trajectory (every 10 ms) as
-// CSV. The last line printed is "success_lift: true|false  success_strict: true|false".
+// (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and
+// timings. --record writes the recorded trajectory (every 10 ms) as CSV. The last line printed is "success_lift: true|false  success_strict: true|false".
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -84,8 +84,8 @@ void add_execute_command(CLI::App& app) {
       "object moved < 5 cm and turned < 15 deg relative to the palm during the hold; success_strict:\n"
       "likewise under every disturbance (both from the object's pose in the hand at the equilibrium, on the\n"
       "table). held, a diagnostic: the object came up with the hand and moved < 5 cm, turned < 15 deg over\n"
-      "the hold from its pose in the hand when the hold began (re-seating during the lift allowed; the\n"
-      "paper's lifted-and-held). The grasp plan format is documented in sim/grasp_plan.hpp.\n"
+      "the hold from its pose in the hand when the hold began (re-seating during the lift allowed: was it\n"
+      "lifted and held?). The grasp plan format is documented in sim/grasp_plan.hpp.\n"
       "Examples:\n"
       "  basin execute --grasp plan.json --object saucepan --out trial.json\n"
       "  basin execute --grasp plan.json --index 2 --mesh scan.stl --scale 0.001 --record run.csv --out trial.json");

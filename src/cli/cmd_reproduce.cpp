@@ -217,7 +217,7 @@ void add_reproduce_command(CLI::App& app) {
                                      {"wilson95", {lift.low, lift.high}}}},
                            {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},
                                        {"wilson95", {strict.low, strict.high}}}},
-                           // a diagnostic, not a verdict: lifted and held still over the hold, re-seating
+                           // a diagnostic, not a verdict: lifted, then held within the limits over the hold, re-seating
                            // during the lift allowed (sim/trial.hpp)
                            {"held", {{"successes", held.successes}, {"trials", held.trials}, {"rate", held.rate},
                                      {"wilson95", {held.low, held.high}}}},

@@ -369,7 +369,9 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
     blocked_depth.push_back(through_plane(blocked.grasps.front()));
     // The blocked grasp's W is computed against the plane, and W covers the final waypoint:
     // through the plane means W > 1 (the converse need not hold: W also scores the reach).
-    if (blocked_depth.back() > 0.0) EXPECT_GT(blocked.grasps.front().terms.collision, 0.0);
+    if (blocked_depth.back() > 0.0) {
+      EXPECT_GT(blocked.grasps.front().terms.collision, 0.0);
+    }
   }
   EXPECT_GT(median(plain_depth), 0.005);
   EXPECT_LT(median(blocked_depth), 0.5 * median(plain_depth));

@@ -100,7 +100,7 @@ struct TrialRecord {
   bool success_strict = false;
   double displacement_m = 0.0;
   double rotation_deg = 0.0;
-  /// The trial's `held` diagnostic (sim/trial.hpp: lifted and held still over the hold,
+  /// The trial's `held` diagnostic (sim/trial.hpp: lifted, then held within the limits over the hold,
   /// re-seating during the lift allowed) and the re-seat (NaN if the hold was not reached).
   bool held = false;
   double seat_displacement_m = std::numeric_limits<double>::quiet_NaN();

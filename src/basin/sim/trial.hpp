@@ -30,9 +30,9 @@
 //                     the hold itself, measured from its pose in the hand when the hold
 //                     began. So an object that re-seats in the hand while the lift takes the
 //                     table's support away, and is then held still, is held but fails
-//                     success_lift, whose reference is the equilibrium on the table. This is
-//                     the paper's real-robot notion of a success (the object was lifted and
-//                     held); seat_displacement_m / seat_rotation_deg give the re-seat (the
+//                     success_lift, whose reference is the equilibrium on the table. It is
+//                     closer to what a real-robot trial judges (was the object lifted and
+//                     held? the paper does not define its criterion); seat_displacement_m / seat_rotation_deg give the re-seat (the
 //                     object's motion relative to the palm from the equilibrium to the hold's
 //                     start). Computing it never changes the verdicts or displacement_m /
 //                     rotation_deg: with stop_on_failure the hold goes on after success_lift
@@ -150,8 +150,9 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
                       const TrialOptions& options = {});
 
 /// The verdict as JSON (format_version 1): success_lift, success_strict, displacement_m,
-/// rotation_deg, held, seat_displacement_m, seat_rotation_deg, reason, stable, disturbances, equilibrium (wrist pose, configuration by
-/// joint name, motor, contacts by link name, object pose), steps, times. NaN → null.
+/// rotation_deg, held, seat_displacement_m, seat_rotation_deg, reason, stable, disturbances,
+/// equilibrium (wrist pose, configuration by joint name, motor, contacts by link name, object
+/// pose), steps, times. NaN → null.
 std::string trial_to_json(const TrialResult& result, const hand::HandModel& hand, const std::string& object_name,
                           const std::string& grasp_type, int grasp_index);
 
