@@ -28,6 +28,20 @@ TEST(Wilson, MatchesTheClosedFormAndKnownValues) {
   EXPECT_EQ(wilson(0, 0).trials, 0);
 }
 
+// Each rate counts its own outcome: four records with lift/strict/held set independently.
+TEST(Wilson, EachRateCountsItsOwnOutcome) {
+  std::vector<TrialRecord> rs(4);
+  rs[0].success_lift = rs[0].success_strict = rs[0].held = true;
+  rs[1].success_lift = rs[1].held = true;
+  rs[2].held = true;
+  const Rate lift = lift_rate(rs), strict = strict_rate(rs), held = held_rate(rs);
+  EXPECT_EQ(lift.successes, 2);
+  EXPECT_EQ(strict.successes, 1);
+  EXPECT_EQ(held.successes, 3);
+  EXPECT_EQ(held.trials, 4);
+  EXPECT_DOUBLE_EQ(held.low, wilson(3, 4).low);
+}
+
 TEST(Placement, ZeroIsTheRestPoseOthersAreSeededTurnsAndShifts) {
   const objects::Object mug = objects::make_object("mug_round");
   double az = -1;

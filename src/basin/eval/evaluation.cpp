@@ -390,23 +390,17 @@ Rate wilson(int successes, int trials, double z) {
   return r;
 }
 
-Rate lift_rate(const std::vector<TrialRecord>& records) {
+namespace {
+Rate rate_of(const std::vector<TrialRecord>& records, bool TrialRecord::*outcome) {
   int s = 0;
-  for (const TrialRecord& r : records) s += r.success_lift ? 1 : 0;
+  for (const TrialRecord& r : records) s += r.*outcome ? 1 : 0;
   return wilson(s, static_cast<int>(records.size()));
 }
+}  // namespace
 
-Rate strict_rate(const std::vector<TrialRecord>& records) {
-  int s = 0;
-  for (const TrialRecord& r : records) s += r.success_strict ? 1 : 0;
-  return wilson(s, static_cast<int>(records.size()));
-}
-
-Rate held_rate(const std::vector<TrialRecord>& records) {
-  int s = 0;
-  for (const TrialRecord& r : records) s += r.held ? 1 : 0;
-  return wilson(s, static_cast<int>(records.size()));
-}
+Rate lift_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::success_lift); }
+Rate strict_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::success_strict); }
+Rate held_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::held); }
 
 learn::GraspModels single_trajectory(const learn::GraspModels& models) {
   learn::GraspModels m = models;
