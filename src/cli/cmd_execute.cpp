@@ -7,7 +7,8 @@
 // six disturbances of the object's weight) with the shipped SoftHand, and writes the
 // verdict: success_lift, success_strict, displacement_m, rotation_deg, the held diagnostic
 // (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and
-// timings. --record writes the recorded trajectory (every 10 ms) as CSV. The last line printed is "success_lift: true|false  success_strict: true|false".
+// timings. --record writes the recorded trajectory (every 10 ms) as CSV. The last line
+// printed is "success_lift: true|false  success_strict: true|false".
 #include <cmath>
 #include <cstdio>
 #include <memory>

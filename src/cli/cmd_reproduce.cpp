@@ -55,6 +55,11 @@ std::string interval(const eval::Rate& r) {
   return b;
 }
 
+/// summary.json's form of a rate: successes, trials, rate and the 95 % Wilson interval.
+nlohmann::json rate_json(const eval::Rate& r) {
+  return {{"successes", r.successes}, {"trials", r.trials}, {"rate", r.rate}, {"wilson95", {r.low, r.high}}};
+}
+
 }  // namespace
 
 void add_reproduce_command(CLI::App& app) {
@@ -213,14 +218,11 @@ void add_reproduce_command(CLI::App& app) {
                            {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
                            // the plans executed were an earlier run's (--replay), not inferred here
                            {"replay", opt->replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->replay)},
-                           {"lift", {{"successes", lift.successes}, {"trials", lift.trials}, {"rate", lift.rate},
-                                     {"wilson95", {lift.low, lift.high}}}},
-                           {"strict", {{"successes", strict.successes}, {"trials", strict.trials}, {"rate", strict.rate},
-                                       {"wilson95", {strict.low, strict.high}}}},
+                           {"lift", rate_json(lift)},
+                           {"strict", rate_json(strict)},
                            // a diagnostic, not a verdict: lifted, then held within the limits over the hold, re-seating
                            // during the lift allowed (sim/trial.hpp)
-                           {"held", {{"successes", held.successes}, {"trials", held.trials}, {"rate", held.rate},
-                                     {"wilson95", {held.low, held.high}}}},
+                           {"held", rate_json(held)},
                            {"paper", {{"successes", 12}, {"trials", 15}, {"rate", 0.8}}}};
 
     if (opt->ablations) {

@@ -187,7 +187,7 @@ with tempfile.TemporaryDirectory() as d:
     summary["held"] = {"successes": "two"}
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode != 0 and "held" in r.stderr, (r.returncode, r.stderr)
+    assert r.returncode != 0 and "held" in r.stderr and "summary.json" in r.stderr, (r.returncode, r.stderr)
     del summary["held"]
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     # a malformed scene fails the report with a line naming it
