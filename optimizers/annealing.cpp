@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 
+#include "basin/core/parallel.hpp"
 #include "basin/core/rng.hpp"
 
 namespace basin::opt {
@@ -59,15 +62,27 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
   std::vector<std::size_t> counter_of(problems.size());
   {
     std::vector<const Problem*> distinct;
+    std::unordered_map<const Problem*, std::size_t> index_of;
     for (std::size_t i = 0; i < problems.size(); ++i) {
       if (problems[i]->dimension() != n) throw std::invalid_argument("annealing: problems of different dimensions");
-      auto it = std::find(distinct.begin(), distinct.end(), problems[i]);
-      counter_of[i] = static_cast<std::size_t>(it - distinct.begin());
-      if (it == distinct.end()) distinct.push_back(problems[i]);
+      const auto [it, inserted] = index_of.emplace(problems[i], distinct.size());
+      counter_of[i] = it->second;
+      if (inserted) distinct.push_back(problems[i]);
     }
     counters.reserve(distinct.size());
     for (const Problem* p : distinct) counters.emplace_back(*p, 0);
   }
+  // Parallel only where it cannot change the result: one problem (and counter) per
+  // candidate, and no budget that the evaluation order would decide.
+  const std::size_t threads =
+      options.threads > 1 && options.max_evaluations <= 0 && counters.size() == problems.size()
+          ? static_cast<std::size_t>(options.threads) : 1;
+  constexpr std::size_t kChunk = 32;  // candidates per job
+  auto for_chunks = [&](std::size_t count, const std::function<void(std::size_t)>& job) {
+    parallel_for((count + kChunk - 1) / kChunk, threads, [&](std::size_t c) {
+      for (std::size_t i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) job(i);
+    });
+  };
   const std::int64_t budget = options.max_evaluations;
   std::int64_t evaluations = 0;
   double best = kInfinity;
@@ -76,14 +91,18 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
   const auto start_time = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count(); };
   auto exhausted = [&] { return budget > 0 && evaluations >= budget; };
-  auto evaluate = [&](std::size_t origin, const Eigen::VectorXd& x) {
+  // The best point so far, updated in evaluation order.
+  auto note = [&](std::size_t origin, const Eigen::VectorXd& x, double f) {
     ++evaluations;
-    const double f = counters[counter_of[origin]].value(x);
     if (f < best || best_x.size() == 0) {
       if (f < best) best = f;
       best_x = x;
       best_origin = origin;
     }
+  };
+  auto evaluate = [&](std::size_t origin, const Eigen::VectorXd& x) {
+    const double f = counters[counter_of[origin]].value(x);
+    note(origin, x, f);
     return f;
   };
   const Rng root(options.seed);
@@ -100,39 +119,68 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
     if (starts[i].size() != n)
       throw std::invalid_argument("annealing: start " + std::to_string(i) + " has size " + std::to_string(starts[i].size()));
   }
-  for (std::size_t i = 0; i < starts.size() && !exhausted(); ++i) {
-    Candidate c{problems[i]->bounds().clamp(starts[i]), kInfinity, i};
-    c.cost = evaluate(i, c.x);
-    pop.push_back(std::move(c));
-    rngs.push_back(root.split(i));
+  if (threads > 1) {
+    pop.resize(starts.size());
+    for_chunks(starts.size(), [&](std::size_t i) {
+      pop[i] = Candidate{problems[i]->bounds().clamp(starts[i]), kInfinity, i};
+      pop[i].cost = counters[counter_of[i]].value(pop[i].x);
+    });
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      note(i, pop[i].x, pop[i].cost);
+      rngs.push_back(root.split(i));
+    }
+  } else {
+    for (std::size_t i = 0; i < starts.size() && !exhausted(); ++i) {
+      Candidate c{problems[i]->bounds().clamp(starts[i]), kInfinity, i};
+      c.cost = evaluate(i, c.x);
+      pop.push_back(std::move(c));
+      rngs.push_back(root.split(i));
+    }
   }
   res.initial_cost = best;
   res.trace.push_back({0, evaluations, best, median_cost(pop), options.temperature_start, elapsed()});
 
   Termination termination = Termination::kMaxIterations;
   Eigen::VectorXd proposal(n);
+  std::vector<Eigen::VectorXd> proposals;  // threads > 1: each candidate's proposal of this step
+  std::vector<double> values;
   for (int k = 1; k <= options.steps; ++k) {
     const double t = options.steps == 1 ? options.temperature_start
                                         : options.temperature_start + (options.temperature_end - options.temperature_start) *
                                                                           (k - 1) / double(options.steps - 1);
-    for (std::size_t i = 0; i < pop.size(); ++i) {
-      if (exhausted()) break;
-      Candidate& c = pop[i];
-      Rng& rng = rngs[i];
-      for (int d = 0; d < n; ++d) proposal[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
-      proposal = problems[c.origin]->bounds().clamp(proposal);
-      const double f = evaluate(c.origin, proposal);
+    auto metropolis = [&](Candidate& c, Rng& rng, Eigen::VectorXd& x, double* f_out, bool serial) {
+      for (int d = 0; d < n; ++d) x[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
+      x = problems[c.origin]->bounds().clamp(x);
+      const double f = serial ? evaluate(c.origin, x) : counters[counter_of[c.origin]].value(x);
+      *f_out = f;
       const double u = rng.uniform();  // drawn every step so streams stay aligned
       if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
-        c.x = proposal;
+        c.x = x;
         c.cost = f;
+      }
+    };
+    if (threads > 1) {
+      proposals.resize(pop.size());
+      values.resize(pop.size());
+      for_chunks(pop.size(), [&](std::size_t i) {
+        proposals[i].resize(n);
+        metropolis(pop[i], rngs[i], proposals[i], &values[i], false);
+      });
+      for (std::size_t i = 0; i < pop.size(); ++i) note(pop[i].origin, proposals[i], values[i]);
+    } else {
+      for (std::size_t i = 0; i < pop.size(); ++i) {
+        if (exhausted()) break;
+        double f = 0.0;
+        metropolis(pop[i], rngs[i], proposal, &f, true);
       }
     }
     if (std::find(options.selection_steps.begin(), options.selection_steps.end(), k) != options.selection_steps.end()) {
       std::vector<std::pair<double, std::size_t>> ranked;
       ranked.reserve(pop.size());
-      for (std::size_t i = 0; i < pop.size(); ++i)
-        ranked.emplace_back(selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i);
+      ranked.resize(pop.size());
+      for_chunks(pop.size(), [&](std::size_t i) {
+        ranked[i] = {selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i};
+      });
       std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.selection_keep * pop.size())));
       std::vector<Candidate> kept;

@@ -40,6 +40,13 @@ struct AnnealingOptions {
   std::vector<int> selection_steps = {1, 50};
   double selection_keep = 0.1;           ///< fraction kept at each selection step
   std::int64_t max_evaluations = 0;      ///< over the whole population; ≤ 0 = unlimited
+  /// Threads for the candidates' steps and selection costs (the caller's included; ≤ 1:
+  /// serial). Used only when every candidate has its own problem and there is no budget
+  /// (max_evaluations ≤ 0); the problems and the selection cost must then be safe to call
+  /// concurrently on DIFFERENT problems. The result is the same, bit for bit, at any count:
+  /// each candidate's step depends only on its own stream, and the best point is taken in
+  /// index order afterwards.
+  int threads = 1;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate(int dimension) const;

@@ -68,6 +68,14 @@ void run_demonstrate(const DemonstrateOptions& o) {
     std::snprintf(flags, sizeof flags, " --tendon-max %g", o.pad.tendon_max);
     set.generator += flags;
   }
+  if (o.pad.tendon_stiffness != sim::WorldOptions{}.tendon_stiffness) {
+    std::snprintf(flags, sizeof flags, " --tendon-stiffness %g", o.pad.tendon_stiffness);
+    set.generator += flags;
+  }
+  if (o.pad.joint_damping != sim::WorldOptions{}.joint_damping) {
+    std::snprintf(flags, sizeof flags, " --joint-damping %g", o.pad.joint_damping);
+    set.generator += flags;
+  }
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;

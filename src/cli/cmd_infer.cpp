@@ -58,6 +58,7 @@ struct InferCliOptions {
   double start_penetration = infer::ReachabilityOptions{}.start_penetration;
   std::string optimizer = "sa";
   std::int64_t budget = 0;
+  std::string selection = "per-type";
   double upright_weight = 0.0;
   double upright_kappa = infer::InferOptions{}.upright_kappa;
 };
@@ -75,6 +76,7 @@ void run_infer(const InferCliOptions& o) {
   check_optimizer_options(o.optimizer, o.budget);
   options.optimizer = o.optimizer;
   options.budget = o.budget;
+  options.select_across_types = selection_across_types(o.selection);
   options.upright_weight = o.upright_weight;
   options.upright_kappa = o.upright_kappa;
   check_start_penetration(o.start_penetration);
@@ -146,6 +148,7 @@ void add_infer_command(CLI::App& app) {
       ->capture_default_str();
   add_start_penetration_option(sub, &opts->start_penetration);
   add_optimizer_options(sub, &opts->optimizer, &opts->budget);
+  add_selection_option(sub, &opts->selection);
   sub->add_option("--upright-weight", opts->upright_weight,
                   "an experiment: > 0 adds this many times the upright expert (the wrist's relation to gravity "
                   "against the type's examples) to the selection and ranking costs; 0: the paper")

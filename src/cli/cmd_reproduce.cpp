@@ -82,6 +82,7 @@ void add_reproduce_command(CLI::App& app) {
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
     std::string replay;
+    std::string selection = "per-type";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -98,6 +99,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
   add_start_penetration_option(sub, &opt->start_penetration);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
+  add_selection_option(sub, &opt->selection);
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
@@ -118,6 +120,7 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
+    selection_across_types(opt->selection);           // an unknown value exits here
     check_start_penetration(opt->start_penetration);  // before the models are learned
     try {
       opt->learn.contact.validate();
@@ -164,6 +167,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.reachability.start_penetration = opt->start_penetration;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
+    eo.infer.select_across_types = selection_across_types(opt->selection);
     eo.infer.query.cutoff_sigmas = opt->cutoff;
     eo.plans_out = opt->plans_out;
     eo.replay_plans = opt->replay;
@@ -203,6 +207,7 @@ void add_reproduce_command(CLI::App& app) {
                            {"seed", opt->seed},
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},
+                           {"selection", opt->selection},
                            {"motor", opt->motor},
                            {"ablations", opt->ablations},
                            // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
@@ -210,6 +215,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"pad_rolling_m", world.pad_rolling_friction},
                            {"pad_spinning_m", world.pad_spinning_friction},
                            {"tendon_max_nm", world.max_tendon_tension},
+                           {"tendon_stiffness_nm_per_rad", world.tendon_stiffness},
+                           {"joint_damping_nms_per_rad", world.joint_damping},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            // the contact models' position bandwidth (5 mm in every run before session 9)

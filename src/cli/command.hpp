@@ -56,22 +56,34 @@ void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* 
 /// throws UsageError naming it (the optimiser's with the known names).
 void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 
+/// Adds --selection (per-type | across-types, default per-type) to `sub`: whether the
+/// selection steps rank each grasp type's candidates alone or all types' together
+/// (infer::InferOptions::select_across_types). selection_across_types throws UsageError
+/// naming an unknown value.
+void add_selection_option(CLI::App* sub, std::string* selection);
+bool selection_across_types(const std::string& selection);
+
 /// The simulated hand's pad friction: the hand–object Coulomb μ (sim::WorldOptions::friction,
 /// as --friction; < 0, the default: the object's Object::friction) and the soft-pad rolling
 /// and spinning friction (pad_rolling_friction, pad_spinning_friction, as --pad-rolling /
 /// --pad-spinning, metres; 0 0: rigid point contacts).
 /// Also the grip: the tendon tension's cap λ_max (max_tendon_tension, as --tendon-max, N·m),
-/// the motor's torque limit, which sets how hard the closed hand squeezes.
+/// the motor's torque limit, which sets how hard the closed hand squeezes; the tendon's
+/// stiffness k_t (tendon_stiffness, as --tendon-stiffness, N·m/rad: at the cap the tendon is
+/// stretched λ_max/k_t, which it gives back when a blocked finger is freed) and the joints'
+/// viscous damping b (joint_damping, as --joint-damping, N·m·s/rad).
 struct PadFriction {
   double friction = sim::WorldOptions{}.friction;
   double rolling = sim::WorldOptions{}.pad_rolling_friction;
   double spinning = sim::WorldOptions{}.pad_spinning_friction;
   double tendon_max = sim::WorldOptions{}.max_tendon_tension;
+  double tendon_stiffness = sim::WorldOptions{}.tendon_stiffness;
+  double joint_damping = sim::WorldOptions{}.joint_damping;
 };
 void add_pad_options(CLI::App* sub, PadFriction* pad);
 /// Copies the pad friction and the tendon cap into `world`; a non-finite value, a negative pad
-/// length, a given --friction that is not > 0 or a --tendon-max that is not > 0 throws
-/// UsageError naming it.
+/// length, a given --friction that is not > 0 or a --tendon-max, --tendon-stiffness or
+/// --joint-damping that is not > 0 throws UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
 /// Adds --start-penetration (m, ≥ 0, inf: not checked) to `sub`: the deepest the cloud may

@@ -73,6 +73,19 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget) 
   if (budget < 0) throw UsageError("--budget must be >= 0 (0: what the annealing spends), got " + std::to_string(budget));
 }
 
+void add_selection_option(CLI::App* sub, std::string* selection) {
+  sub->add_option("--selection", *selection,
+                  "how the selection steps rank candidates: per-type (each grasp type keeps its own best 10%) or "
+                  "across-types (all types ranked together by Eq. 24, as the paper's Sec. VI.E)")
+      ->capture_default_str();
+}
+
+bool selection_across_types(const std::string& selection) {
+  if (selection == "per-type") return false;
+  if (selection == "across-types") return true;
+  throw UsageError("--selection: unknown value '" + selection + "' (known: per-type, across-types)");
+}
+
 void add_pad_options(CLI::App* sub, PadFriction* pad) {
   sub->add_option("--friction", pad->friction,
                   "hand-object Coulomb friction coefficient (default: the object's, 1.0 for the SoftHand's pads)");
@@ -84,6 +97,12 @@ void add_pad_options(CLI::App* sub, PadFriction* pad) {
       ->capture_default_str();
   sub->add_option("--tendon-max", pad->tendon_max,
                   "the tendon tension's cap (the motor's torque limit), N m: how hard the closed hand squeezes")
+      ->capture_default_str();
+  sub->add_option("--tendon-stiffness", pad->tendon_stiffness,
+                  "the tendon's stiffness k_t, N m/rad (at the cap it is stretched tendon-max/k_t, given back when a "
+                  "blocked finger is freed; keep 0.001 s x (1 + 16 k_t) / joint-damping < 2 for a stable step)")
+      ->capture_default_str();
+  sub->add_option("--joint-damping", pad->joint_damping, "the hand joints' viscous damping b, N m s/rad")
       ->capture_default_str();
 }
 
@@ -103,6 +122,12 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   if (!(std::isfinite(pad.tendon_max) && pad.tendon_max > 0.0))
     throw UsageError("--tendon-max must be finite and > 0, got " + std::to_string(pad.tendon_max));
   world->max_tendon_tension = pad.tendon_max;
+  if (!(std::isfinite(pad.tendon_stiffness) && pad.tendon_stiffness > 0.0))
+    throw UsageError("--tendon-stiffness must be finite and > 0, got " + std::to_string(pad.tendon_stiffness));
+  world->tendon_stiffness = pad.tendon_stiffness;
+  if (!(std::isfinite(pad.joint_damping) && pad.joint_damping > 0.0))
+    throw UsageError("--joint-damping must be finite and > 0, got " + std::to_string(pad.joint_damping));
+  world->joint_damping = pad.joint_damping;
 }
 
 void add_start_penetration_option(CLI::App* sub, double* start_penetration) {

@@ -50,6 +50,11 @@ basin_cli_test(execute_zero_tendon_max 2 "--tendon-max must be finite and > 0"
                execute --grasp none.json --object jug --out t.json --tendon-max 0)
 basin_cli_test(reproduce_inf_tendon_max 2 "--tendon-max must be finite and > 0"
                reproduce --out never --tendon-max inf)
+# --tendon-stiffness and --joint-damping (the tendon's stiffness, the joints' damping): > 0.
+basin_cli_test(execute_negative_tendon_stiffness 2 "--tendon-stiffness must be finite and > 0, got -1"
+               execute --grasp none.json --object jug --out t.json --tendon-stiffness -1)
+basin_cli_test(reproduce_nan_joint_damping 2 "--joint-damping must be finite and > 0, got nan"
+               reproduce --out never --joint-damping nan)
 # The contact models' position bandwidth of the models reproduce learns: checked before learning.
 basin_cli_test(reproduce_bad_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got -0.001"
                reproduce --out never --sigma-position -0.001)

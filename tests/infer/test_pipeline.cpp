@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -505,6 +506,47 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
     EXPECT_EQ(t.seeds, 200);
     EXPECT_EQ(t.survivors, 2);  // 200 → 20 at step 1 → 2 at step 50
   }
+}
+
+TEST(Infer, SelectionAcrossTypesKeepsTheBestOfEveryTypeTogether) {
+  // The paper's selection (Sec. VI.E): at a selection step all types' candidates are ranked
+  // together by Eq. 24 with W. Oracle: one annealing step then the selection; the same run
+  // keeping everything (keep 1) lists all 600 candidates (3 types x 200) with the same streams,
+  // and the survivors at keep 0.1 must be exactly its 60 best (the unreachable rank last).
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  o.select_across_types = true;
+  o.steps = 1;
+  o.selection_steps = {1};
+  o.top = 100000;
+  o.selection_keep = 1.0;
+  Rng a(5), b(5);
+  const InferResult all = infer(d.models, d.cloud, d.hand, o, a);
+  o.selection_keep = 0.1;
+  o.threads = 1;  // and another thread count
+  const InferResult kept = infer(d.models, d.cloud, d.hand, o, b);
+  ASSERT_EQ(all.ranked, 600);
+  ASSERT_EQ(kept.ranked, 60);
+  const std::size_t reachable = all.grasps.size();
+  ASSERT_GT(reachable, 60u) << "the fixture should leave more than 60 reachable candidates";
+  ASSERT_EQ(kept.grasps.size(), 60u);
+  std::map<std::string, int> per_type;
+  for (std::size_t i = 0; i < 60; ++i) {
+    EXPECT_EQ(kept.grasps[i].type, all.grasps[i].type) << i;
+    EXPECT_EQ(kept.grasps[i].seed, all.grasps[i].seed) << i;
+    EXPECT_EQ(kept.grasps[i].cost, all.grasps[i].cost) << i;
+    ++per_type[kept.grasps[i].type];
+  }
+  // Not 20 of each, as a selection per type would keep.
+  bool uneven = false;
+  for (const TypeReport& t : kept.types) uneven = uneven || t.survivors != 20;
+  EXPECT_TRUE(uneven);
+  for (const TypeReport& t : kept.types) EXPECT_EQ(t.survivors, per_type[t.type]) << t.type;
+  // The one search's trace is reported once (on the first type): its 1 step + the initial row.
+  std::ostringstream trace;
+  write_trace_csv(trace, kept);
+  const std::string text = trace.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 2);
 }
 
 TEST(Infer, UprightExpertAddsItsWeightedCostToTheRanking) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "basin/optimizers/annealing.hpp"
@@ -339,6 +340,58 @@ TEST(Annealing, SameSeedSameTraceAndBudgetRespected) {
   }
   EXPECT_EQ(a.summary.x, b.summary.x);
   EXPECT_NE(a.summary.x, c.summary.x);
+}
+
+TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
+  // One problem per candidate (as the grasp search has): the candidates' steps and the
+  // selection costs run on threads, and the result must be the serial one, bit for bit.
+  const auto starts = grid_starts(150, 2, 4);
+  auto run = [&](int threads, std::int64_t budget, std::int64_t* calls) {
+    std::vector<std::unique_ptr<Wells>> own;
+    std::vector<const Problem*> problems;
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      own.push_back(std::make_unique<Wells>(2, 6));
+      problems.push_back(own.back().get());
+    }
+    AnnealingOptions o = sa_options(2);
+    o.threads = threads;
+    o.max_evaluations = budget;
+    // The selection cost prefers even origins, so the ranking is not the objective's.
+    const PopulationResult r = anneal(problems, starts, o, [](std::size_t origin, const Eigen::VectorXd&, double cost) {
+      return cost + (origin % 2 == 0 ? 0.0 : 1e6);
+    });
+    *calls = 0;
+    for (const auto& w : own) *calls += w->calls.load();
+    return r;
+  };
+  std::int64_t serial_calls = 0, threaded_calls = 0;
+  const PopulationResult a = run(1, 0, &serial_calls), b = run(4, 0, &threaded_calls);
+  EXPECT_EQ(serial_calls, a.summary.evaluations);
+  EXPECT_EQ(threaded_calls, b.summary.evaluations);
+  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
+  EXPECT_EQ(a.summary.x, b.summary.x);
+  EXPECT_EQ(a.summary.final_cost, b.summary.final_cost);
+  EXPECT_EQ(a.best_origin, b.best_origin);
+  ASSERT_EQ(a.population.size(), b.population.size());
+  for (std::size_t i = 0; i < a.population.size(); ++i) {
+    EXPECT_EQ(a.population[i].origin, b.population[i].origin);
+    EXPECT_EQ(a.population[i].x, b.population[i].x);
+    EXPECT_EQ(a.population[i].cost, b.population[i].cost);
+  }
+  ASSERT_EQ(a.summary.trace.size(), b.summary.trace.size());
+  for (std::size_t i = 0; i < a.summary.trace.size(); ++i) {
+    EXPECT_EQ(a.summary.trace[i].best, b.summary.trace[i].best) << i;
+    EXPECT_EQ(a.summary.trace[i].current, b.summary.trace[i].current) << i;
+    EXPECT_EQ(a.summary.trace[i].evaluations, b.summary.trace[i].evaluations) << i;
+  }
+  // The selection cost decided: after step 50, 150 → 15 → 2 survivors, both of even origin.
+  for (const Candidate& c : a.population) EXPECT_EQ(c.origin % 2, 0u);
+  // With a budget the steps stay serial (the order decides where it runs out): still exact.
+  std::int64_t c1 = 0, c4 = 0;
+  const PopulationResult d = run(1, 500, &c1), e = run(4, 500, &c4);
+  EXPECT_EQ(d.summary.evaluations, 500);
+  EXPECT_EQ(c4, 500);
+  EXPECT_EQ(d.summary.x, e.summary.x);
 }
 
 TEST(Annealing, ValidatesOptions) {

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <mutex>
+#include <thread>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -309,45 +311,69 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
   if (type_ids.empty()) bad("infer", "no grasp type to search (none with contact models and trajectories)");
 
   const int dofs = hand.num_dofs();
-  auto run_type = [&](int t) -> TypeOutcome {
-    const auto ts = Clock::now();
+  // One type's candidates: its likelihood contexts, seeds, one problem per seed, the starts.
+  // Held by pointer: the problems point into the contexts and the configuration model.
+  struct TypeSetup {
+    int t = 0;
+    const learn::TypeModel* type = nullptr;
+    const std::vector<std::vector<QueryDensity>>* queries = nullptr;
+    density::VectorDensity configuration_model;
+    std::vector<LikelihoodContext> contexts;
+    std::vector<Seed> seeds;
+    std::vector<GraspProblem> problems;
+    std::vector<Eigen::VectorXd> starts;
+    TypeReport report;
+    Clock::time_point started;
+  };
+  auto setup_type = [&](int t) {
     const learn::TypeModel& type = models.types[static_cast<std::size_t>(t)];
-    const std::vector<std::vector<QueryDensity>>& type_queries = queries[static_cast<std::size_t>(t)];
-    const density::VectorDensity configuration_model = type.configuration_model();
-    std::vector<LikelihoodContext> contexts(type.examples.size());
-    TypeOutcome out;
-    out.report.type = type.name;
+    auto setup = std::unique_ptr<TypeSetup>(new TypeSetup{t, &type, &queries[static_cast<std::size_t>(t)],
+                                                          type.configuration_model(), {}, {}, {}, {}, {}, Clock::now()});
+    const std::vector<std::vector<QueryDensity>>& type_queries = *setup->queries;
+    setup->report.type = type.name;
+    setup->contexts.resize(type.examples.size());
     for (std::size_t e = 0; e < type.examples.size(); ++e) {
-      contexts[e].hand = &hand;
-      contexts[e].configuration_model = &configuration_model;
-      contexts[e].queries = &type_queries[e];
-      contexts[e].object_points = options.use_collision_expert ? &grid : nullptr;  // null: W = 1
-      contexts[e].query_weight =
-          type_queries[e].empty() ? 1.0 : double(result.n_q_max) / double(type_queries[e].size());
+      LikelihoodContext& c = setup->contexts[e];
+      c.hand = &hand;
+      c.configuration_model = &setup->configuration_model;
+      c.queries = &type_queries[e];
+      c.object_points = options.use_collision_expert ? &grid : nullptr;  // null: W = 1
+      c.query_weight = type_queries[e].empty() ? 1.0 : double(result.n_q_max) / double(type_queries[e].size());
       if (!type_queries[e].empty()) {
-        ++out.report.examples;
-        out.report.query_densities += static_cast<int>(type_queries[e].size());
+        ++setup->report.examples;
+        setup->report.query_densities += static_cast<int>(type_queries[e].size());
       }
     }
-    const std::vector<Seed> seeds =
-        make_seeds(hand, type, type_queries, configuration_model, options.seeds, options.trajectory_sigma,
-                   rng.split(1).split(static_cast<std::uint64_t>(t)));
-    std::vector<GraspProblem> problems;
-    problems.reserve(seeds.size());
-    std::vector<Eigen::VectorXd> starts;
-    starts.reserve(seeds.size());
-    for (const Seed& s : seeds) {
+    setup->seeds = make_seeds(hand, type, type_queries, setup->configuration_model, options.seeds, options.trajectory_sigma,
+                              rng.split(1).split(static_cast<std::uint64_t>(t)));
+    setup->problems.reserve(setup->seeds.size());
+    setup->starts.reserve(setup->seeds.size());
+    for (const Seed& s : setup->seeds) {
       const learn::ReachTrajectory& tr = type.examples[static_cast<std::size_t>(s.trajectory.example)]
                                              .trajectories[static_cast<std::size_t>(s.trajectory.trajectory)];
-      problems.emplace_back(GraspLikelihood(contexts[static_cast<std::size_t>(s.example)], tr, s.world_T_wrist,
-                                            options.likelihood));
-      starts.push_back(problems.back().likelihood().start(s.configuration));
+      setup->problems.emplace_back(GraspLikelihood(setup->contexts[static_cast<std::size_t>(s.example)], tr, s.world_T_wrist,
+                                                   options.likelihood));
+      setup->starts.push_back(setup->problems.back().likelihood().start(s.configuration));
     }
-    std::vector<const opt::Problem*> pointers;
-    pointers.reserve(problems.size());
-    for (const GraspProblem& p : problems) pointers.push_back(&p);
+    setup->report.seeds = static_cast<int>(setup->seeds.size());
+    return setup;
+  };
+  const bool prune_at_selection = options.reachability.enabled && options.reachability.at_selection;
+  const bool cost_is_eq21 = options.likelihood.objective == Objective::kEq21;
+  // The selection cost of candidate `i` of a type (Sec. VI.E): Eq. 24 with W, +∞ if unreachable.
+  auto selection_cost = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x, double cost) {
+    const GraspLikelihood& L = setup.problems[i].likelihood();
+    if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre, nullptr, &grid))
+      return std::numeric_limits<double>::infinity();
+    // Under Eq. 21 the candidate's cost already holds config + query.
+    double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+    if (options.upright_weight > 0)
+      c += options.upright_weight * upright_cost(*setup.type, L.world_T_wrist(x), options.upright_kappa);
+    return c;
+  };
+  auto search_options = [&](std::uint64_t seed, int threads) {
     opt::AnnealingOptions ao;
-    ao.seed = rng.split(2).split(static_cast<std::uint64_t>(t)).seed();
+    ao.seed = seed;
     ao.steps = options.steps;
     ao.temperature_start = options.temperature_start;
     ao.temperature_end = options.temperature_end;
@@ -357,18 +383,7 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     ao.step_scale.tail(dofs).setConstant(options.step_joint);
     ao.selection_steps = options.selection_steps;
     ao.selection_keep = options.selection_keep;
-    const bool prune_at_selection = options.reachability.enabled && options.reachability.at_selection;
-    const bool cost_is_eq21 = options.likelihood.objective == Objective::kEq21;
-    const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
-      const GraspLikelihood& L = problems[origin].likelihood();
-      if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre, nullptr, &grid))
-        return std::numeric_limits<double>::infinity();
-      // Eq. 24 with W (Sec. VI.E); under Eq. 21 the candidate's cost already holds config + query.
-      double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
-      if (options.upright_weight > 0)
-        c += options.upright_weight * upright_cost(type, L.world_T_wrist(x), options.upright_kappa);
-      return c;
-    };
+    ao.threads = threads;
     opt::PopulationSearchOptions so;
     so.method = opt::search_method_from_name(options.optimizer);
     so.annealing = ao;
@@ -381,16 +396,21 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     so.rotation_offset = 3;  // the wrist's rotation vector (likelihood.hpp)
     so.ceres_max_iterations = options.search.ceres_max_iterations;
     so.refine_fraction = options.search.refine_fraction;
-    const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
-    out.report.seeds = static_cast<int>(seeds.size());
-    out.report.annealing = pr.summary;
-    out.report.survivors = static_cast<int>(pr.population.size());
-    for (const opt::Candidate& c : pr.population) {
-      const Seed& s = seeds[c.origin];
-      const GraspLikelihood& L = problems[c.origin].likelihood();
+    return so;
+  };
+  // The survivors of one type (candidates with their origin among its seeds) as ranked grasps.
+  auto finish_type = [&](TypeSetup& setup, const std::vector<opt::Candidate>& population) {
+    const learn::TypeModel& type = *setup.type;
+    const std::vector<std::vector<QueryDensity>>& type_queries = *setup.queries;
+    TypeOutcome out;
+    out.report = setup.report;
+    out.report.survivors = static_cast<int>(population.size());
+    for (const opt::Candidate& c : population) {
+      const Seed& s = setup.seeds[c.origin];
+      const GraspLikelihood& L = setup.problems[c.origin].likelihood();
       RankedGrasp g;
       g.type = type.name;
-      g.type_index = t;
+      g.type_index = setup.t;
       g.example = s.example;
       g.example_id = type.examples[static_cast<std::size_t>(s.example)].index;
       g.seed = static_cast<int>(c.origin);
@@ -417,21 +437,73 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       out.reachable.push_back(ok);
       out.grasps.push_back(std::move(g));
     }
-    out.report.wall_s = seconds_since(ts);
+    out.report.wall_s = seconds_since(setup.started);
     double best = std::numeric_limits<double>::infinity();
     for (const RankedGrasp& g : out.grasps) best = std::min(best, g.cost);
-    say("infer: type " + type.name + ": " + std::to_string(seeds.size()) + " seeds, " +
+    say("infer: type " + type.name + ": " + std::to_string(setup.seeds.size()) + " seeds, " +
         (options.optimizer == "sa" ? std::string() : options.optimizer + ", ") +
-        std::to_string(pr.summary.evaluations) + " evaluations, " + std::to_string(out.report.survivors) +
-        " survivors (" + std::to_string(out.report.unreachable) + " unreachable), best -log L " +
-        fmt("%.3f (%.2f s)", best, out.report.wall_s));
+        (options.select_across_types ? std::string("selected with every type, ")
+                                     : std::to_string(out.report.annealing.evaluations) + " evaluations, ") +
+        std::to_string(out.report.survivors) + " survivors (" + std::to_string(out.report.unreachable) +
+        " unreachable), best -log L " + fmt("%.3f (%.2f s)", best, out.report.wall_s));
     return out;
   };
 
   const auto t2 = Clock::now();
   std::vector<std::optional<TypeOutcome>> outcomes(type_ids.size());
-  parallel_for(type_ids.size(), options.threads == 0 ? type_ids.size() : static_cast<std::size_t>(options.threads),
-               [&](std::size_t i) { outcomes[i] = run_type(type_ids[i]); });
+  const std::size_t type_threads = options.threads == 0 ? type_ids.size() : static_cast<std::size_t>(options.threads);
+  if (!options.select_across_types) {
+    // One population per grasp type, the types in parallel.
+    parallel_for(type_ids.size(), type_threads, [&](std::size_t k) {
+      const int t = type_ids[k];
+      std::unique_ptr<TypeSetup> setup = setup_type(t);
+      std::vector<const opt::Problem*> pointers;
+      pointers.reserve(setup->problems.size());
+      for (const GraspProblem& p : setup->problems) pointers.push_back(&p);
+      const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
+        return selection_cost(*setup, origin, x, cost);
+      };
+      const opt::PopulationResult pr = opt::search_population(
+          pointers, setup->starts, search_options(rng.split(2).split(static_cast<std::uint64_t>(t)).seed(), 1), selection);
+      setup->report.annealing = pr.summary;
+      outcomes[k] = finish_type(*setup, pr.population);
+    });
+  } else {
+    // The paper's selection (Sec. VI.E): one population of every type's candidates, ranked
+    // together by Eq. 24 at the selection steps; the candidates' steps run on the threads.
+    std::vector<std::unique_ptr<TypeSetup>> setups(type_ids.size());
+    parallel_for(type_ids.size(), type_threads, [&](std::size_t k) { setups[k] = setup_type(type_ids[k]); });
+    std::vector<const opt::Problem*> pointers;
+    std::vector<Eigen::VectorXd> starts;
+    std::vector<std::pair<std::size_t, std::size_t>> origin_of;  // merged index → (type k, its seed)
+    for (std::size_t k = 0; k < setups.size(); ++k)
+      for (std::size_t i = 0; i < setups[k]->problems.size(); ++i) {
+        pointers.push_back(&setups[k]->problems[i]);
+        starts.push_back(setups[k]->starts[i]);
+        origin_of.emplace_back(k, i);
+      }
+    const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
+      const auto [k, i] = origin_of[origin];
+      return selection_cost(*setups[k], i, x, cost);
+    };
+    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    const int search_threads = static_cast<int>(options.threads == 0 ? hw : static_cast<std::size_t>(options.threads));
+    opt::PopulationSearchOptions so = search_options(rng.split(3).seed(), search_threads);
+    so.budget = options.budget * static_cast<std::int64_t>(setups.size());  // options.budget is per type
+    const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
+    std::vector<std::vector<opt::Candidate>> populations(setups.size());
+    for (const opt::Candidate& c : pr.population) {
+      const auto [k, i] = origin_of[c.origin];
+      opt::Candidate local = c;
+      local.origin = i;
+      populations[k].push_back(std::move(local));
+    }
+    for (std::size_t k = 0; k < setups.size(); ++k) {
+      // The one search's summary (evaluations, trace) is reported on the first type only.
+      if (k == 0) setups[k]->report.annealing = pr.summary;
+      outcomes[k] = finish_type(*setups[k], populations[k]);
+    }
+  }
   result.anneal_s = seconds_since(t2);
 
   // 5–6. Rank every survivor of every type by Eq. 24, prune the unreachable, keep the top.

@@ -164,6 +164,15 @@ struct InferOptions {
   /// cloud. Must outlive infer(); at least one finite point.
   const cloud::PointCloud* collision_cloud = nullptr;
   int threads = 0;                      ///< grasp types annealed in parallel; 0: one thread per type
+  /// The selection steps rank the candidates of EVERY type together (the paper, Sec. VI.E:
+  /// "rank all the generated grasps across all the grasp types during selection steps"): one
+  /// population of all types' seeds, so a type that scores badly early keeps fewer than 10 %
+  /// of its seeds, or none. false (basin's default until session 13): one population per
+  /// type, each keeping its own best 10 %. When true the candidates' steps and selection costs
+  /// run on `threads` threads (0: the hardware's), the streams are rng.split(3), `budget` is
+  /// still per type (the one search gets budget × types), and the one search's Result
+  /// (evaluations, trace) is reported on the first type's TypeReport.
+  bool select_across_types = false;
   std::size_t min_cloud_points = 100;
   std::vector<std::string> types;       ///< grasp types to search; empty = all
   /// The optimiser inside the population strategy (step 4): "sa" (the paper's annealing,
