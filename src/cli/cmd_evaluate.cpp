@@ -123,6 +123,10 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   std::printf("success_lift: %d/%d (%.1f %%) [95%% Wilson %.0f-%.0f %%]  success_strict: %d/%d (%.1f %%)\n", lift.successes,
               lift.trials, 100.0 * lift.rate, 100.0 * lift.low, 100.0 * lift.high, strict.successes, strict.trials,
               100.0 * strict.rate);
+  const eval::Rate held = eval::held_rate(records);
+  std::printf("held (a diagnostic, not a verdict: lifted, then held over the hold from its pose in the hand there): "
+              "%d/%d (%.1f %%)\n",
+              held.successes, held.trials, 100.0 * held.rate);
   std::fflush(stdout);
 }
 

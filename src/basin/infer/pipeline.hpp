@@ -16,14 +16,18 @@
 //      σ = trajectory_sigma (default: the type's configuration-model σ, 0.1 rad). The choice
 //      is fixed for the candidate; its warp is recomputed in every evaluation
 //      (likelihood.hpp);
-//   4. the paper's simulated annealing (opt::anneal, one Problem per candidate, one
-//      population per grasp type): `steps` = 500 steps, T linear 1 → 0.1, proposal scales
+//   4. the paper's simulated annealing (opt::anneal, one Problem per candidate; one
+//      population per grasp type, or with select_across_types one population of every
+//      type's candidates, as the paper ranks them): `steps` = 500 steps, T linear 1 → 0.1, proposal scales
 //      at T = 1: translation 3 mm, rotation 1/√500 rad (vMF κ ≈ 500/T² ⇒ σ ≈ T/√500),
 //      joints 0.05 rad (about a third of the configuration model's σ: a step moves a joint
 //      less than the spread of the examples); the objective is Eq. 21 (LikelihoodOptions::
 //      objective); at steps 1 and 50 only the best 10 % by Eq. 24 with the collision expert
 //      W survive (Sec. VI.E). With 10 000 seeds: 10 000 candidates at step 1, 1 000 for steps
-//      2–50, 100 for steps 51–500 per type (≈ 115 000 evaluations per type). Deviation:
+//      2–50, 100 for steps 51–500 per type (≈ 115 000 evaluations per type); across types the
+//      same totals (30 000, 3 000, 300 for three types), but each type keeps what its
+//      candidates' ranks among all give it (the paper: "rank all the generated grasps across
+//      all the grasp types during selection steps"). Deviation:
 //      with ReachabilityOptions::at_selection (default) an unreachable candidate (step 5's
 //      test) ranks last at the selection steps. The paper prunes only after annealing; but
 //      the table is not in the object's cloud, so nothing else keeps the hand out of it, and
