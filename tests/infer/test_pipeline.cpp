@@ -549,6 +549,19 @@ TEST(Infer, SelectionAcrossTypesKeepsTheBestOfEveryTypeTogether) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 2);
 }
 
+TEST(Infer, WithOneTypeBothSelectionsAreTheSameSearch) {
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  o.types = {d.models.types[1].name};
+  Rng a(7), b(7);
+  const InferResult per_type = infer(d.models, d.cloud, d.hand, o, a);
+  o.select_across_types = true;
+  const InferResult across = infer(d.models, d.cloud, d.hand, o, b);
+  ASSERT_FALSE(per_type.grasps.empty());
+  EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(per_type, d.hand, "mug_round")),
+            sim::grasp_plan_to_json(to_grasp_plan(across, d.hand, "mug_round")));
+}
+
 TEST(Infer, UprightExpertAddsItsWeightedCostToTheRanking) {
   const SoftHandData& d = softhand_data();
   InferOptions o = small_options();

@@ -488,7 +488,10 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     };
     const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
     const int search_threads = static_cast<int>(options.threads == 0 ? hw : static_cast<std::size_t>(options.threads));
-    opt::PopulationSearchOptions so = search_options(rng.split(3).seed(), search_threads);
+    // With one type both selections are the same search: the same stream, the same result.
+    const std::uint64_t stream =
+        type_ids.size() == 1 ? rng.split(2).split(static_cast<std::uint64_t>(type_ids[0])).seed() : rng.split(3).seed();
+    opt::PopulationSearchOptions so = search_options(stream, search_threads);
     so.budget = options.budget * static_cast<std::int64_t>(setups.size());  // options.budget is per type
     const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
     std::vector<std::vector<opt::Candidate>> populations(setups.size());

@@ -173,7 +173,8 @@ struct InferOptions {
   /// population of all types' seeds, so a type that scores badly early keeps fewer than 10 %
   /// of its seeds, or none. false (basin's default until session 13): one population per
   /// type, each keeping its own best 10 %. When true the candidates' steps and selection costs
-  /// run on `threads` threads (0: the hardware's), the streams are rng.split(3), `budget` is
+  /// run on `threads` threads (0: the hardware's), the streams are rng.split(3) (with one
+  /// type its own, rng.split(2).split(t): then the two selections give the same result), `budget` is
   /// still per type (the one search gets budget × types), and the one search's Result
   /// (evaluations, trace) is reported on the first type's TypeReport.
   bool select_across_types = false;
