@@ -161,6 +161,12 @@ with tempfile.TemporaryDirectory() as d:
     text = report_with(summary, res, out)
     assert "the open hand at the first waypoint may hold no cloud point deeper than 1 mm." in text, text
     assert "- Grip: the tendon tension is capped at 4 N·m (`--tendon-max`)." in text, text
+    # the selection steps: summaries before session 13 name none and ran per type
+    assert "each grasp type's candidates ranked alone, 10 % of each kept (`--selection per-type`" in text, text
+    summary["selection"] = "across-types"
+    assert "all grasp types' candidates ranked together by Eq. 24 with W, as the paper's Sec. VI.E" \
+        in report_with(summary, res, out)
+    del summary["selection"]
     summary["start_penetration_m"] = None  # --start-penetration inf: JSON null
     assert "are pruned with the unreachable ones (a deviation from the paper): not checked in this run." \
         in report_with(summary, res, out)
