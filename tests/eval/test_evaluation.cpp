@@ -296,6 +296,7 @@ TEST(Scene, InferredTrialSceneIsConsistent) {
   expect_file_matches_mesh(j.at("simulated").at("hand_mesh"), simulated);
   EXPECT_EQ(j.at("grasp").at("type"), with.grasp_type);
   EXPECT_EQ(j.at("verdict").at("success_lift"), with.success_lift);
+  EXPECT_EQ(j.at("verdict").at("held"), with.held);
   EXPECT_EQ(j.at("verdict").at("reason"), with.reason);
   EXPECT_EQ(j.at("simulated").at("state"), "equilibrium");
   EXPECT_EQ(j.at("link_names").size(), static_cast<std::size_t>(hand.num_links()));

@@ -104,4 +104,21 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     assert os.path.exists(os.path.join(d, "lone_png", "cube__p0.png"))
     assert os.path.exists(os.path.join(d, "lone", "figures", "grasps.png"))
+    # the title: the held diagnostic beside a failed verdict, when the scene records it
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("render_grasps", script)
+    spec = importlib.util.spec_from_loader("render_grasps", loader)
+    rg = importlib.util.module_from_spec(spec)
+    loader.exec_module(rg)
+    path = os.path.join(d, "held.json")
+    raw = scene_fixture.scene()
+    scene_fixture.write(path)
+    assert "FAILED" in rg.title_of(rg.load_scene(path))[0] and "held" not in rg.title_of(rg.load_scene(path))[0]
+    for held, expect in ((True, True), (False, False)):
+        raw["verdict"]["held"] = held
+        with open(path, "w") as f:
+            json.dump(raw, f)
+        title = rg.title_of(rg.load_scene(path))[0]
+        assert title.endswith("FAILED (held after re-seating)") == expect, title
 print("ok")

@@ -523,6 +523,7 @@ Scene make_scene(const hand::HandModel& hand, const TrialRecord& record, const T
   s.success_strict = record.success_strict;
   s.displacement_m = record.displacement_m;
   s.rotation_deg = record.rotation_deg;
+  s.held = record.held;
   s.reason = record.reason;
   s.executed = detail.executed;
   if (!detail.executed) return s;
@@ -642,7 +643,8 @@ std::string scene_json(const Scene& s, const hand::HandModel& hand) {
   }
   o += "\"verdict\":{\"success_lift\":" + std::string(s.success_lift ? "true" : "false") +
        ",\"success_strict\":" + std::string(s.success_strict ? "true" : "false") + ",\"displacement_m\":" +
-       jnum(s.displacement_m, 6) + ",\"rotation_deg\":" + jnum(s.rotation_deg, 4) + ",\"reason\":" + jstr(s.reason) +
+       jnum(s.displacement_m, 6) + ",\"rotation_deg\":" + jnum(s.rotation_deg, 4) +
+       ",\"held\":" + std::string(s.held ? "true" : "false") + ",\"reason\":" + jstr(s.reason) +
        "},\n";
   o += "\"link_names\":[";
   for (int l = 0; l < hand.num_links(); ++l) o += (l ? "," : "") + jstr(hand.link(l).name);

@@ -218,6 +218,7 @@ struct Scene {
   // the verdict
   bool success_lift = false, success_strict = false;
   double displacement_m = 0.0, rotation_deg = 0.0;
+  bool held = false;  ///< the trial's held diagnostic (not a verdict)
   std::string reason;
 };
 
@@ -244,7 +245,8 @@ Scene make_scene(const hand::HandModel& hand, const TrialRecord& record, const T
 ///                     "hand_mesh": {"vertices": [flat], "triangles": [flat], "triangle_link": [..]}},
 ///    "simulated": null | {"state": "equilibrium" | "last state", "world_T_wrist", "configuration",
 ///                         "world_T_object", "hand_mesh"},
-///    "verdict": {"success_lift", "success_strict", "displacement_m", "rotation_deg", "reason"},
+///    "verdict": {"success_lift", "success_strict", "displacement_m", "rotation_deg", "held", "reason"}
+///               (held: the trial's diagnostic beside the verdicts, sim/trial.hpp),
 ///    "link_names": [...]}
 std::string scene_json(const Scene& scene, const hand::HandModel& hand);
 
