@@ -176,7 +176,6 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
     }
     if (std::find(options.selection_steps.begin(), options.selection_steps.end(), k) != options.selection_steps.end()) {
       std::vector<std::pair<double, std::size_t>> ranked;
-      ranked.reserve(pop.size());
       ranked.resize(pop.size());
       for_chunks(pop.size(), [&](std::size_t i) {
         ranked[i] = {selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i};

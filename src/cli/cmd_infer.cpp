@@ -4,6 +4,7 @@
 //               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
 //               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
 //               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
+//               [--selection per-type|across-types]
 //               [--quiet] --out grasps.json
 //
 // Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped

@@ -70,3 +70,8 @@ basin_cli_test(reproduce_zero_jobs 2 "--jobs must be >= 1"
                reproduce --out never --jobs 0)
 basin_cli_test(evaluate_zero_jobs 2 "--jobs must be >= 1"
                evaluate --models none --objects jug --out r.csv --jobs 0)
+# --selection: per-type or across-types, checked before any file is read.
+basin_cli_test(reproduce_unknown_selection 2 "--selection: unknown value 'both' \\(known: per-type, across-types\\)"
+               reproduce --out never --selection both)
+basin_cli_test(infer_unknown_selection 2 "--selection: unknown value 'all'"
+               infer --models none --cloud none.pcd --out g.json --selection all)
