@@ -2,7 +2,7 @@
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
-//                  [--no-disturbances] [--scenes DIR] --out results.csv
+//                  [--selection per-type|across-types] [--no-disturbances] [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
@@ -62,6 +62,7 @@ struct EvaluateOptions {
   int jobs = 2;
   bool no_disturbances = false;
   PadFriction pad;
+  std::string selection = "per-type";
   std::string scenes;
   std::string out;
 };
@@ -84,6 +85,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
 
   infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
+  options.select_across_types = selection_across_types(o.selection);
   check_start_penetration(o.start_penetration);
   options.reachability.start_penetration = o.start_penetration;
   options.validate();
@@ -163,6 +165,7 @@ void add_evaluate_command(CLI::App& app) {
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   add_start_penetration_option(sub, &opts->start_penetration);
+  add_selection_option(sub, &opts->selection);
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
   add_pad_options(sub, &opts->pad);

@@ -75,3 +75,5 @@ basin_cli_test(reproduce_unknown_selection 2 "--selection: unknown value 'both' 
                reproduce --out never --selection both)
 basin_cli_test(infer_unknown_selection 2 "--selection: unknown value 'all'"
                infer --models none --cloud none.pcd --out g.json --selection all)
+basin_cli_test(evaluate_unknown_selection 2 "--selection: unknown value 'x'"
+               evaluate --models none --objects jug --out r.csv --selection x)
