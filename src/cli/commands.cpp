@@ -119,15 +119,13 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   check(pad.spinning, "--pad-spinning");
   world->pad_rolling_friction = pad.rolling;
   world->pad_spinning_friction = pad.spinning;
-  if (!(std::isfinite(pad.tendon_max) && pad.tendon_max > 0.0))
-    throw UsageError("--tendon-max must be finite and > 0, got " + std::to_string(pad.tendon_max));
-  world->max_tendon_tension = pad.tendon_max;
-  if (!(std::isfinite(pad.tendon_stiffness) && pad.tendon_stiffness > 0.0))
-    throw UsageError("--tendon-stiffness must be finite and > 0, got " + std::to_string(pad.tendon_stiffness));
-  world->tendon_stiffness = pad.tendon_stiffness;
-  if (!(std::isfinite(pad.joint_damping) && pad.joint_damping > 0.0))
-    throw UsageError("--joint-damping must be finite and > 0, got " + std::to_string(pad.joint_damping));
-  world->joint_damping = pad.joint_damping;
+  auto positive = [](double v, const char* flag) {
+    if (!(std::isfinite(v) && v > 0.0)) throw UsageError(std::string(flag) + " must be finite and > 0, got " + std::to_string(v));
+    return v;
+  };
+  world->max_tendon_tension = positive(pad.tendon_max, "--tendon-max");
+  world->tendon_stiffness = positive(pad.tendon_stiffness, "--tendon-stiffness");
+  world->joint_damping = positive(pad.joint_damping, "--joint-damping");
 }
 
 void add_start_penetration_option(CLI::App* sub, double* start_penetration) {
