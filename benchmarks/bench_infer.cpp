@@ -24,6 +24,8 @@
 //   BM_InferFull             infer() at the default workload (10 000 seeds per type, K_Q =
 //                            10 000, 500 steps), wall time; arg = InferOptions::threads (0: one
 //                            per grasp type, the default; 2: two); query densities on 2 threads
+//   BM_InferFullAcrossTypes  the same with InferOptions::select_across_types (one population of
+//                            all types); arg = threads of its steps (0: the hardware's; 1: one)
 //
 // Run: build-dir/bin/bench_infer --benchmark_format=json > infer.json
 #include <benchmark/benchmark.h>
@@ -298,5 +300,19 @@ void BM_InferFull(benchmark::State& state) {
   state.SetLabel(d.source + ", mug_round, default workload, " + std::to_string(grasps) + " grasps");
 }
 BENCHMARK(BM_InferFull)->Arg(0)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+void BM_InferFullAcrossTypes(benchmark::State& state) {
+  Data& d = data();
+  infer::InferOptions options;
+  options.select_across_types = true;
+  options.threads = static_cast<int>(state.range(0));  // threads of the one population's steps (0: hardware)
+  std::size_t grasps = 0;
+  for (auto _ : state) {
+    Rng rng(1);
+    grasps = infer::infer(d.models, d.cloud, d.hand, options, rng).grasps.size();
+  }
+  state.SetLabel(d.source + ", mug_round, default workload, selection across types, " + std::to_string(grasps) + " grasps");
+}
+BENCHMARK(BM_InferFullAcrossTypes)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
