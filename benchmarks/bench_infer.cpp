@@ -288,31 +288,25 @@ void BM_CeresManifoldGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_CeresManifoldGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void BM_InferFull(benchmark::State& state) {
+// infer() on the mug at the default workload; arg = InferOptions::threads.
+void infer_full(benchmark::State& state, bool across_types) {
   Data& d = data();
   infer::InferOptions options;
-  options.threads = static_cast<int>(state.range(0));  // 0: one thread per grasp type
+  options.select_across_types = across_types;
+  options.threads = static_cast<int>(state.range(0));
   std::size_t grasps = 0;
   for (auto _ : state) {
     Rng rng(1);
     grasps = infer::infer(d.models, d.cloud, d.hand, options, rng).grasps.size();
   }
-  state.SetLabel(d.source + ", mug_round, default workload, " + std::to_string(grasps) + " grasps");
+  state.SetLabel(d.source + ", mug_round, default workload, " + (across_types ? "selection across types, " : "") +
+                 std::to_string(grasps) + " grasps");
 }
+
+void BM_InferFull(benchmark::State& state) { infer_full(state, false); }  // 0: one thread per grasp type
 BENCHMARK(BM_InferFull)->Arg(0)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
-void BM_InferFullAcrossTypes(benchmark::State& state) {
-  Data& d = data();
-  infer::InferOptions options;
-  options.select_across_types = true;
-  options.threads = static_cast<int>(state.range(0));  // threads of the one population's steps (0: hardware)
-  std::size_t grasps = 0;
-  for (auto _ : state) {
-    Rng rng(1);
-    grasps = infer::infer(d.models, d.cloud, d.hand, options, rng).grasps.size();
-  }
-  state.SetLabel(d.source + ", mug_round, default workload, selection across types, " + std::to_string(grasps) + " grasps");
-}
+void BM_InferFullAcrossTypes(benchmark::State& state) { infer_full(state, true); }  // 0: the hardware's threads
 BENCHMARK(BM_InferFullAcrossTypes)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace

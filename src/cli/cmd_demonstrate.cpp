@@ -60,22 +60,17 @@ void run_demonstrate(const DemonstrateOptions& o) {
   std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g", o.trajectories,
                 o.max_tries, o.pad.rolling, o.pad.spinning);
   set.generator += flags;
-  if (o.pad.friction > 0.0) {  // the objects' own μ otherwise
-    std::snprintf(flags, sizeof flags, " --friction %g", o.pad.friction);
+  // A flag whose value was given (≠ its default) goes on the line too.
+  auto add_if_given = [&](const char* flag, double value, bool given) {
+    if (!given) return;
+    std::snprintf(flags, sizeof flags, " %s %g", flag, value);
     set.generator += flags;
-  }
-  if (o.pad.tendon_max != sim::WorldOptions{}.max_tendon_tension) {  // the default cap otherwise
-    std::snprintf(flags, sizeof flags, " --tendon-max %g", o.pad.tendon_max);
-    set.generator += flags;
-  }
-  if (o.pad.tendon_stiffness != sim::WorldOptions{}.tendon_stiffness) {
-    std::snprintf(flags, sizeof flags, " --tendon-stiffness %g", o.pad.tendon_stiffness);
-    set.generator += flags;
-  }
-  if (o.pad.joint_damping != sim::WorldOptions{}.joint_damping) {
-    std::snprintf(flags, sizeof flags, " --joint-damping %g", o.pad.joint_damping);
-    set.generator += flags;
-  }
+  };
+  const sim::WorldOptions defaults;
+  add_if_given("--friction", o.pad.friction, o.pad.friction > 0.0);  // the objects' own μ otherwise
+  add_if_given("--tendon-max", o.pad.tendon_max, o.pad.tendon_max != defaults.max_tendon_tension);
+  add_if_given("--tendon-stiffness", o.pad.tendon_stiffness, o.pad.tendon_stiffness != defaults.tendon_stiffness);
+  add_if_given("--joint-damping", o.pad.joint_damping, o.pad.joint_damping != defaults.joint_damping);
   // The training objects' clouds, one PCD per view.
   const Rng root(o.seed);
   std::map<std::string, bool> done;

@@ -121,7 +121,7 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
-    selection_across_types(opt->selection);           // an unknown value exits here
+    const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_start_penetration(opt->start_penetration);  // before the models are learned
     try {
       opt->learn.contact.validate();
@@ -168,7 +168,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.reachability.start_penetration = opt->start_penetration;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
-    eo.infer.select_across_types = selection_across_types(opt->selection);
+    eo.infer.select_across_types = across_types;
     eo.infer.query.cutoff_sigmas = opt->cutoff;
     eo.plans_out = opt->plans_out;
     eo.replay_plans = opt->replay;

@@ -114,7 +114,8 @@ with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "held.json")
     raw = scene_fixture.scene()
     scene_fixture.write(path)
-    assert "FAILED" in rg.title_of(rg.load_scene(path))[0] and "held" not in rg.title_of(rg.load_scene(path))[0]
+    title = rg.title_of(rg.load_scene(path))[0]  # an older scene: no held key
+    assert "FAILED" in title and "held" not in title, title
     for held, expect in ((True, True), (False, False)):
         raw["verdict"]["held"] = held
         with open(path, "w") as f:
