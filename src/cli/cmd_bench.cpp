@@ -366,6 +366,9 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.budget = o.budget;
+  // One population per grasp type, each with the budget: the optimiser comparison's tables
+  // were made so (the across-types search would give one budget to the types together).
+  options.select_across_types = false;
   options.validate();
   sim::TrialOptions trial_options;
   trial_options.disturbances = !o.no_disturbances;

@@ -2,7 +2,7 @@
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
-//                  [--selection per-type|across-types] [--no-disturbances] [--scenes DIR] --out results.csv
+//                  [--selection across-types|per-type] [--no-disturbances] [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
@@ -62,7 +62,7 @@ struct EvaluateOptions {
   int jobs = 2;
   bool no_disturbances = false;
   PadFriction pad;
-  std::string selection = "per-type";
+  std::string selection = kDefaultSelection;
   std::string scenes;
   std::string out;
 };

@@ -4,7 +4,7 @@
 //               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
 //               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
 //               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
-//               [--selection per-type|across-types]
+//               [--selection across-types|per-type]
 //               [--quiet] --out grasps.json
 //
 // Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped
@@ -59,7 +59,7 @@ struct InferCliOptions {
   double start_penetration = infer::ReachabilityOptions{}.start_penetration;
   std::string optimizer = "sa";
   std::int64_t budget = 0;
-  std::string selection = "per-type";
+  std::string selection = kDefaultSelection;
   double upright_weight = 0.0;
   double upright_kappa = infer::InferOptions{}.upright_kappa;
 };
@@ -124,9 +124,10 @@ void add_infer_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("infer", "models + cloud -> ranked grasps (JSON grasp plan), optional trace CSV");
   sub->footer(
       "The paper's inference (Sec. VI): query densities of every contact model on the object's cloud,\n"
-      "seeds per grasp type, simulated annealing (500 steps, T 1 -> 0.1, selection of the best 10 % at\n"
-      "steps 1 and 50 by the normalised likelihood with the collision expert), ranking across types by\n"
-      "Eq. 24, reachability pruning (table plane z = 0). The output is a grasp plan for `basin execute`.\n"
+      "seeds per grasp type, simulated annealing (500 steps, T 1 -> 0.1, selection of the best 10 % of\n"
+      "all types' candidates at steps 1 and 50 by the normalised likelihood with the collision expert;\n"
+      "--selection per-type keeps 10 % of each type), ranking across types by Eq. 24, reachability\n"
+      "pruning (table plane z = 0). The output is a grasp plan for `basin execute`.\n"
       "Examples:\n"
       "  basin infer --models models --cloud mug.pcd --out grasps.json\n"
       "  basin infer --models models --cloud mug.pcd --seed 3 --top 5 --trace trace.csv --out grasps.json");

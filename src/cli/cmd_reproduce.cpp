@@ -3,7 +3,7 @@
 //   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa] [--budget N]
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
-//                   [--selection per-type|across-types] [--tendon-stiffness K] [--joint-damping B]
+//                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -83,7 +83,7 @@ void add_reproduce_command(CLI::App& app) {
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
     std::string replay;
-    std::string selection = "per-type";
+    std::string selection = kDefaultSelection;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");

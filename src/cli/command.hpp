@@ -56,10 +56,11 @@ void add_optimizer_options(CLI::App* sub, std::string* optimizer, std::int64_t* 
 /// throws UsageError naming it (the optimiser's with the known names).
 void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 
-/// Adds --selection (per-type | across-types, default per-type) to `sub`: whether the
-/// selection steps rank each grasp type's candidates alone or all types' together
-/// (infer::InferOptions::select_across_types). selection_across_types throws UsageError
-/// naming an unknown value.
+/// Adds --selection (across-types | per-type, default across-types: the paper's) to `sub`:
+/// whether the selection steps rank all grasp types' candidates together or each type's
+/// alone (infer::InferOptions::select_across_types). selection_across_types throws
+/// UsageError naming an unknown value.
+inline constexpr const char* kDefaultSelection = "across-types";
 void add_selection_option(CLI::App* sub, std::string* selection);
 bool selection_across_types(const std::string& selection);
 

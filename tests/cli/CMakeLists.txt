@@ -77,3 +77,7 @@ basin_cli_test(infer_unknown_selection 2 "--selection: unknown value 'all'"
                infer --models none --cloud none.pcd --out g.json --selection all)
 basin_cli_test(evaluate_unknown_selection 2 "--selection: unknown value 'x'"
                evaluate --models none --objects jug --out r.csv --selection x)
+# The paper's selection is the default of every command that infers (session 14).
+basin_cli_test(reproduce_default_selection 0 "--selection TEXT=across-types" reproduce --help)
+basin_cli_test(infer_default_selection 0 "--selection TEXT=across-types" infer --help)
+basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" evaluate --help)

@@ -453,58 +453,67 @@ const SoftHandData& softhand_data() {
 
 TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
   const SoftHandData& d = softhand_data();
-  InferOptions o = small_options();
-  Rng a(11), b(11), c(12);
-  o.threads = 0;
-  const InferResult ra = infer(d.models, d.cloud, d.hand, o, a);
-  o.threads = 1;
-  o.query.threads = 1;
-  const InferResult rb = infer(d.models, d.cloud, d.hand, o, b);
-  const InferResult rc = infer(d.models, d.cloud, d.hand, o, c);
-  const std::string ja = sim::grasp_plan_to_json(to_grasp_plan(ra, d.hand, "mug_round"));
-  const std::string jb = sim::grasp_plan_to_json(to_grasp_plan(rb, d.hand, "mug_round"));
-  const std::string jc = sim::grasp_plan_to_json(to_grasp_plan(rc, d.hand, "mug_round"));
-  EXPECT_EQ(ja, jb) << "same seed, other thread counts";
-  EXPECT_NE(ja, jc) << "another seed";
-  std::ostringstream sa, sb;
-  write_trace_csv(sa, ra);
-  write_trace_csv(sb, rb);
-  const std::string ta = sa.str(), tb = sb.str();
-  EXPECT_EQ(ta, tb);
-  EXPECT_EQ(ta.substr(0, 45), "type,step,temperature,evaluations,best,median");
-  // 3 types × (80 steps + the initial row) + header.
-  EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 1 + 3 * 81);
-  // A valid plan that `basin execute` reads back: ranked, with the documented extras.
-  ASSERT_FALSE(ra.grasps.empty());
-  const hand::PointGrid grid(d.cloud.points);
-  const sim::GraspPlan plan = sim::parse_grasp_plan(ja);
-  ASSERT_EQ(plan.grasps.size(), ra.grasps.size());
-  for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
-    const sim::Grasp& g = plan.grasps[i];
-    EXPECT_NO_THROW(g.validate());
-    EXPECT_EQ(g.type, ra.grasps[i].type);
-    EXPECT_TRUE(g.has_score);
-    EXPECT_DOUBLE_EQ(g.score, ra.grasps[i].likelihood());
-    if (i > 0) {
-      EXPECT_LE(g.score, plan.grasps[i - 1].score);
+  for (const bool across_types : {true, false}) {
+    SCOPED_TRACE(across_types ? "across types" : "per type");
+    InferOptions o = small_options();
+    o.select_across_types = across_types;
+    Rng a(11), b(11), c(12);
+    o.threads = 0;
+    const InferResult ra = infer(d.models, d.cloud, d.hand, o, a);
+    o.threads = 1;
+    o.query.threads = 1;
+    const InferResult rb = infer(d.models, d.cloud, d.hand, o, b);
+    const InferResult rc = infer(d.models, d.cloud, d.hand, o, c);
+    const std::string ja = sim::grasp_plan_to_json(to_grasp_plan(ra, d.hand, "mug_round"));
+    const std::string jb = sim::grasp_plan_to_json(to_grasp_plan(rb, d.hand, "mug_round"));
+    const std::string jc = sim::grasp_plan_to_json(to_grasp_plan(rc, d.hand, "mug_round"));
+    EXPECT_EQ(ja, jb) << "same seed, other thread counts";
+    EXPECT_NE(ja, jc) << "another seed";
+    std::ostringstream sa, sb;
+    write_trace_csv(sa, ra);
+    write_trace_csv(sb, rb);
+    const std::string ta = sa.str(), tb = sb.str();
+    EXPECT_EQ(ta, tb);
+    EXPECT_EQ(ta.substr(0, 45), "type,step,temperature,evaluations,best,median");
+    // 3 types × (80 steps + the initial row) + header; across types one search, on the first type.
+    EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 1 + (across_types ? 1 : 3) * 81);
+    // A valid plan that `basin execute` reads back: ranked, with the documented extras.
+    ASSERT_FALSE(ra.grasps.empty());
+    const hand::PointGrid grid(d.cloud.points);
+    const sim::GraspPlan plan = sim::parse_grasp_plan(ja);
+    ASSERT_EQ(plan.grasps.size(), ra.grasps.size());
+    for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
+      const sim::Grasp& g = plan.grasps[i];
+      EXPECT_NO_THROW(g.validate());
+      EXPECT_EQ(g.type, ra.grasps[i].type);
+      EXPECT_TRUE(g.has_score);
+      EXPECT_DOUBLE_EQ(g.score, ra.grasps[i].likelihood());
+      if (i > 0) {
+        EXPECT_LE(g.score, plan.grasps[i - 1].score);
+      }
+      EXPECT_EQ(g.joint_names.size(), 19u);
+      EXPECT_EQ(g.configuration.size(), 19);
+      EXPECT_EQ(g.wrist_trajectory.size(), 10u);
+      EXPECT_NEAR(g.duration(), 1.0, 1e-12);
+      // The last wrist waypoint is the equilibrium wrist pose.
+      EXPECT_LT((g.wrist_trajectory.back().world_T_wrist.position - ra.grasps[i].world_T_wrist.position).norm(), 1e-9);
+      std::vector<std::string> keys;
+      for (const auto& [k, v] : g.extra) keys.push_back(k);
+      for (const char* k : {"example", "trajectory", "likelihood", "terms", "wrist_pose", "seed"})
+        EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+      // Reachable: the hand never below the table by more than the margin, and it starts
+      // clear of the cloud.
+      EXPECT_TRUE(reachable(d.hand, ra.grasps[i].warped, o.reachability, Eigen::Vector3d(0, 0, 0.05), nullptr, &grid));
     }
-    EXPECT_EQ(g.joint_names.size(), 19u);
-    EXPECT_EQ(g.configuration.size(), 19);
-    EXPECT_EQ(g.wrist_trajectory.size(), 10u);
-    EXPECT_NEAR(g.duration(), 1.0, 1e-12);
-    // The last wrist waypoint is the equilibrium wrist pose.
-    EXPECT_LT((g.wrist_trajectory.back().world_T_wrist.position - ra.grasps[i].world_T_wrist.position).norm(), 1e-9);
-    std::vector<std::string> keys;
-    for (const auto& [k, v] : g.extra) keys.push_back(k);
-    for (const char* k : {"example", "trajectory", "likelihood", "terms", "wrist_pose", "seed"})
-      EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-    // Reachable: the hand never below the table by more than the margin, and it starts
-    // clear of the cloud.
-    EXPECT_TRUE(reachable(d.hand, ra.grasps[i].warped, o.reachability, Eigen::Vector3d(0, 0, 0.05), nullptr, &grid));
-  }
-  for (const TypeReport& t : ra.types) {
-    EXPECT_EQ(t.seeds, 200);
-    EXPECT_EQ(t.survivors, 2);  // 200 → 20 at step 1 → 2 at step 50
+    int survivors = 0;
+    for (const TypeReport& t : ra.types) {
+      EXPECT_EQ(t.seeds, 200);
+      if (!across_types) {
+        EXPECT_EQ(t.survivors, 2);  // 200 → 20 at step 1 → 2 at step 50
+      }
+      survivors += t.survivors;
+    }
+    EXPECT_EQ(survivors, 6);  // across types: 600 → 60 → 6, shared as the ranks fall
   }
 }
 
@@ -554,6 +563,7 @@ TEST(Infer, WithOneTypeBothSelectionsAreTheSameSearch) {
   InferOptions o = small_options();
   o.types = {d.models.types[1].name};
   Rng a(7), b(7);
+  o.select_across_types = false;
   const InferResult per_type = infer(d.models, d.cloud, d.hand, o, a);
   o.select_across_types = true;
   const InferResult across = infer(d.models, d.cloud, d.hand, o, b);

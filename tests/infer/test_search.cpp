@@ -128,6 +128,7 @@ TEST(SearchStrategy, NamesAndOptionsAreValidated) {
   InferOptions o;
   EXPECT_EQ(o.optimizer, "sa");
   EXPECT_EQ(o.budget, 0);
+  EXPECT_TRUE(o.select_across_types) << "the paper's selection (Sec. VI.E) is the default";
   EXPECT_NO_THROW(o.validate());
   for (const std::string& name : opt::search_method_names()) {
     o.optimizer = name;
@@ -397,6 +398,7 @@ InferOptions small_options(const std::string& optimizer) {
   o.steps = 60;
   o.top = 4;
   o.optimizer = optimizer;
+  o.select_across_types = false;  // the per-type search with a budget per type, as `basin bench` runs it
   return o;
 }
 

@@ -16,9 +16,9 @@
 //      σ = trajectory_sigma (default: the type's configuration-model σ, 0.1 rad). The choice
 //      is fixed for the candidate; its warp is recomputed in every evaluation
 //      (likelihood.hpp);
-//   4. the paper's simulated annealing (opt::anneal, one Problem per candidate; one
-//      population per grasp type, or with select_across_types one population of every
-//      type's candidates, as the paper ranks them): `steps` = 500 steps, T linear 1 → 0.1, proposal scales
+//   4. the paper's simulated annealing (opt::anneal, one Problem per candidate; with
+//      select_across_types, the default, one population of every type's candidates, as the
+//      paper ranks them, or one population per grasp type): `steps` = 500 steps, T linear 1 → 0.1, proposal scales
 //      at T = 1: translation 3 mm, rotation 1/√500 rad (vMF κ ≈ 500/T² ⇒ σ ≈ T/√500),
 //      joints 0.05 rad (about a third of the configuration model's σ: a step moves a joint
 //      less than the spread of the examples); the objective is Eq. 21 (LikelihoodOptions::
@@ -171,13 +171,15 @@ struct InferOptions {
   /// The selection steps rank the candidates of EVERY type together (the paper, Sec. VI.E:
   /// "rank all the generated grasps across all the grasp types during selection steps"): one
   /// population of all types' seeds, so a type that scores badly early keeps fewer than 10 %
-  /// of its seeds, or none. false (basin's default until session 13): one population per
-  /// type, each keeping its own best 10 %. When true the candidates' steps and selection costs
+  /// of its seeds, or none. The default since session 14 (a fidelity decision: it validated
+  /// neither better nor worse, NOTES.md "Inference"). false (basin's default until session
+  /// 13, and `basin bench`'s, whose tables were made so): one population per type, each
+  /// keeping its own best 10 %. When true the candidates' steps and selection costs
   /// run on `threads` threads (0: the hardware's), the streams are rng.split(3) (with one
   /// type its own, rng.split(2).split(t): then the two selections give the same result), `budget` is
   /// still per type (the one search gets budget × types), and the one search's Result
   /// (evaluations, trace) is reported on the first type's TypeReport.
-  bool select_across_types = false;
+  bool select_across_types = true;
   std::size_t min_cloud_points = 100;
   std::vector<std::string> types;       ///< grasp types to search; empty = all
   /// The optimiser inside the population strategy (step 4): "sa" (the paper's annealing,
