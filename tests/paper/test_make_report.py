@@ -196,6 +196,38 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode != 0 and "held" in r.stderr and "summary.json" in r.stderr, (r.returncode, r.stderr)
     del summary["held"]
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    # runs kept in results/experiments/<name>/: one row each, the recorded settings that
+    # differ from the main run's (a key one of them lacks is not compared; no selection
+    # recorded means per type), the verdicts of its main run and of its placements5/
+    assert "## Other settings" not in report_with(summary, res, out)
+    exp = os.path.join(res, "experiments", "per_type")
+    os.makedirs(os.path.join(exp, "placements5"))
+    base = dict(summary, selection="across-types", contact_sigma_position_m=0.005)
+    variant = dict(base, selection="per-type", contact_sigma_position_m=0.012,
+                   held={"successes": 3, "trials": 3, "rate": 1.0, "wilson95": [0.4385, 1.0]})
+    json.dump(variant, open(os.path.join(exp, "summary.json"), "w"))
+    json.dump(dict(variant, placements=5, held=None, lift={"successes": 4, "trials": 15},
+                   strict={"successes": 2, "trials": 15}), open(os.path.join(exp, "placements5", "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "per_type/placements5/summary.json" in r.stderr and "held" in r.stderr, r.stderr
+    five = dict(variant, placements=5, lift={"successes": 4, "trials": 15}, strict={"successes": 2, "trials": 15})
+    del five["held"]
+    json.dump(five, open(os.path.join(exp, "placements5", "summary.json"), "w"))
+    os.makedirs(os.path.join(res, "experiments", "older"))
+    older = {k: v for k, v in base.items() if k not in ("selection", "contact_sigma_position_m")}
+    json.dump(older, open(os.path.join(res, "experiments", "older", "summary.json"), "w"))
+    text = report_with(base, res, out)
+    assert ("| per_type | selection per-type, σ_p 12 mm | 2/3 (67 %) | 1/3 (33 %) | 3/3 (100 %) | 4/15 (27 %) | "
+            "2/15 (13 %) | – |") in text, text
+    assert "| older | selection per-type | 2/3 (67 %) | 1/3 (33 %) | – | – | – | – |" in text, text
+    assert text.index("## Other settings") < text.index("## Ablations"), text
+    with open(os.path.join(res, "experiments", "older", "summary.json"), "w") as f:
+        f.write("{")
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "older/summary.json" in r.stderr, (r.returncode, r.stderr)
+    import shutil
+    shutil.rmtree(os.path.join(res, "experiments"))
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     # a malformed scene fails the report with a line naming it
     with open(os.path.join(res, "scenes", "cup__p0.json"), "w") as f:
         f.write("{")
