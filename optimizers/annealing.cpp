@@ -144,29 +144,35 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
   Eigen::VectorXd proposal(n);
   std::vector<Eigen::VectorXd> proposals;  // threads > 1: each candidate's proposal of this step
   std::vector<double> values;
+  std::vector<char> evaluated;
   for (int k = 1; k <= options.steps; ++k) {
     const double t = options.steps == 1 ? options.temperature_start
                                         : options.temperature_start + (options.temperature_end - options.temperature_start) *
                                                                           (k - 1) / double(options.steps - 1);
-    auto metropolis = [&](Candidate& c, Rng& rng, Eigen::VectorXd& x, double* f_out, bool serial) {
+    // Returns whether the proposal was evaluated (false: the feasibility constraint refused it).
+    auto metropolis = [&](Candidate& c, Rng& rng, Eigen::VectorXd& x, double* f_out, bool serial) -> bool {
       for (int d = 0; d < n; ++d) x[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
       x = problems[c.origin]->bounds().clamp(x);
+      const double u = rng.uniform();  // drawn every step so streams stay aligned
+      if (options.feasible && !options.feasible(c.origin, x)) return false;
       const double f = serial ? evaluate(c.origin, x) : counters[counter_of[c.origin]].value(x);
       *f_out = f;
-      const double u = rng.uniform();  // drawn every step so streams stay aligned
       if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
         c.x = x;
         c.cost = f;
       }
+      return true;
     };
     if (threads > 1) {
       proposals.resize(pop.size());
       values.resize(pop.size());
+      evaluated.resize(pop.size());
       for_chunks(pop.size(), [&](std::size_t i) {
         proposals[i].resize(n);
-        metropolis(pop[i], rngs[i], proposals[i], &values[i], false);
+        evaluated[i] = metropolis(pop[i], rngs[i], proposals[i], &values[i], false);
       });
-      for (std::size_t i = 0; i < pop.size(); ++i) note(pop[i].origin, proposals[i], values[i]);
+      for (std::size_t i = 0; i < pop.size(); ++i)
+        if (evaluated[i]) note(pop[i].origin, proposals[i], values[i]);
     } else {
       for (std::size_t i = 0; i < pop.size(); ++i) {
         if (exhausted()) break;

@@ -31,6 +31,9 @@
 
 namespace basin::opt {
 
+/// Whether a point may be moved to: (the candidate's origin index, the proposal) → allowed.
+using Feasible = std::function<bool(std::size_t origin, const Eigen::VectorXd& x)>;
+
 struct AnnealingOptions {
   std::uint64_t seed = 1;
   int steps = 500;                       ///< K
@@ -47,6 +50,13 @@ struct AnnealingOptions {
   /// each candidate's step depends only on its own stream, and the best point is taken in
   /// index order afterwards.
   int threads = 1;
+  /// Optional constraint on the Metropolis steps: a proposal it refuses is rejected without
+  /// evaluating the objective (no evaluation counted; the candidate's stream advances as if
+  /// it had been evaluated, so the other candidates' steps do not change). The starting
+  /// points are not checked: a candidate that starts outside may stay there until a
+  /// proposal inside is accepted. Called concurrently on different candidates when
+  /// `threads` > 1.
+  Feasible feasible;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate(int dimension) const;

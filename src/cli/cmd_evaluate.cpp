@@ -2,7 +2,7 @@
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
-//                  [--selection across-types|per-type] [--no-disturbances] [--scenes DIR] --out results.csv
+//                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
@@ -58,6 +58,7 @@ struct EvaluateOptions {
   double collision_alpha = 100.0;
   double reach_alpha = 0.0;
   double start_penetration = infer::ReachabilityOptions{}.start_penetration;
+  bool reachable_search = false;
   int threads = 0;
   int jobs = 2;
   bool no_disturbances = false;
@@ -88,6 +89,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   options.select_across_types = selection_across_types(o.selection);
   check_start_penetration(o.start_penetration);
   options.reachability.start_penetration = o.start_penetration;
+  options.reachability.during_search = o.reachable_search;
   options.validate();
   eval::EvaluationOptions eo;
   eo.infer = options;
@@ -165,6 +167,7 @@ void add_evaluate_command(CLI::App& app) {
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   add_start_penetration_option(sub, &opts->start_penetration);
+  add_reachable_search_option(sub, &opts->reachable_search);
   add_selection_option(sub, &opts->selection);
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");

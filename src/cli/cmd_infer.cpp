@@ -4,7 +4,7 @@
 //               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
 //               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
 //               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
-//               [--selection across-types|per-type]
+//               [--selection across-types|per-type] [--reachable-search]
 //               [--quiet] --out grasps.json
 //
 // Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped
@@ -57,6 +57,7 @@ struct InferCliOptions {
   std::string motor = "after-arrival";
   double reach_alpha = 0.0;
   double start_penetration = infer::ReachabilityOptions{}.start_penetration;
+  bool reachable_search = false;
   std::string optimizer = "sa";
   std::int64_t budget = 0;
   std::string selection = kDefaultSelection;
@@ -82,6 +83,7 @@ void run_infer(const InferCliOptions& o) {
   options.upright_kappa = o.upright_kappa;
   check_start_penetration(o.start_penetration);
   options.reachability.start_penetration = o.start_penetration;
+  options.reachability.during_search = o.reachable_search;
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -149,6 +151,7 @@ void add_infer_command(CLI::App& app) {
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   add_start_penetration_option(sub, &opts->start_penetration);
+  add_reachable_search_option(sub, &opts->reachable_search);
   add_optimizer_options(sub, &opts->optimizer, &opts->budget);
   add_selection_option(sub, &opts->selection);
   sub->add_option("--upright-weight", opts->upright_weight,

@@ -4,6 +4,7 @@
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
+//                   [--reachable-search]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -73,6 +74,7 @@ void add_reproduce_command(CLI::App& app) {
     std::uint64_t seed = 1;
     int seeds_per_type = 0;
     double start_penetration = infer::ReachabilityOptions{}.start_penetration;
+    bool reachable_search = false;
     bool ablations = false;
     std::string optimizer = "sa";
     std::int64_t budget = 0;
@@ -99,6 +101,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
   add_start_penetration_option(sub, &opt->start_penetration);
+  add_reachable_search_option(sub, &opt->reachable_search);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   add_selection_option(sub, &opt->selection);
   sub->add_option("--motor", opt->motor,
@@ -166,6 +169,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.seed = opt->seed;
     if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
     eo.infer.reachability.start_penetration = opt->start_penetration;
+    eo.infer.reachability.during_search = opt->reachable_search;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
     eo.infer.select_across_types = across_types;
@@ -220,6 +224,7 @@ void add_reproduce_command(CLI::App& app) {
                            {"joint_damping_nms_per_rad", world.joint_damping},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
+                           {"reachable_search", eo.infer.reachability.during_search},
                            // the contact models' position bandwidth (5 mm in every run before session 9)
                            {"contact_sigma_position_m", models.options.contact.sigma_position},
                            // the query densities' kernel cut-off, in σ_p (5 in every run before session 11)

@@ -93,6 +93,10 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 void add_start_penetration_option(CLI::App* sub, double* start_penetration);
 void check_start_penetration(double start_penetration);
 
+/// Adds --reachable-search (a flag) to `sub`: refuse annealing steps whose plan would be
+/// unreachable (infer::ReachabilityOptions::during_search; off by default, a deviation).
+void add_reachable_search_option(CLI::App* sub, bool* reachable_search);
+
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
 /// (0: one per grasp type; the query densities use the same count, or 2) and the collision
 /// α; the default selection steps beyond `steps` are dropped so short runs stay valid.

@@ -136,6 +136,12 @@ void add_start_penetration_option(CLI::App* sub, double* start_penetration) {
       ->capture_default_str();
 }
 
+void add_reachable_search_option(CLI::App* sub, bool* reachable_search) {
+  sub->add_flag("--reachable-search", *reachable_search,
+                "refuse every annealing step whose plan would be unreachable (table, workspace, start in collision), "
+                "so that survivors stay reachable (a deviation from the paper, off by default)");
+}
+
 void check_start_penetration(double start_penetration) {
   if (!(start_penetration >= 0.0))
     throw UsageError("--start-penetration must be >= 0 (may be inf), got " + std::to_string(start_penetration));

@@ -558,6 +558,33 @@ TEST(Infer, SelectionAcrossTypesKeepsTheBestOfEveryTypeTogether) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 2);
 }
 
+TEST(Infer, ReachableDuringSearchKeepsEverySurvivorReachable) {
+  // ReachabilityOptions::during_search refuses annealing proposals whose plan is unreachable.
+  // Oracle: step 5's own test on every survivor. Without the constraint the annealing after
+  // step 50 walks some survivors out of reach (the fixture is chosen so that it does);
+  // with it none, in both selections, and the ranking still holds reachable grasps only.
+  const SoftHandData& d = softhand_data();
+  for (const bool across_types : {true, false}) {
+    SCOPED_TRACE(across_types ? "across types" : "per type");
+    InferOptions o = small_options();
+    o.select_across_types = across_types;
+    o.top = 100000;
+    o.seeds = 1000;
+    o.steps = 300;
+    Rng a(21), b(21);
+    const InferResult free = infer(d.models, d.cloud, d.hand, o, a);
+    o.reachability.during_search = true;
+    const InferResult fenced = infer(d.models, d.cloud, d.hand, o, b);
+    EXPECT_GT(free.unreachable, 0) << "the fixture should walk some survivors out of reach";
+    EXPECT_EQ(fenced.unreachable, 0);
+    EXPECT_EQ(fenced.ranked, free.ranked);
+    EXPECT_EQ(static_cast<int>(fenced.grasps.size()), fenced.ranked);
+    const hand::PointGrid grid(d.cloud.points);
+    for (const RankedGrasp& g : fenced.grasps)
+      EXPECT_TRUE(reachable(d.hand, g.warped, o.reachability, Eigen::Vector3d(0, 0, 0.05), nullptr, &grid));
+  }
+}
+
 TEST(Infer, WithOneTypeBothSelectionsAreTheSameSearch) {
   const SoftHandData& d = softhand_data();
   InferOptions o = small_options();

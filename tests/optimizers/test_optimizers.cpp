@@ -394,6 +394,77 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
   EXPECT_EQ(d.summary.x, e.summary.x);
 }
 
+/// Wells that count the evaluations beyond x_0 = 0.5 (the fence of the test below).
+class FencedWells : public Wells {
+ public:
+  FencedWells() : Wells(2, 6) {}
+  double value(const Eigen::VectorXd& x) const override {
+    if (x[0] > 0.5) ++outside;
+    return Wells::value(x);
+  }
+  mutable std::atomic<long> outside{0};
+};
+
+TEST(Annealing, FeasibilityConstraintRefusesProposalsWithoutEvaluatingThem) {
+  // Oracle: the global well is at x_0 = 1.1. With the constraint x_0 <= 0.5 no evaluated
+  // point and no survivor may lie beyond it (the same run unconstrained evaluates points
+  // there), and the best is no better than the brute-force minimum of the fenced box; a
+  // constraint that allows everything changes nothing, bit for bit (each candidate's stream
+  // advances as before); threads give the serial result.
+  std::vector<Eigen::VectorXd> starts;
+  for (const Eigen::VectorXd& x : grid_starts(400, 2, 5))
+    if (x[0] <= 0.5) starts.push_back(x);
+  ASSERT_GT(starts.size(), 100u);
+  FencedWells free_f, all_f;
+  const PopulationResult free = anneal(free_f, starts, sa_options(2));
+  EXPECT_GT(free_f.outside.load(), 0);
+  AnnealingOptions all = sa_options(2);
+  all.feasible = [](std::size_t, const Eigen::VectorXd&) { return true; };
+  const PopulationResult same = anneal(all_f, starts, all);
+  EXPECT_EQ(same.summary.x, free.summary.x);
+  EXPECT_EQ(same.summary.evaluations, free.summary.evaluations);
+  ASSERT_EQ(same.population.size(), free.population.size());
+  for (std::size_t i = 0; i < same.population.size(); ++i) EXPECT_EQ(same.population[i].x, free.population[i].x);
+
+  auto run = [&](int threads, long* calls, long* outside) {
+    std::vector<std::unique_ptr<FencedWells>> own;
+    std::vector<const Problem*> problems;
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      own.push_back(std::make_unique<FencedWells>());
+      problems.push_back(own.back().get());
+    }
+    AnnealingOptions o = sa_options(2);
+    o.threads = threads;
+    o.feasible = [](std::size_t, const Eigen::VectorXd& x) { return x[0] <= 0.5; };
+    const PopulationResult r = anneal(problems, starts, o);
+    *calls = *outside = 0;
+    for (const auto& w : own) {
+      *calls += w->calls.load();
+      *outside += w->outside.load();
+    }
+    return r;
+  };
+  long calls1 = 0, outside1 = 0, calls4 = 0, outside4 = 0;
+  const PopulationResult a = run(1, &calls1, &outside1), b = run(4, &calls4, &outside4);
+  EXPECT_EQ(outside1, 0);
+  EXPECT_EQ(outside4, 0);
+  EXPECT_EQ(calls1, a.summary.evaluations);
+  EXPECT_LT(a.summary.evaluations, free.summary.evaluations) << "some proposals were refused";
+  EXPECT_LE(a.summary.x[0], 0.5);
+  double fenced_min = kInfinity;
+  const Wells oracle(2, 6);
+  for (double x0 = -3; x0 <= 0.5; x0 += 0.005)
+    for (double x1 = -3; x1 <= 3; x1 += 0.005) fenced_min = std::min(fenced_min, oracle.value(Eigen::Vector2d(x0, x1)));
+  EXPECT_GE(a.summary.final_cost, fenced_min - 1e-3);
+  EXPECT_GT(fenced_min, oracle.optimum_value() + 0.5) << "the fence keeps the global well out";
+  for (const Candidate& c : a.population) EXPECT_LE(c.x[0], 0.5);
+  EXPECT_EQ(a.summary.x, b.summary.x);
+  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
+  EXPECT_EQ(calls4, b.summary.evaluations);
+  ASSERT_EQ(a.population.size(), b.population.size());
+  for (std::size_t i = 0; i < a.population.size(); ++i) EXPECT_EQ(a.population[i].x, b.population[i].x);
+}
+
 TEST(Annealing, ValidatesOptions) {
   Rastrigin f(2);
   AnnealingOptions o = sa_options(2);

@@ -359,11 +359,16 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     return setup;
   };
   const bool prune_at_selection = options.reachability.enabled && options.reachability.at_selection;
+  const bool reachable_during_search = options.reachability.enabled && options.reachability.during_search;
+  // Whether candidate `i` of a type would be reachable at x (step 5's test).
+  auto stays_reachable = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x) {
+    return reachable(hand, setup.problems[i].likelihood().warped(x), options.reachability, workspace_centre, nullptr, &grid);
+  };
   const bool cost_is_eq21 = options.likelihood.objective == Objective::kEq21;
   // The selection cost of candidate `i` of a type (Sec. VI.E): Eq. 24 with W, +∞ if unreachable.
   auto selection_cost = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x, double cost) {
     const GraspLikelihood& L = setup.problems[i].likelihood();
-    if (prune_at_selection && !reachable(hand, L.warped(x), options.reachability, workspace_centre, nullptr, &grid))
+    if (prune_at_selection && !stays_reachable(setup, i, x))
       return std::numeric_limits<double>::infinity();
     // Under Eq. 21 the candidate's cost already holds config + query.
     double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
@@ -463,8 +468,10 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
       const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
         return selection_cost(*setup, origin, x, cost);
       };
-      const opt::PopulationResult pr = opt::search_population(
-          pointers, setup->starts, search_options(rng.split(2).split(static_cast<std::uint64_t>(t)).seed(), 1), selection);
+      opt::PopulationSearchOptions so = search_options(rng.split(2).split(static_cast<std::uint64_t>(t)).seed(), 1);
+      if (reachable_during_search)
+        so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) { return stays_reachable(*setup, origin, x); };
+      const opt::PopulationResult pr = opt::search_population(pointers, setup->starts, so, selection);
       setup->report.annealing = pr.summary;
       outcomes[k] = finish_type(*setup, pr.population);
     });
@@ -493,6 +500,11 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
         type_ids.size() == 1 ? rng.split(2).split(static_cast<std::uint64_t>(type_ids[0])).seed() : rng.split(3).seed();
     opt::PopulationSearchOptions so = search_options(stream, search_threads);
     so.budget = options.budget * static_cast<std::int64_t>(setups.size());  // options.budget is per type
+    if (reachable_during_search)
+      so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) {
+        const auto [k, i] = origin_of[origin];
+        return stays_reachable(*setups[k], i, x);
+      };
     const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
     std::vector<std::vector<opt::Candidate>> populations(setups.size());
     for (const opt::Candidate& c : pr.population) {

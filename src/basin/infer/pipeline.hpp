@@ -121,6 +121,12 @@ struct ReachabilityOptions {
   /// Also at the selection steps: an unreachable candidate's selection cost is +∞, so the
   /// survivors are reachable ones (see step 4).
   bool at_selection = true;
+  /// Also at every annealing step (a deviation from the paper, off by default; session 14): a
+  /// proposal whose plan would be unreachable is refused (opt::AnnealingOptions::feasible), so
+  /// a candidate reachable at a selection step stays reachable to the end. Without it the
+  /// annealing after step 50 can walk survivors below the table, which the cloud does not
+  /// show (on a plate across types all 300 ended unreachable: no grasp). Annealing only.
+  bool during_search = false;
   double table_z = 0.0;           ///< m, the table plane (world z)
   double table_margin = 0.005;    ///< m the hand may reach below the table plane
   double workspace_radius = 0.6;  ///< m, wrist distance from the cloud's bounding-box centre
