@@ -177,8 +177,10 @@ struct InferOptions {
   /// The selection steps rank the candidates of EVERY type together (the paper, Sec. VI.E:
   /// "rank all the generated grasps across all the grasp types during selection steps"): one
   /// population of all types' seeds, so a type that scores badly early keeps fewer than 10 %
-  /// of its seeds, or none. The default since session 14 (a fidelity decision: it validated
-  /// neither better nor worse, NOTES.md "Inference"). false (basin's default until session
+  /// of its seeds, or none. The default since session 14, a fidelity decision taken before
+  /// the test set was run with it and kept: on the validation objects neither better nor
+  /// worse, on the test set's five placements 43 of 75 lifted against 54 per type (NOTES.md
+  /// "Inference"). false (basin's default until session
   /// 13, and `basin bench`'s, whose tables were made so): one population per type, each
   /// keeping its own best 10 %. When true the candidates' steps and selection costs
   /// run on `threads` threads (0: the hardware's), the streams are rng.split(3) (with one
