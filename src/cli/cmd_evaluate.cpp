@@ -57,8 +57,7 @@ struct EvaluateOptions {
   int steps = 500;
   double collision_alpha = 100.0;
   double reach_alpha = 0.0;
-  double start_penetration = infer::ReachabilityOptions{}.start_penetration;
-  bool reachable_search = false;
+  infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
   int threads = 0;
   int jobs = 2;
   bool no_disturbances = false;
@@ -87,9 +86,8 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.select_across_types = selection_across_types(o.selection);
-  check_start_penetration(o.start_penetration);
-  options.reachability.start_penetration = o.start_penetration;
-  options.reachability.during_search = o.reachable_search;
+  check_reachability_options(o.reachability);
+  options.reachability = o.reachability;
   options.validate();
   eval::EvaluationOptions eo;
   eo.infer = options;
@@ -166,8 +164,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
-  add_start_penetration_option(sub, &opts->start_penetration);
-  add_reachable_search_option(sub, &opts->reachable_search);
+  add_reachability_options(sub, &opts->reachability);
   add_selection_option(sub, &opts->selection);
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");

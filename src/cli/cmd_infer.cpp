@@ -56,8 +56,7 @@ struct InferCliOptions {
   bool quiet = false;
   std::string motor = "after-arrival";
   double reach_alpha = 0.0;
-  double start_penetration = infer::ReachabilityOptions{}.start_penetration;
-  bool reachable_search = false;
+  infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
   std::string optimizer = "sa";
   std::int64_t budget = 0;
   std::string selection = kDefaultSelection;
@@ -81,9 +80,8 @@ void run_infer(const InferCliOptions& o) {
   options.select_across_types = selection_across_types(o.selection);
   options.upright_weight = o.upright_weight;
   options.upright_kappa = o.upright_kappa;
-  check_start_penetration(o.start_penetration);
-  options.reachability.start_penetration = o.start_penetration;
-  options.reachability.during_search = o.reachable_search;
+  check_reachability_options(o.reachability);
+  options.reachability = o.reachability;
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -150,8 +148,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--reach-alpha", opts->reach_alpha,
                   "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
-  add_start_penetration_option(sub, &opts->start_penetration);
-  add_reachable_search_option(sub, &opts->reachable_search);
+  add_reachability_options(sub, &opts->reachability);
   add_optimizer_options(sub, &opts->optimizer, &opts->budget);
   add_selection_option(sub, &opts->selection);
   sub->add_option("--upright-weight", opts->upright_weight,

@@ -73,8 +73,7 @@ void add_reproduce_command(CLI::App& app) {
     int jobs = 2;
     std::uint64_t seed = 1;
     int seeds_per_type = 0;
-    double start_penetration = infer::ReachabilityOptions{}.start_penetration;
-    bool reachable_search = false;
+    infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
     bool ablations = false;
     std::string optimizer = "sa";
     std::int64_t budget = 0;
@@ -100,8 +99,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
-  add_start_penetration_option(sub, &opt->start_penetration);
-  add_reachable_search_option(sub, &opt->reachable_search);
+  add_reachability_options(sub, &opt->reachability);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   add_selection_option(sub, &opt->selection);
   sub->add_option("--motor", opt->motor,
@@ -125,7 +123,7 @@ void add_reproduce_command(CLI::App& app) {
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
-    check_start_penetration(opt->start_penetration);  // before the models are learned
+    check_reachability_options(opt->reachability);  // before the models are learned
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -168,8 +166,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.jobs = opt->jobs;
     eo.seed = opt->seed;
     if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
-    eo.infer.reachability.start_penetration = opt->start_penetration;
-    eo.infer.reachability.during_search = opt->reachable_search;
+    eo.infer.reachability = opt->reachability;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
     eo.infer.select_across_types = across_types;

@@ -87,15 +87,13 @@ void add_pad_options(CLI::App* sub, PadFriction* pad);
 /// --joint-damping that is not > 0 throws UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
 
-/// Adds --start-penetration (m, ≥ 0, inf: not checked) to `sub`: the deepest the cloud may
-/// reach into the open hand where a plan starts (infer::ReachabilityOptions::start_penetration).
-/// check_start_penetration throws UsageError naming a bad value.
-void add_start_penetration_option(CLI::App* sub, double* start_penetration);
-void check_start_penetration(double start_penetration);
-
-/// Adds --reachable-search (a flag) to `sub`: refuse annealing steps whose plan would be
-/// unreachable (infer::ReachabilityOptions::during_search; off by default, a deviation).
-void add_reachable_search_option(CLI::App* sub, bool* reachable_search);
+/// Adds the reachability flags to `sub`, bound to `reachability`: --start-penetration (m, ≥ 0,
+/// inf: not checked; start_penetration, the deepest the cloud may reach into the open hand
+/// where a plan starts) and --reachable-search (during_search: refuse annealing steps whose
+/// plan would be unreachable; off by default, a deviation). check_reachability_options
+/// throws UsageError naming a bad value.
+void add_reachability_options(CLI::App* sub, infer::ReachabilityOptions* reachability);
+void check_reachability_options(const infer::ReachabilityOptions& reachability);
 
 /// Inference options for a CLI workload: seeds per type, K_Q, annealing steps, threads
 /// (0: one per grasp type; the query densities use the same count, or 2) and the collision

@@ -129,22 +129,19 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   world->joint_damping = positive(pad.joint_damping, "--joint-damping");
 }
 
-void add_start_penetration_option(CLI::App* sub, double* start_penetration) {
-  sub->add_option("--start-penetration", *start_penetration,
+void add_reachability_options(CLI::App* sub, infer::ReachabilityOptions* reachability) {
+  sub->add_option("--start-penetration", reachability->start_penetration,
                   "the deepest (m) the cloud may reach into the open hand where a plan starts (its first waypoint); "
                   "deeper starts are pruned (a deviation from the paper; inf: not checked, as in the paper)")
       ->capture_default_str();
-}
-
-void add_reachable_search_option(CLI::App* sub, bool* reachable_search) {
-  sub->add_flag("--reachable-search", *reachable_search,
+  sub->add_flag("--reachable-search", reachability->during_search,
                 "refuse every annealing step whose plan would be unreachable (table, workspace, start in collision), "
                 "so that survivors stay reachable (a deviation from the paper, off by default)");
 }
 
-void check_start_penetration(double start_penetration) {
-  if (!(start_penetration >= 0.0))
-    throw UsageError("--start-penetration must be >= 0 (may be inf), got " + std::to_string(start_penetration));
+void check_reachability_options(const infer::ReachabilityOptions& reachability) {
+  if (!(reachability.start_penetration >= 0.0))
+    throw UsageError("--start-penetration must be >= 0 (may be inf), got " + std::to_string(reachability.start_penetration));
 }
 
 std::string models_file(const std::string& path) {
