@@ -1,6 +1,6 @@
 // `basin demonstrate` — regenerate the demonstration set in simulation.
 //
-//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--friction MU] [--pad-rolling M --pad-spinning M] --out DIR
+//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--re-aim K] [--friction MU] [--pad-rolling M --pad-spinning M] --out DIR
 //
 // Runs the scripted teacher (sim/teacher.hpp): 3 grasp types × 3 examples on the training
 // objects, each with a bundle of reach-to-grasp trajectories, and writes DIR/demos.json
@@ -32,6 +32,7 @@ struct DemonstrateOptions {
   int trajectories = 10;
   int max_tries = 24;
   int threads = 2;
+  int re_aims = 0;
   PadFriction pad;
   std::string out;
 };
@@ -40,6 +41,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   if (o.trajectories < 1) throw UsageError("--trajectories must be >= 1");
   if (o.max_tries < 0) throw UsageError("--max-tries must be >= 0");
   if (o.threads < 1) throw UsageError("--threads must be >= 1");
+  if (o.re_aims < 0) throw UsageError("--re-aim must be >= 0, got " + std::to_string(o.re_aims));
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec || !std::filesystem::is_directory(o.out)) throw FileError(o.out, "cannot create the output folder");
@@ -48,6 +50,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   options.trajectories = o.trajectories;
   options.max_tries = o.max_tries;
   options.threads = o.threads;
+  options.re_aims = o.re_aims;
   apply_pad_options(o.pad, &options.trial.world);
   options.validate();
   const sim::Progress progress = [](const std::string& line) {
@@ -67,6 +70,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
     set.generator += flags;
   };
   const sim::WorldOptions defaults;
+  add_if_given("--re-aim", o.re_aims, o.re_aims != 0);
   add_if_given("--friction", o.pad.friction, o.pad.friction > 0.0);  // the objects' own μ otherwise
   add_if_given("--tendon-max", o.pad.tendon_max, o.pad.tendon_max != defaults.max_tendon_tension);
   add_if_given("--tendon-stiffness", o.pad.tendon_stiffness, o.pad.tendon_stiffness != defaults.tendon_stiffness);
@@ -125,6 +129,11 @@ void add_demonstrate_command(CLI::App& app) {
   sub->add_option("--trajectories", opts->trajectories, "trajectories to keep per example")->capture_default_str();
   sub->add_option("--max-tries", opts->max_tries, "perturbed reaches simulated at most per example")->capture_default_str();
   sub->add_option("--threads", opts->threads, "examples simulated in parallel (the result does not depend on it)")
+      ->capture_default_str();
+  sub->add_option("--re-aim", opts->re_aims,
+                  "times each example's target is moved to the equilibrium relation its reach produced and "
+                  "demonstrated again, so that the hand arrives where the grasp ends (taken only if it holds and "
+                  "the object moves less while closing; 0: the shipped set)")
       ->capture_default_str();
   add_pad_options(sub, &opts->pad);
   sub->add_option("--out", opts->out, "output folder")->required();

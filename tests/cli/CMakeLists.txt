@@ -38,6 +38,8 @@ basin_cli_test(reproduce_unknown_optimizer 2 "unknown optimiser 'lbfgs'"
                reproduce --out never --optimizer lbfgs)
 basin_cli_test(demonstrate_bad_pad_spinning 2 "--pad-spinning must be finite and >= 0"
                demonstrate --out never --pad-spinning -1)
+basin_cli_test(demonstrate_negative_re_aim 2 "--re-aim must be >= 0, got -1"
+               demonstrate --out never --re-aim -1)
 # --friction (the hand-object μ, shared with --pad-*): omitted, each object's own; given, > 0.
 basin_cli_test(execute_zero_friction 2 "--friction must be finite and > 0"
                execute --grasp none.json --object jug --out t.json --friction 0)

@@ -1,11 +1,13 @@
 // The shipped demonstration set (data/demos): its format, its contents, and that every
 // example's grasp holds when re-run with the full lift protocol.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "basin/cloud/mesh.hpp"
@@ -151,6 +153,58 @@ TEST(Teacher, SameSeedSameExample) {
   EXPECT_EQ(a.examples[0].tried, 2);
   EXPECT_FALSE(a.examples[0].bundle.empty());
   EXPECT_EQ(demo_set_to_json(a), demo_set_to_json(b));
+}
+
+// object_motion_m against analytic motions of the object's own mesh: none, a translation
+// (every vertex moves by it), and a turn by θ about the object's z axis through its origin
+// (a vertex at distance r from the axis moves 2 r sin(θ/2); the largest r wins).
+TEST(Teacher, ObjectMotionIsTheLargestVertexDisplacement) {
+  const objects::Object can = objects::make_object("can");
+  const Pose rest = can.table_T_object;
+  EXPECT_EQ(object_motion_m(can, rest, rest), 0.0);
+  const Eigen::Vector3d t(0.01, -0.02, 0.005);
+  EXPECT_NEAR(object_motion_m(can, rest, Pose(rest.position + t, rest.rotation)), t.norm(), 1e-12);
+  double r_max = 0.0;
+  for (const Eigen::Vector3d& v : can.mesh.vertices) r_max = std::max(r_max, std::hypot(v.x(), v.y()));
+  ASSERT_GT(r_max, 0.02);
+  const double theta = 0.3;
+  const Pose turned = rest * Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())));
+  EXPECT_NEAR(object_motion_m(can, rest, turned), 2.0 * r_max * std::sin(theta / 2.0), 1e-9);
+}
+
+// Re-aiming (TeacherOptions::re_aims): handle 0 under the shipped set's contact model. Its
+// nominal reach drags the saucepan several centimetres while the hand closes; one re-aim
+// moves the target to the equilibrium relation that reach produced (the wrist where it ended
+// relative to the pan, the pan at rest) and is taken only if it holds and the pan moves less.
+// Checked: the example's target is that relation exactly, it moves the pan less than the
+// nominal reach did, and re_aims = 0 is the example without it.
+TEST(Teacher, ReAimingArrivesWhereTheGraspEndedAndMovesTheObjectLess) {
+  TeacherOptions options;
+  options.trajectories = 1;
+  options.max_tries = 0;
+  options.trial.world.friction = 0.5;
+  options.trial.world.pad_rolling_friction = 0.0;
+  options.trial.world.pad_spinning_friction = 0.0;
+  const TeacherTarget target = teacher_targets()[6];  // handle 0
+  const objects::Object pan = objects::make_object(target.object);
+  Rng r0(3), r1(3);
+  const DemoExample plain = demonstrate_example(softhand(), pan, target, options, r0);
+  options.re_aims = 1;
+  const DemoExample aimed = demonstrate_example(softhand(), pan, target, options, r1);
+  ASSERT_FALSE(plain.bundle.empty());
+  ASSERT_FALSE(aimed.bundle.empty());
+  EXPECT_EQ(aimed.tried, plain.tried + 1);
+  const double moved_plain = object_motion_m(pan, pan.table_T_object, plain.world_T_object);
+  const double moved_aimed = object_motion_m(pan, pan.table_T_object, aimed.world_T_object);
+  EXPECT_GT(moved_plain, 0.02);  // the premise: the nominal reach drags the pan
+  EXPECT_LT(moved_aimed, 0.5 * moved_plain) << moved_plain << " -> " << moved_aimed;
+  // The re-aimed reach ends (the kinematic wrist's arrival) at the plain example's relation.
+  const Pose expected = pan.table_T_object * plain.object_T_wrist;
+  EXPECT_LT((aimed.world_T_wrist.position - expected.position).norm(), 1e-7);
+  EXPECT_GT(std::abs(aimed.world_T_wrist.rotation.dot(expected.rotation)), 1.0 - 1e-10);
+  TeacherOptions bad;
+  bad.re_aims = -1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

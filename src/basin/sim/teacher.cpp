@@ -140,6 +140,7 @@ void TeacherOptions::validate() const {
     throw std::invalid_argument("TeacherOptions: min_contact_overlap must be in [0, 1]");
   if (!(max_configuration_difference > 0.0)) throw std::invalid_argument("TeacherOptions: max_configuration_difference must be > 0");
   if (threads < 1) throw std::invalid_argument("TeacherOptions: threads must be >= 1");
+  if (re_aims < 0) throw std::invalid_argument("TeacherOptions: re_aims must be >= 0");
   if (cloud_views < 1) throw std::invalid_argument("TeacherOptions: cloud_views must be >= 1");
   if (!(cloud_voxel >= 0.0)) throw std::invalid_argument("TeacherOptions: cloud_voxel must be >= 0");
   if (trial.record_interval <= 0.0) throw std::invalid_argument("TeacherOptions: trial.record_interval must be > 0");
@@ -288,6 +289,27 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
   }
   ex.tried = tried;
   if (!found) return ex;
+  // Re-aiming (header comment): arrive where the last accepted reach's grasp ended.
+  double motion = object_motion_m(object, object.table_T_object, nominal.equilibrium.world_T_object);
+  for (int k = 0; k < options.re_aims; ++k) {
+    TeacherTarget aim = chosen;
+    aim.world_T_wrist =
+        object.table_T_object * (nominal.equilibrium.world_T_object.inverse() * nominal.equilibrium.world_T_wrist);
+    const TrialResult r = run_trial(hand, object, reach_grasp(aim, options.approach_distance, options.approach_duration), options.trial);
+    ++ex.tried;
+    std::string side;
+    const bool pass = r.success_lift && r.equilibrium.valid && equilibrium_sides_ok(hand, target.type, r.equilibrium, &side);
+    const double m = pass ? object_motion_m(object, object.table_T_object, r.equilibrium.world_T_object) : motion;
+    char line[160];
+    std::snprintf(line, sizeof line, ": re-aim %d: %s, the object moved %.1f mm (was %.1f mm)", k + 1,
+                  pass ? (m < motion ? "taken" : "not taken") : (r.success_lift ? ("holds, but " + side).c_str() : r.reason.c_str()),
+                  1e3 * m, 1e3 * motion);
+    say(name + line);
+    if (!pass || !(m < motion)) break;
+    chosen = aim;
+    nominal = r;
+    motion = m;
+  }
   const EquilibriumState& eq = nominal.equilibrium;
   ex.world_T_object = eq.world_T_object;
   ex.world_T_wrist = eq.world_T_wrist;
@@ -323,6 +345,13 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
         (keep ? "kept" : (r.success_lift ? "holds, but another equilibrium" : r.reason)));
   }
   return ex;
+}
+
+double object_motion_m(const objects::Object& object, const Pose& world_T_object_rest, const Pose& world_T_object) {
+  double worst = 0.0;
+  for (const Eigen::Vector3d& v : object.mesh.vertices)
+    worst = std::max(worst, ((world_T_object * v) - (world_T_object_rest * v)).norm());
+  return worst;
 }
 
 cloud::PointCloud training_cloud_view(const objects::Object& object, int k, int views, double voxel, Rng& rng) {

@@ -44,6 +44,16 @@
 // Kept trajectories are resampled to `waypoints` samples evenly spaced in time, from t = 0
 // to the equilibrium.
 //
+// Re-aiming (`re_aims`, off by default): the equilibrium is where the closing LEFT the
+// object, which can be centimetres from where the hand arrived (the shipped set's closings
+// moved the colander 45-52 mm in the wrist frame in the rim examples, 18-27 mm in pinch,
+// 7-34 mm in handle). The models learn the equilibrium relation, and a plan arrives at that
+// relation with the object at rest before closing; so on the training object itself a plan
+// starts its closing where the demonstration did not. A re-aimed example is demonstrated
+// from its own equilibrium relation instead (a fixed-point step: arrive where the grasp
+// ends), so that arrival and equilibrium agree as far as the closing allows. The bundle is
+// then made around the last accepted target.
+//
 // Randomness: one Rng per example, Rng(seed).split(example number), drawn in a fixed
 // order; the simulator is deterministic, so the same seed gives the same set, bit for bit.
 #pragma once
@@ -74,6 +84,13 @@ struct TeacherOptions {
   double rotation_noise_deg = 10.0;
   double min_contact_overlap = 0.5;
   double max_configuration_difference = 0.45;  ///< rad
+  /// Re-aims (0: none, the shipped set). After the example's nominal reach passes, its
+  /// target is moved to the equilibrium relation it produced (the wrist put where it ended
+  /// relative to the object, the object at rest) and the nominal reach is run again, up to
+  /// `re_aims` times; a re-aimed target is taken only if its trial passes (lift test, side
+  /// rule) and the object moves less while the hand closes than under the target before it
+  /// (object_motion_m). See the header comment, "Re-aiming".
+  int re_aims = 0;
   /// Trial settings for every reach (default: a 1 s hold instead of 2 s, no disturbances,
   /// stop at the first failure — the demonstration set's tests re-run the examples with
   /// the full protocol).
@@ -157,6 +174,10 @@ bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& h
 /// elevation 40°, the sensor's defaults otherwise, aimed by objects::camera_looking_at),
 /// thinned to one point per `voxel` (0: no thinning); the viewpoint is that view's camera.
 cloud::PointCloud training_cloud_view(const objects::Object& object, int k, int views, double voxel, Rng& rng);
+
+/// How far the closing moved the object: the largest distance (m) any vertex of its mesh
+/// moved between `world_T_object_rest` and `world_T_object` (both world frame).
+double object_motion_m(const objects::Object& object, const Pose& world_T_object_rest, const Pose& world_T_object);
 
 /// The whole set: every example of teacher_targets(), with the hand's names filled in
 /// (clouds are listed by `basin demonstrate`, which writes them).
