@@ -9,7 +9,7 @@
 // up to ±2 cm), seen once by the default camera, grasps inferred from that one cloud, and the
 // best executed with the trial protocol of sim/trial.hpp (lift, hold, six disturbances unless
 // --no-disturbances). The same loop serves `basin reproduce`.
-// --objects takes catalogue names, comma separated, or a set name: train, test, extra, all.
+// --objects takes catalogue names, comma separated, or a set name: train, test, extra, dev, validation, all.
 // --meshes takes every .obj, .stl and .ply file of a folder (sorted by name).
 // --scenes DIR writes one scene per trial, DIR/<object>__p<k>.json (eval::scene_json: the
 // cloud, the predicted and the simulated hand, the object, the verdict) for

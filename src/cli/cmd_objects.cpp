@@ -35,8 +35,8 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 }
 
 void list_objects(const ObjectsOptions& o) {
-  if (!o.set.empty() && o.set != "train" && o.set != "test" && o.set != "extra" && o.set != "validation")
-    throw UsageError("--set must be train, test, extra or validation, got '" + o.set + "'");
+  if (!o.set.empty() && o.set != "train" && o.set != "test" && o.set != "extra" && o.set != "dev" && o.set != "validation")
+    throw UsageError("--set must be train, test, extra, dev or validation, got '" + o.set + "'");
   const std::vector<std::string> names = o.set.empty()            ? objects::catalogue_names()
                                          : o.set == "validation" ? objects::validation_names()
                                                                  : objects::catalogue_names(o.set);
@@ -110,7 +110,7 @@ void add_objects_command(CLI::App& app) {
   sub->add_flag("--list", opts->list,
                 "list the catalogue: name, set, body (open vessel or sealed body), dimensions, mass, triangles, shapes, "
                 "grasp types");
-  sub->add_option("--set", opts->set, "with --list: only this set (train, test, extra; or validation: every object but the paper's 15 test objects)");
+  sub->add_option("--set", opts->set, "with --list: only this set (train, test, extra, dev; or validation: the training, extra and last three test objects)");
   sub->add_flag("--json", opts->json, "with --list: print JSON instead of a table");
   sub->add_option("--export", opts->export_name, "NAME: write this object's mesh to --out");
   sub->add_option("--out", opts->out, "output mesh file; the format follows the extension (.obj, .ply, .stl)");

@@ -90,7 +90,7 @@ void add_reproduce_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
   sub->add_option("--out", opt->out, "folder for reproduce.csv, summary.json, ablations.csv")->capture_default_str();
   sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
-  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, validation, all); "
+  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all); "
                                              "default: the paper's 15, the first 15 test objects; validation: the "
                                              "others (train, extra, the rest of test), for deciding on changes");
   sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")

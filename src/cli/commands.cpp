@@ -28,7 +28,7 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
   for (const std::string& n : split_list(list)) {
     if (n == "all") {
       for (const std::string& c : objects::catalogue_names()) names.push_back(c);
-    } else if (n == "train" || n == "test" || n == "extra") {
+    } else if (n == "train" || n == "test" || n == "extra" || n == "dev") {
       for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
     } else if (n == "validation") {
       for (const std::string& c : objects::validation_names()) names.push_back(c);

@@ -263,28 +263,39 @@ TEST(Catalogue, SetsNamesAndCounts) {
   for (const auto& name : names) {
     EXPECT_TRUE(is_catalogue_name(name));
     const Object o = make_object(name);
-    EXPECT_TRUE(o.set == "train" || o.set == "test" || o.set == "extra") << name;
+    EXPECT_TRUE(o.set == "train" || o.set == "test" || o.set == "extra" || o.set == "dev") << name;
     const auto& g = o.grasp_types;
     if (o.set == "test" && (std::count(g.begin(), g.end(), "rim") || std::count(g.begin(), g.end(), "handle")))
       ++with_rim_or_handle;
   }
   EXPECT_GE(with_rim_or_handle, 12u);
   EXPECT_FALSE(is_catalogue_name("Colander"));
+  // The dev set: open vessels like the test set's, each with a rim or a handle grasp.
+  EXPECT_GE(catalogue_names("dev").size(), 12u);
+  for (const auto& name : catalogue_names("dev")) {
+    const Object o = make_object(name);
+    EXPECT_FALSE(o.sealed) << name;
+    const auto& g = o.grasp_types;
+    EXPECT_TRUE(std::count(g.begin(), g.end(), "rim") || std::count(g.begin(), g.end(), "handle")) << name;
+  }
 }
 
-TEST(Catalogue, ThePapersTestObjectsAndTheValidationSetPartitionTheCatalogue) {
-  // paper_test_names: the first 15 test objects, in catalogue order; validation_names: every
-  // other object, training objects first. Together they are the catalogue, with no overlap.
+TEST(Catalogue, ThePapersTestObjectsTheValidationSetAndTheDevSetPartitionTheCatalogue) {
+  // paper_test_names: the first 15 test objects, in catalogue order; validation_names: the
+  // training, extra and remaining test objects, training objects first; the dev set: the
+  // rest. Together they are the catalogue, with no overlap.
   const std::vector<std::string> paper = paper_test_names(), validation = validation_names();
   const std::vector<std::string> test = catalogue_names("test");
   ASSERT_EQ(paper.size(), kPaperTestObjects);
   EXPECT_TRUE(std::equal(paper.begin(), paper.end(), test.begin()));
   EXPECT_EQ(std::vector<std::string>(validation.begin(), validation.begin() + 2), catalogue_names("train"));
   std::set<std::string> both(paper.begin(), paper.end());
-  for (const std::string& n : validation) EXPECT_TRUE(both.insert(n).second) << n << " is in both";
+  for (const std::string& n : validation) EXPECT_TRUE(both.insert(n).second) << n << " is in two sets";
+  const std::vector<std::string> dev = catalogue_names("dev");
+  for (const std::string& n : dev) EXPECT_TRUE(both.insert(n).second) << n << " is in two sets";
   const auto& all = catalogue_names();
   EXPECT_EQ(both, std::set<std::string>(all.begin(), all.end()));
-  EXPECT_EQ(validation.size() + paper.size(), all.size());
+  EXPECT_EQ(validation.size() + paper.size() + dev.size(), all.size());
 }
 
 TEST(Catalogue, UnknownNameListsTheValidOnes) {
@@ -323,8 +334,12 @@ TEST(Catalogue, TrainingObjectsMatchThePaper) {
   EXPECT_LT(through, total / 2);
 }
 
-TEST(Catalogue, DefaultViewOfEveryTestObjectSeesUnderThirtyPercent) {
-  for (const auto& name : catalogue_names("test")) {
+// The test set's condition (the paper's "typically less than 25 %"), which the dev set meets
+// too: it stands in for the test set.
+TEST(Catalogue, DefaultViewOfEveryTestAndDevObjectSeesUnderThirtyPercent) {
+  std::vector<std::string> names = catalogue_names("test");
+  for (const auto& name : catalogue_names("dev")) names.push_back(name);
+  for (const auto& name : names) {
     const Object o = make_object(name);
     const double c = cloud::visible_area_fraction(world_mesh(o), camera_looking_at(o));
     RecordProperty("coverage_" + name, std::to_string(c));

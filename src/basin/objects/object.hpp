@@ -41,8 +41,13 @@
 // surface, kept out of the test set but usable by name like any other: wide shallow open
 // objects (bowls, a plate, a frying pan, a basket: a table-top view shows most of their
 // inside, 37–50 %), and the sealed bodies (teapot, kettle, paint tin, jerrycan, bottle,
-// can, box: a view sees the near half of their outer skin, 39–50 %). "user": a mesh
-// loaded with object_from_mesh.
+// can, box: a view sees the near half of their outer skin, 39–50 %). "dev": twelve
+// further open vessels of the test set's kinds (mugs, a tankard, a jug, pots with side
+// handles, a pail, a glass, a jar, a planter, a bin, a vase), none of them a test object, each
+// of which the default view also sees less than 30 % of: the development set on which a change
+// is decided before the test set is measured (session 15; the older "validation" harness is
+// mostly shallow and sealed objects, unlike the test set). "user": a mesh loaded with
+// object_from_mesh.
 //
 // Coverage counts the whole mesh surface: for an open vessel that includes its inner skin
 // (real surface, most of which a single view of a deep vessel cannot see); for a sealed
@@ -97,7 +102,7 @@ namespace basin::objects {
 
 struct Object {
   std::string name;
-  std::string set;          ///< "train", "test", "extra" or "user"
+  std::string set;          ///< "train", "test", "extra", "dev" or "user"
   std::string description;  ///< one sentence
   std::vector<std::string> grasp_types;  ///< of "rim", "pinch", "handle"
   std::string material;     ///< what the walls are and the density model used
@@ -131,9 +136,9 @@ struct Object {
 };
 
 /// Names of every catalogue object: the training objects first, then the test objects,
-/// then the extra ones.
+/// then the extra ones, then the dev ones.
 const std::vector<std::string>& catalogue_names();
-/// Names of the catalogue objects in one set ("train", "test" or "extra"); empty otherwise.
+/// Names of the catalogue objects in one set ("train", "test", "extra" or "dev"); empty otherwise.
 std::vector<std::string> catalogue_names(const std::string& set);
 /// True if `name` is in the catalogue.
 bool is_catalogue_name(const std::string& name);
