@@ -26,7 +26,8 @@ basin_objects_cli_test(list_json 0 MATCH "\"name\": \"saucepan\"" ARGS objects -
 # validation: the objects reproduce's default does not use (train, extra, the test set's last).
 basin_objects_cli_test(list_validation 0 MATCH "^name[^\n]*\ncolander [^\n]*\nsaucepan [^\n]*\nbowl_small .*\nice_bucket +test"
                        ARGS objects --list --set validation)
-basin_objects_cli_test(list_bad_set 2 MATCH "--set" ARGS objects --list --set nosuch)
+basin_objects_cli_test(list_dev 0 MATCH "^name[^\n]*\ntea_mug +dev " ARGS objects --list --set dev)
+basin_objects_cli_test(list_bad_set 2 MATCH "--set must be train, test, extra, dev or validation" ARGS objects --list --set nosuch)
 basin_objects_cli_test(no_action 2 MATCH "--list" ARGS objects)
 basin_objects_cli_test(export_ply 0 MATCH "triangles" PRODUCES ${o}/jug.ply SETUP objects_jug_ply
                        ARGS objects --export jug --out ${o}/jug.ply)
