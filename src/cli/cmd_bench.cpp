@@ -3,7 +3,7 @@
 //   basin bench --models DIR (--objects NAMES | --meshes DIR [--scale S])
 //               [--optimizers sa,crs2,...] [--budget N] [--seeds K] [--seed S]
 //               [--seeds-per-type N] [--query-kernels K] [--steps N] [--collision-alpha A]
-//               [--threads N] [--no-disturbances] [--no-trials] --out DIR
+//               [--threads N] [--selection per-type|across-types] [--no-disturbances] [--no-trials] --out DIR
 //
 // Workload. Each object rests on the table at its rest pose (eval::place_object, placement 0)
 // and is sensed ONCE by the default camera (objects::camera_looking_at, cloud::sense) with the
@@ -16,6 +16,10 @@
 // what the annealing spends at this workload) — see infer/pipeline.hpp, step 4. The top grasp
 // is executed in simulation (sim::run_trial, the trial protocol of `basin execute`) unless
 // --no-trials.
+// Selection. bench's default is --selection per-type (one population per grasp type, each
+// with the budget), as the shipped optimiser tables were made, while infer, evaluate and
+// reproduce default to the paper's across-types selection; `--selection across-types` runs
+// that search (one population of every type's candidates, which gets budget × types).
 //
 // Outputs (every file written atomically; summary.csv rewritten after each object and seed):
 //   DIR/traces/OPT__OBJ__seedS.csv  iteration,evaluations,best,current,control,elapsed_s
@@ -25,10 +29,13 @@
 //       best −log L so far (the optimisers' objective, Eq. 21); `current` the same mean of
 //       the types' latest `current`; `control` the row's own (temperature or stage);
 //       `elapsed_s` the largest of the types' elapsed times (they run in parallel). Rows start
-//       once every type has one. paper/scripts/plot-traces DIR plots them.
+//       once every type that has a trace has one. Across types there is one search and one
+//       trace (on the first type): its rows as they are, `best` the best over every type's
+//       candidates. paper/scripts/plot-traces DIR plots them.
 //   DIR/summary.csv  optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,
 //       success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,
-//       trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m
+//       trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m,
+//       selection
 //       evaluations: likelihood evaluations over all types (one value+gradient = one);
 //       wall_s: the search (seeds, optimisation, selection; infer's anneal_s); best_nll: −log‖L‖
 //       (Eq. 24 with W) of the top grasp, the one executed; success_*: 1/0 (empty with
@@ -36,12 +43,14 @@
 //       at or below the final best of the "sa" run of the same object and seed (empty if
 //       never, or without an sa run); objective_best: the trace's final best; budget: per type;
 //       pad_*: the trials' soft-pad friction (sim::WorldOptions; summaries written before the
-//       pads existed lack the two columns and are not read by --resume).
+//       pads existed lack the two columns and are not read by --resume); selection:
+//       per-type or across-types (summaries written before session 15 lack the column and are
+//       read as per-type, which they all were).
 // --resume keeps the rows of an existing DIR/summary.csv and runs only the (optimizer, object,
 // seed) runs it lacks, so a long sweep can be stopped and continued (the streams depend only
 // on the seed and the object's index in the list, not on what ran before). The kept rows must
-// have this run's budget per type and pad friction (else: one line naming the file and the
-// value, exit 1).
+// have this run's budget per type, pad friction and selection (else: one line naming the file
+// and the value, exit 1).
 // A table of medians over seeds (all objects pooled, then per object) is printed at the end.
 // Progress goes to stderr. Unknown optimiser names: one line, exit 2.
 #include <algorithm>
@@ -98,6 +107,7 @@ struct BenchOptions {
   bool no_trials = false;
   bool resume = false;
   std::string motor = "after-arrival";
+  std::string selection = "per-type";
   std::string out;
 };
 
@@ -112,6 +122,7 @@ struct Row {
   std::string grasp_type, reason;
   double displacement_m = kInf, rotation_deg = kInf;
   double pad_rolling_m = 0, pad_spinning_m = 0;
+  std::string selection = "per-type";
   std::vector<opt::TraceRow> trace;
 };
 
@@ -123,12 +134,15 @@ std::vector<opt::TraceRow> merged_trace(const infer::InferResult& r) {
     const opt::TraceRow* row;
   };
   std::vector<Event> events;
-  for (std::size_t t = 0; t < r.types.size(); ++t)
-    for (const opt::TraceRow& row : r.types[t].annealing.trace) events.push_back({row.evaluations, t, &row});
+  std::size_t n = 0;  // the types that have a trace (across types: the first alone)
+  for (std::size_t t = 0; t < r.types.size(); ++t) {
+    if (r.types[t].annealing.trace.empty()) continue;
+    for (const opt::TraceRow& row : r.types[t].annealing.trace) events.push_back({row.evaluations, n, &row});
+    ++n;
+  }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
     return a.evaluations != b.evaluations ? a.evaluations < b.evaluations : a.type < b.type;
   });
-  const std::size_t n = r.types.size();
   std::vector<std::int64_t> evaluations(n, 0);
   std::vector<double> best(n, kInf), current(n, kInf);
   std::vector<bool> seen(n, false);
@@ -173,7 +187,7 @@ std::string summary_csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s << "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
        "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,"
-       "pad_spinning_m\n";
+       "pad_spinning_m,selection\n";
   for (const Row& r : rows) {
     const bool trial = r.executed;
     s << r.optimizer << ',' << field(r.object) << ',' << r.seed << ',' << r.evaluations << ',' << num(r.wall_s, "%.4f") << ','
@@ -183,7 +197,7 @@ std::string summary_csv(const std::vector<Row>& rows) {
       << r.gradient_evaluations << ',' << r.budget << ',' << num(r.infer_s, "%.4f") << ','
       << (trial ? num(r.trial_s, "%.3f") : "") << ',' << r.grasp_type << ',' << (trial ? num(r.displacement_m) : "") << ','
       << (trial ? num(r.rotation_deg) : "") << ',' << field(r.reason) << ',' << num(r.pad_rolling_m, "%.6g") << ','
-      << num(r.pad_spinning_m, "%.6g") << '\n';
+      << num(r.pad_spinning_m, "%.6g") << ',' << r.selection << '\n';
   }
   return s.str();
 }
@@ -221,8 +235,11 @@ std::vector<Row> read_summary(const std::string& path) {
   std::istringstream in(text);
   std::string line;
   const std::string header = summary_csv({});
-  if (!std::getline(in, line) || line + "\n" != header)
+  // Before session 15 the last column (selection) did not exist; those runs were per type.
+  const std::string per_type_header = header.substr(0, header.size() - std::string(",selection\n").size()) + "\n";
+  if (!std::getline(in, line) || (line + "\n" != header && line + "\n" != per_type_header))
     throw FileError(path, "not a basin bench summary (header '" + line.substr(0, 80) + "')");
+  const std::size_t fields = line + "\n" == header ? 21 : 20;
   auto real = [&](const std::string& v, const char* key, double empty) {
     if (v.empty()) return empty;
     std::size_t used = 0;
@@ -244,7 +261,8 @@ std::vector<Row> read_summary(const std::string& path) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csv_fields(line, path);
-    if (f.size() != 20) throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected 20: '" + line + "'");
+    if (f.size() != fields)
+      throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(fields) + ": '" + line + "'");
     Row r;
     r.optimizer = f[0];
     r.object = f[1];
@@ -270,6 +288,9 @@ std::vector<Row> read_summary(const std::string& path) {
     r.reason = f[17];
     r.pad_rolling_m = real(f[18], "pad_rolling_m", 0);
     r.pad_spinning_m = real(f[19], "pad_spinning_m", 0);
+    r.selection = fields == 21 ? f[20] : "per-type";
+    if (r.selection != "per-type" && r.selection != "across-types")
+      throw FileError(path, "selection = '" + r.selection + "' is not per-type or across-types");
     rows.push_back(std::move(r));
   }
   return rows;
@@ -366,9 +387,9 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.budget = o.budget;
-  // One population per grasp type, each with the budget: the optimiser comparison's tables
-  // were made so (the across-types search would give one budget to the types together).
-  options.select_across_types = false;
+  // Default per type: one population per grasp type, each with the budget, as the optimiser
+  // comparison's tables were made (the across-types search gives budget x types to one).
+  options.select_across_types = selection_across_types(o.selection);
   options.validate();
   sim::TrialOptions trial_options;
   trial_options.disturbances = !o.no_disturbances;
@@ -410,6 +431,9 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
                                           ") has pad friction " + num(r.pad_rolling_m, "%.6g") + "/" + num(r.pad_spinning_m, "%.6g") +
                                           " m, this run's is " + num(trial_options.world.pad_rolling_friction, "%.6g") + "/" +
                                           num(trial_options.world.pad_spinning_friction, "%.6g") + "; use another --out");
+      if (r.selection != o.selection)
+        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
+                                          ") has selection " + r.selection + ", this run's is " + o.selection + "; use another --out");
       have.insert(key(r.optimizer, r.object, r.seed));
     }
     std::fprintf(stderr, "bench: --resume: %zu runs kept from %s\n", rows.size(), summary_path.c_str());
@@ -435,6 +459,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
         Row row;
         row.pad_rolling_m = trial_options.world.pad_rolling_friction;
         row.pad_spinning_m = trial_options.world.pad_spinning_friction;
+        row.selection = o.selection;
         row.optimizer = optimizer;
         row.object = object_name;
         row.seed = seed;
@@ -546,7 +571,7 @@ void add_bench_command(CLI::App& app) {
       "              --seeds-per-type 1000 --query-kernels 2000 --no-disturbances --out bench-small\n"
       "  basin bench --models models --meshes scans/ --scale 0.001 --optimizers sa,crs2 --budget 50000 --out bench-scans");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | validation | all");
+  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | dev | validation | all");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
   sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
   sub->add_option("--optimizers", opts->optimizers, "comma separated: " + known)->capture_default_str();
@@ -565,6 +590,11 @@ void add_bench_command(CLI::App& app) {
   sub->add_flag("--no-trials", opts->no_trials, "do not execute the grasps (success columns empty)");
   sub->add_option("--motor", opts->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
+      ->capture_default_str();
+  sub->add_option("--selection", opts->selection,
+                  "how the selection steps rank candidates: per-type (each type keeps its own best 10% with its own "
+                  "budget; bench's default, as its tables were made) or across-types (the paper's Sec. VI.E and the "
+                  "other commands' default: one population of every type, budget x types)")
       ->capture_default_str();
   sub->add_flag("--resume", opts->resume, "keep OUT/summary.csv's rows and run only the missing ones");
   sub->add_option("--out", opts->out, "output folder")->required();

@@ -69,8 +69,8 @@ if(NOT ms MATCHES "^multistart-ceres,mug_round,3,")
   message(FATAL_ERROR "multistart-ceres row: ${ms}")
 endif()
 # every row records the trials' pad friction (the defaults here); --resume with other pads is refused
-if(NOT ms MATCHES ",0.003,0.003$")
-  message(FATAL_ERROR "multistart-ceres row lacks the default pad friction: ${ms}")
+if(NOT ms MATCHES ",0.003,0.003,per-type$")
+  message(FATAL_ERROR "multistart-ceres row lacks the default pad friction and selection: ${ms}")
 endif()
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1
                         --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
@@ -91,6 +91,55 @@ endif()
 file(STRINGS ${OUT}/bench/summary.csv after)
 if(NOT after STREQUAL resumed)
   message(FATAL_ERROR "--resume with another budget changed summary.csv")
+endif()
+# --selection across-types: the paper's search (one population of every type); its row says so
+# and its trace is the one search's (rows, not empty); --resume of per-type rows with it is
+# refused; an unknown value is a usage error (exit 2, nothing written).
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+                        --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --selection across-types
+                        --out ${OUT}/bench-x
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(STRINGS ${OUT}/bench-x/summary.csv xlines)
+list(LENGTH xlines n)
+if(NOT rc EQUAL 0 OR NOT n EQUAL 2)
+  message(FATAL_ERROR "bench --selection across-types failed (${rc}, ${n} lines):\n${out}\n${err}")
+endif()
+list(GET xlines 1 xrow)
+if(NOT xrow MATCHES "^sa,mug_round,3,[0-9]+,[0-9.]+,-?[0-9.e+-]+,[01],[01],[0-9]+,.*,across-types$")
+  message(FATAL_ERROR "across-types row: ${xrow}")
+endif()
+file(STRINGS ${OUT}/bench-x/traces/sa__mug_round__seed3.csv xtrace)
+list(LENGTH xtrace n)
+if(n LESS 3)
+  message(FATAL_ERROR "across-types trace has ${n} lines: ${xtrace}")
+endif()
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+                        --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --selection across-types
+                        --resume --out ${OUT}/bench
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "bench/summary.csv" OR NOT err MATCHES "has selection per-type, this run's is across-types")
+  message(FATAL_ERROR "--resume with another selection: exit ${rc}, ${err}")
+endif()
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --selection both --out ${OUT}/bad-selection
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--selection: unknown value 'both'" OR EXISTS ${OUT}/bad-selection)
+  message(FATAL_ERROR "--selection both: exit ${rc}, ${err}")
+endif()
+# A summary written before the selection column existed is read as per-type (all were):
+# --resume keeps its three rows and runs nothing (the file stays as it was: nothing new to write).
+file(READ ${OUT}/bench/summary.csv current)
+string(REPLACE ",selection\n" "\n" old "${current}")
+string(REPLACE ",per-type\n" "\n" old "${old}")
+file(WRITE ${OUT}/bench-old/summary.csv "${old}")
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --seeds 1
+                        --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
+                        --out ${OUT}/bench-old
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "--resume: 3 runs kept" OR err MATCHES "evaluations,")
+  message(FATAL_ERROR "--resume of a summary without the selection column: exit ${rc}, ${err}")
+endif()
+if(old MATCHES "per-type" OR NOT current MATCHES "per-type")
+  message(FATAL_ERROR "the old-format summary was not made: ${old}")
 endif()
 # A malformed summary: one line naming the file and the value, exit 1.
 file(WRITE ${OUT}/broken/summary.csv "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m\nsa,mug_round,3,12x,1,,,,,1,0,0,0,,,,,,0.003,0.002\n")
