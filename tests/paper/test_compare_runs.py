@@ -128,4 +128,26 @@ with tempfile.TemporaryDirectory() as root:
     r = call(base, held_csv("held_c", helds))  # one run without the column: no held count for it
     assert r.returncode == 0 and r.stdout.count("held (diagnostic)") == 1, r.stdout
     refused([base, held_csv("held_bad", [2] + helds[1:])], "held_bad.csv:2", "held", "'2'")
+
+    # --pairs: each (baseline, candidate) pair compared on its own trials (another seed: other
+    # poses), then pooled — gained and lost summed, the sign test on the sums (brute force).
+    # Pair 1 is (base, cand) above: +5/-1. Pair 2, at other poses: +1/-3 of 12.
+    base2 = [(o, p, az + 7, t, l, s) for o, p, az, t, l, s in base_trials]
+    flip = {0: 1, 6: 0, 7: 0, 8: 0}  # trial 0 gained (0 -> 1); 6, 7, 8 lost (1 -> 0)
+    cand2 = [(o, p, az, t, flip.get(i, l), s) for i, (o, p, az, t, l, s) in enumerate(base2)]
+    b2, c2 = run_csv(root, "base2", base2), run_csv(root, "cand2", cand2)
+    out = os.path.join(root, "pairs.json")
+    r = call("--pairs", base, cand, b2, c2, "--json", out)
+    assert r.returncode == 0, r.stderr
+    assert "+5/-1 of 12" in r.stdout and "+1/-3 of 12" in r.stdout, r.stdout
+    q = json.load(open(out))["pooled"]
+    assert (q["pairs"], q["trials"], q["gained"], q["lost"]) == (2, 24, 6, 4), q
+    assert abs(q["sign_test_p"] - brute_sign_p(6, 4)) < 1e-12, q
+    assert q["lift"] == {"baseline": 4 + 4, "candidate": 8 + 2} and q["strict"] == {"baseline": 8, "candidate": 4}, q
+    assert "held" not in q  # no run has the column
+    assert f"pooled over 2 pairs: +6/-4 of 24 (two-sided sign test p = {brute_sign_p(6, 4):.3f}); lift 8 -> 10" in r.stdout, r.stdout
+    # A pair whose runs hold other poses is refused like a plain comparison; so is an odd count.
+    refused(["--pairs", base, cand, base, c2], "cand2.csv", "another pose")
+    refused(["--pairs", base, cand, b2], "--pairs needs an even number of runs, got 3")
+    refused([base], "need a baseline and a candidate, got 1")
 print("compare-runs: ok")
