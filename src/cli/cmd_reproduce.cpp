@@ -22,6 +22,7 @@
 //    other trial options (--pad-*, --friction, --tendon-max, --motor), without inference.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -79,6 +80,7 @@ void add_reproduce_command(CLI::App& app) {
     std::int64_t budget = 0;
     bool no_scenes = false;
     std::string motor = "after-arrival";
+    double reach_alpha = 0.0;
     PadFriction pad;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
@@ -105,6 +107,10 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
+  sub->add_option("--reach-alpha", opt->reach_alpha,
+                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before "
+                  "the wrist arrives, with this alpha (1/m); 0: the paper's expert")
+      ->capture_default_str();
   add_pad_options(sub, &opt->pad);
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
@@ -121,6 +127,8 @@ void add_reproduce_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
+    if (!(opt->reach_alpha >= 0.0) || !std::isfinite(opt->reach_alpha))  // before the models are learned
+      throw UsageError("--reach-alpha must be finite and >= 0, got " + std::to_string(opt->reach_alpha));
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
@@ -174,6 +182,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.plans_out = opt->plans_out;
     eo.replay_plans = opt->replay;
     eo.motor_profile = motor;
+    eo.reach_alpha = opt->reach_alpha;
     eo.trial.world = world;
     eo.validate();
     std::filesystem::create_directories(opt->out);
@@ -211,6 +220,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"budget", opt->budget},
                            {"selection", opt->selection},
                            {"motor", opt->motor},
+                           // the open-hand reach's collision alpha (0: the paper's W; every run before session 15)
+                           {"reach_alpha_per_m", opt->reach_alpha},
                            {"ablations", opt->ablations},
                            // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
                            {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},

@@ -20,6 +20,8 @@ basin_cli_test(execute_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                execute --grasp none.json --object jug --out t.json --pad-rolling -0.001)
 basin_cli_test(evaluate_bad_pad_spinning 2 "--pad-spinning must be finite and >= 0"
                evaluate --models none --objects jug --out r.csv --pad-spinning nan)
+basin_cli_test(reproduce_bad_reach_alpha 2 "--reach-alpha must be finite and >= 0, got -5"
+               reproduce --out never --reach-alpha -5)
 basin_cli_test(reproduce_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                reproduce --out never --pad-rolling inf)
 # --start-penetration: how deep the cloud may be inside the open hand where a plan starts, >= 0 (inf: unchecked).
