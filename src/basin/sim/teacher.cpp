@@ -301,9 +301,12 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
     const bool pass = r.success_lift && r.equilibrium.valid && equilibrium_sides_ok(hand, target.type, r.equilibrium, &side);
     const double m = pass ? object_motion_m(object, object.table_T_object, r.equilibrium.world_T_object) : motion;
     char line[160];
-    std::snprintf(line, sizeof line, ": re-aim %d: %s, the object moved %.1f mm (was %.1f mm)", k + 1,
-                  pass ? (m < motion ? "taken" : "not taken") : (r.success_lift ? ("holds, but " + side).c_str() : r.reason.c_str()),
-                  1e3 * m, 1e3 * motion);
+    if (pass)
+      std::snprintf(line, sizeof line, ": re-aim %d: %s, the object moved %.1f mm (was %.1f mm)", k + 1,
+                    m < motion ? "taken" : "not taken", 1e3 * m, 1e3 * motion);
+    else
+      std::snprintf(line, sizeof line, ": re-aim %d: not taken: %s", k + 1,
+                    (r.success_lift ? "holds, but " + side : r.reason).c_str());
     say(name + line);
     if (!pass || !(m < motion)) break;
     chosen = aim;
