@@ -1,6 +1,7 @@
 // The object catalogue: two training objects (the paper's colander and saucepan), eighteen
-// novel test objects (open vessels) and twelve extra ones (wide shallow open objects and
-// sealed bodies; object.hpp explains the sets and the open/sealed rule), built
+// novel test objects (open vessels), twelve extra ones (wide shallow open objects and
+// sealed bodies) and twelve dev ones (open vessels of the test set's kinds, for deciding on
+// changes; object.hpp explains the sets and the open/sealed rule), built
 // procedurally from revolved wall profiles, swept tubes and boxes (mesh_builder.hpp). A
 // revolved wall whose midline ends on the axis (a closed top) is a sealed body: Assembly
 // keeps its thin wall for the mass and only its outer skin for the mesh.
