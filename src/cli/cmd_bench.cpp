@@ -393,7 +393,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   options.validate();
   sim::TrialOptions trial_options;
   trial_options.disturbances = !o.no_disturbances;
-  apply_pad_options(o.pad, &trial_options.world);
+  apply_pad_options(o.pad, &trial_options);
   trial_options.record_interval = 0.0;
   trial_options.validate();
 

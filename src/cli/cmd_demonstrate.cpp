@@ -51,7 +51,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   options.max_tries = o.max_tries;
   options.threads = o.threads;
   options.re_aims = o.re_aims;
-  apply_pad_options(o.pad, &options.trial.world);
+  apply_pad_options(o.pad, &options.trial);
   options.validate();
   const sim::Progress progress = [](const std::string& line) {
     std::fprintf(stderr, "demonstrate: %s\n", line.c_str());

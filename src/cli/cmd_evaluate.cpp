@@ -92,7 +92,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eval::EvaluationOptions eo;
   eo.infer = options;
   eo.trial.disturbances = !o.no_disturbances;
-  apply_pad_options(o.pad, &eo.trial.world);
+  apply_pad_options(o.pad, &eo.trial);
   eo.placements = o.placements;
   eo.jobs = o.jobs;
   eo.seed = o.seed;

@@ -46,7 +46,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
   sim::TrialOptions options;
   options.disturbances = !o.no_disturbances;
-  apply_pad_options(o.pad, &options.world);
+  apply_pad_options(o.pad, &options);
   options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
   options.validate();
   const sim::GraspPlan plan = sim::load_grasp_plan(o.grasp);

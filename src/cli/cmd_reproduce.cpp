@@ -153,8 +153,9 @@ void add_reproduce_command(CLI::App& app) {
     if (!opt->replay.empty() && !std::filesystem::is_directory(opt->replay))
       throw UsageError("--replay: '" + opt->replay + "' is not a folder");
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
-    sim::WorldOptions world;
-    apply_pad_options(opt->pad, &world);
+    sim::TrialOptions trial;
+    apply_pad_options(opt->pad, &trial);
+    const sim::WorldOptions& world = trial.world;
 
     std::vector<std::string> names;
     if (opt->objects.empty()) {
@@ -184,6 +185,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.motor_profile = motor;
     eo.reach_alpha = opt->reach_alpha;
     eo.trial.world = world;
+    eo.trial.squeeze_duration = trial.squeeze_duration;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -230,6 +232,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"tendon_max_nm", world.max_tendon_tension},
                            {"tendon_stiffness_nm_per_rad", world.tendon_stiffness},
                            {"joint_damping_nms_per_rad", world.joint_damping},
+                           // the squeeze's ramp after closing (0: none; every run before session 16)
+                           {"squeeze_s", trial.squeeze_duration},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "basin/infer/pipeline.hpp"
+#include "basin/sim/trial.hpp"
 #include "basin/sim/world.hpp"
 
 namespace basin::cli {
@@ -72,7 +73,9 @@ bool selection_across_types(const std::string& selection);
 /// the motor's torque limit, which sets how hard the closed hand squeezes; the tendon's
 /// stiffness k_t (tendon_stiffness, as --tendon-stiffness, N·m/rad: at the cap the tendon is
 /// stretched λ_max/k_t, which it gives back when a blocked finger is freed) and the joints'
-/// viscous damping b (joint_damping, as --joint-damping, N·m·s/rad).
+/// viscous damping b (joint_damping, as --joint-damping, N·m·s/rad); and the squeeze
+/// (sim::TrialOptions::squeeze_duration, as --squeeze, s; 0: none): after closing, the motor
+/// drives on until the tendon pulls at its cap.
 struct PadFriction {
   double friction = sim::WorldOptions{}.friction;
   double rolling = sim::WorldOptions{}.pad_rolling_friction;
@@ -80,12 +83,14 @@ struct PadFriction {
   double tendon_max = sim::WorldOptions{}.max_tendon_tension;
   double tendon_stiffness = sim::WorldOptions{}.tendon_stiffness;
   double joint_damping = sim::WorldOptions{}.joint_damping;
+  double squeeze = sim::TrialOptions{}.squeeze_duration;
 };
 void add_pad_options(CLI::App* sub, PadFriction* pad);
-/// Copies the pad friction and the tendon cap into `world`; a non-finite value, a negative pad
-/// length, a given --friction that is not > 0 or a --tendon-max, --tendon-stiffness or
-/// --joint-damping that is not > 0 throws UsageError naming it.
-void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world);
+/// Copies the pad friction and the tendon cap into `trial->world` and the squeeze into
+/// `trial`; a non-finite value, a negative pad length or squeeze, a given --friction that is
+/// not > 0 or a --tendon-max, --tendon-stiffness or --joint-damping that is not > 0 throws
+/// UsageError naming it.
+void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial);
 
 /// Adds the reachability flags to `sub`, bound to `reachability`: --start-penetration (m, ≥ 0,
 /// inf: not checked; start_penetration, the deepest the cloud may reach into the open hand

@@ -105,9 +105,14 @@ void add_pad_options(CLI::App* sub, PadFriction* pad) {
       ->capture_default_str();
   sub->add_option("--joint-damping", pad->joint_damping, "the hand joints' viscous damping b, N m s/rad")
       ->capture_default_str();
+  sub->add_option("--squeeze", pad->squeeze,
+                  "seconds over which, once the hand has closed, the motor drives on until the tendon pulls at "
+                  "tendon-max (a position-controlled motor closing on an object ends at its current limit); 0: no squeeze")
+      ->capture_default_str();
 }
 
-void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
+void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
+  sim::WorldOptions* world = &trial->world;
   auto check = [](double v, const char* flag) {
     if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
   };
@@ -127,6 +132,8 @@ void apply_pad_options(const PadFriction& pad, sim::WorldOptions* world) {
   world->max_tendon_tension = positive(pad.tendon_max, "--tendon-max");
   world->tendon_stiffness = positive(pad.tendon_stiffness, "--tendon-stiffness");
   world->joint_damping = positive(pad.joint_damping, "--joint-damping");
+  check(pad.squeeze, "--squeeze");
+  trial->squeeze_duration = pad.squeeze;
 }
 
 void add_reachability_options(CLI::App* sub, infer::ReachabilityOptions* reachability) {

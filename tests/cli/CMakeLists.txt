@@ -59,6 +59,11 @@ basin_cli_test(execute_negative_tendon_stiffness 2 "--tendon-stiffness must be f
                execute --grasp none.json --object jug --out t.json --tendon-stiffness -1)
 basin_cli_test(reproduce_nan_joint_damping 2 "--joint-damping must be finite and > 0, got nan"
                reproduce --out never --joint-damping nan)
+# --squeeze (seconds of the squeeze after closing, with the pad flags): >= 0.
+basin_cli_test(execute_negative_squeeze 2 "--squeeze must be finite and >= 0, got -1"
+               execute --grasp none.json --object jug --out t.json --squeeze -1)
+basin_cli_test(reproduce_nan_squeeze 2 "--squeeze must be finite and >= 0, got nan"
+               reproduce --out never --squeeze nan)
 # The contact models' position bandwidth of the models reproduce learns: checked before learning.
 basin_cli_test(reproduce_bad_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got -0.001"
                reproduce --out never --sigma-position -0.001)

@@ -137,6 +137,47 @@ TEST(Trial, HeldAllowsTheReSeatDuringTheLiftAndMatchesTheRecordedMotion) {
   }
 }
 
+// The squeeze ramps in at the close phase's end: up to the close ramp's end the trial is the
+// plain one's sample for sample; from the settle on the tendon pulls at its cap, where the
+// plain trial's settles below it. (The power grasp of the handle pulls at the cap already at
+// the default k_t = 1 N·m/rad; a softer tendon, 0.2, leaves it below.) Validation refuses a
+// negative or non-finite duration.
+TEST(Trial, SqueezeHoldsTheTendonAtItsCapFromTheSettleOn) {
+  TrialOptions plain;
+  plain.world.tendon_stiffness = 0.2;
+  plain.disturbances = false;
+  plain.last_phase = TrialPhase::kSettle;
+  plain.record_interval = plain.world.time_step;
+  TrialOptions squeezed = plain;
+  squeezed.squeeze_duration = 0.25;
+  const Grasp grasp = test::saucepan_handle_grasp(0.02);
+  const TrialResult a = run_trial(softhand(), saucepan(), grasp, plain);
+  const TrialResult b = run_trial(softhand(), saucepan(), grasp, squeezed);
+  ASSERT_TRUE(a.equilibrium.valid && b.equilibrium.valid) << a.reason << " / " << b.reason;
+  ASSERT_EQ(b.trajectory.size(), a.trajectory.size() + 250);
+  const double close_end = a.equilibrium.t - plain.settle_duration;
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < a.trajectory.size() && a.trajectory[k].t <= close_end + 1e-9; ++k, ++compared) {
+    ASSERT_EQ(a.trajectory[k].tension, b.trajectory[k].tension) << "t = " << a.trajectory[k].t;
+    ASSERT_EQ(a.trajectory[k].configuration, b.trajectory[k].configuration) << "t = " << a.trajectory[k].t;
+  }
+  EXPECT_GT(compared, 1000u);
+  const double cap = plain.world.max_tendon_tension;
+  EXPECT_LT(a.trajectory.back().tension, cap - 0.5) << "the plain grasp already pulls near the cap";
+  int settle = 0;
+  for (const TrialSample& s : b.trajectory)
+    if (s.phase == TrialPhase::kSettle) {
+      ++settle;
+      EXPECT_NEAR(s.tension, cap, 1e-9) << "t = " << s.t;
+    }
+  EXPECT_EQ(settle, 500);
+  for (const double bad : {-0.1, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    TrialOptions o;
+    o.squeeze_duration = bad;
+    EXPECT_THROW(o.validate(), std::invalid_argument) << bad;
+  }
+}
+
 // Same inputs → the same verdict and trajectory, bit for bit.
 TEST(Trial, Deterministic) {
   TrialOptions options;

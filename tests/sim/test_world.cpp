@@ -175,6 +175,54 @@ TEST(Simulation, BlockedPhalanxStopsWhileOthersClose) {
   EXPECT_GT(sim.tendon_tension(), hand.synergy().closing_multiplier + 0.1);
 }
 
+// The squeeze adds s·(λ_max − λ₁)/k_t to the tendon command: at the open hand (q = q_free(0))
+// the first step's tension is exactly that times k_t; a blocked hand closed at σ = 1 sits
+// below the cap and, squeezed, pulls at the cap.
+TEST(Simulation, SqueezeDrivesTheTendonToItsCap) {
+  const hand::HandModel& hand = softhand();
+  WorldOptions options;
+  options.gravity = 0.0;
+  const double lambda1 = hand.synergy().closing_multiplier;
+  ASSERT_LT(lambda1 + 0.5, options.max_tendon_tension);
+  {
+    Simulation sim(hand, nullptr, options, Pose(), 0.0);
+    sim.set_squeeze(0.5);
+    EXPECT_EQ(sim.squeeze(), 0.5);
+    ASSERT_TRUE(sim.step());
+    EXPECT_NEAR(sim.tendon_tension(), 0.5 * (options.max_tendon_tension - lambda1), 1e-9);
+    sim.set_squeeze(2.0);
+    EXPECT_EQ(sim.squeeze(), 1.0);
+    sim.set_squeeze(std::nan(""));
+    EXPECT_EQ(sim.squeeze(), 0.0);
+  }
+  // The index blocked by a box in front of its proximal phalanx (as above).
+  Simulation sim(hand, nullptr, options, Pose(), 0.0);
+  const int index_proximal = hand.link_index("index_proximal");
+  const hand::Shape& shape = hand.link(index_proximal).shapes[0];
+  const Eigen::Vector3d centre = sim.link_poses()[static_cast<std::size_t>(index_proximal)] * shape.link_T_shape.position;
+  const double front = centre.x() + shape.half_extents.z();
+  sim.add_static_box(Pose(Eigen::Vector3d(front + 0.001 + 0.005, centre.y(), centre.z() - 0.003), Eigen::Quaterniond::Identity()),
+                     Eigen::Vector3d(0.01, 0.010, 0.01));
+  sim.set_motor(1.0);
+  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  const double closed = sim.tendon_tension();
+  EXPECT_GT(closed, lambda1 + 0.1);
+  EXPECT_LT(closed, options.max_tendon_tension - 0.5) << "blocked, the hand already pulls near the cap";
+  sim.set_squeeze(1.0);
+  for (int k = 0; k < 500; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
+  // Settled: the tension is the model's, min(λ_max, k_t·(t_cmd(1) + (λ_max − λ₁)/k_t − R·q)),
+  // with q the hinges' raw angles: just below the cap, as the higher tension presses the
+  // closed joints into their stops (limit_margin beyond the limits; R·q a few hundredths
+  // above R·q_free(1)).
+  const double k_t = options.tendon_stiffness;
+  const double command = lambda1 / k_t + hand::tendon_displacement(hand, hand::free_space_closing(hand, 1.0)) +
+                         (options.max_tendon_tension - lambda1) / k_t;
+  const double model = std::min(options.max_tendon_tension, k_t * (command - hand.synergy().transmission.dot(sim.raw_configuration())));
+  EXPECT_NEAR(sim.tendon_tension(), model, 1e-4);
+  EXPECT_GT(sim.tendon_tension(), options.max_tendon_tension - 0.15);
+  EXPECT_GT(sim.tendon_tension(), closed + 0.5);
+}
+
 // A body teleported into another is caught as deep interpenetration, not a crash.
 TEST(Simulation, TeleportedObjectIsDetected) {
   const hand::HandModel& hand = softhand();

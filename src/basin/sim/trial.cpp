@@ -106,6 +106,7 @@ void TrialOptions::validate() const {
   world.validate();
   check_duration(close_duration, "close_duration");
   check_duration(settle_duration, "settle_duration");
+  check_duration(squeeze_duration, "squeeze_duration");
   if (!std::isfinite(close_motor) || close_motor < 0.0 || close_motor > 1.0)
     throw std::invalid_argument("TrialOptions: close_motor must be in [0, 1], got " + std::to_string(close_motor));
   if (!std::isfinite(lift_height)) throw std::invalid_argument("TrialOptions: lift_height must be finite");
@@ -169,6 +170,13 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     if (!run.step()) return finish();
   }
   sim.set_motor(options.close_motor);
+  if (options.squeeze_duration > 0.0) {
+    const long squeeze_steps = std::max(1L, run.steps_for(options.squeeze_duration));
+    for (long k = 0; k < squeeze_steps; ++k) {
+      sim.set_squeeze(static_cast<double>(k + 1) / static_cast<double>(squeeze_steps));
+      if (!run.step()) return finish();
+    }
+  }
   if (done_after(TrialPhase::kClose)) return finish();
   // 3. settle
   begin_phase(TrialPhase::kSettle);

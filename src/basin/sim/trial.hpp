@@ -6,7 +6,12 @@
 //                pose on the table, the hand at the first wrist pose with the free-space
 //                configuration of the first motor value;
 //   2. close     `close_duration`: the wrist holds, σ ramps linearly to `close_motor`
-//                (default 1, fully closed);
+//                (default 1, fully closed); then, if `squeeze_duration` > 0, the squeeze
+//                (Simulation::set_squeeze) ramps 0 → 1 over that time: the motor drives on
+//                until the tendon pulls at its cap λ_max, as a position-controlled motor
+//                commanded to close fully on an object ends at its current limit (the
+//                series-elastic tendon alone leaves a blocked hand at λ₁ + k_t·deficit);
+//                it stays on through every later phase. 0 (the default): no squeeze;
 //   3. settle    `settle_duration`: everything holds. The state at its end is the
 //                EQUILIBRIUM: wrist pose, configuration q, motor, contacts per link, object
 //                pose; the object's pose relative to the wrist there is the reference;
@@ -72,6 +77,7 @@ struct TrialOptions {
   WorldOptions world;
   double close_duration = 0.5;       ///< s
   double close_motor = 1.0;          ///< σ the close phase ramps to (1: fully closed)
+  double squeeze_duration = 0.0;     ///< s, the squeeze's ramp at the close phase's end; 0: none
   double settle_duration = 0.5;      ///< s
   double lift_height = 0.2;          ///< m
   double lift_duration = 1.0;        ///< s

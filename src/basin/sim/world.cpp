@@ -222,7 +222,8 @@ struct Simulation::Impl {
   // inputs
   Pose wrist_current, wrist_target;
   double motor = 0.0;
-  double tendon_command = 0.0;  // t_cmd(σ)
+  double squeeze = 0.0;         // s, set_squeeze
+  double tendon_command = 0.0;  // t_cmd(σ) (+ the squeeze)
   double tension = 0.0;
   Eigen::Vector3d object_force = Eigen::Vector3d::Zero();
   double friction = 0.5;
@@ -262,6 +263,8 @@ struct Simulation::Impl {
     const hand::Synergy& syn = hand->synergy();
     const Eigen::VectorXd q_free = hand::free_space_closing(*hand, motor);
     tendon_command = motor * syn.closing_multiplier / options.tendon_stiffness + hand::tendon_displacement(*hand, q_free);
+    if (squeeze > 0.0)
+      tendon_command += squeeze * std::max(0.0, options.max_tendon_tension - syn.closing_multiplier) / options.tendon_stiffness;
   }
 
   double hinge_angle(int b) const { return dJointGetHingeAngle(hinges[static_cast<std::size_t>(b)]) + angle_offset[static_cast<std::size_t>(b)]; }
@@ -758,6 +761,14 @@ void Simulation::set_motor(double sigma) {
   impl_->set_tendon_command();
 }
 
+void Simulation::set_squeeze(double s) {
+  if (!std::isfinite(s)) s = 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  if (s == impl_->squeeze) return;
+  impl_->squeeze = s;
+  impl_->set_tendon_command();
+}
+
 void Simulation::set_object_force(const Eigen::Vector3d& force) { impl_->object_force = force.allFinite() ? force : Eigen::Vector3d::Zero(); }
 
 bool Simulation::step() { return impl_->step(); }
@@ -785,6 +796,7 @@ Eigen::VectorXd Simulation::configuration_velocity() const {
   return v;
 }
 double Simulation::motor() const { return impl_->motor; }
+double Simulation::squeeze() const { return impl_->squeeze; }
 double Simulation::tendon_tension() const { return impl_->tension; }
 
 std::vector<Pose> Simulation::link_poses() const {

@@ -206,6 +206,13 @@ class Simulation {
   void set_wrist_target(const Pose& world_T_wrist);
   /// Motor position σ, clamped into [0, 1] (a non-finite value is taken as 0).
   void set_motor(double sigma);
+  /// The squeeze s ∈ [0, 1] (clamped; a non-finite value is taken as 0): the motor driven on
+  /// past its position command until the tendon pulls at its cap. It adds
+  /// s·(λ_max − λ₁)/k_t to the tendon command t_cmd(σ), so at σ = 1, s = 1 the free-space
+  /// tension is λ_max and a blocked hand's, min(λ_max, λ_max + k_t·deficit), is λ_max too:
+  /// what a position-controlled motor commanded to close fully on an object ends at (its
+  /// current limit). 0, the default, leaves the motor model as it was.
+  void set_squeeze(double s);
   /// A force (N, world frame) applied at the object's centre of mass at every step.
   void set_object_force(const Eigen::Vector3d& force);
 
@@ -235,6 +242,7 @@ class Simulation {
   /// Joint velocities q̇ (rad/s).
   Eigen::VectorXd configuration_velocity() const;
   double motor() const;
+  double squeeze() const;
   /// The tendon tension λ of the last step (N·m).
   double tendon_tension() const;
   /// world_T_link for every link of the hand model (roll links: the first half-hinge).
