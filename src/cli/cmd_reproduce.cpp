@@ -4,7 +4,7 @@
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
-//                   [--reachable-search]
+//                   [--reachable-search] [--squeeze S]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -19,7 +19,7 @@
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
 // 5. --plans-out DIR keeps each trial's plan (eval::PlanRecord); --replay DIR executes those
 //    plans again instead of inferring (the same objects, placements and seed), e.g. under
-//    other trial options (--pad-*, --friction, --tendon-max, --motor), without inference.
+//    other trial options (--pad-*, --friction, --tendon-max, --squeeze, --motor), without inference.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
