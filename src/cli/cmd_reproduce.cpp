@@ -184,8 +184,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.replay_plans = opt->replay;
     eo.motor_profile = motor;
     eo.reach_alpha = opt->reach_alpha;
-    eo.trial.world = world;
-    eo.trial.squeeze_duration = trial.squeeze_duration;
+    eo.trial = trial;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
