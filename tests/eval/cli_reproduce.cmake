@@ -41,6 +41,16 @@ file(READ ${OUT}/replay/summary.json summary)
 if(NOT summary MATCHES "\"replay\": \"[^\"]*plans\"")
   message(FATAL_ERROR "summary.json does not record the replay:\n${summary}")
 endif()
+# A replay under another trial option: the summary records it (the squeeze; 0 by default).
+execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --squeeze 0.25 --out ${OUT}/replay_squeeze
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "basin reproduce --replay --squeeze failed (${rc}):\n${out}\n${err}")
+endif()
+file(READ ${OUT}/replay_squeeze/summary.json squeezed)
+if(NOT squeezed MATCHES "\"squeeze_s\": 0.25" OR NOT summary MATCHES "\"squeeze_s\": 0.0")
+  message(FATAL_ERROR "summary.json does not record the squeeze:\n${squeezed}\n${summary}")
+endif()
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --seed 2 --out ${OUT}/replay2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "jug__p0.json: a plan for seed 1, this run's is 2" OR EXISTS ${OUT}/replay2/reproduce.csv)
