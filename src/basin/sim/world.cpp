@@ -259,6 +259,16 @@ struct Simulation::Impl {
     return &tags.back();
   }
 
+  // An actuation input (the motor σ or the squeeze s): a non-finite value is 0, the rest is
+  // clamped into [0, 1]; the tendon command follows a change.
+  void set_actuation(double& input, double value) {
+    if (!std::isfinite(value)) value = 0.0;
+    value = std::clamp(value, 0.0, 1.0);
+    if (value == input) return;
+    input = value;
+    set_tendon_command();
+  }
+
   void set_tendon_command() {
     const hand::Synergy& syn = hand->synergy();
     const Eigen::VectorXd q_free = hand::free_space_closing(*hand, motor);
@@ -753,21 +763,8 @@ void Simulation::set_wrist_target(const Pose& world_T_wrist) {
   impl_->wrist_target = world_T_wrist.normalized();
 }
 
-void Simulation::set_motor(double sigma) {
-  if (!std::isfinite(sigma)) sigma = 0.0;
-  sigma = std::clamp(sigma, 0.0, 1.0);
-  if (sigma == impl_->motor) return;
-  impl_->motor = sigma;
-  impl_->set_tendon_command();
-}
-
-void Simulation::set_squeeze(double s) {
-  if (!std::isfinite(s)) s = 0.0;
-  s = std::clamp(s, 0.0, 1.0);
-  if (s == impl_->squeeze) return;
-  impl_->squeeze = s;
-  impl_->set_tendon_command();
-}
+void Simulation::set_motor(double sigma) { impl_->set_actuation(impl_->motor, sigma); }
+void Simulation::set_squeeze(double s) { impl_->set_actuation(impl_->squeeze, s); }
 
 void Simulation::set_object_force(const Eigen::Vector3d& force) { impl_->object_force = force.allFinite() ? force : Eigen::Vector3d::Zero(); }
 
