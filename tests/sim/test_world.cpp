@@ -131,6 +131,20 @@ TEST(Simulation, WristFollowsTargets) {
     EXPECT_LT((links[static_cast<std::size_t>(l)].position - expect[static_cast<std::size_t>(l)].position).norm(), 1e-3) << hand.link(l).name;
 }
 
+// Puts a fixed 10 mm cube 1 mm in front of the index proximal phalanx of the open hand (its
+// palmar face is at +x, the face's half thickness the link box's half extent along z),
+// spanning the middle of the phalanx, clear of the knuckle and of the next phalanx. Returns
+// the link's index.
+int block_index_proximal(const hand::HandModel& hand, Simulation& sim) {
+  const int index_proximal = hand.link_index("index_proximal");
+  const hand::Shape& shape = hand.link(index_proximal).shapes[0];
+  const Eigen::Vector3d centre = sim.link_poses()[static_cast<std::size_t>(index_proximal)] * shape.link_T_shape.position;
+  const double front = centre.x() + shape.half_extents.z();
+  sim.add_static_box(Pose(Eigen::Vector3d(front + 0.001 + 0.005, centre.y(), centre.z() - 0.003), Eigen::Quaterniond::Identity()),
+                     Eigen::Vector3d(0.01, 0.010, 0.01));
+  return index_proximal;
+}
+
 // Adaptivity: with the index proximal phalanx held by a fixed box, the index finger's
 // inner joint stops while every other finger and the thumb still reach their free-space
 // closure at σ = 1 (a tension-shared tendon, not independent joint servos).
@@ -139,17 +153,7 @@ TEST(Simulation, BlockedPhalanxStopsWhileOthersClose) {
   WorldOptions options;
   options.gravity = 0.0;
   Simulation sim(hand, nullptr, options, Pose(), 0.0);
-  // The index proximal link at the open hand: its box's centre and the flexion direction +x.
-  const int index_proximal = hand.link_index("index_proximal");
-  const hand::Shape& shape = hand.link(index_proximal).shapes[0];
-  const Pose link = sim.link_poses()[static_cast<std::size_t>(index_proximal)];
-  const Eigen::Vector3d centre = link * shape.link_T_shape.position;
-  // A 10 mm cube 1 mm in front of the finger's palmar face (which is at +x, the face's half
-  // thickness is the box's half extent along the link's z).
-  const double front = centre.x() + shape.half_extents.z();
-  // It spans the middle of the phalanx, clear of the knuckle and of the next phalanx.
-  sim.add_static_box(Pose(Eigen::Vector3d(front + 0.001 + 0.005, centre.y(), centre.z() - 0.003), Eigen::Quaterniond::Identity()),
-                     Eigen::Vector3d(0.01, 0.010, 0.01));
+  const int index_proximal = block_index_proximal(hand, sim);
   ASSERT_TRUE(sim.step());
   for (int l = 0; l < hand.num_links(); ++l) ASSERT_EQ(sim.contacts().obstacle_contacts_per_link[static_cast<std::size_t>(l)], 0) << hand.link(l).name;
   sim.set_motor(1.0);
@@ -177,7 +181,7 @@ TEST(Simulation, BlockedPhalanxStopsWhileOthersClose) {
 
 // The squeeze adds s·(λ_max − λ₁)/k_t to the tendon command: at the open hand (q = q_free(0))
 // the first step's tension is exactly that times k_t; a blocked hand closed at σ = 1 sits
-// below the cap and, squeezed, pulls at the cap.
+// well below the cap and, squeezed, pulls at the model's tension, just below the cap.
 TEST(Simulation, SqueezeDrivesTheTendonToItsCap) {
   const hand::HandModel& hand = softhand();
   WorldOptions options;
@@ -195,14 +199,9 @@ TEST(Simulation, SqueezeDrivesTheTendonToItsCap) {
     sim.set_squeeze(std::nan(""));
     EXPECT_EQ(sim.squeeze(), 0.0);
   }
-  // The index blocked by a box in front of its proximal phalanx (as above).
+  // The index blocked by a box in front of its proximal phalanx.
   Simulation sim(hand, nullptr, options, Pose(), 0.0);
-  const int index_proximal = hand.link_index("index_proximal");
-  const hand::Shape& shape = hand.link(index_proximal).shapes[0];
-  const Eigen::Vector3d centre = sim.link_poses()[static_cast<std::size_t>(index_proximal)] * shape.link_T_shape.position;
-  const double front = centre.x() + shape.half_extents.z();
-  sim.add_static_box(Pose(Eigen::Vector3d(front + 0.001 + 0.005, centre.y(), centre.z() - 0.003), Eigen::Quaterniond::Identity()),
-                     Eigen::Vector3d(0.01, 0.010, 0.01));
+  block_index_proximal(hand, sim);
   sim.set_motor(1.0);
   for (int k = 0; k < 1500; ++k) ASSERT_TRUE(sim.step()) << sim.failure_reason();
   const double closed = sim.tendon_tension();

@@ -272,9 +272,8 @@ struct Simulation::Impl {
   void set_tendon_command() {
     const hand::Synergy& syn = hand->synergy();
     const Eigen::VectorXd q_free = hand::free_space_closing(*hand, motor);
-    tendon_command = motor * syn.closing_multiplier / options.tendon_stiffness + hand::tendon_displacement(*hand, q_free);
-    if (squeeze > 0.0)
-      tendon_command += squeeze * std::max(0.0, options.max_tendon_tension - syn.closing_multiplier) / options.tendon_stiffness;
+    tendon_command = motor * syn.closing_multiplier / options.tendon_stiffness + hand::tendon_displacement(*hand, q_free) +
+                     squeeze * std::max(0.0, options.max_tendon_tension - syn.closing_multiplier) / options.tendon_stiffness;
   }
 
   double hinge_angle(int b) const { return dJointGetHingeAngle(hinges[static_cast<std::size_t>(b)]) + angle_offset[static_cast<std::size_t>(b)]; }
