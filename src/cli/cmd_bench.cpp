@@ -92,7 +92,7 @@ struct BenchOptions {
   std::string models;
   std::string objects;
   std::string meshes;
-  double scale = 1.0;
+  objects::MeshImport import;
   std::string optimizers = "sa,crs2,isres,esch,direct,mlsl,ceres,sa+ceres";
   std::int64_t budget = 0;
   int repetitions = 5;
@@ -359,7 +359,7 @@ void print_table(const std::vector<Row>& rows, const std::vector<std::string>& o
 
 void run_bench(const BenchOptions& o, const CLI::App& sub) {
   if (o.objects.empty() == o.meshes.empty()) throw UsageError("bench: give exactly one of --objects NAMES or --meshes DIR");
-  if (!o.objects.empty() && sub.count("--scale") > 0) throw UsageError("bench: --scale applies to --meshes only");
+  check_mesh_import_options(sub, o.import, !o.meshes.empty(), "bench", "--meshes");
   if (o.repetitions < 1) throw UsageError("bench: --seeds must be >= 1, got " + std::to_string(o.repetitions));
   if (o.budget < 0) throw UsageError("bench: --budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
   if (o.out.empty()) throw UsageError("bench: --out DIR is required");
@@ -441,7 +441,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   const int total = static_cast<int>(names.size()) * o.repetitions * static_cast<int>(optimizers.size());
   int done = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const objects::Object object = paths.empty() ? objects::make_object(names[i]) : objects::object_from_mesh(names[i], o.scale);
+    const objects::Object object = paths.empty() ? objects::make_object(names[i]) : objects::object_from_mesh(names[i], o.import);
     const std::string object_name = paths.empty() ? object.name : safe_name(names[i]);
     const objects::Object placed = eval::place_object(object, 0, o.seed);
     Rng sense_rng = Rng(o.seed).split(kSenseStream).split(i);
@@ -572,8 +572,8 @@ void add_bench_command(CLI::App& app) {
       "  basin bench --models models --meshes scans/ --scale 0.001 --optimizers sa,crs2 --budget 50000 --out bench-scans");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
   sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | dev | validation | all");
-  sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
-  sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
+  sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
+  add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--optimizers", opts->optimizers, "comma separated: " + known)->capture_default_str();
   sub->add_option("--budget", opts->budget, "likelihood evaluations per grasp type; 0: what the annealing spends")
       ->capture_default_str();

@@ -48,7 +48,7 @@ struct EvaluateOptions {
   std::string models;
   std::string objects;
   std::string meshes;
-  double scale = 1.0;
+  objects::MeshImport import;
   int placements = 1;
   std::uint64_t seed = 1;
   std::string motor = "after-arrival";
@@ -69,7 +69,7 @@ struct EvaluateOptions {
 
 void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   if (o.objects.empty() == o.meshes.empty()) throw UsageError("evaluate: give exactly one of --objects NAMES or --meshes DIR");
-  if (!o.objects.empty() && sub.count("--scale") > 0) throw UsageError("evaluate: --scale applies to --meshes only");
+  check_mesh_import_options(sub, o.import, !o.meshes.empty(), "evaluate", "--meshes");
   if (file_extension(o.out) != ".csv") throw UsageError("--out must end in .csv, got '" + o.out + "'");
   if (o.placements < 1) throw UsageError("--placements must be >= 1");
   if (o.jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(o.jobs));
@@ -106,7 +106,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
 
   std::vector<objects::Object> objs;
   for (const std::string& name : names)
-    objs.push_back(paths.empty() ? objects::make_object(name) : objects::object_from_mesh(name, o.scale));
+    objs.push_back(paths.empty() ? objects::make_object(name) : objects::object_from_mesh(name, o.import));
   eval::TrialObserver observer;
   if (!o.scenes.empty()) {
     std::error_code ec;
@@ -148,8 +148,8 @@ void add_evaluate_command(CLI::App& app) {
       "  basin evaluate --models models --meshes scans/ --scale 0.001 --out results.csv");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
   sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | validation | all");
-  sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, +z up");
-  sub->add_option("--scale", opts->scale, "with --meshes: multiply lengths by this")->capture_default_str();
+  sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
+  add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();
   sub->add_option("--jobs", opts->jobs, "placements run at once (the results do not depend on it)")->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of placements, sensing noise and inference")->capture_default_str();

@@ -31,7 +31,7 @@ struct ExecuteOptions {
   int index = 0;
   std::string object;
   std::string mesh;
-  double scale = 1.0;
+  objects::MeshImport import;
   std::string record;
   std::string out;
   bool no_disturbances = false;
@@ -41,7 +41,7 @@ struct ExecuteOptions {
 
 void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (o.object.empty() == o.mesh.empty()) throw UsageError("execute: give exactly one of --object NAME or --mesh FILE");
-  if (!o.object.empty() && sub.count("--scale") > 0) throw UsageError("execute: --scale applies to --mesh only");
+  check_mesh_import_options(sub, o.import, !o.mesh.empty(), "execute", "--mesh");
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
   sim::TrialOptions options;
@@ -55,7 +55,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
     throw UsageError("--index " + std::to_string(o.index) + " is out of range: the plan holds " +
                      std::to_string(plan.grasps.size()) + " grasp(s)");
   const sim::Grasp& grasp = plan.grasps[static_cast<std::size_t>(o.index)];
-  const objects::Object object = o.object.empty() ? objects::object_from_mesh(o.mesh, o.scale) : objects::make_object(o.object);
+  const objects::Object object = o.object.empty() ? objects::object_from_mesh(o.mesh, o.import) : objects::make_object(o.object);
   const hand::HandModel hand = hand::HandModel::softhand();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   const sim::TrialResult result = sim::run_trial(hand, object, grasp, options);
@@ -93,8 +93,8 @@ void add_execute_command(CLI::App& app) {
   sub->add_option("--grasp", opts->grasp, "grasp plan (JSON, format_version 1)")->required();
   sub->add_option("--index", opts->index, "which grasp of the plan (0-based)")->capture_default_str();
   sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
-  sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, +z up");
-  sub->add_option("--scale", opts->scale, "with --mesh: multiply lengths by this")->capture_default_str();
+  sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, up along --up (default +z)");
+  add_mesh_import_options(sub, &opts->import, "--mesh");
   add_pad_options(sub, &opts->pad);
   sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");

@@ -2,6 +2,8 @@
 //
 //   basin objects --list [--set train|test|extra] [--json]
 //   basin objects --export NAME --out FILE.obj|.ply|.stl [--shapes]
+//   basin objects --mesh FILE [--scale S] [--up AXIS] [--density D] [--mass M] [--json]
+//       what basin makes of a user's mesh: size, closed or shell, mass, rest pose, view coverage
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/cloud/mesh.hpp"
+#include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
 #include "basin/objects/object.hpp"
 #include "command.hpp"
@@ -26,6 +29,8 @@ struct ObjectsOptions {
   std::string set;
   std::string export_name;
   std::string out;
+  std::string mesh;
+  objects::MeshImport import;
 };
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
@@ -92,6 +97,44 @@ void export_object(const ObjectsOptions& o) {
             << mesh.vertices.size() << " vertices, " << mesh.triangles.size() << " triangles (object frame, metres)\n";
 }
 
+// The import of a user mesh, as every command that takes --mesh will see it.
+void inspect_mesh(const ObjectsOptions& o) {
+  const objects::Object ob = objects::object_from_mesh(o.mesh, o.import);
+  const Eigen::Vector3d d = ob.dimensions();
+  const bool closed = ob.wall_thickness_m == 0.0;
+  const double margin = objects::support_margin(ob);
+  const cloud::TriangleMesh placed = objects::world_mesh(ob);
+  const double coverage = cloud::visible_area_fraction(placed, objects::camera_looking_at(ob));
+  const Eigen::Vector3d com = ob.table_T_object * ob.centre_of_mass;  // on the table
+  if (o.json) {
+    const nlohmann::json j{{"name", ob.name},
+                           {"file", o.mesh},
+                           {"scale", o.import.scale},
+                           {"up", o.import.up},
+                           {"closed", closed},
+                           {"material", ob.material},
+                           {"dimensions_m", {d.x(), d.y(), d.z()}},
+                           {"mass_kg", ob.mass_kg},
+                           {"material_volume_m3", ob.material_volume_m3},
+                           {"centre_of_mass_on_table_m", {com.x(), com.y(), com.z()}},
+                           {"support_margin_m", margin},
+                           {"default_view_coverage", coverage},
+                           {"triangles", ob.mesh.triangles.size()},
+                           {"vertices", ob.mesh.vertices.size()}};
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%s (%s): %zu vertices, %zu triangles\n", ob.name.c_str(), o.mesh.c_str(), ob.mesh.vertices.size(),
+              ob.mesh.triangles.size());
+  std::printf("  dimensions x y z: %.3f %.3f %.3f m (after scale %g, up %s)\n", d.x(), d.y(), d.z(), o.import.scale,
+              o.import.up.c_str());
+  std::printf("  %s\n", ob.material.c_str());
+  std::printf("  mass %.3f kg, centre of mass on the table (%.3f, %.3f, %.3f) m\n", ob.mass_kg, com.x(), com.y(), com.z());
+  std::printf("  support margin %.3f m%s\n", margin,
+              margin < 0 ? " (the centre of mass is outside the support: it topples from its rest pose)" : "");
+  std::printf("  default view sees %.0f %% of its surface (the paper's test objects: under 30 %%)\n", 100.0 * coverage);
+}
+
 }  // namespace
 
 void add_objects_command(CLI::App& app) {
@@ -103,6 +146,7 @@ void add_objects_command(CLI::App& app) {
       "  basin objects --list --set test --json\n"
       "  basin objects --export colander --out colander.ply\n"
       "  basin objects --export mug_round --shapes --out mug_shapes.obj\n"
+      "  basin objects --mesh scan.stl --scale 0.001 --up +y --mass 0.35\n"
       "Objects stand upright in their own frame: z up, bottom on z = 0, handle along +x.\n"
       "Sets: train (colander, saucepan); test (open vessels a single default view sees < 30 % of);\n"
       "extra (the rest: wide shallow objects and sealed bodies). A sealed body's mesh is its outer\n"
@@ -115,11 +159,16 @@ void add_objects_command(CLI::App& app) {
   sub->add_option("--export", opts->export_name, "NAME: write this object's mesh to --out");
   sub->add_option("--out", opts->out, "output mesh file; the format follows the extension (.obj, .ply, .stl)");
   sub->add_flag("--shapes", opts->shapes, "with --export: write the simulator shapes (as one mesh) instead of the mesh");
-  sub->callback([opts] {
-    if (opts->list && !opts->export_name.empty()) throw UsageError("give either --list or --export, not both");
+  sub->add_option("--mesh", opts->mesh, "a user's mesh file (OBJ, STL, PLY): print what basin makes of it (size, mass, rest pose)");
+  add_mesh_import_options(sub, &opts->import, "--mesh");
+  sub->callback([opts, sub] {
+    if (int(opts->list) + int(!opts->export_name.empty()) + int(!opts->mesh.empty()) > 1)
+      throw UsageError("objects: give one of --list, --export or --mesh");
+    check_mesh_import_options(*sub, opts->import, !opts->mesh.empty(), "objects", "--mesh");
     if (opts->list) return list_objects(*opts);
     if (!opts->export_name.empty()) return export_object(*opts);
-    throw UsageError("objects: give --list, or --export NAME --out FILE (see basin objects --help)");
+    if (!opts->mesh.empty()) return inspect_mesh(*opts);
+    throw UsageError("objects: give --list, --export NAME --out FILE, or --mesh FILE (see basin objects --help)");
   });
 }
 

@@ -4,7 +4,7 @@
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
-//                   [--reachable-search] [--squeeze S]
+//                   [--reachable-search] [--squeeze S] [--types a,b]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -87,6 +87,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string plans_out;
     std::string replay;
     std::string selection = kDefaultSelection;
+    std::vector<std::string> types;  // empty: every type of the models
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
@@ -104,6 +105,10 @@ void add_reproduce_command(CLI::App& app) {
   add_reachability_options(sub, &opt->reachability);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   add_selection_option(sub, &opt->selection);
+  sub->add_option("--types", opt->types,
+                  "grasp types to search, comma separated (default: every type of the models; one type searches it "
+                  "alone, e.g. to measure each type's success on the same placements)")
+      ->delimiter(',');
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
@@ -169,6 +174,13 @@ void add_reproduce_command(CLI::App& app) {
     const hand::HandModel hand = hand::HandModel::softhand();
     std::cerr << "basin reproduce: learning from " << demos << "\n";
     const learn::GraspModels models = learn::learn_models(demos, hand, opt->learn);
+    for (const std::string& t : opt->types)
+      if (!models.type(t)) {
+        std::string have;
+        for (const learn::TypeModel& m : models.types) have += (have.empty() ? "" : ", ") + m.name;
+        throw UsageError("--types: the models learned from " + demos + " have no grasp type '" + t + "' (they have " +
+                         have + ")");
+      }
 
     eval::EvaluationOptions eo;
     eo.placements = opt->placements;
@@ -179,6 +191,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;
     eo.infer.select_across_types = across_types;
+    eo.infer.types = opt->types;
     eo.infer.query.cutoff_sigmas = opt->cutoff;
     eo.plans_out = opt->plans_out;
     eo.replay_plans = opt->replay;
@@ -220,6 +233,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"optimizer", opt->optimizer},
                            {"budget", opt->budget},
                            {"selection", opt->selection},
+                           // the grasp types searched (every type of the models unless --types)
+                           {"types", opt->types.empty() ? nlohmann::json("all") : nlohmann::json(opt->types)},
                            {"motor", opt->motor},
                            // the open-hand reach's collision alpha (0: the paper's W; every run before session 15)
                            {"reach_alpha_per_m", opt->reach_alpha},

@@ -30,7 +30,7 @@ namespace {
 struct SenseOptions {
   std::string object;
   std::string mesh;
-  double scale = 1.0;
+  objects::MeshImport import;
   cloud::CameraParams camera;
   std::uint64_t seed = 1;
   std::string out;
@@ -38,13 +38,13 @@ struct SenseOptions {
 
 void run_sense(const SenseOptions& o, const CLI::App& sub) {
   if (o.object.empty() == o.mesh.empty()) throw UsageError("sense: give exactly one of --object NAME or --mesh FILE");
-  if (!o.object.empty() && sub.count("--scale") > 0) throw UsageError("sense: --scale applies to --mesh only");
+  check_mesh_import_options(sub, o.import, !o.mesh.empty(), "sense", "--mesh");
   const std::string ext = file_extension(o.out);
   if (ext != ".pcd" && ext != ".ply") throw UsageError("--out must end in .pcd or .ply, got '" + o.out + "'");
   o.camera.validate();  // std::invalid_argument naming the field: exit 2
 
   const objects::Object object =
-      o.object.empty() ? objects::object_from_mesh(o.mesh, o.scale) : objects::make_object(o.object);
+      o.object.empty() ? objects::object_from_mesh(o.mesh, o.import) : objects::make_object(o.object);
   const cloud::CameraParams camera = objects::camera_looking_at(object, o.camera);
   Rng rng(o.seed);
   const cloud::SensedCloud sensed = cloud::sense(objects::world_mesh(object), camera, rng);
@@ -74,8 +74,8 @@ void add_sense_command(CLI::App& app) {
       "  basin sense --object mug_round --out mug.pcd\n"
       "  basin sense --mesh scan.stl --scale 0.001 --azimuth 120 --noise 0.001 --seed 7 --out scan.ply");
   sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
-  sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, +z up");
-  sub->add_option("--scale", opts->scale, "with --mesh: multiply lengths by this (e.g. 0.001 for mm)")->capture_default_str();
+  sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, up along --up (default +z)");
+  add_mesh_import_options(sub, &opts->import, "--mesh");
   sub->add_option("--azimuth", opts->camera.azimuth_deg, "camera azimuth, degrees about +z from +x")->capture_default_str();
   sub->add_option("--elevation", opts->camera.elevation_deg, "camera elevation above the table, degrees")->capture_default_str();
   sub->add_option("--distance", opts->camera.distance_m, "camera distance to the target, metres")->capture_default_str();

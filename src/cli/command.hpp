@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "basin/infer/pipeline.hpp"
+#include "basin/objects/object.hpp"
 #include "basin/sim/trial.hpp"
 #include "basin/sim/world.hpp"
 
@@ -105,6 +106,15 @@ void check_reachability_options(const infer::ReachabilityOptions& reachability);
 /// α; the default selection steps beyond `steps` are dropped so short runs stay valid.
 /// Not validated (callers set more fields first).
 infer::InferOptions workload_options(int seeds, int query_kernels, int steps, int threads, double collision_alpha);
+
+/// Adds the flags of how a user mesh is read (objects::MeshImport), bound to `import`:
+/// --scale, --up, --density and --mass, each described as applying with `mesh_flag`
+/// ("--mesh" or "--meshes").
+void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const std::string& mesh_flag);
+/// UsageError "<command>: --up applies to --mesh only" when one of those flags is given
+/// without a mesh; UsageError naming the flag for a bad value.
+void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
+                               const std::string& command, const std::string& mesh_flag);
 
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.

@@ -171,6 +171,30 @@ infer::InferOptions workload_options(int seeds, int query_kernels, int steps, in
   return options;
 }
 
+void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const std::string& mesh_flag) {
+  const std::string with = "with " + mesh_flag + ": ";
+  sub->add_option("--scale", import->scale, with + "multiply lengths by this (basin reads metres: 0.001 for millimetres)")
+      ->capture_default_str();
+  sub->add_option("--up", import->up, with + "the mesh's axis that points up: +z, -z, +y, -y, +x, -x (+y: glTF, Blender's OBJ export)")
+      ->capture_default_str();
+  sub->add_option("--density", import->density,
+                  with + "kg/m^3: a closed mesh is a solid of it, an open one a 2 mm shell")
+      ->capture_default_str();
+  sub->add_option("--mass", import->mass_kg, with + "the object's mass in kg (the density then follows); 0: from --density")
+      ->capture_default_str();
+}
+
+void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
+                               const std::string& command, const std::string& mesh_flag) {
+  for (const char* flag : {"--scale", "--up", "--density", "--mass"})
+    if (!mesh_given && sub.count(flag) > 0) throw UsageError(command + ": " + flag + " applies to " + mesh_flag + " only");
+  try {
+    import.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 std::vector<std::string> mesh_files_in(const std::string& folder) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) throw FileError(folder, "not a folder");

@@ -94,3 +94,10 @@ basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" eval
 foreach(cmd reproduce infer evaluate)
   basin_cli_test(${cmd}_reachable_search_flag 0 "--reachable-search +refuse every annealing step" ${cmd} --help)
 endforeach()
+# How a user mesh is read (--scale, --up, --density, --mass): checked before any file is read.
+basin_cli_test(execute_negative_mass 2 "mass must be finite and >= 0"
+               execute --grasp none.json --mesh none.obj --out t.json --mass -1)
+basin_cli_test(evaluate_density_without_meshes 2 "evaluate: --density applies to --meshes only"
+               evaluate --models none --objects jug --out r.csv --density 500)
+basin_cli_test(bench_zero_density 2 "density must be finite and > 0"
+               bench --models none --meshes none --out b --density 0)

@@ -109,3 +109,28 @@ execute_process(COMMAND ${EXE} reproduce --objects jug --optimizer simplex --out
 if(NOT rc EQUAL 2 OR NOT err MATCHES "simplex" OR EXISTS ${OUT}/badopt/reproduce.csv)
   message(FATAL_ERROR "unknown optimiser: exit ${rc}, ${err}")
 endif()
+# --types: one grasp type searched alone; every trial's grasp is of that type, and the summary says so.
+execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --types pinch --no-scenes
+                        --out ${OUT}/pinch
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "basin reproduce --types pinch failed (${rc}):\n${out}\n${err}")
+endif()
+file(STRINGS ${OUT}/pinch/reproduce.csv rows)
+list(GET rows 1 row)
+if(NOT row MATCHES "^jug,0,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,pinch,")
+  message(FATAL_ERROR "--types pinch: the trial's grasp is not a pinch grasp:\n${row}")
+endif()
+file(READ ${OUT}/pinch/summary.json summary)
+if(NOT summary MATCHES "\"types\": \\[\n *\"pinch\"\n *\\]")
+  message(FATAL_ERROR "summary.json does not record --types:\n${summary}")
+endif()
+file(READ ${OUT}/summary.json summary)
+if(NOT summary MATCHES "\"types\": \"all\"")
+  message(FATAL_ERROR "summary.json does not record that every type was searched:\n${summary}")
+endif()
+execute_process(COMMAND ${EXE} reproduce --objects jug --types grip --out ${OUT}/badtype RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--types: the models learned from .* have no grasp type 'grip' \\(they have rim, pinch, handle\\)"
+   OR EXISTS ${OUT}/badtype/reproduce.csv)
+  message(FATAL_ERROR "unknown grasp type: exit ${rc}, ${err}")
+endif()

@@ -53,3 +53,23 @@ basin_objects_cli_test(sense_object_and_mesh 2 MATCH "exactly one" LEAVES_NO ${o
                        ARGS sense --object can --mesh ${o}/jug.ply --out ${o}/both.pcd)
 basin_objects_cli_test(sense_scale_without_mesh 2 MATCH "--scale" LEAVES_NO ${o}/scaled.pcd
                        ARGS sense --object can --scale 2 --out ${o}/scaled.pcd)
+# A user's mesh as basin reads it (objects --mesh): units, up axis and mass, shared by every
+# command that takes --mesh or --meshes. jug.ply is the jug's mesh in metres (0.186 x 0.136 x 0.205).
+basin_objects_cli_test(inspect_mesh 0 MATCH "dimensions x y z: 0.186 0.136 0.205 m.*default view sees [0-9]+ %"
+                       REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply)
+basin_objects_cli_test(inspect_mesh_up_y 0 MATCH "dimensions x y z: 0.186 0.205 0.136 m \\(after scale 1, up \\+y\\)"
+                       REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply --up +y)
+basin_objects_cli_test(inspect_mesh_mass 0 MATCH "\"mass_kg\": 0.5,"
+                       REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply --mass 0.5 --json)
+# A mesh in millimetres read as metres: refused, naming the file and its size.
+basin_objects_cli_test(inspect_mesh_millimetres 1 MATCH "jug.ply: mesh 'jug' spans 205 m at its widest.*needs scale 0.001"
+                       REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply --scale 1000)
+basin_objects_cli_test(sense_mesh_millimetres 1 MATCH "spans 205 m" LEAVES_NO ${o}/jug_mm.pcd REQUIRES objects_jug_ply
+                       ARGS sense --mesh ${o}/jug.ply --scale 1000 --out ${o}/jug_mm.pcd)
+basin_objects_cli_test(sense_mesh_bad_up 2 MATCH "unknown up axis 'w'; valid: \\+z, -z" LEAVES_NO ${o}/jug_w.pcd
+                       REQUIRES objects_jug_ply ARGS sense --mesh ${o}/jug.ply --up w --out ${o}/jug_w.pcd)
+basin_objects_cli_test(sense_up_without_mesh 2 MATCH "sense: --up applies to --mesh only" LEAVES_NO ${o}/up.pcd
+                       ARGS sense --object can --up y --out ${o}/up.pcd)
+basin_objects_cli_test(inspect_mesh_nan_mass 2 MATCH "mass must be finite and >= 0.*got nan"
+                       REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply --mass nan)
+basin_objects_cli_test(list_with_mass 2 MATCH "objects: --mass applies to --mesh only" ARGS objects --list --mass 1)

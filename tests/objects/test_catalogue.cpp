@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -21,6 +22,7 @@
 #include "basin/core/error.hpp"
 #include "basin/core/rng.hpp"
 #include "basin/objects/mass_properties.hpp"
+#include "basin/objects/mesh_builder.hpp"
 #include "basin/objects/object.hpp"
 
 namespace basin::objects {
@@ -460,6 +462,95 @@ TEST(UserMesh, BadFilesAndArguments) {
   EXPECT_THROW(object_from_mesh((dir / "cube.obj").string(), -1.0), std::invalid_argument);
   EXPECT_THROW(object_from_mesh((dir / "cube.obj").string(), 1.0, 0.0), std::invalid_argument);
   EXPECT_THROW(object_from_mesh(cloud::TriangleMesh{}, "nothing"), std::invalid_argument);
+}
+
+// A closed box of extents (a, b, c) along the mesh's x, y, z, corner at the origin.
+cloud::TriangleMesh box_at_origin(double a, double b, double c) {
+  cloud::TriangleMesh m = box_mesh(Eigen::Vector3d(a, b, c));
+  for (Eigen::Vector3d& v : m.vertices) v += 0.5 * Eigen::Vector3d(a, b, c);
+  return m;
+}
+
+TEST(UserMesh, UpAxisTurnsTheNamedAxisUpAndKeepsTheWinding) {
+  const double a = 0.05, b = 0.08, c = 0.13;  // distinct extents tell the axes apart
+  const cloud::TriangleMesh box = box_at_origin(a, b, c);
+  // Each name: the extents after the turn, (x, y, z), and where the mesh's +axis goes.
+  struct Case {
+    std::string up;
+    Eigen::Vector3d dims;
+    Eigen::Vector3d axis;  // the named axis in the mesh's frame
+  };
+  const Case cases[] = {{"+z", {a, b, c}, {0, 0, 1}}, {"z", {a, b, c}, {0, 0, 1}},   {"-z", {a, b, c}, {0, 0, -1}},
+                        {"+y", {a, c, b}, {0, 1, 0}}, {"y", {a, c, b}, {0, 1, 0}},   {"-y", {a, c, b}, {0, -1, 0}},
+                        {"+x", {c, b, a}, {1, 0, 0}}, {"x", {c, b, a}, {1, 0, 0}},   {"-x", {c, b, a}, {-1, 0, 0}}};
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.up);
+    const Eigen::Matrix3d r = up_axis_rotation(k.up);
+    EXPECT_LT((r * r.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-15);  // proper: a closed mesh stays outward-wound
+    EXPECT_LT((r * k.axis - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
+    MeshImport import;
+    import.up = k.up;
+    const Object o = object_from_mesh(box, "box", import);
+    EXPECT_LT((o.dimensions() - k.dims).norm(), 1e-12);
+    EXPECT_TRUE(is_closed_and_consistent(o.mesh));
+    EXPECT_GT(signed_volume(o.mesh), 0.0);
+    EXPECT_NEAR(o.mass_kg, 1000.0 * a * b * c, 1e-12);  // a solid either way
+    EXPECT_NEAR(world_mesh(o).min_corner().z(), 0.0, 1e-12);
+    EXPECT_NEAR(world_mesh(o).max_corner().z(), k.dims.z(), 1e-12);
+  }
+  EXPECT_THROW(up_axis_rotation("w"), std::invalid_argument);
+  EXPECT_THROW(up_axis_rotation("+Z"), std::invalid_argument);
+  MeshImport bad;
+  bad.up = "up";
+  EXPECT_THROW(object_from_mesh(box, "box", bad), std::invalid_argument);
+}
+
+TEST(UserMesh, GivenMassSetsTheDensityAndScalesTheInertia) {
+  const double s = 0.1;
+  const cloud::TriangleMesh cube = box_at_origin(s, s, s);
+  MeshImport import;
+  import.mass_kg = 0.25;
+  const Object heavy = object_from_mesh(cube, "cube", import);
+  const Object plain = object_from_mesh(cube, "cube");
+  EXPECT_NEAR(plain.mass_kg, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(heavy.mass_kg, 0.25);
+  const double i = 0.25 * (s * s + s * s) / 12;  // m (a² + a²) / 12, the solid cube's
+  EXPECT_LT((heavy.inertia - Eigen::Vector3d(i, i, i).asDiagonal().toDenseMatrix()).norm(), 1e-15);
+  EXPECT_LT((heavy.centre_of_mass - plain.centre_of_mass).norm(), 1e-15);
+  EXPECT_NE(heavy.material.find("0.25 kg (250 kg/m^3)"), std::string::npos) << heavy.material;
+  // An open mesh (a shell) takes the given mass the same way.
+  cloud::TriangleMesh open = cube;
+  open.triangles.pop_back();
+  const Object shell = object_from_mesh(open, "shell", import);
+  EXPECT_FALSE(is_closed_and_consistent(shell.mesh));
+  EXPECT_DOUBLE_EQ(shell.mass_kg, 0.25);
+  for (double m : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    import.mass_kg = m;
+    EXPECT_THROW(object_from_mesh(cube, "cube", import), std::invalid_argument) << m;
+  }
+}
+
+TEST(UserMesh, AMeshInTheWrongUnitsIsRefusedNamingTheFileAndItsSize) {
+  const fs::path dir = scratch("units");
+  write_cube_obj(dir / "cube_mm.obj", 100.0, Eigen::Vector3d::Zero(), false, false);  // 100 mm, written in mm
+  try {
+    object_from_mesh((dir / "cube_mm.obj").string());
+    FAIL() << "a 100 m cube was accepted";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cube_mm.obj: mesh 'cube_mm' spans 100 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("needs scale 0.001"), std::string::npos) << what;
+  }
+  EXPECT_NEAR(object_from_mesh((dir / "cube_mm.obj").string(), 0.001).dimensions().z(), 0.1, 1e-12);
+  // The bounds themselves are accepted; just beyond them is not.
+  EXPECT_NO_THROW(object_from_mesh(box_at_origin(kMaxUserExtent, 0.1, 0.1), "long"));
+  EXPECT_NO_THROW(object_from_mesh(box_at_origin(kMinUserExtent, kMinUserExtent, kMinUserExtent), "bead"));
+  EXPECT_THROW(object_from_mesh(box_at_origin(1.001 * kMaxUserExtent, 0.1, 0.1), "longer"), std::invalid_argument);
+  EXPECT_THROW(object_from_mesh(box_at_origin(0.004, 0.004, 0.004), "speck"), std::invalid_argument);
+  MeshImport import;
+  import.scale = 0.01;  // a 1.2 m mesh in centimetres
+  EXPECT_NEAR(object_from_mesh(box_at_origin(1.2, 0.5, 0.5), "cm", import).dimensions().x(), 0.012, 1e-12);
 }
 
 }  // namespace

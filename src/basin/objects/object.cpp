@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
+#include "basin/core/error.hpp"
 #include "basin/objects/mass_properties.hpp"
 #include "basin/objects/mesh_builder.hpp"
 
@@ -71,26 +73,82 @@ bool is_closed_and_consistent(const cloud::TriangleMesh& mesh) {
   return true;
 }
 
-Object object_from_mesh(const cloud::TriangleMesh& input, const std::string& name, double density) {
+void MeshImport::validate() const {
+  auto text = [](double v) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument("mesh import: scale must be finite and > 0, got " + text(scale));
   if (!(density > 0.0) || !std::isfinite(density))
-    throw std::invalid_argument("object_from_mesh: density must be positive, got " + std::to_string(density));
+    throw std::invalid_argument("mesh import: density must be finite and > 0 (kg/m^3), got " + text(density));
+  if (!(mass_kg >= 0.0) || !std::isfinite(mass_kg))
+    throw std::invalid_argument("mesh import: mass must be finite and >= 0 (kg; 0: from the density), got " + text(mass_kg));
+  up_axis_rotation(up);
+}
+
+Eigen::Matrix3d up_axis_rotation(const std::string& up) {
+  Eigen::Matrix3d r;
+  // Rows give the new (x, y, z) in terms of the old: z' is always the named axis.
+  if (up == "+z" || up == "z")
+    r << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  else if (up == "-z")
+    r << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // half turn about x
+  else if (up == "+y" || up == "y")
+    r << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // quarter turn about x: (x, y, z) -> (x, -z, y)
+  else if (up == "-y")
+    r << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // (x, y, z) -> (x, z, -y)
+  else if (up == "+x" || up == "x")
+    r << 0, 0, -1, 0, 1, 0, 1, 0, 0;  // quarter turn about y: (x, y, z) -> (-z, y, x)
+  else if (up == "-x")
+    r << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // (x, y, z) -> (z, y, -x)
+  else
+    throw std::invalid_argument("mesh import: unknown up axis '" + up + "'; valid: +z, -z, +y, -y, +x, -x");
+  return r;
+}
+
+Object object_from_mesh(const cloud::TriangleMesh& input, const std::string& name, const MeshImport& import) {
+  import.validate();
   if (input.triangles.empty()) throw std::invalid_argument("object_from_mesh: mesh '" + name + "' has no triangles");
   Object o;
   o.name = name;
   o.set = "user";
   o.mesh = input;
+  const Eigen::Matrix3d turn = import.scale * up_axis_rotation(import.up);
+  for (Eigen::Vector3d& v : o.mesh.vertices) v = turn * v;
+  const double extent = (o.mesh.max_corner() - o.mesh.min_corner()).maxCoeff();
+  if (!(extent >= kMinUserExtent && extent <= kMaxUserExtent)) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "mesh '%s' spans %.4g m at its widest (scale %g); basin's lengths are metres and a graspable object "
+                  "spans %g-%g m: a mesh in millimetres needs scale 0.001, in centimetres 0.01",
+                  name.c_str(), extent, import.scale, kMinUserExtent, kMaxUserExtent);
+    throw std::invalid_argument(b);
+  }
+  const double density = import.density;
   const bool closed = is_closed_and_consistent(o.mesh);
   MassProperties mp;
   if (closed) {
     if (signed_volume(o.mesh) < 0.0) o.mesh = flipped(o.mesh);
     mp = solid_mass_properties(o.mesh, density);
   }
+  char rho[32];
+  std::snprintf(rho, sizeof rho, "%g", density);
   if (!closed || !(mp.mass > 0.0)) {
     mp = shell_mass_properties(o.mesh, density, kUserShellThickness);
-    o.material = "user mesh, not closed: a 2 mm shell of " + std::to_string(static_cast<int>(density)) + " kg/m^3";
+    o.material = std::string("user mesh, not closed: a 2 mm shell of ") + rho + " kg/m^3";
     o.wall_thickness_m = kUserShellThickness;
   } else {
-    o.material = "user mesh, closed: a solid of " + std::to_string(static_cast<int>(density)) + " kg/m^3";
+    o.material = std::string("user mesh, closed: a solid of ") + rho + " kg/m^3";
+  }
+  if (import.mass_kg > 0.0) {
+    if (!(mp.mass > 0.0)) throw std::invalid_argument("object_from_mesh: mesh '" + name + "' encloses no volume and has no area");
+    const double k = import.mass_kg / mp.mass;
+    char b[96];
+    std::snprintf(b, sizeof b, ", scaled to the given mass %g kg (%g kg/m^3)", import.mass_kg, density * k);
+    o.material += b;
+    mp.mass = import.mass_kg;
+    mp.inertia *= k;
   }
   o.description = "user mesh " + name;
   o.mass_kg = mp.mass;
@@ -104,9 +162,27 @@ Object object_from_mesh(const cloud::TriangleMesh& input, const std::string& nam
   return o;
 }
 
+Object object_from_mesh(const cloud::TriangleMesh& mesh, const std::string& name, double density) {
+  MeshImport import;
+  import.density = density;
+  return object_from_mesh(mesh, name, import);
+}
+
+Object object_from_mesh(const std::string& path, const MeshImport& import) {
+  import.validate();
+  const cloud::TriangleMesh mesh = cloud::load_mesh(path);
+  try {
+    return object_from_mesh(mesh, std::filesystem::path(path).stem().string(), import);
+  } catch (const std::invalid_argument& e) {
+    throw FileError(path, e.what());
+  }
+}
+
 Object object_from_mesh(const std::string& path, double scale, double density) {
-  const cloud::TriangleMesh mesh = cloud::load_mesh(path, scale);
-  return object_from_mesh(mesh, std::filesystem::path(path).stem().string(), density);
+  MeshImport import;
+  import.scale = scale;
+  import.density = density;
+  return object_from_mesh(path, import);
 }
 
 cloud::TriangleMesh world_mesh(const Object& object) { return transformed(object.mesh, object.table_T_object); }

@@ -57,7 +57,8 @@
 // bottom (the face that stands on the table) in the plane z = 0, the body's axis on the
 // z axis, the main handle (if any) along +x. Their rest pose is therefore the identity:
 // world_T_object = table_T_object = I. A user mesh keeps its file's frame (times `scale`;
-// its +z is taken as up) and is rested by the rule "lowest point on the table, bounding
+// its +z is taken as up unless MeshImport::up names another axis, in which case the mesh is
+// first turned so that axis points up) and is rested by the rule "lowest point on the table, bounding
 // box centred over the origin": table_T_object is the translation (−c_x, −c_y, −z_min),
 // with c the centre of the mesh's bounding box and z_min its lowest vertex. The rule does
 // not turn the mesh over: a mesh that would topple from that pose (centre of mass outside
@@ -81,6 +82,11 @@
 // two triangles) it is a solid of density `density` (default 1000 kg/m³, water or a dense
 // plastic) by the divergence theorem, with its winding flipped first if its signed volume
 // is negative; otherwise (an open scan) it is a thin shell of 2 mm at that density.
+// MeshImport::mass_kg > 0 gives the mass instead: the density becomes whatever yields it,
+// so the centre of mass stays the model's and the inertia scales with the mass.
+// Units: basin's lengths are metres, and a user mesh whose largest extent (after `scale`)
+// is outside [kMinUserExtent, kMaxUserExtent] is refused (a mesh in millimetres read as
+// metres spans tens of metres; the hand spans 0.2 m and the largest catalogue object 0.49 m).
 //
 // Simulator note: ODE wants a body's centre of mass at the body origin; create the body at
 // world_T_object * (centre_of_mass, I) and each geom at object_T_shape offset by
@@ -157,12 +163,37 @@ std::vector<std::string> validation_names();
 /// std::invalid_argument "unknown object 'NAME'; valid names: a, b, ..." for another name.
 Object make_object(const std::string& name);
 
-/// A user's mesh file (OBJ, STL, PLY; lengths × `scale`, metres after scaling) as an
-/// Object: mesh only, no shapes, mass properties and rest pose by the rules above, name =
-/// the file's stem, set "user". Throws basin::FileError for a bad file,
-/// std::invalid_argument for a bad scale or density.
+/// Bounds (m) on a user mesh's largest bounding-box extent, after scaling (see "Units").
+inline constexpr double kMinUserExtent = 0.005;
+inline constexpr double kMaxUserExtent = 2.0;
+
+/// How a user's mesh becomes an Object (the rules above).
+struct MeshImport {
+  double scale = 1.0;       ///< lengths × scale are metres (0.001 for a mesh in millimetres); > 0
+  /// The mesh's axis that points up on the table: "+z" (the default), "-z", "+y", "-y",
+  /// "+x" or "-x" ("z", "y", "x" mean the + axes). Many tools write +y up (glTF; OBJ from
+  /// Blender's default export): "+y" turns such a mesh (x, y, z) → (x, −z, y).
+  std::string up = "+z";
+  double density = 1000.0;  ///< kg/m³ of the mass model; > 0
+  double mass_kg = 0.0;     ///< > 0: the object's mass (the density then follows); 0: from `density`
+  /// Throws std::invalid_argument naming the field and the value.
+  void validate() const;
+};
+
+/// The rotation that turns MeshImport::up to +z (a proper rotation: windings are kept).
+/// Throws std::invalid_argument for another name.
+Eigen::Matrix3d up_axis_rotation(const std::string& up);
+
+/// A user's mesh file (OBJ, STL, PLY) as an Object: mesh only, no shapes, mass properties
+/// and rest pose by the rules above, name = the file's stem, set "user". Throws
+/// basin::FileError for a bad file or a mesh outside the size bounds (naming the file and
+/// its extent), std::invalid_argument for bad options.
+Object object_from_mesh(const std::string& path, const MeshImport& import);
+/// The same with the default up axis and mass model: lengths × `scale`, `density` kg/m³.
 Object object_from_mesh(const std::string& path, double scale = 1.0, double density = 1000.0);
-/// The same from a mesh in memory (`name` names it in messages and metadata).
+/// From a mesh in memory, already in metres (`name` names it in messages and metadata);
+/// import.scale is applied too. Throws std::invalid_argument.
+Object object_from_mesh(const cloud::TriangleMesh& mesh, const std::string& name, const MeshImport& import);
 Object object_from_mesh(const cloud::TriangleMesh& mesh, const std::string& name, double density = 1000.0);
 
 /// The mesh placed at the rest pose, in the world (table) frame.
