@@ -62,6 +62,7 @@ struct EvaluateOptions {
   int jobs = 2;
   bool no_disturbances = false;
   PadFriction pad;
+  WristErrorOptions wrist_error;
   std::string selection = kDefaultSelection;
   std::string scenes;
   std::string out;
@@ -98,6 +99,10 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
   eo.reach_alpha = o.reach_alpha;
+  check_wrist_error_options(o.wrist_error);
+  eo.wrist_error_m = o.wrist_error.metres;
+  eo.wrist_error_rad = o.wrist_error.degrees * M_PI / 180.0;
+  eo.wrist_error_seed = o.wrist_error.seed;
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -169,6 +174,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--threads", opts->threads, "inference threads, 0: one per grasp type")->capture_default_str();
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
   add_pad_options(sub, &opts->pad);
+  add_wrist_error_options(sub, &opts->wrist_error);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
   sub->callback([opts, sub] { run_evaluate(*opts, *sub); });

@@ -5,6 +5,7 @@
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
+//                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -19,7 +20,9 @@
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
 // 5. --plans-out DIR keeps each trial's plan (eval::PlanRecord); --replay DIR executes those
 //    plans again instead of inferring (the same objects, placements and seed), e.g. under
-//    other trial options (--pad-*, --friction, --tendon-max, --squeeze, --motor), without inference.
+//    other trial options (--pad-*, --friction, --tendon-max, --squeeze, --motor), without inference,
+//    or with an error of execution (--wrist-error, --wrist-error-deg; --wrist-error-seed for
+//    another draw of the same size): how sensitive each verdict is to its plan.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +85,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string motor = "after-arrival";
     double reach_alpha = 0.0;
     PadFriction pad;
+    WristErrorOptions wrist_error;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
@@ -117,6 +121,7 @@ void add_reproduce_command(CLI::App& app) {
                   "the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   add_pad_options(sub, &opt->pad);
+  add_wrist_error_options(sub, &opt->wrist_error);
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
@@ -137,6 +142,7 @@ void add_reproduce_command(CLI::App& app) {
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
+    check_wrist_error_options(opt->wrist_error);
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -198,6 +204,9 @@ void add_reproduce_command(CLI::App& app) {
     eo.motor_profile = motor;
     eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
+    eo.wrist_error_m = opt->wrist_error.metres;
+    eo.wrist_error_rad = opt->wrist_error.degrees * M_PI / 180.0;
+    eo.wrist_error_seed = opt->wrist_error.seed;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -248,6 +257,9 @@ void add_reproduce_command(CLI::App& app) {
                            {"joint_damping_nms_per_rad", world.joint_damping},
                            // the squeeze's ramp after closing (0: none; every run before session 16)
                            {"squeeze_s", trial.squeeze_duration},
+                           // an error of execution (0 and 0: the plans as planned; every run before session 17)
+                           {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
+                                            {"seed", opt->wrist_error.seed}}},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -116,6 +116,17 @@ void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const s
 void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
                                const std::string& command, const std::string& mesh_flag);
 
+/// An error of execution for evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
+/// --wrist-error (m), --wrist-error-deg and --wrist-error-seed; check_wrist_error_options
+/// throws UsageError naming a value that is not finite and >= 0.
+struct WristErrorOptions {
+  double metres = 0.0;
+  double degrees = 0.0;
+  std::uint64_t seed = 1;
+};
+void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
+void check_wrist_error_options(const WristErrorOptions& error);
+
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.
 std::vector<std::string> mesh_files_in(const std::string& folder);

@@ -195,6 +195,22 @@ void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& i
   }
 }
 
+void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
+  sub->add_option("--wrist-error", error->metres,
+                  "an error of execution: every plan's wrist trajectory shifted by this many metres (and turned by "
+                  "--wrist-error-deg about its final position) in a random direction; 0: as planned")
+      ->capture_default_str();
+  sub->add_option("--wrist-error-deg", error->degrees, "the error's turn, degrees")->capture_default_str();
+  sub->add_option("--wrist-error-seed", error->seed,
+                  "which draw of the error's directions (sensing and inference do not depend on it)")
+      ->capture_default_str();
+}
+
+void check_wrist_error_options(const WristErrorOptions& error) {
+  for (auto [v, flag] : {std::pair<double, const char*>{error.metres, "--wrist-error"}, {error.degrees, "--wrist-error-deg"}})
+    if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+}
+
 std::vector<std::string> mesh_files_in(const std::string& folder) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) throw FileError(folder, "not a folder");

@@ -101,3 +101,8 @@ basin_cli_test(evaluate_density_without_meshes 2 "evaluate: --density applies to
                evaluate --models none --objects jug --out r.csv --density 500)
 basin_cli_test(bench_zero_density 2 "density must be finite and > 0"
                bench --models none --meshes none --out b --density 0)
+# The error of execution (--wrist-error m, --wrist-error-deg): finite and >= 0, checked before any file is read.
+basin_cli_test(evaluate_negative_wrist_error 2 "--wrist-error must be finite and >= 0"
+               evaluate --models none --objects jug --out r.csv --wrist-error -0.001)
+basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
+               reproduce --out never --wrist-error-deg nan)

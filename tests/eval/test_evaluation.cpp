@@ -347,6 +347,46 @@ TEST(Scene, ObserverSeesEveryRandomTrial) {
             place_object(objects::make_object("coffee_tin"), 1, o.seed).table_T_object.position);
 }
 
+// The error of execution: the executed plan is the planned one moved by exactly the error's
+// size; sensing and planning do not change; the seed picks another draw; none is the default.
+TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  const std::vector<objects::Object> objs{objects::make_object("coffee_tin")};
+  auto run = [&](double metres, double radians, std::uint64_t seed, std::vector<sim::Grasp>* executed) {
+    EvaluationOptions o = random_lift_options(3);
+    o.placements = 1;
+    o.wrist_error_m = metres;
+    o.wrist_error_rad = radians;
+    o.wrist_error_seed = seed;
+    return evaluate(learn::GraspModels{}, hand, objs, o, {},
+                    [&](const TrialRecord&, const TrialDetail& d) { executed->push_back(d.grasp); });
+  };
+  std::vector<sim::Grasp> plain, none, moved, moved_again, other;
+  const auto r_plain = run(0.0, 0.0, 1, &plain);
+  const auto r_none = run(0.0, 0.0, 9, &none);  // no error: the seed does nothing
+  run(0.002, 0.0175, 1, &moved);
+  run(0.002, 0.0175, 1, &moved_again);
+  run(0.002, 0.0175, 2, &other);
+  EXPECT_EQ(records_csv(r_plain).substr(0, 200), records_csv(r_none).substr(0, 200));
+  EXPECT_EQ(r_plain[0].success_lift, r_none[0].success_lift);
+  EXPECT_EQ(r_plain[0].displacement_m, r_none[0].displacement_m);
+  const Pose& planned = plain[0].wrist_trajectory.back().world_T_wrist;
+  const Pose& executed = moved[0].wrist_trajectory.back().world_T_wrist;
+  EXPECT_EQ(planned.position, none[0].wrist_trajectory.back().world_T_wrist.position);
+  EXPECT_NEAR((executed.position - planned.position).norm(), 0.002, 1e-12);
+  EXPECT_NEAR(executed.rotation.angularDistance(planned.rotation), 0.0175, 1e-9);
+  EXPECT_EQ(executed.position, moved_again[0].wrist_trajectory.back().world_T_wrist.position);
+  const Pose& drawn = other[0].wrist_trajectory.back().world_T_wrist;
+  EXPECT_NEAR((drawn.position - planned.position).norm(), 0.002, 1e-12);
+  EXPECT_GT((drawn.position - executed.position).norm(), 1e-4);  // another direction
+  EvaluationOptions bad = random_lift_options(3);
+  bad.wrist_error_m = -0.001;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.wrist_error_m = 0.0;
+  bad.wrist_error_rad = std::nan("");
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 // Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
 // order, as one at a time; only the wall times differ. The observer is called in order from
 // the calling thread, and an observer's exception stops the run and comes out of evaluate.

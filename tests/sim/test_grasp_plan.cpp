@@ -1,5 +1,6 @@
 // Grasp plans: JSON round trip, interpolation, and refusal of bad files.
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -133,6 +134,70 @@ TEST(GraspPlan, RefusesBadFiles) {
   EXPECT_NE(e.find("increase"), std::string::npos) << e;
   EXPECT_NE(error_of(R"({"format_version":1,"grasps":[{"type":"rim","motor":[]}]})").find("wrist_trajectory"), std::string::npos);
   EXPECT_THROW(load_grasp_plan("/nonexistent/plan.json"), FileError);
+}
+
+// The error of execution: the final wrist pose moves by exactly the error, every waypoint
+// keeps its relation to the others, the motor signal is untouched.
+TEST(GraspPlan, WristErrorMovesTheWholeTrajectoryRigidlyAboutItsEnd) {
+  Grasp g = test::saucepan_handle_grasp();
+  Pose mid = g.wrist_trajectory.front().world_T_wrist;
+  mid.position += Eigen::Vector3d(0.01, -0.02, 0.03);
+  g.wrist_trajectory.insert(g.wrist_trajectory.begin() + 1, WristWaypoint{0.5, mid});
+  WristError e;
+  e.shift = Eigen::Vector3d(0.0012, -0.0005, 0.0009);
+  e.rotation = Eigen::Vector3d(0.01, 0.02, -0.015);
+  const Grasp m = with_wrist_error(g, e);
+  ASSERT_EQ(m.wrist_trajectory.size(), g.wrist_trajectory.size());
+  const Pose& end0 = g.wrist_trajectory.back().world_T_wrist;
+  const Pose& end1 = m.wrist_trajectory.back().world_T_wrist;
+  EXPECT_LT((end1.position - end0.position - e.shift).norm(), 1e-15);
+  const Eigen::AngleAxisd turn(end1.rotation * end0.rotation.conjugate());
+  EXPECT_NEAR(turn.angle(), e.rotation.norm(), 1e-12);
+  EXPECT_LT((turn.axis() - e.rotation.normalized()).norm(), 1e-9);
+  for (std::size_t i = 0; i < g.wrist_trajectory.size(); ++i) {
+    EXPECT_EQ(m.wrist_trajectory[i].t, g.wrist_trajectory[i].t);
+    // The relation to the final pose is the plan's.
+    const Pose a = end0.inverse() * g.wrist_trajectory[i].world_T_wrist;
+    const Pose b = end1.inverse() * m.wrist_trajectory[i].world_T_wrist;
+    EXPECT_LT((a.position - b.position).norm(), 1e-15);
+    EXPECT_LT(a.rotation.angularDistance(b.rotation), 1e-7);
+  }
+  ASSERT_EQ(m.motor.size(), g.motor.size());
+  for (std::size_t i = 0; i < g.motor.size(); ++i) EXPECT_EQ(m.motor[i].sigma, g.motor[i].sigma);
+  // No error: the plan as it was (to rounding of the renormalised quaternion).
+  const Grasp same = with_wrist_error(g, WristError{});
+  for (std::size_t i = 0; i < g.wrist_trajectory.size(); ++i) {
+    EXPECT_EQ(same.wrist_trajectory[i].world_T_wrist.position, g.wrist_trajectory[i].world_T_wrist.position);
+    EXPECT_LT(same.wrist_trajectory[i].world_T_wrist.rotation.angularDistance(g.wrist_trajectory[i].world_T_wrist.rotation),
+              1e-15);
+  }
+  WristError bad;
+  bad.shift.x() = std::nan("");
+  EXPECT_THROW(with_wrist_error(g, bad), std::invalid_argument);
+}
+
+TEST(GraspPlan, RandomWristErrorHasExactSizesAndSeededUniformDirections) {
+  Rng a(7), b(7);
+  Eigen::Vector3d shift_sum = Eigen::Vector3d::Zero(), axis_sum = Eigen::Vector3d::Zero();
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    const WristError e = random_wrist_error(0.002, 0.0175, a);
+    const WristError f = random_wrist_error(0.002, 0.0175, b);
+    ASSERT_EQ(e.shift, f.shift);  // the same seed draws the same error
+    ASSERT_EQ(e.rotation, f.rotation);
+    ASSERT_NEAR(e.shift.norm(), 0.002, 1e-15);
+    ASSERT_NEAR(e.rotation.norm(), 0.0175, 1e-15);
+    shift_sum += e.shift.normalized();
+    axis_sum += e.rotation.normalized();
+  }
+  // Uniform directions: the mean unit vector of n draws has norm ~ 1/sqrt(n) = 0.016.
+  EXPECT_LT(shift_sum.norm() / n, 0.05);
+  EXPECT_LT(axis_sum.norm() / n, 0.05);
+  const WristError zero = random_wrist_error(0.0, 0.0, a);
+  EXPECT_EQ(zero.shift, Eigen::Vector3d::Zero());
+  EXPECT_EQ(zero.rotation, Eigen::Vector3d::Zero());
+  EXPECT_THROW(random_wrist_error(-0.001, 0.0, a), std::invalid_argument);
+  EXPECT_THROW(random_wrist_error(0.001, std::numeric_limits<double>::infinity(), a), std::invalid_argument);
 }
 
 }  // namespace

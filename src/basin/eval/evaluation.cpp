@@ -53,6 +53,9 @@ void EvaluationOptions::validate() const {
   if (!plans_out.empty() && !replay_plans.empty())
     throw std::invalid_argument("evaluation: plans_out and replay_plans are both set (a replay keeps no plans: its "
                                 "plans are in '" + replay_plans + "')");
+  if (!(wrist_error_m >= 0) || !std::isfinite(wrist_error_m) || !(wrist_error_rad >= 0) || !std::isfinite(wrist_error_rad))
+    throw std::invalid_argument("evaluation: wrist_error_m and wrist_error_rad must be finite and >= 0, got " +
+                                std::to_string(wrist_error_m) + " and " + std::to_string(wrist_error_rad));
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -238,6 +241,10 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   // Recording only reads the simulation's state: with a detail, keep the first and last
   // states (an interval longer than any trial), else nothing.
   trial.record_interval = detail ? 1000.0 : 0.0;
+  if (options.wrist_error_m > 0 || options.wrist_error_rad > 0) {
+    Rng error_rng = stream.split(2).split(options.wrist_error_seed);
+    grasp = sim::with_wrist_error(grasp, sim::random_wrist_error(options.wrist_error_m, options.wrist_error_rad, error_rng));
+  }
   sim::TrialResult verdict = sim::run_trial(hand, placed, grasp, trial);
   rec.trial_s = seconds_since(t1);
   rec.success_lift = verdict.success_lift;

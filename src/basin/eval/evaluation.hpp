@@ -81,6 +81,16 @@ struct EvaluationOptions {
   /// naming the file); a missing file is a FileError. The motor profile is applied to the
   /// recorded plan, so a replay may use another one. Empty: plan. Not with plans_out.
   std::string replay_plans;
+  /// An error of execution (sim::WristError), off (0, 0) by default: each trial's plan is
+  /// executed with its whole wrist trajectory moved by exactly wrist_error_m (m) and turned by
+  /// wrist_error_rad (rad) about its final position, in directions drawn from a stream of
+  /// (seed, object, placement, wrist_error_seed) that no other draw uses — so sensing and
+  /// inference are unchanged, and a replay with another wrist_error_seed is another draw of
+  /// the same size. The plan kept by plans_out is the one planned, without the error. What
+  /// for: how sensitive a verdict is to the plan (NOTES.md, "The experiment", session 17).
+  double wrist_error_m = 0.0;
+  double wrist_error_rad = 0.0;
+  std::uint64_t wrist_error_seed = 1;
   void validate() const;
 };
 

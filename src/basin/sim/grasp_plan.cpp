@@ -113,6 +113,37 @@ MotorProfile motor_profile_from_string(const std::string& name) {
   throw std::invalid_argument("unknown motor profile '" + name + "' (recorded, after-arrival)");
 }
 
+Grasp with_wrist_error(Grasp grasp, const WristError& error) {
+  grasp.validate();
+  if (!error.shift.allFinite() || !error.rotation.allFinite())
+    throw std::invalid_argument("with_wrist_error: the error must be finite");
+  const Eigen::Vector3d p_e = grasp.wrist_trajectory.back().world_T_wrist.position;
+  const double angle = error.rotation.norm();
+  const Eigen::Quaterniond r =
+      angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, error.rotation / angle)) : Eigen::Quaterniond::Identity();
+  const Pose g = Pose(p_e + error.shift, r) * Pose(-p_e, Eigen::Quaterniond::Identity());
+  for (WristWaypoint& w : grasp.wrist_trajectory) {
+    w.world_T_wrist = g * w.world_T_wrist;
+    w.world_T_wrist.rotation.normalize();
+  }
+  return grasp;
+}
+
+WristError random_wrist_error(double metres, double radians, Rng& rng) {
+  if (!(metres >= 0) || !std::isfinite(metres) || !(radians >= 0) || !std::isfinite(radians))
+    throw std::invalid_argument("random_wrist_error: sizes must be finite and >= 0");
+  auto direction = [&rng] {
+    for (;;) {
+      const Eigen::Vector3d v(rng.normal(), rng.normal(), rng.normal());
+      if (v.norm() > 1e-12) return Eigen::Vector3d(v.normalized());
+    }
+  };
+  WristError e;
+  e.shift = metres * direction();
+  e.rotation = radians * direction();
+  return e;
+}
+
 Grasp with_motor_profile(Grasp grasp, MotorProfile profile) {
   grasp.validate();
   if (profile == MotorProfile::kRecorded) return grasp;

@@ -39,6 +39,7 @@
 #include <Eigen/Core>
 
 #include "basin/core/pose.hpp"
+#include "basin/core/rng.hpp"
 
 namespace basin::sim {
 
@@ -100,6 +101,22 @@ MotorProfile motor_profile_from_string(const std::string& name);
 /// `grasp` with its motor signal replaced per `profile` (same waypoint times). Throws
 /// std::invalid_argument for an invalid grasp.
 Grasp with_motor_profile(Grasp grasp, MotorProfile profile);
+
+/// A rigid error of execution (an arm's or a calibration's): the whole wrist trajectory
+/// moved by G = T(p_e + shift) R T(−p_e), i.e. turned by the rotation vector `rotation`
+/// (world frame, rad) about the wrist's final position p_e, then shifted by `shift` (world,
+/// m). The final wrist pose thus moves by exactly |shift| and turns by exactly |rotation|,
+/// every waypoint keeps its relation to the others, and the motor signal is unchanged.
+struct WristError {
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
+};
+/// `grasp` with `error` applied (see WristError). Throws std::invalid_argument for an
+/// invalid grasp or a non-finite error.
+Grasp with_wrist_error(Grasp grasp, const WristError& error);
+/// An error of exactly `metres` and `radians` (both finite, ≥ 0) in directions drawn
+/// uniformly from `rng` (shift direction, then rotation axis).
+WristError random_wrist_error(double metres, double radians, Rng& rng);
 
 /// Reads a plan (throws basin::FileError, see the header comment).
 GraspPlan load_grasp_plan(const std::string& path);
