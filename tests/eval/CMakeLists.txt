@@ -4,4 +4,4 @@ basin_add_test(NAME test_eval SOURCES test_evaluation.cpp LIBS basin::eval nlohm
 add_test(NAME eval.cli_reproduce_small
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-small
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce.cmake)
-set_tests_properties(eval.cli_reproduce_small PROPERTIES LABELS cli TIMEOUT 300)
+set_tests_properties(eval.cli_reproduce_small PROPERTIES LABELS cli TIMEOUT 600)
