@@ -220,6 +220,20 @@ with tempfile.TemporaryDirectory() as d:
     assert ("| per_type | selection per-type, σ_p 12 mm | 2/3 (67 %) | 1/3 (33 %) | 3/3 (100 %) | 4/15 (27 %) | "
             "2/15 (13 %) | – |") in text, text
     assert "| older | selection per-type | 2/3 (67 %) | 1/3 (33 %) | – | – | – | – |" in text, text
+    # settings recorded only since sessions 16-17 (squeeze, types, error of execution): a run
+    # that lacks them ran without them, and an error of size 0 is none whatever its draw
+    os.makedirs(os.path.join(res, "experiments", "jitter", "placements5"))
+    jitter = dict(five, wrist_error={"m": 0.002, "deg": 1.0, "seed": 2}, squeeze_s=0.25, types=["pinch"])
+    json.dump(jitter, open(os.path.join(res, "experiments", "jitter", "placements5", "summary.json"), "w"))
+    os.makedirs(os.path.join(res, "experiments", "nojitter"))
+    json.dump(dict(base, wrist_error={"m": 0.0, "deg": 0.0, "seed": 7}, squeeze_s=0.0, types="all"),
+              open(os.path.join(res, "experiments", "nojitter", "summary.json"), "w"))
+    text = report_with(base, res, out)
+    assert ("| jitter | selection per-type, σ_p 12 mm, squeeze 0.25 s, types pinch, error of execution 2 mm, 1°, "
+            "draw 2 | – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
+    assert "| nojitter | nothing recorded | " in text, text
+    for name in ("jitter", "nojitter"):
+        shutil.rmtree(os.path.join(res, "experiments", name))
     assert text.index("## Other settings") < text.index("## Ablations"), text
     with open(os.path.join(res, "experiments", "older", "summary.json"), "w") as f:
         f.write("{")
