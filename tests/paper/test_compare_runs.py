@@ -150,4 +150,21 @@ with tempfile.TemporaryDirectory() as root:
     refused(["--pairs", base, cand, base, c2], "cand2.csv", "another pose")
     refused(["--pairs", base, cand, b2], "--pairs needs an even number of runs, got 3")
     refused([base], "need a baseline and a candidate, got 1")
+
+    # Agreement over several runs of the same trials (e.g. replays under error draws): counted
+    # against a brute-force tally of the outcomes above (base, cand) and a third run.
+    third = [(o, p, az, t, 1 if i % 3 == 0 else 0, s) for i, (o, p, az, t, l, s) in enumerate(base_trials)]
+    c3 = run_csv(root, "third", third)
+    out = os.path.join(root, "agree.json")
+    r = call(base, cand, c3, "--json", out)
+    assert r.returncode == 0, r.stderr
+    lifts = [b + c + (1 if i % 3 == 0 else 0) for i, (b, c) in enumerate(outcomes)]
+    want = {"runs": 3, "trials": 12, "lifted_in_every_run": lifts.count(3), "lifted_in_none": lifts.count(0),
+            "lifted_in_some": sum(1 for n in lifts if 0 < n < 3), "mean_lifts_per_run": sum(lifts) / 3}
+    g = json.load(open(out))["agreement"]
+    assert g == want, (g, want)
+    assert (f"agreement over the 3 runs: of 12 trials {want['lifted_in_every_run']} lifted in every run, "
+            f"{want['lifted_in_none']} in none, {want['lifted_in_some']} in some") in r.stdout, r.stdout
+    r = call(base, cand)  # one candidate: nothing to agree on beyond the pairing
+    assert r.returncode == 0 and "agreement" not in r.stdout, r.stdout
 print("compare-runs: ok")
