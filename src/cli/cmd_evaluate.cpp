@@ -99,10 +99,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
   eo.reach_alpha = o.reach_alpha;
-  check_wrist_error_options(o.wrist_error);
-  eo.wrist_error_m = o.wrist_error.metres;
-  eo.wrist_error_rad = o.wrist_error.degrees * M_PI / 180.0;
-  eo.wrist_error_seed = o.wrist_error.seed;
+  apply_wrist_error_options(o.wrist_error, &eo);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));

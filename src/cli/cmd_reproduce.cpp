@@ -142,7 +142,10 @@ void add_reproduce_command(CLI::App& app) {
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
-    check_wrist_error_options(opt->wrist_error);
+    {
+      eval::EvaluationOptions scratch;  // the values checked before the models are learned
+      apply_wrist_error_options(opt->wrist_error, &scratch);
+    }
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -204,9 +207,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.motor_profile = motor;
     eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
-    eo.wrist_error_m = opt->wrist_error.metres;
-    eo.wrist_error_rad = opt->wrist_error.degrees * M_PI / 180.0;
-    eo.wrist_error_seed = opt->wrist_error.seed;
+    apply_wrist_error_options(opt->wrist_error, &eo);
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);

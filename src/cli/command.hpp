@@ -18,6 +18,10 @@
 #include "basin/sim/trial.hpp"
 #include "basin/sim/world.hpp"
 
+namespace basin::eval {
+struct EvaluationOptions;
+}
+
 namespace basin::cli {
 
 /// Bad usage (a value out of range, an unknown name): exit 2.
@@ -117,15 +121,16 @@ void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& i
                                const std::string& command, const std::string& mesh_flag);
 
 /// An error of execution for evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
-/// --wrist-error (m), --wrist-error-deg and --wrist-error-seed; check_wrist_error_options
-/// throws UsageError naming a value that is not finite and >= 0.
+/// --wrist-error (m), --wrist-error-deg and --wrist-error-seed. apply_wrist_error_options
+/// copies them into `evaluation` (degrees to radians), or throws UsageError naming a value
+/// that is not finite and >= 0.
 struct WristErrorOptions {
   double metres = 0.0;
   double degrees = 0.0;
   std::uint64_t seed = 1;
 };
 void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
-void check_wrist_error_options(const WristErrorOptions& error);
+void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.

@@ -9,6 +9,7 @@
 
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/eval/evaluation.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/optimizers/population_search.hpp"
 
@@ -206,9 +207,12 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
       ->capture_default_str();
 }
 
-void check_wrist_error_options(const WristErrorOptions& error) {
+void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation) {
   for (auto [v, flag] : {std::pair<double, const char*>{error.metres, "--wrist-error"}, {error.degrees, "--wrist-error-deg"}})
     if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+  evaluation->wrist_error_m = error.metres;
+  evaluation->wrist_error_rad = error.degrees * M_PI / 180.0;
+  evaluation->wrist_error_seed = error.seed;
 }
 
 std::vector<std::string> mesh_files_in(const std::string& folder) {

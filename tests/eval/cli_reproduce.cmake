@@ -51,6 +51,25 @@ file(READ ${OUT}/replay_squeeze/summary.json squeezed)
 if(NOT squeezed MATCHES "\"squeeze_s\": 0.25" OR NOT summary MATCHES "\"squeeze_s\": 0.0")
   message(FATAL_ERROR "summary.json does not record the squeeze:\n${squeezed}\n${summary}")
 endif()
+# A replay with an error of execution of size 0 is the plain replay, column for column (the
+# draw's seed then does nothing); one of 2 mm and 1 deg is recorded in the summary.
+execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --wrist-error-seed 9
+                        --out ${OUT}/replay_error0 RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(STRINGS ${OUT}/replay/reproduce.csv plain_rows)
+file(STRINGS ${OUT}/replay_error0/reproduce.csv error0_rows)
+list(GET plain_rows 1 plain_row)
+list(GET error0_rows 1 error0_row)
+string(REGEX REPLACE ",[^,]*,[^,]*,[^,]*,[^,]*,[^,]*$" "" plain_row "${plain_row}")  # drop infer_s, trial_s and the held columns
+if(NOT rc EQUAL 0 OR NOT error0_row MATCHES "^${plain_row}")
+  message(FATAL_ERROR "a replay with --wrist-error 0 differs from the plain replay (${rc}):\n${plain_row}\n${error0_row}\n${err}")
+endif()
+execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --wrist-error 0.002
+                        --wrist-error-deg 1 --wrist-error-seed 2 --out ${OUT}/replay_error
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${OUT}/replay_error/summary.json moved)
+if(NOT rc EQUAL 0 OR NOT moved MATCHES "\"wrist_error\": {\n *\"deg\": 1.0,\n *\"m\": 0.002,\n *\"seed\": 2\n *}")
+  message(FATAL_ERROR "summary.json does not record the error of execution (${rc}):\n${moved}\n${err}")
+endif()
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --seed 2 --out ${OUT}/replay2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "jug__p0.json: a plan for seed 1, this run's is 2" OR EXISTS ${OUT}/replay2/reproduce.csv)
