@@ -108,7 +108,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
 
   std::vector<objects::Object> objs;
   for (const std::string& name : names)
-    objs.push_back(paths.empty() ? objects::make_object(name) : objects::object_from_mesh(name, o.import));
+    objs.push_back(paths.empty() ? objects::make_object(name) : load_user_mesh(name, o.import, "evaluate"));
   eval::TrialObserver observer;
   if (!o.scenes.empty()) {
     std::error_code ec;

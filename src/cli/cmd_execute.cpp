@@ -55,7 +55,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
     throw UsageError("--index " + std::to_string(o.index) + " is out of range: the plan holds " +
                      std::to_string(plan.grasps.size()) + " grasp(s)");
   const sim::Grasp& grasp = plan.grasps[static_cast<std::size_t>(o.index)];
-  const objects::Object object = o.object.empty() ? objects::object_from_mesh(o.mesh, o.import) : objects::make_object(o.object);
+  const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object);
   const hand::HandModel hand = hand::HandModel::softhand();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   const sim::TrialResult result = sim::run_trial(hand, object, grasp, options);

@@ -44,7 +44,7 @@ void run_sense(const SenseOptions& o, const CLI::App& sub) {
   o.camera.validate();  // std::invalid_argument naming the field: exit 2
 
   const objects::Object object =
-      o.object.empty() ? objects::object_from_mesh(o.mesh, o.import) : objects::make_object(o.object);
+      o.object.empty() ? load_user_mesh(o.mesh, o.import, "sense") : objects::make_object(o.object);
   const cloud::CameraParams camera = objects::camera_looking_at(object, o.camera);
   Rng rng(o.seed);
   const cloud::SensedCloud sensed = cloud::sense(objects::world_mesh(object), camera, rng);

@@ -132,6 +132,11 @@ struct WristErrorOptions {
 void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
+/// A user's mesh file as an Object (objects::object_from_mesh), announced on stderr as
+/// "<command>: <path>: X x Y x Z m, M kg (<material>)" so that a wrong unit, up axis or mass
+/// shows before a run; a mesh that would topple from its rest pose gets a warning naming --up.
+objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& import, const std::string& command);
+
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.
 std::vector<std::string> mesh_files_in(const std::string& folder);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -213,6 +214,19 @@ void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationO
   evaluation->wrist_error_m = error.metres;
   evaluation->wrist_error_rad = error.degrees * M_PI / 180.0;
   evaluation->wrist_error_seed = error.seed;
+}
+
+objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& import, const std::string& command) {
+  objects::Object object = objects::object_from_mesh(path, import);
+  const Eigen::Vector3d d = object.dimensions();
+  std::fprintf(stderr, "%s: %s: %.3f x %.3f x %.3f m, %.3f kg (%s)\n", command.c_str(), path.c_str(), d.x(), d.y(), d.z(),
+               object.mass_kg, object.material.c_str());
+  if (objects::support_margin(object) < 0)
+    std::fprintf(stderr,
+                 "%s: warning: %s would topple from its rest pose (its centre of mass is outside what it stands on): "
+                 "is --up %s the mesh's up axis?\n",
+                 command.c_str(), object.name.c_str(), import.up.c_str());
+  return object;
 }
 
 std::vector<std::string> mesh_files_in(const std::string& folder) {

@@ -73,3 +73,9 @@ basin_objects_cli_test(sense_up_without_mesh 2 MATCH "sense: --up applies to --m
 basin_objects_cli_test(inspect_mesh_nan_mass 2 MATCH "mass must be finite and >= 0.*got nan"
                        REQUIRES objects_jug_ply ARGS objects --mesh ${o}/jug.ply --mass nan)
 basin_objects_cli_test(list_with_mass 2 MATCH "objects: --mass applies to --mesh only" ARGS objects --list --mass 1)
+# Every command that reads a user mesh says what it made of it (stderr), and warns when the
+# mesh would topple from its rest pose (here the jug laid on its side by a wrong --up).
+basin_objects_cli_test(sense_mesh_announced 0 MATCH "sense: [^\n]*jug.ply: 0.186 x 0.136 x 0.205 m, [0-9.]+ kg \\(user mesh, closed"
+                       PRODUCES ${o}/jug_told.pcd REQUIRES objects_jug_ply ARGS sense --mesh ${o}/jug.ply --out ${o}/jug_told.pcd)
+basin_objects_cli_test(sense_mesh_on_its_side 0 MATCH "sense: warning: jug would topple from its rest pose.*is --up \\+x the mesh's up axis"
+                       PRODUCES ${o}/jug_side.pcd REQUIRES objects_jug_ply ARGS sense --mesh ${o}/jug.ply --up +x --out ${o}/jug_side.pcd)
