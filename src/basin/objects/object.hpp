@@ -191,8 +191,8 @@ Eigen::Matrix3d up_axis_rotation(const std::string& up);
 Object object_from_mesh(const std::string& path, const MeshImport& import);
 /// The same with the default up axis and mass model: lengths × `scale`, `density` kg/m³.
 Object object_from_mesh(const std::string& path, double scale = 1.0, double density = 1000.0);
-/// From a mesh in memory, already in metres (`name` names it in messages and metadata);
-/// import.scale is applied too. Throws std::invalid_argument.
+/// From a mesh in memory (lengths × import.scale are metres; `name` names it in messages and
+/// metadata). Throws std::invalid_argument.
 Object object_from_mesh(const cloud::TriangleMesh& mesh, const std::string& name, const MeshImport& import);
 Object object_from_mesh(const cloud::TriangleMesh& mesh, const std::string& name, double density = 1000.0);
 
