@@ -101,7 +101,7 @@ void export_object(const ObjectsOptions& o) {
 void inspect_mesh(const ObjectsOptions& o) {
   const objects::Object ob = objects::object_from_mesh(o.mesh, o.import);
   const Eigen::Vector3d d = ob.dimensions();
-  const bool closed = ob.wall_thickness_m == 0.0;
+  const bool closed = objects::is_closed_and_consistent(ob.mesh);
   const double margin = objects::support_margin(ob);
   const cloud::TriangleMesh placed = objects::world_mesh(ob);
   const double coverage = cloud::visible_area_fraction(placed, objects::camera_looking_at(ob));

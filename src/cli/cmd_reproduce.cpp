@@ -142,10 +142,7 @@ void add_reproduce_command(CLI::App& app) {
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
-    {
-      eval::EvaluationOptions scratch;  // the values checked before the models are learned
-      apply_wrist_error_options(opt->wrist_error, &scratch);
-    }
+    check_wrist_error_options(opt->wrist_error);  // before the models are learned
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {

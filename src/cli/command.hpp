@@ -121,15 +121,16 @@ void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& i
                                const std::string& command, const std::string& mesh_flag);
 
 /// An error of execution for evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
-/// --wrist-error (m), --wrist-error-deg and --wrist-error-seed. apply_wrist_error_options
-/// copies them into `evaluation` (degrees to radians), or throws UsageError naming a value
-/// that is not finite and >= 0.
+/// --wrist-error (m), --wrist-error-deg and --wrist-error-seed. check_wrist_error_options
+/// throws UsageError naming a value that is not finite and >= 0; apply_wrist_error_options
+/// checks them and copies them into `evaluation` (degrees to radians).
 struct WristErrorOptions {
   double metres = 0.0;
   double degrees = 0.0;
   std::uint64_t seed = 1;
 };
 void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
+void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
 /// A user's mesh file as an Object (objects::object_from_mesh), announced on stderr as

@@ -208,9 +208,13 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
       ->capture_default_str();
 }
 
-void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation) {
+void check_wrist_error_options(const WristErrorOptions& error) {
   for (auto [v, flag] : {std::pair<double, const char*>{error.metres, "--wrist-error"}, {error.degrees, "--wrist-error-deg"}})
     if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+}
+
+void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation) {
+  check_wrist_error_options(error);
   evaluation->wrist_error_m = error.metres;
   evaluation->wrist_error_rad = error.degrees * M_PI / 180.0;
   evaluation->wrist_error_seed = error.seed;

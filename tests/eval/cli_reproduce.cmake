@@ -1,3 +1,17 @@
+# basin reproduce ARGN, which must succeed (WHAT names it in the failure).
+function(reproduce_ok what)
+  execute_process(COMMAND ${EXE} reproduce ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "basin reproduce ${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+endfunction()
+# DIR/summary.json must match REGEX (it records WHAT).
+function(expect_summary dir regex what)
+  file(READ ${dir}/summary.json summary)
+  if(NOT summary MATCHES "${regex}")
+    message(FATAL_ERROR "${dir}/summary.json does not record ${what}:\n${summary}")
+  endif()
+endfunction()
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 300 --plans-out ${OUT}/plans --out ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -37,20 +51,11 @@ string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*)$" "\\1\\2" b "${b}")
 if(NOT a STREQUAL b)
   message(FATAL_ERROR "the replayed trial differs:\n${a}\n${b}")
 endif()
-file(READ ${OUT}/replay/summary.json summary)
-if(NOT summary MATCHES "\"replay\": \"[^\"]*plans\"")
-  message(FATAL_ERROR "summary.json does not record the replay:\n${summary}")
-endif()
+expect_summary(${OUT}/replay "\"replay\": \"[^\"]*plans\"" "the replay")
 # A replay under another trial option: the summary records it (the squeeze; 0 by default).
-execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --squeeze 0.25 --out ${OUT}/replay_squeeze
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "basin reproduce --replay --squeeze failed (${rc}):\n${out}\n${err}")
-endif()
-file(READ ${OUT}/replay_squeeze/summary.json squeezed)
-if(NOT squeezed MATCHES "\"squeeze_s\": 0.25" OR NOT summary MATCHES "\"squeeze_s\": 0.0")
-  message(FATAL_ERROR "summary.json does not record the squeeze:\n${squeezed}\n${summary}")
-endif()
+reproduce_ok("--replay --squeeze" --objects jug --replay ${OUT}/plans --no-scenes --squeeze 0.25 --out ${OUT}/replay_squeeze)
+expect_summary(${OUT}/replay_squeeze "\"squeeze_s\": 0.25" "the squeeze")
+expect_summary(${OUT}/replay "\"squeeze_s\": 0.0" "the default squeeze")
 # A replay with an error of execution of size 0 is the plain replay, column for column (the
 # draw's seed then does nothing); one of 2 mm and 1 deg is recorded in the summary.
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --wrist-error-seed 9
@@ -63,13 +68,10 @@ string(REGEX REPLACE ",[^,]*,[^,]*,[^,]*,[^,]*,[^,]*$" "" plain_row "${plain_row
 if(NOT rc EQUAL 0 OR NOT error0_row MATCHES "^${plain_row}")
   message(FATAL_ERROR "a replay with --wrist-error 0 differs from the plain replay (${rc}):\n${plain_row}\n${error0_row}\n${err}")
 endif()
-execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --wrist-error 0.002
-                        --wrist-error-deg 1 --wrist-error-seed 2 --out ${OUT}/replay_error
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-file(READ ${OUT}/replay_error/summary.json moved)
-if(NOT rc EQUAL 0 OR NOT moved MATCHES "\"wrist_error\": {\n *\"deg\": 1.0,\n *\"m\": 0.002,\n *\"seed\": 2\n *}")
-  message(FATAL_ERROR "summary.json does not record the error of execution (${rc}):\n${moved}\n${err}")
-endif()
+reproduce_ok("--replay --wrist-error" --objects jug --replay ${OUT}/plans --no-scenes --wrist-error 0.002
+             --wrist-error-deg 1 --wrist-error-seed 2 --out ${OUT}/replay_error)
+expect_summary(${OUT}/replay_error "\"wrist_error\": {\n *\"deg\": 1.0,\n *\"m\": 0.002,\n *\"seed\": 2\n *}"
+               "the error of execution")
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --seed 2 --out ${OUT}/replay2
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "jug__p0.json: a plan for seed 1, this run's is 2" OR EXISTS ${OUT}/replay2/reproduce.csv)
@@ -103,23 +105,13 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/repro
   message(FATAL_ERROR "unknown object: exit ${rc}, ${err}")
 endif()
 # Another optimiser through the same strategy: the summary records it.
-execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
-                        --sigma-position 0.008 --cutoff 4
-                        --out ${OUT}/ceres
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "basin reproduce --optimizer ceres failed (${rc}):\n${out}\n${err}")
-endif()
-file(READ ${OUT}/ceres/summary.json summary)
-if(NOT summary MATCHES "\"optimizer\": \"ceres\"" OR NOT summary MATCHES "\"motor\": \"recorded\""
-   OR NOT summary MATCHES "\"contact_sigma_position_m\": 0.008"
-   OR NOT summary MATCHES "\"query_cutoff_sigmas\": 4.0")
-  message(FATAL_ERROR "summary.json does not record the optimiser, the motor profile, sigma_p and the cut-off:\n${summary}")
-endif()
-file(READ ${OUT}/summary.json summary)
-if(NOT summary MATCHES "\"motor\": \"after-arrival\"")
-  message(FATAL_ERROR "summary.json does not record the default motor profile:\n${summary}")
-endif()
+reproduce_ok("--optimizer ceres" --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
+             --sigma-position 0.008 --cutoff 4 --out ${OUT}/ceres)
+expect_summary(${OUT}/ceres "\"optimizer\": \"ceres\"" "the optimiser")
+expect_summary(${OUT}/ceres "\"motor\": \"recorded\"" "the motor profile")
+expect_summary(${OUT}/ceres "\"contact_sigma_position_m\": 0.008" "sigma_p")
+expect_summary(${OUT}/ceres "\"query_cutoff_sigmas\": 4.0" "the cut-off")
+expect_summary(${OUT} "\"motor\": \"after-arrival\"" "the default motor profile")
 execute_process(COMMAND ${EXE} reproduce --objects jug --motor late --out ${OUT}/badmotor RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--motor: unknown motor profile 'late'" OR EXISTS ${OUT}/badmotor/reproduce.csv)
   message(FATAL_ERROR "unknown motor profile: exit ${rc}, ${err}")
@@ -129,25 +121,14 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "simplex" OR EXISTS ${OUT}/badopt/reproduce
   message(FATAL_ERROR "unknown optimiser: exit ${rc}, ${err}")
 endif()
 # --types: one grasp type searched alone; every trial's grasp is of that type, and the summary says so.
-execute_process(COMMAND ${EXE} reproduce --objects jug --seeds-per-type 100 --types pinch --no-scenes
-                        --out ${OUT}/pinch
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "basin reproduce --types pinch failed (${rc}):\n${out}\n${err}")
-endif()
+reproduce_ok("--types pinch" --objects jug --seeds-per-type 100 --types pinch --no-scenes --out ${OUT}/pinch)
 file(STRINGS ${OUT}/pinch/reproduce.csv rows)
 list(GET rows 1 row)
 if(NOT row MATCHES "^jug,0,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,pinch,")
   message(FATAL_ERROR "--types pinch: the trial's grasp is not a pinch grasp:\n${row}")
 endif()
-file(READ ${OUT}/pinch/summary.json summary)
-if(NOT summary MATCHES "\"types\": \\[\n *\"pinch\"\n *\\]")
-  message(FATAL_ERROR "summary.json does not record --types:\n${summary}")
-endif()
-file(READ ${OUT}/summary.json summary)
-if(NOT summary MATCHES "\"types\": \"all\"")
-  message(FATAL_ERROR "summary.json does not record that every type was searched:\n${summary}")
-endif()
+expect_summary(${OUT}/pinch "\"types\": \\[\n *\"pinch\"\n *\\]" "--types")
+expect_summary(${OUT} "\"types\": \"all\"" "that every type was searched")
 execute_process(COMMAND ${EXE} reproduce --objects jug --types grip --out ${OUT}/badtype RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--types: the models learned from .* have no grasp type 'grip' \\(they have rim, pinch, handle\\)"
    OR EXISTS ${OUT}/badtype/reproduce.csv)

@@ -193,6 +193,15 @@ TEST(GraspPlan, RandomWristErrorHasExactSizesAndSeededUniformDirections) {
   // Uniform directions: the mean unit vector of n draws has norm ~ 1/sqrt(n) = 0.016.
   EXPECT_LT(shift_sum.norm() / n, 0.05);
   EXPECT_LT(axis_sum.norm() / n, 0.05);
+  // The draw itself (fixed so that the shipped wrist-error results stay reproducible): the
+  // shift's direction is the first three normals stored z, y, x, the rotation's the next three.
+  Rng c(11), twin(11);
+  const WristError drawn = random_wrist_error(0.003, 0.02, c);
+  Eigen::Vector3d s, w;
+  s.z() = twin.normal(), s.y() = twin.normal(), s.x() = twin.normal();
+  w.z() = twin.normal(), w.y() = twin.normal(), w.x() = twin.normal();
+  EXPECT_EQ(drawn.shift, Eigen::Vector3d(0.003 * s.normalized()));
+  EXPECT_EQ(drawn.rotation, Eigen::Vector3d(0.02 * w.normalized()));
   const WristError zero = random_wrist_error(0.0, 0.0, a);
   EXPECT_EQ(zero.shift, Eigen::Vector3d::Zero());
   EXPECT_EQ(zero.rotation, Eigen::Vector3d::Zero());

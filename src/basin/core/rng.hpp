@@ -11,6 +11,7 @@
 // depend on how many numbers the parent has drawn.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -44,6 +45,17 @@ class Rng {
     Eigen::Matrix<double, N, 1> v(n);
     for (int i = 0; i < n; ++i) v[i] = normal();
     return v;
+  }
+  /// A uniform direction on S²: three standard normals, normalised (drawn again in the
+  /// never-seen case of a vector too short to normalise).
+  Eigen::Vector3d unit_vector() {
+    Eigen::Vector3d v;
+    double n2;
+    do {
+      v = normal_vector<3>();
+      n2 = v.squaredNorm();
+    } while (n2 < 1e-300);
+    return v / std::sqrt(n2);
   }
 
  private:

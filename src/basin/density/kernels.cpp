@@ -167,13 +167,7 @@ Eigen::Quaterniond sample_theta(const Eigen::Quaterniond& mu, double kappa, Rng&
     if (u > 0.0 && lhs >= std::log(u)) break;
   }
   // A uniform direction on S^2 for the tangent part.
-  Eigen::Vector3d v;
-  double n2;
-  do {
-    v = rng.normal_vector<3>();
-    n2 = v.squaredNorm();
-  } while (n2 < 1e-300);
-  v /= std::sqrt(n2);
+  const Eigen::Vector3d v = rng.unit_vector();
   const double s = std::sqrt(std::max(0.0, one_minus_w * (1.0 + w)));
   const Eigen::Quaterniond delta(w, s * v.x(), s * v.y(), s * v.z());
   Eigen::Quaterniond q = (mu * delta).normalized();

@@ -132,9 +132,16 @@ Grasp with_wrist_error(Grasp grasp, const WristError& error) {
 WristError random_wrist_error(double metres, double radians, Rng& rng) {
   if (!(metres >= 0) || !std::isfinite(metres) || !(radians >= 0) || !std::isfinite(radians))
     throw std::invalid_argument("random_wrist_error: sizes must be finite and >= 0");
+  // Three normals drawn in a fixed order and stored z, y, x: the order the first version's
+  // Vector3d(normal(), normal(), normal()) happened to get from GCC (argument evaluation order
+  // is unspecified), kept so that the draws of the shipped results
+  // (paper/results/experiments/wrist_error_*) stay the draws of every compiler.
   auto direction = [&rng] {
     for (;;) {
-      const Eigen::Vector3d v(rng.normal(), rng.normal(), rng.normal());
+      Eigen::Vector3d v;
+      v.z() = rng.normal();
+      v.y() = rng.normal();
+      v.x() = rng.normal();
       if (v.norm() > 1e-12) return Eigen::Vector3d(v.normalized());
     }
   };
