@@ -1,21 +1,28 @@
 // `basin execute` — simulate one grasp of a plan on an object → verdict (JSON).
 //
 //   basin execute --grasp PLAN.json [--index K] --object NAME | --mesh FILE [--scale S]
-//                 [--record FILE.csv] [--no-disturbances] [--friction MU] --out TRIAL.json
+//                 [--record FILE.csv] [--no-disturbances] [--friction MU]
+//                 [--wrist-error M --wrist-error-deg D --wrist-error-seed K] --out TRIAL.json
 //
 // Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
 // six disturbances of the object's weight) with the shipped SoftHand, and writes the
 // verdict: success_lift, success_strict, displacement_m, rotation_deg, the held diagnostic
 // (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and
-// timings. --record writes the recorded trajectory (every 10 ms) as CSV. The last line
+// timings. --wrist-error moves the grasp's whole wrist trajectory rigidly by exactly M metres
+// and turns it by exactly D degrees about its final position, in directions drawn from
+// Rng(K) (sim::random_wrist_error; the error is written as "wrist_error"). --record writes
+// the recorded trajectory (every 10 ms) as CSV. The last line
 // printed is "success_lift: true|false  success_strict: true|false".
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/core/rng.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/sim/grasp_plan.hpp"
@@ -36,12 +43,14 @@ struct ExecuteOptions {
   std::string out;
   bool no_disturbances = false;
   PadFriction pad;
+  WristErrorOptions wrist_error;
   double record_interval = 0.01;
 };
 
 void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (o.object.empty() == o.mesh.empty()) throw UsageError("execute: give exactly one of --object NAME or --mesh FILE");
   check_mesh_import_options(sub, o.import, !o.mesh.empty(), "execute", "--mesh");
+  check_wrist_error_options(o.wrist_error);
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
   sim::TrialOptions options;
@@ -54,12 +63,29 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (o.index < 0 || o.index >= static_cast<int>(plan.grasps.size()))
     throw UsageError("--index " + std::to_string(o.index) + " is out of range: the plan holds " +
                      std::to_string(plan.grasps.size()) + " grasp(s)");
-  const sim::Grasp& grasp = plan.grasps[static_cast<std::size_t>(o.index)];
+  // The error of execution, from its own stream Rng(--wrist-error-seed); of size 0 the plan is
+  // executed exactly as given (not passed through with_wrist_error, which would round).
+  Rng error_rng(o.wrist_error.seed);
+  const sim::WristError error =
+      sim::random_wrist_error(o.wrist_error.metres, o.wrist_error.degrees * M_PI / 180.0, error_rng);
+  const bool moved = o.wrist_error.metres > 0 || o.wrist_error.degrees > 0;
+  const sim::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
+  const sim::Grasp grasp = moved ? sim::with_wrist_error(planned, error) : planned;
   const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object);
   const hand::HandModel hand = hand::HandModel::softhand();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
+  if (moved)
+    std::fprintf(stderr, "execute: the wrist trajectory moved by %.2f mm and turned by %.3f deg (--wrist-error-seed %llu)\n",
+                 1000.0 * error.shift.norm(), error.rotation.norm() * 180.0 / M_PI,
+                 static_cast<unsigned long long>(o.wrist_error.seed));
   const sim::TrialResult result = sim::run_trial(hand, object, grasp, options);
-  write_file_atomic(o.out, sim::trial_to_json(result, hand, object.name, grasp.type, o.index));
+  nlohmann::json verdict = nlohmann::json::parse(sim::trial_to_json(result, hand, object.name, grasp.type, o.index));
+  verdict["wrist_error"] = {{"m", o.wrist_error.metres},
+                            {"deg", o.wrist_error.degrees},
+                            {"seed", o.wrist_error.seed},
+                            {"shift_m", {error.shift.x(), error.shift.y(), error.shift.z()}},
+                            {"rotation_rad", {error.rotation.x(), error.rotation.y(), error.rotation.z()}}};
+  write_file_atomic(o.out, verdict.dump(2) + "\n");
   if (!o.record.empty()) sim::write_trial_csv(o.record, result, hand);
   std::printf("wrote %s: %s after %.2f s simulated (%ld steps) in %.2f s\n", o.out.c_str(),
               result.reason.empty() ? "all tests passed" : result.reason.c_str(), result.simulated_time_s, result.steps,
@@ -96,6 +122,7 @@ void add_execute_command(CLI::App& app) {
   sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--mesh");
   add_pad_options(sub, &opts->pad);
+  add_wrist_error_options(sub, &opts->wrist_error);
   sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");
   sub->add_option("--record-interval", opts->record_interval, "seconds between recorded samples")->capture_default_str();

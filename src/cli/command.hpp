@@ -120,7 +120,7 @@ void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const s
 void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
                                const std::string& command, const std::string& mesh_flag);
 
-/// An error of execution for evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
+/// An error of execution for execute, evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
 /// --wrist-error (m), --wrist-error-deg and --wrist-error-seed. check_wrist_error_options
 /// throws UsageError naming a value that is not finite and >= 0; apply_wrist_error_options
 /// checks them and copies them into `evaluation` (degrees to radians).

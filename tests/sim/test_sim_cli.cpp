@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,44 @@ TEST(ExecuteCli, RunsAPlan) {
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_GT(rows, 400);  // 5 s every 10 ms
+}
+
+// --wrist-error: the verdict records the drawn error, of exactly the asked size, and the
+// executed wrist's final pose (the kinematic wrist at the equilibrium) is the planned one
+// moved by it; without the flags the error is zero and the plan runs as given.
+TEST(ExecuteCli, WristErrorMovesTheExecutedWristByExactlyTheDrawnError) {
+  TempDir dir;
+  basin::sim::GraspPlan plan;
+  plan.grasps.push_back(basin::sim::test::saucepan_handle_grasp());
+  basin::sim::save_grasp_plan(dir / "plan.json", plan);
+  const std::string base = "execute --grasp " + (dir / "plan.json") + " --object saucepan --no-disturbances";
+  ASSERT_EQ(run(base + " --out " + (dir / "plain.json")), 0);
+  ASSERT_EQ(run(base + " --wrist-error 0.002 --wrist-error-deg 1 --wrist-error-seed 3 --out " + (dir / "moved.json")), 0);
+  ASSERT_EQ(run(base + " --wrist-error 0.002 --wrist-error-deg 1 --wrist-error-seed 4 --out " + (dir / "other.json")), 0);
+  const nlohmann::json plain = nlohmann::json::parse(basin::read_file(dir / "plain.json"));
+  const nlohmann::json moved = nlohmann::json::parse(basin::read_file(dir / "moved.json"));
+  const nlohmann::json other = nlohmann::json::parse(basin::read_file(dir / "other.json"));
+  auto vec = [](const nlohmann::json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
+  EXPECT_EQ(vec(plain.at("wrist_error").at("shift_m")).norm(), 0.0);
+  EXPECT_EQ(plain.at("wrist_error").at("m").get<double>(), 0.0);
+  const Eigen::Vector3d shift = vec(moved.at("wrist_error").at("shift_m"));
+  const Eigen::Vector3d turn = vec(moved.at("wrist_error").at("rotation_rad"));
+  EXPECT_NEAR(shift.norm(), 0.002, 1e-12);
+  EXPECT_NEAR(turn.norm(), M_PI / 180.0, 1e-12);
+  EXPECT_EQ(moved.at("wrist_error").at("seed").get<int>(), 3);
+  EXPECT_GT((vec(other.at("wrist_error").at("shift_m")) - shift).norm(), 1e-4);  // another seed, another draw
+  // The wrist is driven kinematically, so at the equilibrium it sits where the trajectory ends.
+  const Eigen::Vector3d p0 = vec(plain.at("equilibrium").at("wrist").at("position"));
+  const Eigen::Vector3d p1 = vec(moved.at("equilibrium").at("wrist").at("position"));
+  EXPECT_LT((p1 - p0 - shift).norm(), 1e-5) << (p1 - p0).transpose() << " vs " << shift.transpose();
+  auto quat = [](const nlohmann::json& a) {
+    return Eigen::Quaterniond(a[0].get<double>(), a[1].get<double>(), a[2].get<double>(), a[3].get<double>());
+  };
+  const double angle = quat(plain.at("equilibrium").at("wrist").at("quaternion"))
+                           .angularDistance(quat(moved.at("equilibrium").at("wrist").at("quaternion")));
+  EXPECT_NEAR(angle, M_PI / 180.0, 1e-5);
+  EXPECT_EQ(run(base + " --wrist-error -1 --out " + (dir / "bad.json")), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
 }
 
 TEST(ExecuteCli, BadUsageAndBadFiles) {
