@@ -5,6 +5,7 @@
 //   basin objects --mesh FILE [--scale S] [--up AXIS] [--density D] [--mass M] [--json]
 //       what basin makes of a user's mesh: size, closed or shell, mass, rest pose, view coverage
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -99,7 +100,8 @@ void export_object(const ObjectsOptions& o) {
 
 // The import of a user mesh, as every command that takes --mesh will see it.
 void inspect_mesh(const ObjectsOptions& o) {
-  const objects::Object ob = objects::object_from_mesh(o.mesh, o.import);
+  const objects::MeshImport import = mesh_import_with_sidecar(o.mesh, o.import);  // the flags, or the mesh's FILE.json
+  const objects::Object ob = objects::object_from_mesh(o.mesh, import);
   const Eigen::Vector3d d = ob.dimensions();
   const bool closed = objects::is_closed_and_consistent(ob.mesh);
   const double margin = objects::support_margin(ob);
@@ -109,8 +111,11 @@ void inspect_mesh(const ObjectsOptions& o) {
   if (o.json) {
     const nlohmann::json j{{"name", ob.name},
                            {"file", o.mesh},
-                           {"scale", o.import.scale},
-                           {"up", o.import.up},
+                           {"scale", import.scale},
+                           {"up", import.up},
+                           {"import", std::filesystem::exists(mesh_import_sidecar_path(o.mesh))
+                                          ? nlohmann::json(mesh_import_sidecar_path(o.mesh))
+                                          : nlohmann::json("flags")},
                            {"closed", closed},
                            {"material", ob.material},
                            {"dimensions_m", {d.x(), d.y(), d.z()}},
@@ -126,8 +131,9 @@ void inspect_mesh(const ObjectsOptions& o) {
   }
   std::printf("%s (%s): %zu vertices, %zu triangles\n", ob.name.c_str(), o.mesh.c_str(), ob.mesh.vertices.size(),
               ob.mesh.triangles.size());
-  std::printf("  dimensions x y z: %.3f %.3f %.3f m (after scale %g, up %s)\n", d.x(), d.y(), d.z(), o.import.scale,
-              o.import.up.c_str());
+  std::printf("  dimensions x y z: %.3f %.3f %.3f m (after scale %g, up %s%s)\n", d.x(), d.y(), d.z(), import.scale,
+              import.up.c_str(),
+              std::filesystem::exists(mesh_import_sidecar_path(o.mesh)) ? (", from " + mesh_import_sidecar_path(o.mesh)).c_str() : "");
   std::printf("  %s\n", ob.material.c_str());
   std::printf("  mass %.3f kg, centre of mass on the table (%.3f, %.3f, %.3f) m\n", ob.mass_kg, com.x(), com.y(), com.z());
   std::printf("  support margin %.3f m%s\n", margin,

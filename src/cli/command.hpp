@@ -133,7 +133,18 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
-/// A user's mesh file as an Object (objects::object_from_mesh), announced on stderr as
+/// A mesh's own import settings: the file FILE.json beside the mesh FILE (scans/mug.stl →
+/// scans/mug.stl.json), a JSON object with any of "scale", "up", "density", "mass_kg"
+/// (objects::MeshImport's fields). Its fields replace `defaults` (the command's flags), so a
+/// folder of meshes in different units or of known masses runs with one command. No such file:
+/// `defaults`. Throws basin::FileError naming the sidecar for bad JSON, an unknown key, a value
+/// of the wrong kind, or a value MeshImport::validate refuses.
+std::string mesh_import_sidecar_path(const std::string& mesh_path);
+objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults);
+
+/// A user's mesh file as an Object (objects::object_from_mesh, with the import of
+/// mesh_import_with_sidecar: the flags, replaced by the mesh's sidecar where it has one, which
+/// is then announced), announced on stderr as
 /// "<command>: <path>: X x Y x Z m, M kg (<material>)" so that a wrong unit, up axis or mass
 /// shows before a run; a mesh that would topple from its rest pose gets a warning naming --up.
 objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& import, const std::string& command);

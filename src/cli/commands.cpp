@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/eval/evaluation.hpp"
@@ -182,7 +184,10 @@ void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const s
   sub->add_option("--density", import->density,
                   with + "kg/m^3: a closed mesh is a solid of it, an open one a 2 mm shell")
       ->capture_default_str();
-  sub->add_option("--mass", import->mass_kg, with + "the object's mass in kg (the density then follows); 0: from --density")
+  sub->add_option("--mass", import->mass_kg,
+                  with + "the object's mass in kg (the density then follows); 0: from --density. A mesh's own FILE.json "
+                         "beside it (e.g. mug.stl.json: {\"scale\": 0.001, \"up\": \"+y\", \"mass_kg\": 0.3}) replaces "
+                         "these four flags for that mesh")
       ->capture_default_str();
 }
 
@@ -220,7 +225,57 @@ void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationO
   evaluation->wrist_error_seed = error.seed;
 }
 
-objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& import, const std::string& command) {
+std::string mesh_import_sidecar_path(const std::string& mesh_path) { return mesh_path + ".json"; }
+
+objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults) {
+  const std::string path = mesh_import_sidecar_path(mesh_path);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return defaults;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw FileError(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw FileError(path, "must be a JSON object such as {\"scale\": 0.001, \"up\": \"+y\"}");
+  objects::MeshImport import = defaults;
+  for (const auto& [key, value] : j.items()) {
+    auto number = [&, &key = key, &value = value]() {
+      if (!value.is_number()) throw FileError(path, "\"" + key + "\" must be a number, got " + value.dump());
+      return value.get<double>();
+    };
+    if (key == "scale") {
+      import.scale = number();
+    } else if (key == "density") {
+      import.density = number();
+    } else if (key == "mass_kg") {
+      import.mass_kg = number();
+    } else if (key == "up") {
+      if (!value.is_string()) throw FileError(path, "\"up\" must be a string such as \"+y\", got " + value.dump());
+      import.up = value.get<std::string>();
+    } else {
+      throw FileError(path, "unknown key \"" + key + "\" (known: scale, up, density, mass_kg)");
+    }
+  }
+  try {
+    import.validate();
+  } catch (const std::invalid_argument& e) {
+    throw FileError(path, e.what());
+  }
+  return import;
+}
+
+objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& flags, const std::string& command) {
+  const objects::MeshImport import = mesh_import_with_sidecar(path, flags);
+  if (std::filesystem::exists(mesh_import_sidecar_path(path))) {
+    char mass[64];
+    if (import.mass_kg > 0)
+      std::snprintf(mass, sizeof mass, "mass %g kg", import.mass_kg);
+    else
+      std::snprintf(mass, sizeof mass, "density %g kg/m^3", import.density);
+    std::fprintf(stderr, "%s: %s: import from %s: scale %g, up %s, %s\n", command.c_str(), path.c_str(),
+                 mesh_import_sidecar_path(path).c_str(), import.scale, import.up.c_str(), mass);
+  }
   objects::Object object = objects::object_from_mesh(path, import);
   const Eigen::Vector3d d = object.dimensions();
   std::fprintf(stderr, "%s: %s: %.3f x %.3f x %.3f m, %.3f kg (%s)\n", command.c_str(), path.c_str(), d.x(), d.y(), d.z(),

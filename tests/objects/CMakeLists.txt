@@ -79,3 +79,22 @@ basin_objects_cli_test(sense_mesh_announced 0 MATCH "sense: [^\n]*jug.ply: 0.186
                        PRODUCES ${o}/jug_told.pcd REQUIRES objects_jug_ply ARGS sense --mesh ${o}/jug.ply --out ${o}/jug_told.pcd)
 basin_objects_cli_test(sense_mesh_on_its_side 0 MATCH "sense: warning: jug would topple from its rest pose.*is --up \\+x the mesh's up axis"
                        PRODUCES ${o}/jug_side.pcd REQUIRES objects_jug_ply ARGS sense --mesh ${o}/jug.ply --up +x --out ${o}/jug_side.pcd)
+# A mesh's own import settings (FILE.json beside FILE) replace the flags for that mesh; a bad
+# one is refused naming the sidecar and the key. The jug is exported twice under other names
+# so that no other test's jug.ply has a sidecar.
+basin_objects_cli_test(export_jug_half 0 MATCH "triangles" PRODUCES ${o}/jug_half.ply SETUP objects_jug_half
+                       ARGS objects --export jug --out ${o}/jug_half.ply)
+basin_objects_cli_test(export_jug_typo 0 MATCH "triangles" PRODUCES ${o}/jug_typo.ply SETUP objects_jug_typo
+                       ARGS objects --export jug --out ${o}/jug_typo.ply)
+foreach(s half typo)
+  add_test(NAME objects.cli.sidecar_${s}
+           COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/data/jug_${s}.ply.json ${o}/jug_${s}.ply.json)
+  set_tests_properties(objects.cli.sidecar_${s} PROPERTIES LABELS cli FIXTURES_SETUP objects_jug_${s})
+endforeach()
+basin_objects_cli_test(inspect_mesh_sidecar 0
+                       MATCH "dimensions x y z: 0.093 0.068 0.102 m \\(after scale 0.5, up \\+z, from [^\n]*jug_half.ply.json\\).*mass 0.300 kg"
+                       REQUIRES objects_jug_half ARGS objects --mesh ${o}/jug_half.ply --scale 2)
+basin_objects_cli_test(sense_mesh_sidecar 0 MATCH "sense: [^\n]*jug_half.ply: import from [^\n]*jug_half.ply.json: scale 0.5, up \\+z, mass 0.3 kg"
+                       PRODUCES ${o}/jug_half.pcd REQUIRES objects_jug_half ARGS sense --mesh ${o}/jug_half.ply --out ${o}/jug_half.pcd)
+basin_objects_cli_test(sense_mesh_bad_sidecar 1 MATCH "jug_typo.ply.json: unknown key \"mas\" \\(known: scale, up, density, mass_kg\\)"
+                       LEAVES_NO ${o}/jug_typo.pcd REQUIRES objects_jug_typo ARGS sense --mesh ${o}/jug_typo.ply --out ${o}/jug_typo.pcd)
