@@ -86,6 +86,7 @@ void add_reproduce_command(CLI::App& app) {
     double reach_alpha = 0.0;
     PadFriction pad;
     WristErrorOptions wrist_error;
+    int verify_top = 0;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
@@ -122,6 +123,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   add_pad_options(sub, &opt->pad);
   add_wrist_error_options(sub, &opt->wrist_error);
+  add_verify_option(sub, &opt->verify_top);
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
@@ -143,6 +145,7 @@ void add_reproduce_command(CLI::App& app) {
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
     check_wrist_error_options(opt->wrist_error);  // before the models are learned
+    check_verify_option(opt->verify_top);
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -205,6 +208,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
+    eo.verify_top = opt->verify_top;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -258,6 +262,8 @@ void add_reproduce_command(CLI::App& app) {
                            // an error of execution (0 and 0: the plans as planned; every run before session 17)
                            {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
                                             {"seed", opt->wrist_error.seed}}},
+                           // the verification step's K (0: the paper's best grasp; every run before session 18)
+                           {"verify_top", opt->verify_top},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -133,6 +133,13 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
+/// The verification step (eval::EvaluationOptions::verify_top) for evaluate and reproduce:
+/// --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and
+/// executes the first that lifts it (0: the paper's best grasp). check_verify_option throws
+/// UsageError for K < 0.
+void add_verify_option(CLI::App* sub, int* verify_top);
+void check_verify_option(int verify_top);
+
 /// A mesh's own import settings: the file FILE.json beside the mesh FILE (scans/mug.stl →
 /// scans/mug.stl.json), a JSON object with any of "scale", "up", "density", "mass_kg"
 /// (objects::MeshImport's fields). Its fields replace `defaults` (the command's flags), so a

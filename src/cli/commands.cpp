@@ -213,6 +213,18 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
       ->capture_default_str();
 }
 
+void add_verify_option(CLI::App* sub, int* verify_top) {
+  sub->add_option("--verify", *verify_top,
+                  "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
+                  "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it; 0: execute "
+                  "the best grasp, as the paper does")
+      ->capture_default_str();
+}
+
+void check_verify_option(int verify_top) {
+  if (verify_top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify_top));
+}
+
 void check_wrist_error_options(const WristErrorOptions& error) {
   for (auto [v, flag] : {std::pair<double, const char*>{error.metres, "--wrist-error"}, {error.degrees, "--wrist-error-deg"}})
     if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));

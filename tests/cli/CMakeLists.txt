@@ -104,5 +104,10 @@ basin_cli_test(bench_zero_density 2 "density must be finite and > 0"
 # The error of execution (--wrist-error m, --wrist-error-deg): finite and >= 0, checked before any file is read.
 basin_cli_test(evaluate_negative_wrist_error 2 "--wrist-error must be finite and >= 0"
                evaluate --models none --objects jug --out r.csv --wrist-error -0.001)
+basin_cli_test(execute_negative_wrist_error 2 "--wrist-error must be finite and >= 0"
+               execute --grasp none.json --object jug --out t.json --wrist-error -0.001)
+# The verification step's K (--verify): >= 0, checked before any file is read.
+basin_cli_test(evaluate_negative_verify 2 "--verify must be >= 0, got -2"
+               evaluate --models none --objects jug --out r.csv --verify -2)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

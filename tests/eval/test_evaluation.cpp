@@ -7,6 +7,7 @@
 #include "basin/eval/evaluation.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/learn/learner.hpp"
+#include "basin/objects/proxy.hpp"
 
 namespace basin::eval {
 namespace {
@@ -116,7 +117,7 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
             "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
-            "seat_rotation_deg");
+            "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s");
   EXPECT_NE(csv.find("\"moved 0.2 m, then \"\"dropped\"\"\""), std::string::npos);
 }
 
@@ -387,6 +388,66 @@ TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// The verification step (verify_top): the executed grasp is the first of the ranked grasps
+// that lifts the proxy guessed from the trial's cloud, else the best. Checked against the
+// same trials without it (inference is the same, so the ranking is) and against the proxy
+// rebuilt here from the trial's own cloud: the executed grasp lifts it when the record says
+// so, and the unverified best does not when a lower-ranked grasp was chosen.
+TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o;
+  o.infer.seeds = 200;
+  o.infer.query.kernels = 1000;
+  o.infer.steps = 20;
+  o.infer.selection_steps = {1};
+  o.infer.top = 4;
+  o.trial.disturbances = false;
+  o.trial.hold_duration = 0.2;
+  o.trial.lift_duration = 0.2;
+  o.placements = 3;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
+  std::vector<TrialDetail> plain_detail, verified_detail;
+  const std::vector<TrialRecord> plain =
+      evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { plain_detail.push_back(d); });
+  o.verify_top = 3;
+  const std::vector<TrialRecord> verified =
+      evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { verified_detail.push_back(d); });
+  ASSERT_EQ(verified.size(), 3u);
+  sim::TrialOptions lift = o.trial;
+  lift.record_interval = 0.0;
+  int moved_down = 0;
+  for (std::size_t i = 0; i < verified.size(); ++i) {
+    const TrialRecord &p = plain[i], &v = verified[i];
+    SCOPED_TRACE(v.object + " placement " + std::to_string(v.placement));
+    ASSERT_FALSE(v.grasp_type.empty());
+    EXPECT_EQ(p.rank, 0);
+    EXPECT_EQ(p.proxy_tried, 0);
+    EXPECT_EQ(v.grasps, p.grasps);
+    ASSERT_GE(v.proxy_tried, 1);
+    EXPECT_LE(v.proxy_tried, 3);
+    if (v.proxy_lifted) {
+      EXPECT_EQ(v.rank, v.proxy_tried - 1);  // it stops at the first that lifts
+    } else {
+      EXPECT_EQ(v.rank, 0);
+      EXPECT_EQ(v.proxy_tried, std::min<int>(3, static_cast<int>(v.grasps)));
+    }
+    const objects::Object proxy = objects::proxy_from_cloud(verified_detail[i].cloud);
+    EXPECT_EQ(sim::run_trial(hand, proxy, verified_detail[i].grasp, lift).success_lift, v.proxy_lifted == 1);
+    if (v.rank == 0) {
+      EXPECT_EQ(v.likelihood, p.likelihood);
+      EXPECT_EQ(v.success_lift, p.success_lift);  // the same grasp, executed the same way
+    } else {
+      ++moved_down;
+      EXPECT_LE(v.likelihood, p.likelihood);
+      EXPECT_FALSE(sim::run_trial(hand, proxy, plain_detail[i].grasp, lift).success_lift);
+    }
+  }
+  EXPECT_GE(moved_down, 1) << "no trial of this fixture chose below the best: the choice is not exercised";
+  o.verify_top = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 // Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
 // order, as one at a time; only the wall times differ. The observer is called in order from
 // the calling thread, and an observer's exception stops the run and comes out of evaluate.
@@ -395,7 +456,7 @@ TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   EvaluationOptions o = random_lift_options(3);
   const std::vector<objects::Object> objs = {objects::make_object("coffee_tin"), objects::make_object("cup")};
   auto without_times = [](std::vector<TrialRecord> records) {
-    for (TrialRecord& r : records) r.infer_s = r.trial_s = 0.0;
+    for (TrialRecord& r : records) r.infer_s = r.trial_s = r.verify_s = 0.0;
     return records_csv(records);
   };
   const std::vector<TrialRecord> serial = evaluate(learn::GraspModels{}, hand, objs, o);

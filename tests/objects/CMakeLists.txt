@@ -1,5 +1,5 @@
 basin_add_test(NAME test_objects
-  SOURCES test_mesh_builder.cpp test_mass_properties.cpp test_shapes.cpp test_catalogue.cpp
+  SOURCES test_mesh_builder.cpp test_mass_properties.cpp test_shapes.cpp test_catalogue.cpp test_proxy.cpp
   LIBS basin::objects)
 
 # The `basin objects` and `basin sense` commands, run as a user would.

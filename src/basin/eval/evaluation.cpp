@@ -56,6 +56,8 @@ void EvaluationOptions::validate() const {
   if (!(wrist_error_m >= 0) || !std::isfinite(wrist_error_m) || !(wrist_error_rad >= 0) || !std::isfinite(wrist_error_rad))
     throw std::invalid_argument("evaluation: wrist_error_m and wrist_error_rad must be finite and >= 0, got " +
                                 std::to_string(wrist_error_m) + " and " + std::to_string(wrist_error_rad));
+  if (verify_top < 0) throw std::invalid_argument("evaluation: verify_top must be >= 0, got " + std::to_string(verify_top));
+  proxy.validate();
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -117,6 +119,41 @@ sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cl
   return g;
 }
 
+// The verification step (EvaluationOptions::verify_top): the first verify_top grasps, each
+// as it would be executed (`as_executed`: the kept form, then the motor profile), tried lift
+// test only on the proxy guessed from `cloud`; the index of the first that lifts it, else 0.
+// A cloud no proxy can be made of (too few points, no circle, a profile the wall builder
+// refuses) verifies nothing: 0, proxy_tried 0. Stops at the first grasp that lifts.
+namespace {
+template <typename AsKept>
+std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& ranked,
+                            const EvaluationOptions& options, const AsKept& as_kept, TrialRecord* rec) {
+  objects::Object proxy;
+  try {
+    proxy = objects::proxy_from_cloud(cloud, options.proxy);
+  } catch (const std::invalid_argument&) {
+    return 0;
+  }
+  sim::TrialOptions lift = options.trial;
+  lift.disturbances = false;
+  lift.record_interval = 0.0;
+  const std::size_t n = std::min(ranked.size(), static_cast<std::size_t>(options.verify_top));
+  std::size_t chosen = 0;
+  bool found = false;
+  for (std::size_t i = 0; i < n && !found; ++i) {
+    const sim::TrialResult r =
+        sim::run_trial(hand, proxy, sim::with_motor_profile(as_kept(ranked[i]), options.motor_profile), lift);
+    ++rec->proxy_tried;
+    if (r.success_lift) {
+      ++rec->proxy_lifted;
+      chosen = i;
+      found = true;
+    }
+  }
+  return chosen;
+}
+}  // namespace
+
 TrialRecord run_placement(const learn::GraspModels& models, const hand::HandModel& hand, const objects::Object& object,
                           int placement, const EvaluationOptions& options, const Progress& progress,
                           TrialDetail* detail) {
@@ -154,6 +191,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     kept.planner = planner;
     kept.grasps = rec.grasps;
     kept.reason = reason;
+    kept.rank = rec.rank;
+    kept.proxy_tried = rec.proxy_tried;
+    kept.proxy_lifted = rec.proxy_lifted;
     if (recorded) {
       kept.grasp = *recorded;
       kept.grasp_type = rec.grasp_type;
@@ -189,6 +229,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     if (r.grasp && r.predicted_configuration.size() != hand.num_dofs())
       mismatch("a hand of", std::to_string(r.predicted_configuration.size()) + " joints", std::to_string(hand.num_dofs()));
     rec.grasps = r.grasps;
+    rec.rank = r.rank;
+    rec.proxy_tried = r.proxy_tried;
+    rec.proxy_lifted = r.proxy_lifted;
     if (!r.grasp) {
       rec.reason = r.reason.empty() ? "no plan" : r.reason;
       return rec;
@@ -218,13 +261,21 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         }
         rec.grasps = result.grasps.size();
         // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
-        recorded = as_kept(infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded).grasps.front());
+        const sim::GraspPlan ranked = infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded);
+        std::size_t chosen = 0;
+        if (options.verify_top > 0) {
+          const auto tv = std::chrono::steady_clock::now();
+          chosen = verify_on_proxy(hand, sensed.cloud, ranked.grasps, options, as_kept, &rec);
+          rec.verify_s = seconds_since(tv);
+        }
+        rec.rank = static_cast<int>(chosen);
+        recorded = as_kept(ranked.grasps[chosen]);
         grasp = sim::with_motor_profile(recorded, options.motor_profile);
-        rec.grasp_type = result.grasps.front().type;
-        rec.example = result.grasps.front().example_id;
-        rec.likelihood = result.grasps.front().likelihood();
-        predicted_wrist = result.grasps.front().world_T_wrist;
-        predicted_configuration = result.grasps.front().configuration;
+        rec.grasp_type = result.grasps[chosen].type;
+        rec.example = result.grasps[chosen].example_id;
+        rec.likelihood = result.grasps[chosen].likelihood();
+        predicted_wrist = result.grasps[chosen].world_T_wrist;
+        predicted_configuration = result.grasps[chosen].configuration;
       }
     } catch (const std::invalid_argument& e) {
       rec.reason = std::string("planning failed: ") + e.what();
@@ -291,7 +342,14 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
                     static_cast<int>(out.size()) + 1, total, r.object.c_str(), r.placement,
                     r.grasp_type.empty() ? "no grasp" : r.grasp_type.c_str(), r.success_lift ? "yes" : "no",
                     r.success_strict ? "yes" : "no", r.infer_s, r.trial_s);
-      locked(line);
+      std::string text = line;
+      if (r.proxy_tried > 0) {
+        char v[128];
+        std::snprintf(v, sizeof v, "; verified: rank %d after %d proxy trial(s)%s (%.1f s)", r.rank, r.proxy_tried,
+                      r.proxy_lifted ? "" : ", none lifted", r.verify_s);
+        text += v;
+      }
+      locked(text);
     }
     out.push_back(std::move(r));
   };
@@ -372,14 +430,15 @@ std::string records_csv(const std::vector<TrialRecord>& records) {
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
        "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
-       "seat_rotation_deg\n";
+       "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s\n";
   for (const TrialRecord& r : records)
     s << field(r.object) << ',' << r.placement << ',' << num(r.azimuth_deg) << ',' << num(r.shift_x_m) << ','
       << num(r.shift_y_m) << ',' << num(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ',' << r.grasp_type
       << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ',' << (r.grasp_type.empty() ? "" : num(r.likelihood))
       << ',' << (r.success_lift ? 1 : 0) << ',' << (r.success_strict ? 1 : 0) << ',' << num(r.displacement_m) << ','
       << num(r.rotation_deg) << ',' << field(r.reason) << ',' << num(r.infer_s) << ',' << num(r.trial_s) << ','
-      << (r.held ? 1 : 0) << ',' << num(r.seat_displacement_m) << ',' << num(r.seat_rotation_deg) << '\n';
+      << (r.held ? 1 : 0) << ',' << num(r.seat_displacement_m) << ',' << num(r.seat_rotation_deg) << ',' << r.rank << ','
+      << r.proxy_tried << ',' << r.proxy_lifted << ',' << num(r.verify_s) << '\n';
   return s.str();
 }
 
@@ -685,6 +744,7 @@ std::string plan_record_json(const PlanRecord& r) {
   j["planner"] = r.planner;
   j["grasps"] = r.grasps;
   j["reason"] = r.reason;
+  j["verification"] = {{"rank", r.rank}, {"proxy_tried", r.proxy_tried}, {"proxy_lifted", r.proxy_lifted}};
   if (r.grasp) {
     j["grasp_type"] = r.grasp_type;
     j["example"] = r.example;
@@ -717,6 +777,15 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
     r.planner = j.at("planner").get<std::string>();
     r.grasps = j.at("grasps").get<std::size_t>();
     r.reason = j.at("reason").get<std::string>();
+    if (j.contains("verification")) {  // (absent in plans kept before session 18: no verification)
+      const nlohmann::json& v = j.at("verification");
+      r.rank = v.at("rank").get<int>();
+      r.proxy_tried = v.at("proxy_tried").get<int>();
+      r.proxy_lifted = v.at("proxy_lifted").get<int>();
+      if (r.rank < 0 || r.proxy_tried < 0 || r.proxy_lifted < 0 || r.proxy_lifted > 1 ||
+          (r.proxy_tried > 0 && r.rank >= r.proxy_tried))
+        bad("verification " + v.dump() + " is not a rank within the grasps tried");
+    }
     if (j.contains("plan")) {
       r.grasp_type = j.at("grasp_type").get<std::string>();
       r.example = j.at("example").get<int>();

@@ -46,6 +46,7 @@
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/objects/proxy.hpp"
 #include "basin/sim/trial.hpp"
 
 namespace basin::eval {
@@ -91,6 +92,15 @@ struct EvaluationOptions {
   double wrist_error_m = 0.0;
   double wrist_error_rad = 0.0;
   std::uint64_t wrist_error_seed = 1;
+  /// The verification step (past the paper; 0, the paper's "execute the best grasp", by
+  /// default): the first verify_top ranked grasps are each tried, lift test only, on a proxy
+  /// body guessed from the trial's cloud (objects::proxy_from_cloud with `proxy`), in rank
+  /// order, and the first that lifts the proxy is executed; if none does, the best is. The
+  /// proxy trials use `trial` without its disturbances; the error of execution is not applied
+  /// to them (it is the execution's). Capped by the ranked list's length (infer.top). A replay
+  /// executes the kept plan (the verified choice) and runs no verification.
+  int verify_top = 0;
+  objects::ProxyOptions proxy;
   void validate() const;
 };
 
@@ -118,6 +128,14 @@ struct TrialRecord {
   std::string reason;            ///< why the trial failed ("" on strict success)
   double infer_s = 0.0;
   double trial_s = 0.0;
+  /// The verification step (EvaluationOptions::verify_top): the executed grasp's place in the
+  /// ranking (0: the best), how many grasps were tried on the proxy (it stops at the first
+  /// that lifts it), whether the executed one lifted it (1) or none did (0), and its wall time.
+  /// 0, 0, 0 without verification.
+  int rank = 0;
+  int proxy_tried = 0;
+  int proxy_lifted = 0;
+  double verify_s = 0.0;
 };
 
 using Progress = std::function<void(const std::string&)>;
@@ -268,7 +286,9 @@ std::string scene_file_name(const std::string& object, int placement);
 /// "object", "placement", "seed", "planner", "grasps" (how many were ranked), "reason" (why
 /// there is no plan, else ""), "grasp_type", "example", "likelihood", "predicted"
 /// ({"world_T_wrist": [x y z qw qx qy qz], "configuration": [...]}) and "plan" (a grasp plan,
-/// sim/grasp_plan.hpp, holding the executed grasp with the RECORDED motor signal, or none).
+/// sim/grasp_plan.hpp, holding the executed grasp with the RECORDED motor signal, or none),
+/// and "verification" ({"rank", "proxy_tried", "proxy_lifted"}; optional on reading: plans
+/// kept before it existed had no verification, 0, 0, 0).
 struct PlanRecord {
   std::string object;
   int placement = 0;
@@ -282,6 +302,9 @@ struct PlanRecord {
   Pose predicted_world_T_wrist;
   Eigen::VectorXd predicted_configuration;
   std::optional<sim::Grasp> grasp;
+  int rank = 0;          ///< TrialRecord::rank, proxy_tried, proxy_lifted (the verification step)
+  int proxy_tried = 0;
+  int proxy_lifted = 0;
 };
 std::string plan_record_json(const PlanRecord& record);
 /// Parses plan_record_json's output; std::invalid_argument naming `name` for bad content.

@@ -1,0 +1,182 @@
+// basin/objects/proxy.cpp — see proxy.hpp.
+#include "basin/objects/proxy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "basin/objects/mass_properties.hpp"
+#include "basin/objects/mesh_builder.hpp"
+#include "basin/objects/shape.hpp"
+
+namespace basin::objects {
+namespace {
+
+// Kasa's algebraic circle fit to points in the plane: least squares on
+// x² + y² = 2 c·p + (r² − |c|²). False for fewer than 10 points or a degenerate fit.
+bool fit_circle(const std::vector<Eigen::Vector2d>& p, Eigen::Vector2d& centre, double& radius) {
+  if (p.size() < 10) return false;
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(p.size()), 3);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = p[i].x();
+    a(r, 1) = p[i].y();
+    a(r, 2) = 1.0;
+    b(r) = p[i].squaredNorm();
+  }
+  const Eigen::Vector3d s = a.colPivHouseholderQr().solve(b);
+  const Eigen::Vector2d c(0.5 * s(0), 0.5 * s(1));
+  const double r2 = s(2) + c.squaredNorm();
+  if (!(r2 > 0) || !std::isfinite(r2)) return false;
+  centre = c;
+  radius = std::sqrt(r2);
+  return true;
+}
+
+double median_of(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+void require_positive(double v, const char* field) {
+  if (!(v > 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("proxy options: ") + field + " must be finite and > 0, got " + std::to_string(v));
+}
+
+}  // namespace
+
+void ProxyOptions::validate() const {
+  require_positive(wall_thickness, "wall_thickness");
+  require_positive(band, "band");
+  require_positive(areal_density, "areal_density");
+  require_positive(handle_margin, "handle_margin");
+  require_positive(handle_voxel, "handle_voxel");
+  require_positive(handle_density_fraction, "handle_density_fraction");
+  if (segments < 8) throw std::invalid_argument("proxy options: segments must be >= 8, got " + std::to_string(segments));
+  if (band < 2.0 * wall_thickness)
+    throw std::invalid_argument("proxy options: band (" + std::to_string(band) + ") must be at least twice wall_thickness");
+}
+
+Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& options) {
+  options.validate();
+  const double t = options.wall_thickness, h = 0.5 * t, band = options.band;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector2d> xy;
+  for (const Eigen::Vector3d& p : cloud.points) {
+    if (!p.allFinite()) throw std::invalid_argument("proxy_from_cloud: the cloud holds a non-finite point");
+    if (p.z() > 0.005) {
+      pts.push_back(p);
+      xy.emplace_back(p.x(), p.y());
+    }
+  }
+  if (pts.size() < kMinProxyPoints)
+    throw std::invalid_argument("proxy_from_cloud: " + std::to_string(pts.size()) + " points above the table, need " +
+                                std::to_string(kMinProxyPoints));
+
+  // The vertical axis: a circle fit, refitted on its inliers.
+  Eigen::Vector2d c;
+  double r = 0;
+  if (!fit_circle(xy, c, r)) throw std::invalid_argument("proxy_from_cloud: no circle fits the cloud's points");
+  for (int it = 0; it < 4; ++it) {
+    std::vector<double> res;
+    res.reserve(xy.size());
+    for (const Eigen::Vector2d& q : xy) res.push_back(std::abs((q - c).norm() - r));
+    const double tol = std::max(0.01, 3.0 * median_of(res));
+    std::vector<Eigen::Vector2d> in;
+    for (std::size_t i = 0; i < xy.size(); ++i)
+      if (res[i] < tol) in.push_back(xy[i]);
+    Eigen::Vector2d c2;
+    double r2 = 0;
+    if (!fit_circle(in, c2, r2)) break;
+    c = c2;
+    r = r2;
+  }
+
+  // The radius profile by height band.
+  double zmax = 0;
+  for (const Eigen::Vector3d& p : pts) zmax = std::max(zmax, p.z());
+  const int nb = std::max(2, static_cast<int>(std::ceil(zmax / band)));
+  auto band_of = [&](double z) { return std::min(nb - 1, static_cast<int>(z / band)); };
+  std::vector<std::vector<double>> rho(static_cast<std::size_t>(nb));
+  for (const Eigen::Vector3d& p : pts) {
+    const double q = (Eigen::Vector2d(p.x(), p.y()) - c).norm();
+    if (std::abs(q - r) > 0.04) continue;  // far off the fitted radius: a handle, not the wall
+    rho[static_cast<std::size_t>(band_of(p.z()))].push_back(q);
+  }
+  std::vector<double> rb(static_cast<std::size_t>(nb), -1.0);
+  for (std::size_t k = 0; k < rb.size(); ++k)
+    if (rho[k].size() >= 5) rb[k] = median_of(rho[k]);
+  for (int k = 0; k < nb; ++k) {  // empty bands: the nearest band's radius (below first)
+    if (rb[static_cast<std::size_t>(k)] >= 0) continue;
+    double fill = -1;
+    for (int d = 1; d < nb && fill < 0; ++d) {
+      if (k - d >= 0 && rb[static_cast<std::size_t>(k - d)] > 0) fill = rb[static_cast<std::size_t>(k - d)];
+      else if (k + d < nb && rb[static_cast<std::size_t>(k + d)] > 0) fill = rb[static_cast<std::size_t>(k + d)];
+    }
+    rb[static_cast<std::size_t>(k)] = fill < 0 ? r : fill;
+  }
+
+  // The wall's midline: a flat bottom, then one point per band, slope-limited.
+  auto mid_radius = [&](double x) { return std::max(0.01, x - h); };
+  Profile mid;
+  mid.push_back({0.0, h});
+  mid.push_back({mid_radius(rb[0]), h});
+  double prev = mid_radius(rb[0]);
+  for (int k = 0; k < nb; ++k) {
+    const double z = std::min(zmax - h, (k + 1) * band);
+    if (z <= mid.back().y() + 0.003) continue;
+    const double dz = z - mid.back().y();
+    const double rr = std::clamp(mid_radius(rb[static_cast<std::size_t>(k)]), prev - 0.6 * dz, prev + 0.6 * dz);
+    mid.push_back({rr, z});
+    prev = rr;
+  }
+  if (mid.size() < 3) mid.push_back({prev, zmax - h});
+
+  Object o;
+  o.name = "proxy";
+  o.set = "user";
+  o.description = "open: a proxy body of revolution guessed from one view (objects/proxy.hpp)";
+  o.grasp_types = {"rim", "pinch", "handle"};
+  o.material = "a thin wall of " + std::to_string(options.areal_density) + " kg/m^2 (a prior, not measured)";
+  o.wall_thickness_m = t;
+  const ShellProfile shell = thick_profile(mid, t, 3);
+  const cloud::TriangleMesh material = revolve(shell.polygon, options.segments);
+  const double density = options.areal_density / t;
+  MassProperties mass = solid_mass_properties(material, density);
+  o.shapes = wall_shapes(mid, t, 0.03);
+  o.mesh = material;
+
+  // Points outside the wall: boxes on their voxels (object frame: the axis at the origin).
+  std::set<std::tuple<int, int, int>> voxels;
+  const double v = options.handle_voxel;
+  for (const Eigen::Vector3d& p : pts) {
+    const double q = (Eigen::Vector2d(p.x(), p.y()) - c).norm();
+    if (q > rb[static_cast<std::size_t>(band_of(p.z()))] + options.handle_margin)
+      voxels.insert({static_cast<int>(std::floor((p.x() - c.x()) / v)), static_cast<int>(std::floor((p.y() - c.y()) / v)),
+                     static_cast<int>(std::floor(p.z() / v))});
+  }
+  for (const auto& [i, j, k] : voxels) {
+    const Pose at(Eigen::Vector3d((i + 0.5) * v, (j + 0.5) * v, (k + 0.5) * v), Eigen::Quaterniond::Identity());
+    o.shapes.push_back(make_box(at, Eigen::Vector3d::Constant(v)));
+    const cloud::TriangleMesh box = transformed(box_mesh(Eigen::Vector3d::Constant(v)), at);
+    mass += solid_mass_properties(box, options.handle_density_fraction * density);
+    o.mesh.append(box);
+  }
+  o.mass_kg = mass.mass;
+  o.material_volume_m3 = mass.volume;
+  o.centre_of_mass = mass.centre_of_mass;
+  o.inertia = mass.inertia;
+  o.bounds_min = o.mesh.min_corner();
+  o.bounds_max = o.mesh.max_corner();
+  o.table_T_object = Pose(Eigen::Vector3d(c.x(), c.y(), 0.0), Eigen::Quaterniond::Identity());
+  return o;
+}
+
+}  // namespace basin::objects

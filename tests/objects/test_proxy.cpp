@@ -1,0 +1,130 @@
+// objects::proxy_from_cloud: a body of revolution guessed from one view, checked against
+// analytic shapes (the points of a known cylinder wall seen from one side).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "basin/objects/mass_properties.hpp"
+#include "basin/objects/proxy.hpp"
+
+namespace basin::objects {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The near side of an open cylinder wall (outer skin, azimuth -75..75 deg about +x, towards a
+// camera on +x) and the far inner skin seen over the rim, centred at (cx, cy), radius r,
+// height z_top: what one view of a straight vessel shows. Optionally a handle: a short bar of
+// points 3 cm outside the wall at azimuth 0.
+cloud::PointCloud cylinder_view(double cx, double cy, double r, double z_top, double t, bool handle) {
+  cloud::PointCloud c;
+  for (int i = 0; i <= 60; ++i)
+    for (int k = 1; k <= 40; ++k) {
+      const double a = (-75.0 + 2.5 * i) * kPi / 180.0, z = z_top * k / 40.0;
+      c.points.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a), z);
+      if (z > 0.6 * z_top)  // the far inner skin, above the near rim's line of sight
+        c.points.emplace_back(cx - (r - t) * std::cos(a), cy - (r - t) * std::sin(a), z);
+    }
+  if (handle)
+    for (int k = 0; k < 30; ++k) c.points.emplace_back(cx + r + 0.03, cy + 0.002 * (k % 3), 0.3 * z_top + 0.002 * k);
+  return c;
+}
+
+double max_radial(const Object& o) {
+  double m = 0;
+  for (const Eigen::Vector3d& v : o.mesh.vertices) m = std::max(m, std::hypot(v.x(), v.y()));
+  return m;
+}
+
+TEST(Proxy, FitsTheAxisRadiusAndHeightOfACylinderSeenFromOneSide) {
+  const double r = 0.05, h = 0.12, t = 0.004;
+  const Object p = proxy_from_cloud(cylinder_view(0.1, -0.2, r, h, t, false));
+  // The axis within half a wall of the true one: the near side shows the outer skin (radius
+  // r), the far side over the rim the inner skin (r - t), so one circle through both sits
+  // about t/2 towards the camera (+x); across the view (y) it is exact by symmetry.
+  EXPECT_NEAR(p.table_T_object.position.x(), 0.1 + 0.5 * t, 0.001);
+  EXPECT_NEAR(p.table_T_object.position.y(), -0.2, 1e-9);
+  EXPECT_EQ(p.table_T_object.position.z(), 0.0);
+  // The outer skin at the wall's radius, the top at the highest point, the bottom on the table.
+  EXPECT_NEAR(max_radial(p), r, 0.002);
+  EXPECT_NEAR(p.bounds_max.z(), h, 0.002);
+  EXPECT_NEAR(p.bounds_min.z(), 0.0, 1e-9);
+  EXPECT_TRUE(p.sealed == false);
+  EXPECT_FALSE(p.shapes.empty());
+  // Mass: the wall's material at areal_density / wall_thickness, i.e. about the areal
+  // density times the wall's mid-surface (bottom disc + side; 8 %: the upper bands' radius
+  // is the median of outer and inner skin points, a 48-gon, the rounded rim).
+  const ProxyOptions o;
+  EXPECT_NEAR(p.mass_kg, o.areal_density / o.wall_thickness * p.material_volume_m3, 1e-12);
+  const double rm = r - 0.5 * o.wall_thickness;
+  const double area = kPi * rm * rm + 2.0 * kPi * rm * (h - 0.5 * o.wall_thickness);
+  EXPECT_NEAR(p.mass_kg, o.areal_density * area, 0.08 * o.areal_density * area);
+  // The centre of mass on the axis, below half height (the bottom disc weighs in).
+  EXPECT_NEAR(p.centre_of_mass.x(), 0.0, 1e-6);
+  EXPECT_NEAR(p.centre_of_mass.y(), 0.0, 1e-6);
+  EXPECT_LT(p.centre_of_mass.z(), 0.5 * h);
+  EXPECT_GT(p.centre_of_mass.z(), 0.25 * h);
+  // The mass follows the areal density.
+  ProxyOptions light;
+  light.areal_density = 0.5 * o.areal_density;
+  EXPECT_NEAR(proxy_from_cloud(cylinder_view(0.1, -0.2, r, h, t, false), light).mass_kg, 0.5 * p.mass_kg, 1e-9);
+}
+
+TEST(Proxy, PointsOutsideTheWallBecomeHandleBoxes) {
+  const Object plain = proxy_from_cloud(cylinder_view(0.0, 0.0, 0.05, 0.12, 0.004, false));
+  const Object handled = proxy_from_cloud(cylinder_view(0.0, 0.0, 0.05, 0.12, 0.004, true));
+  EXPECT_GT(handled.shapes.size(), plain.shapes.size());
+  EXPECT_GT(handled.mass_kg, plain.mass_kg);
+  // The boxes sit where the handle's points are: 3 cm outside the wall at +x.
+  EXPECT_NEAR(max_radial(handled), 0.08, 0.01);
+  EXPECT_NEAR(max_radial(plain), 0.05, 0.002);
+  // The wall's fit is not pulled by the handle (its points are left out of the refits).
+  EXPECT_NEAR((handled.table_T_object.position - plain.table_T_object.position).norm(), 0.0, 1e-9);
+}
+
+// The default areal density is what the header says: the dev objects' median (upper middle)
+// of mass / half the mesh area (a thin wall's two skins).
+TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {
+  std::vector<double> per_object;
+  for (const std::string& name : catalogue_names("dev")) {
+    const Object o = make_object(name);
+    per_object.push_back(o.mass_kg / (0.5 * o.mesh.surface_area()));
+  }
+  ASSERT_EQ(per_object.size(), 12u);
+  std::sort(per_object.begin(), per_object.end());
+  EXPECT_NEAR(ProxyOptions{}.areal_density, per_object[per_object.size() / 2], 1e-9);
+  EXPECT_EQ(ProxyOptions{}.areal_density, kDevArealDensity);
+}
+
+TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
+  cloud::PointCloud few;
+  for (int i = 0; i < 9; ++i) few.points.emplace_back(0.05 * std::cos(i), 0.05 * std::sin(i), 0.05);
+  EXPECT_THROW(proxy_from_cloud(few), std::invalid_argument);
+  cloud::PointCloud on_table = cylinder_view(0, 0, 0.05, 0.004, 0.004, false);  // every point below 5 mm
+  EXPECT_THROW(proxy_from_cloud(on_table), std::invalid_argument);
+  cloud::PointCloud nan = cylinder_view(0, 0, 0.05, 0.1, 0.004, false);
+  nan.points[7].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(proxy_from_cloud(nan), std::invalid_argument);
+  ProxyOptions bad;
+  bad.areal_density = 0.0;
+  try {
+    bad.validate();
+    FAIL() << "areal_density 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("areal_density"), std::string::npos) << e.what();
+  }
+  bad = ProxyOptions{};
+  bad.band = 0.005;  // under twice the wall
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = ProxyOptions{};
+  bad.segments = 3;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace basin::objects
