@@ -4,7 +4,7 @@
 //               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
 //               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
 //               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
-//               [--selection across-types|per-type] [--reachable-search]
+//               [--selection across-types|per-type] [--reachable-search] [--verify K]
 //               [--quiet] --out grasps.json
 //
 // Runs the inference pipeline of infer/pipeline.hpp (paper Sec. VI) with the shipped
@@ -15,8 +15,13 @@
 // `basin execute` plays, best grasp first, with each grasp's type, example, likelihood,
 // terms, wrist pose, configuration and joint names. The cloud's frame is the world frame
 // with the table top at z = 0 (as `basin sense` writes clouds). --trace writes one row per
-// annealing step and grasp type. Progress goes to stderr; the same seed gives the same file.
+// annealing step and grasp type. --verify K (past the paper) tries the first K grasps, lift
+// test only, on a proxy body guessed from the cloud (objects/proxy.hpp) and writes the first
+// that lifts it first (the others keep their order); `basin execute` then plays it by
+// default. Progress goes to stderr; the same seed gives the same file.
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -27,6 +32,7 @@
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
+#include "basin/eval/evaluation.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
@@ -62,6 +68,7 @@ struct InferCliOptions {
   std::string selection = kDefaultSelection;
   double upright_weight = 0.0;
   double upright_kappa = infer::InferOptions{}.upright_kappa;
+  int verify_top = 0;
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -82,6 +89,7 @@ void run_infer(const InferCliOptions& o) {
   options.upright_kappa = o.upright_kappa;
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
+  check_verify_option(o.verify_top);
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -97,7 +105,28 @@ void run_infer(const InferCliOptions& o) {
     if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
-  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
+  sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
+  std::optional<std::size_t> verified;
+  int tried = 0;
+  if (o.verify_top > 0 && !plan.grasps.empty()) {
+    objects::Object proxy;
+    try {
+      proxy = objects::proxy_from_cloud(cloud);
+    } catch (const std::invalid_argument& e) {
+      throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
+    }
+    if (!o.quiet)
+      std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify_top,
+                   proxy.mass_kg, proxy.bounds_max.z());
+    // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
+    const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
+    verified = eval::first_lifting_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify_top),
+                                            sim::TrialOptions{}, &tried);
+    if (verified && *verified > 0) {  // the verified grasp first, the others in their order
+      const auto first = plan.grasps.begin();
+      std::rotate(first, first + static_cast<std::ptrdiff_t>(*verified), first + static_cast<std::ptrdiff_t>(*verified) + 1);
+    }
+  }
   write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
   if (!o.trace.empty()) {
     std::ostringstream csv;
@@ -112,6 +141,12 @@ void run_infer(const InferCliOptions& o) {
     const infer::RankedGrasp& g = result.grasps[i];
     std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
                 g.terms.config, g.terms.query, g.terms.collision);
+  }
+  if (o.verify_top > 0 && !plan.grasps.empty()) {
+    if (verified)
+      std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified, tried);
+    else
+      std::printf("verified: none of the first %d lifted the proxy body; the plan keeps the ranking\n", tried);
   }
   if (!o.trace.empty()) std::printf("wrote %s\n", o.trace.c_str());
   std::fflush(stdout);
@@ -135,6 +170,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--cloud", opts->cloud, "the object's cloud (.pcd or .ply), world frame, table at z = 0")->required();
   sub->add_option("--seed", opts->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--top", opts->top, "grasps to write, best first")->capture_default_str();
+  add_verify_option(sub, &opts->verify_top);
   sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();

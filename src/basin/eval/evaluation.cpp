@@ -119,11 +119,25 @@ sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cl
   return g;
 }
 
-// The verification step (EvaluationOptions::verify_top): the first verify_top grasps, each
-// as it would be executed (`as_executed`: the kept form, then the motor profile), tried lift
-// test only on the proxy guessed from `cloud`; the index of the first that lifts it, else 0.
-// A cloud no proxy can be made of (too few points, no circle, a profile the wall builder
-// refuses) verifies nothing: 0, proxy_tried 0. Stops at the first grasp that lifts.
+std::optional<std::size_t> first_lifting_on_proxy(const hand::HandModel& hand, const objects::Object& proxy,
+                                                  const std::vector<sim::Grasp>& grasps, std::size_t k, sim::TrialOptions trial,
+                                                  int* tried) {
+  trial.disturbances = false;
+  trial.record_interval = 0.0;
+  if (tried) *tried = 0;
+  for (std::size_t i = 0; i < std::min(k, grasps.size()); ++i) {
+    const sim::TrialResult r = sim::run_trial(hand, proxy, grasps[i], trial);
+    if (tried) ++*tried;
+    if (r.success_lift) return i;
+  }
+  return std::nullopt;
+}
+
+// The verification step of run_placement (EvaluationOptions::verify_top): the first
+// verify_top grasps, each as it would be executed (`as_kept`, then the motor profile), on the
+// proxy guessed from `cloud`; the index of the first that lifts it, else 0. A cloud no proxy
+// can be made of (too few points, no circle, a profile the wall builder refuses) verifies
+// nothing: 0, proxy_tried 0.
 namespace {
 template <typename AsKept>
 std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& ranked,
@@ -134,23 +148,12 @@ std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud
   } catch (const std::invalid_argument&) {
     return 0;
   }
-  sim::TrialOptions lift = options.trial;
-  lift.disturbances = false;
-  lift.record_interval = 0.0;
   const std::size_t n = std::min(ranked.size(), static_cast<std::size_t>(options.verify_top));
-  std::size_t chosen = 0;
-  bool found = false;
-  for (std::size_t i = 0; i < n && !found; ++i) {
-    const sim::TrialResult r =
-        sim::run_trial(hand, proxy, sim::with_motor_profile(as_kept(ranked[i]), options.motor_profile), lift);
-    ++rec->proxy_tried;
-    if (r.success_lift) {
-      ++rec->proxy_lifted;
-      chosen = i;
-      found = true;
-    }
-  }
-  return chosen;
+  std::vector<sim::Grasp> executed;
+  for (std::size_t i = 0; i < n; ++i) executed.push_back(sim::with_motor_profile(as_kept(ranked[i]), options.motor_profile));
+  const std::optional<std::size_t> chosen = first_lifting_on_proxy(hand, proxy, executed, n, options.trial, &rec->proxy_tried);
+  rec->proxy_lifted = chosen ? 1 : 0;
+  return chosen.value_or(0);
 }
 }  // namespace
 

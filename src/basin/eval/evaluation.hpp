@@ -158,6 +158,14 @@ struct TrialDetail {
   sim::TrialResult trial;
 };
 
+/// The verification step's choice (EvaluationOptions::verify_top): the first k of `grasps`
+/// (each as it will be executed) tried in order on `proxy` (objects::proxy_from_cloud) under
+/// `trial` with its disturbances off (the lift test); the index of the first that lifts it,
+/// or nullopt when none does. `tried` (if given): how many trials were run.
+std::optional<std::size_t> first_lifting_on_proxy(const hand::HandModel& hand, const objects::Object& proxy,
+                                                  const std::vector<sim::Grasp>& grasps, std::size_t k, sim::TrialOptions trial,
+                                                  int* tried = nullptr);
+
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg = nullptr,
                              Eigen::Vector2d* shift = nullptr);
