@@ -2,13 +2,16 @@
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
-//                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--scenes DIR] --out results.csv
+//                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--verify K]
+//                  [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
-// up to ±2 cm), seen once by the default camera, grasps inferred from that one cloud, and the
-// best executed with the trial protocol of sim/trial.hpp (lift, hold, six disturbances unless
-// --no-disturbances). The same loop serves `basin reproduce`.
+// up to ±2 cm), seen once by the default camera, grasps inferred from that one cloud, and
+// (basin's verification step, --verify 5 by default; 0: the paper's best grasp) the first of
+// the best K that lifts a proxy body guessed from the cloud executed with the trial protocol of
+// sim/trial.hpp (lift, hold, six disturbances unless --no-disturbances). The same loop serves
+// `basin reproduce`.
 // --objects takes catalogue names, comma separated, or a set name: train, test, extra, dev, validation, all.
 // --meshes takes every .obj, .stl and .ply file of a folder (sorted by name).
 // --scenes DIR writes one scene per trial, DIR/<object>__p<k>.json (eval::scene_json: the
@@ -17,7 +20,8 @@
 //
 // Columns: eval::records_csv (object, placement, azimuth_deg, shift_x_m, shift_y_m, coverage,
 // cloud_points, grasps, grasp_type, example, likelihood, success_lift, success_strict (1/0),
-// displacement_m, rotation_deg, reason, infer_s, trial_s). The success rates are printed last. Same seed → the same table (wall times
+// displacement_m, rotation_deg, reason, infer_s, trial_s, held, seat_displacement_m,
+// seat_rotation_deg, rank, proxy_tried, proxy_lifted, verify_s). The success rates are printed last. Same seed → the same table (wall times
 // aside).
 #include <algorithm>
 #include <cmath>
@@ -63,7 +67,7 @@ struct EvaluateOptions {
   bool no_disturbances = false;
   PadFriction pad;
   WristErrorOptions wrist_error;
-  int verify_top = 0;
+  int verify_top = kDefaultVerifyTop;
   std::string selection = kDefaultSelection;
   std::string scenes;
   std::string out;

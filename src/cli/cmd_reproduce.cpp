@@ -5,12 +5,14 @@
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
-//                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K]
+//                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
 //    paper's 15; `--objects test` for all of them) and placement: one view, inference with
-//    the paper's annealing, the best grasp executed in simulation (eval/evaluation.hpp);
+//    the paper's annealing, then (basin's verification step, since session 18; --verify 0 for
+//    the paper's "execute the best grasp") the first of the best 5 grasps that lifts a proxy
+//    body guessed from the view executed in simulation (eval/evaluation.hpp);
 // 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
 //    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
 //    OUT/summary.json; with --ablations also the ablations (single trajectory per example,
@@ -86,7 +88,7 @@ void add_reproduce_command(CLI::App& app) {
     double reach_alpha = 0.0;
     PadFriction pad;
     WristErrorOptions wrist_error;
-    int verify_top = 0;
+    int verify_top = kDefaultVerifyTop;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;

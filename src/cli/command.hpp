@@ -67,6 +67,10 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 /// alone (infer::InferOptions::select_across_types). selection_across_types throws
 /// UsageError naming an unknown value.
 inline constexpr const char* kDefaultSelection = "across-types";
+/// The verification step's K for evaluate and reproduce (basin's method since session 18,
+/// decided on the dev set: NOTES.md "Inference"); 0 is the paper's "execute the best grasp".
+/// The library's eval::EvaluationOptions::verify_top and `basin infer` default to 0.
+inline constexpr int kDefaultVerifyTop = 5;
 void add_selection_option(CLI::App* sub, std::string* selection);
 bool selection_across_types(const std::string& selection);
 
@@ -133,10 +137,10 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
-/// The verification step (eval::EvaluationOptions::verify_top) for evaluate and reproduce:
-/// --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and
-/// executes the first that lifts it (0: the paper's best grasp). check_verify_option throws
-/// UsageError for K < 0.
+/// The verification step (eval::EvaluationOptions::verify_top) for evaluate, reproduce and
+/// infer: --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and
+/// executes (infer: writes first) the first that lifts it (0: the paper's best grasp); the
+/// default is *verify_top as given. check_verify_option throws UsageError for K < 0.
 void add_verify_option(CLI::App* sub, int* verify_top);
 void check_verify_option(int verify_top);
 

@@ -216,8 +216,8 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
 void add_verify_option(CLI::App* sub, int* verify_top) {
   sub->add_option("--verify", *verify_top,
                   "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
-                  "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it; 0: execute "
-                  "the best grasp, as the paper does")
+                  "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it (infer: write "
+                  "it first); 0: the best grasp, as the paper does")
       ->capture_default_str();
 }
 

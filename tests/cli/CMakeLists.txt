@@ -90,6 +90,10 @@ basin_cli_test(evaluate_unknown_selection 2 "--selection: unknown value 'x'"
 basin_cli_test(reproduce_default_selection 0 "--selection TEXT=across-types" reproduce --help)
 basin_cli_test(infer_default_selection 0 "--selection TEXT=across-types" infer --help)
 basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" evaluate --help)
+# The verification step is basin's default for the experiment commands (5), off for infer (0).
+basin_cli_test(evaluate_default_verify 0 "--verify INT=5" evaluate --help)
+basin_cli_test(reproduce_default_verify 0 "--verify INT=5" reproduce --help)
+basin_cli_test(infer_default_verify 0 "--verify INT=0" infer --help)
 # --reachable-search (a flag, off by default) on every command that infers.
 foreach(cmd reproduce infer evaluate)
   basin_cli_test(${cmd}_reachable_search_flag 0 "--reachable-search +refuse every annealing step" ${cmd} --help)

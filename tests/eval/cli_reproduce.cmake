@@ -43,11 +43,11 @@ file(STRINGS ${OUT}/reproduce.csv first)
 file(STRINGS ${OUT}/replay/reproduce.csv second)
 list(GET first 1 a)
 list(GET second 1 b)
-# every column but the timings infer_s and trial_s (the 17th and 18th; the reason here has
-# no comma; CMake's regular expressions have no {n})
+# every column but the timings infer_s and trial_s (the 17th and 18th) and verify_s (the last;
+# a replay verifies nothing); the reason here has no comma; CMake's regular expressions have no {n}
 string(REPEAT "[^,]*," 16 lead)
-string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*)$" "\\1\\2" a "${a}")
-string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*)$" "\\1\\2" b "${b}")
+string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*),[^,]*$" "\\1\\2" a "${a}")
+string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*),[^,]*$" "\\1\\2" b "${b}")
 if(NOT a STREQUAL b)
   message(FATAL_ERROR "the replayed trial differs:\n${a}\n${b}")
 endif()
@@ -107,7 +107,7 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object" OR EXISTS ${OUT}/bad/repro
   message(FATAL_ERROR "unknown object: exit ${rc}, ${err}")
 endif()
 # Another optimiser through the same strategy: the summary records it.
-reproduce_ok("--optimizer ceres" --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes
+reproduce_ok("--optimizer ceres" --objects jug --seeds-per-type 100 --optimizer ceres --motor recorded --no-scenes --verify 0
              --sigma-position 0.008 --cutoff 4 --out ${OUT}/ceres)
 expect_summary(${OUT}/ceres "\"optimizer\": \"ceres\"" "the optimiser")
 expect_summary(${OUT}/ceres "\"motor\": \"recorded\"" "the motor profile")
@@ -123,7 +123,7 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "simplex" OR EXISTS ${OUT}/badopt/reproduce
   message(FATAL_ERROR "unknown optimiser: exit ${rc}, ${err}")
 endif()
 # --types: one grasp type searched alone; every trial's grasp is of that type, and the summary says so.
-reproduce_ok("--types pinch" --objects jug --seeds-per-type 100 --types pinch --no-scenes --out ${OUT}/pinch)
+reproduce_ok("--types pinch" --objects jug --seeds-per-type 100 --types pinch --no-scenes --verify 0 --out ${OUT}/pinch)
 file(STRINGS ${OUT}/pinch/reproduce.csv rows)
 list(GET rows 1 row)
 if(NOT row MATCHES "^jug,0,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,pinch,")
@@ -142,7 +142,7 @@ endif()
 reproduce_ok("--verify 2" --objects jug --seeds-per-type 100 --verify 2 --no-scenes --plans-out ${OUT}/verify_plans
              --out ${OUT}/verify)
 expect_summary(${OUT}/verify "\"verify_top\": 2" "--verify")
-expect_summary(${OUT} "\"verify_top\": 0" "no verification by default")
+expect_summary(${OUT} "\"verify_top\": 5" "the default verification (basin's method; 0 is the paper's)")
 file(STRINGS ${OUT}/verify/reproduce.csv rows)
 list(GET rows 1 row)
 string(REPEAT "[^,]*," 21 lead)

@@ -196,12 +196,7 @@ class Assembly {
     o.mesh = mesh_;
     o.shapes = shapes_;
     o.sealed = sealed_;
-    o.mass_kg = mass_.mass;
-    o.material_volume_m3 = mass_.volume;
-    o.centre_of_mass = mass_.centre_of_mass;
-    o.inertia = mass_.inertia;
-    o.bounds_min = mesh_.min_corner();
-    o.bounds_max = mesh_.max_corner();
+    apply_mass_and_bounds(o, mass_);
     o.table_T_object = Pose::identity();
     return o;
   }

@@ -143,4 +143,13 @@ double signed_volume(const cloud::TriangleMesh& mesh) {
   return v / 6.0;
 }
 
+void apply_mass_and_bounds(Object& object, const MassProperties& mass) {
+  object.mass_kg = mass.mass;
+  object.material_volume_m3 = mass.volume;
+  object.centre_of_mass = mass.centre_of_mass;
+  object.inertia = mass.inertia;
+  object.bounds_min = object.mesh.min_corner();
+  object.bounds_max = object.mesh.max_corner();
+}
+
 }  // namespace basin::objects

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "basin/cloud/mesh.hpp"
+#include "basin/objects/object.hpp"
 
 namespace basin::objects {
 
@@ -46,5 +47,9 @@ MassProperties shell_mass_properties(const cloud::TriangleMesh& mesh, double den
 
 /// The signed volume alone (m³).
 double signed_volume(const cloud::TriangleMesh& mesh);
+
+/// Sets the object's mass_kg, material_volume_m3, centre_of_mass and inertia from `mass`, and
+/// its bounds_min/bounds_max from its mesh (what every builder of an Object ends with).
+void apply_mass_and_bounds(Object& object, const MassProperties& mass);
 
 }  // namespace basin::objects

@@ -151,12 +151,7 @@ Object object_from_mesh(const cloud::TriangleMesh& input, const std::string& nam
     mp.inertia *= k;
   }
   o.description = "user mesh " + name;
-  o.mass_kg = mp.mass;
-  o.material_volume_m3 = mp.volume;
-  o.centre_of_mass = mp.centre_of_mass;
-  o.inertia = mp.inertia;
-  o.bounds_min = o.mesh.min_corner();
-  o.bounds_max = o.mesh.max_corner();
+  apply_mass_and_bounds(o, mp);
   const Eigen::Vector3d c = 0.5 * (o.bounds_min + o.bounds_max);
   o.table_T_object = Pose(Eigen::Vector3d(-c.x(), -c.y(), -o.bounds_min.z()), Eigen::Quaterniond::Identity());
   return o;

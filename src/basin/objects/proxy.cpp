@@ -169,12 +169,7 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
     mass += solid_mass_properties(box, options.handle_density_fraction * density);
     o.mesh.append(box);
   }
-  o.mass_kg = mass.mass;
-  o.material_volume_m3 = mass.volume;
-  o.centre_of_mass = mass.centre_of_mass;
-  o.inertia = mass.inertia;
-  o.bounds_min = o.mesh.min_corner();
-  o.bounds_max = o.mesh.max_corner();
+  apply_mass_and_bounds(o, mass);
   o.table_T_object = Pose(Eigen::Vector3d(c.x(), c.y(), 0.0), Eigen::Quaterniond::Identity());
   return o;
 }
