@@ -6,7 +6,10 @@
 //   2. inference on that cloud with the learned models (infer::infer): the best reachable
 //      grasp over every grasp type (Eq. 24 ranking);
 //   3. that grasp's wrist trajectory and motor signal are executed in simulation
-//      (sim::run_trial: approach, close, settle, lift 0.2 m, hold 2 s, six disturbances).
+//      (sim::run_trial: approach, close, settle, lift 0.2 m, hold 2 s, six disturbances) —
+//      or, with the verification step (EvaluationOptions::verify_top > 0; basin's default in
+//      the CLI, past the paper), the first of the best verify_top grasps that lifts a proxy
+//      body guessed from the same cloud (objects/proxy.hpp) is.
 //
 // Placements. Placement 0 is the object at its rest pose seen by the default view (the one
 // whose coverage the catalogue checks). Placement k > 0 turns the object about the vertical
@@ -192,8 +195,9 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
 /// results.csv: header `object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,
 /// cloud_points,grasps,grasp_type,example,likelihood,success_lift,success_strict,
 /// displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,
-/// seat_rotation_deg` (successes and held 1/0; empty where undefined; the diagnostic columns
-/// last, so readers of the older header keep working).
+/// seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s` (successes and held 1/0; empty
+/// where undefined; the diagnostic and verification columns last, so readers of the older
+/// header keep working).
 std::string records_csv(const std::vector<TrialRecord>& records);
 
 /// Successes over trials with the 95 % Wilson score interval.
