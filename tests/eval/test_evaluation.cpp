@@ -532,6 +532,9 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
     g.motor.push_back({t, 0.2 * k / 3.0});
   }
   r.grasp = g;
+  r.rank = 2;
+  r.proxy_tried = 3;
+  r.proxy_lifted = 1;
   // The first read renormalises the quaternions (a last-bit change); from then on the record
   // is a fixed point, which is what run_placement executes when it keeps plans.
   const PlanRecord once = parse_plan_record(plan_record_json(r), "p.json");
@@ -541,6 +544,24 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   g = *once.grasp;
   EXPECT_EQ(back.likelihood, r.likelihood);
   EXPECT_EQ(back.predicted_configuration, r.predicted_configuration);
+  EXPECT_EQ(back.rank, 2);
+  EXPECT_EQ(back.proxy_tried, 3);
+  EXPECT_EQ(back.proxy_lifted, 1);
+  // A record kept before the verification existed has none (0, 0, 0); a rank outside the
+  // grasps tried is refused, naming the file.
+  nlohmann::json old_record = nlohmann::json::parse(text);
+  old_record.erase("verification");
+  const PlanRecord old_back = parse_plan_record(old_record.dump(), "old.json");
+  EXPECT_EQ(old_back.rank, 0);
+  EXPECT_EQ(old_back.proxy_tried, 0);
+  nlohmann::json bad_rank = nlohmann::json::parse(text);
+  bad_rank["verification"]["rank"] = 3;
+  try {
+    parse_plan_record(bad_rank.dump(), "bad.json");
+    FAIL() << "a rank beyond the grasps tried was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+  }
   ASSERT_TRUE(back.grasp.has_value());
   ASSERT_EQ(back.grasp->wrist_trajectory.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k) {
