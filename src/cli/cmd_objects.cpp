@@ -100,7 +100,8 @@ void export_object(const ObjectsOptions& o) {
 
 // The import of a user mesh, as every command that takes --mesh will see it.
 void inspect_mesh(const ObjectsOptions& o) {
-  const objects::MeshImport import = mesh_import_with_sidecar(o.mesh, o.import);  // the flags, or the mesh's FILE.json
+  bool from_sidecar = false;  // the flags, or the mesh's FILE.json
+  const objects::MeshImport import = mesh_import_with_sidecar(o.mesh, o.import, &from_sidecar);
   const objects::Object ob = objects::object_from_mesh(o.mesh, import);
   const Eigen::Vector3d d = ob.dimensions();
   const bool closed = objects::is_closed_and_consistent(ob.mesh);
@@ -113,9 +114,7 @@ void inspect_mesh(const ObjectsOptions& o) {
                            {"file", o.mesh},
                            {"scale", import.scale},
                            {"up", import.up},
-                           {"import", std::filesystem::exists(mesh_import_sidecar_path(o.mesh))
-                                          ? nlohmann::json(mesh_import_sidecar_path(o.mesh))
-                                          : nlohmann::json("flags")},
+                           {"import", from_sidecar ? nlohmann::json(mesh_import_sidecar_path(o.mesh)) : nlohmann::json("flags")},
                            {"closed", closed},
                            {"material", ob.material},
                            {"dimensions_m", {d.x(), d.y(), d.z()}},
@@ -133,7 +132,7 @@ void inspect_mesh(const ObjectsOptions& o) {
               ob.mesh.triangles.size());
   std::printf("  dimensions x y z: %.3f %.3f %.3f m (after scale %g, up %s%s)\n", d.x(), d.y(), d.z(), import.scale,
               import.up.c_str(),
-              std::filesystem::exists(mesh_import_sidecar_path(o.mesh)) ? (", from " + mesh_import_sidecar_path(o.mesh)).c_str() : "");
+              from_sidecar ? (", from " + mesh_import_sidecar_path(o.mesh)).c_str() : "");
   std::printf("  %s\n", ob.material.c_str());
   std::printf("  mass %.3f kg, centre of mass on the table (%.3f, %.3f, %.3f) m\n", ob.mass_kg, com.x(), com.y(), com.z());
   std::printf("  support margin %.3f m%s\n", margin,

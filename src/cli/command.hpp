@@ -151,7 +151,9 @@ void check_verify_option(int verify_top);
 /// `defaults`. Throws basin::FileError naming the sidecar for bad JSON, an unknown key, a value
 /// of the wrong kind, or a value MeshImport::validate refuses.
 std::string mesh_import_sidecar_path(const std::string& mesh_path);
-objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults);
+/// `from_sidecar` (if given) says whether a sidecar was read.
+objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults,
+                                             bool* from_sidecar = nullptr);
 
 /// A user's mesh file as an Object (objects::object_from_mesh, with the import of
 /// mesh_import_with_sidecar: the flags, replaced by the mesh's sidecar where it has one, which

@@ -239,10 +239,13 @@ void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationO
 
 std::string mesh_import_sidecar_path(const std::string& mesh_path) { return mesh_path + ".json"; }
 
-objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults) {
+objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const objects::MeshImport& defaults,
+                                             bool* from_sidecar) {
   const std::string path = mesh_import_sidecar_path(mesh_path);
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return defaults;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (from_sidecar) *from_sidecar = exists;
+  if (!exists) return defaults;
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_file(path));
@@ -278,8 +281,9 @@ objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const
 }
 
 objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& flags, const std::string& command) {
-  const objects::MeshImport import = mesh_import_with_sidecar(path, flags);
-  if (std::filesystem::exists(mesh_import_sidecar_path(path))) {
+  bool from_sidecar = false;
+  const objects::MeshImport import = mesh_import_with_sidecar(path, flags, &from_sidecar);
+  if (from_sidecar) {
     char mass[64];
     if (import.mass_kg > 0)
       std::snprintf(mass, sizeof mass, "mass %g kg", import.mass_kg);

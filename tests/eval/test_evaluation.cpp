@@ -388,6 +388,21 @@ TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// Inferred trials at a small workload (200 seeds a type, 1 000 query kernels, 20 annealing
+// steps, one selection step) and a short lift test: seconds a trial, for tests of the loop.
+EvaluationOptions small_inference_options(int placements) {
+  EvaluationOptions o;
+  o.infer.seeds = 200;
+  o.infer.query.kernels = 1000;
+  o.infer.steps = 20;
+  o.infer.selection_steps = {1};
+  o.trial.disturbances = false;
+  o.trial.hold_duration = 0.2;
+  o.trial.lift_duration = 0.2;
+  o.placements = placements;
+  return o;
+}
+
 // The verification step (verify_top): the executed grasp is the first of the ranked grasps
 // that lifts the proxy guessed from the trial's cloud, else the best. Checked against the
 // same trials without it (inference is the same, so the ranking is) and against the proxy
@@ -395,16 +410,8 @@ TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
 // so, and the unverified best does not when a lower-ranked grasp was chosen.
 TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   const hand::HandModel hand = hand::HandModel::softhand();
-  EvaluationOptions o;
-  o.infer.seeds = 200;
-  o.infer.query.kernels = 1000;
-  o.infer.steps = 20;
-  o.infer.selection_steps = {1};
+  EvaluationOptions o = small_inference_options(3);
   o.infer.top = 4;
-  o.trial.disturbances = false;
-  o.trial.hold_duration = 0.2;
-  o.trial.lift_duration = 0.2;
-  o.placements = 3;
   const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
   const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
   std::vector<TrialDetail> plain_detail, verified_detail;
@@ -473,15 +480,7 @@ TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   EXPECT_EQ(order, (std::vector<std::string>{"coffee_tin/0", "coffee_tin/1", "cup/0", "cup/1"}));
 
   // ... and so do inferred grasps (inference's own threads inside each job).
-  EvaluationOptions small;
-  small.infer.seeds = 200;
-  small.infer.query.kernels = 1000;
-  small.infer.steps = 20;
-  small.infer.selection_steps = {1};
-  small.trial.disturbances = false;
-  small.trial.hold_duration = 0.2;
-  small.trial.lift_duration = 0.2;
-  small.placements = 2;
+  EvaluationOptions small = small_inference_options(2);
   const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
   const std::vector<objects::Object> mug = {objects::make_object("mug_round")};
   const std::vector<TrialRecord> inferred = evaluate(models, hand, mug, small);

@@ -54,7 +54,7 @@ TEST(Proxy, FitsTheAxisRadiusAndHeightOfACylinderSeenFromOneSide) {
   EXPECT_NEAR(max_radial(p), r, 0.002);
   EXPECT_NEAR(p.bounds_max.z(), h, 0.002);
   EXPECT_NEAR(p.bounds_min.z(), 0.0, 1e-9);
-  EXPECT_TRUE(p.sealed == false);
+  EXPECT_FALSE(p.sealed);  // an open vessel: its inside is surface
   EXPECT_FALSE(p.shapes.empty());
   // Mass: the wall's material at areal_density / wall_thickness, i.e. about the areal
   // density times the wall's mid-surface (bottom disc + side; 8 %: the upper bands' radius
