@@ -67,7 +67,7 @@ struct EvaluateOptions {
   bool no_disturbances = false;
   PadFriction pad;
   WristErrorOptions wrist_error;
-  int verify_top = kDefaultVerifyTop;
+  VerifyOptions verify{kDefaultVerifyTop};
   std::string selection = kDefaultSelection;
   std::string scenes;
   std::string out;
@@ -105,8 +105,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.motor_profile = motor_profile_option(o.motor);
   eo.reach_alpha = o.reach_alpha;
   apply_wrist_error_options(o.wrist_error, &eo);
-  check_verify_option(o.verify_top);
-  eo.verify_top = o.verify_top;
+  apply_verify_options(o.verify, &eo);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -179,7 +178,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
   add_pad_options(sub, &opts->pad);
   add_wrist_error_options(sub, &opts->wrist_error);
-  add_verify_option(sub, &opts->verify_top);
+  add_verify_options(sub, &opts->verify);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
   sub->callback([opts, sub] { run_evaluate(*opts, *sub); });

@@ -68,7 +68,7 @@ struct InferCliOptions {
   std::string selection = kDefaultSelection;
   double upright_weight = 0.0;
   double upright_kappa = infer::InferOptions{}.upright_kappa;
-  int verify_top = 0;
+  VerifyOptions verify{0, 0};  // infer writes the planner's ranking unless asked
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -89,7 +89,7 @@ void run_infer(const InferCliOptions& o) {
   options.upright_kappa = o.upright_kappa;
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
-  check_verify_option(o.verify_top);
+  check_verify_options(o.verify);
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -107,8 +107,8 @@ void run_infer(const InferCliOptions& o) {
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
   sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
   std::optional<std::size_t> verified;
-  int tried = 0;
-  if (o.verify_top > 0 && !plan.grasps.empty()) {
+  int tried = 0, score = 0;
+  if (o.verify.top > 0 && !plan.grasps.empty()) {
     objects::Object proxy;
     try {
       proxy = objects::proxy_from_cloud(cloud);
@@ -116,12 +116,16 @@ void run_infer(const InferCliOptions& o) {
       throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
     }
     if (!o.quiet)
-      std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify_top,
+      std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify.top,
                    proxy.mass_kg, proxy.bounds_max.z());
     // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
     const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
-    verified = eval::first_lifting_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify_top),
-                                            sim::TrialOptions{}, &tried);
+    // the wrist errors (--verify-errors) from their own stream of the seed
+    const eval::ProxyChoice choice = eval::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify.top),
+                                                           sim::TrialOptions{}, proxy_check(o.verify), Rng(o.seed).split(3));
+    verified = choice.index;
+    tried = choice.tried;
+    score = choice.score;
     if (verified && *verified > 0) {  // the verified grasp first, the others in their order
       const auto first = plan.grasps.begin();
       std::rotate(first, first + static_cast<std::ptrdiff_t>(*verified), first + static_cast<std::ptrdiff_t>(*verified) + 1);
@@ -142,11 +146,15 @@ void run_infer(const InferCliOptions& o) {
     std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
                 g.terms.config, g.terms.query, g.terms.collision);
   }
-  if (o.verify_top > 0 && !plan.grasps.empty()) {
-    if (verified)
+  if (o.verify.top > 0 && !plan.grasps.empty()) {
+    if (verified && o.verify.errors == 0)
       std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified, tried);
+    else if (verified)
+      std::printf("verified: rank %zu lifted the proxy body in %d of its %d trials (%d tried); it is the plan's first grasp\n",
+                  *verified, score, 1 + o.verify.errors, tried);
     else
-      std::printf("verified: none of the first %d lifted the proxy body; the plan keeps the ranking\n", tried);
+      std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
+                  std::min(o.verify.top, static_cast<int>(plan.grasps.size())), tried);
   }
   if (!o.trace.empty()) std::printf("wrote %s\n", o.trace.c_str());
   std::fflush(stdout);
@@ -170,7 +178,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--cloud", opts->cloud, "the object's cloud (.pcd or .ply), world frame, table at z = 0")->required();
   sub->add_option("--seed", opts->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--top", opts->top, "grasps to write, best first")->capture_default_str();
-  add_verify_option(sub, &opts->verify_top);
+  add_verify_options(sub, &opts->verify);
   sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();

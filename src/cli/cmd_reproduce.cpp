@@ -88,7 +88,7 @@ void add_reproduce_command(CLI::App& app) {
     double reach_alpha = 0.0;
     PadFriction pad;
     WristErrorOptions wrist_error;
-    int verify_top = kDefaultVerifyTop;
+    VerifyOptions verify{kDefaultVerifyTop};
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
@@ -125,7 +125,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   add_pad_options(sub, &opt->pad);
   add_wrist_error_options(sub, &opt->wrist_error);
-  add_verify_option(sub, &opt->verify_top);
+  add_verify_options(sub, &opt->verify);
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
@@ -147,7 +147,7 @@ void add_reproduce_command(CLI::App& app) {
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
     check_wrist_error_options(opt->wrist_error);  // before the models are learned
-    check_verify_option(opt->verify_top);
+    check_verify_options(opt->verify);
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -210,7 +210,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
-    eo.verify_top = opt->verify_top;
+    apply_verify_options(opt->verify, &eo);
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -265,7 +265,9 @@ void add_reproduce_command(CLI::App& app) {
                            {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
                                             {"seed", opt->wrist_error.seed}}},
                            // the verification step's K (0: the paper's best grasp; every run before session 18)
-                           {"verify_top", opt->verify_top},
+                           {"verify_top", opt->verify.top},
+                           // its wrist errors per grasp (0: once, as planned; every run before session 19)
+                           {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

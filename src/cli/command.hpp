@@ -20,6 +20,7 @@
 
 namespace basin::eval {
 struct EvaluationOptions;
+struct ProxyCheck;
 }
 
 namespace basin::cli {
@@ -71,6 +72,9 @@ inline constexpr const char* kDefaultSelection = "across-types";
 /// decided on the dev set: NOTES.md "Inference"); 0 is the paper's "execute the best grasp".
 /// The library's eval::EvaluationOptions::verify_top and `basin infer` default to 0.
 inline constexpr int kDefaultVerifyTop = 5;
+/// The verification's wrist errors per grasp for evaluate and reproduce (eval::ProxyCheck);
+/// the library's and `basin infer`'s default is 0.
+inline constexpr int kDefaultVerifyErrors = 0;
 void add_selection_option(CLI::App* sub, std::string* selection);
 bool selection_across_types(const std::string& selection);
 
@@ -137,12 +141,24 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
-/// The verification step (eval::EvaluationOptions::verify_top) for evaluate, reproduce and
-/// infer: --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and
-/// executes (infer: writes first) the first that lifts it (0: the paper's best grasp); the
-/// default is *verify_top as given. check_verify_option throws UsageError for K < 0.
-void add_verify_option(CLI::App* sub, int* verify_top);
-void check_verify_option(int verify_top);
+/// The verification step (eval::EvaluationOptions::verify_top and verify) for evaluate,
+/// reproduce and infer: --verify K tries the first K ranked grasps on a proxy body guessed
+/// from the cloud and executes (infer: writes first) the one that lifts it most often (0: the
+/// paper's best grasp); --verify-errors E tries each also under E wrist errors of
+/// --verify-error metres and --verify-error-deg degrees (eval::ProxyCheck; 0: once, as
+/// planned, and the first that lifts it is chosen). The defaults are the fields' values as
+/// given. check_verify_options throws UsageError naming a bad value; apply_verify_options
+/// checks them and copies them into `evaluation`; proxy_check is the eval::ProxyCheck they give.
+struct VerifyOptions {
+  int top = 0;
+  int errors = kDefaultVerifyErrors;
+  double metres = 0.003;
+  double degrees = 2.0;
+};
+void add_verify_options(CLI::App* sub, VerifyOptions* verify);
+void check_verify_options(const VerifyOptions& verify);
+eval::ProxyCheck proxy_check(const VerifyOptions& verify);
+void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
 
 /// A mesh's own import settings: the file FILE.json beside the mesh FILE (scans/mug.stl →
 /// scans/mug.stl.json), a JSON object with any of "scale", "up", "density", "mass_kg"

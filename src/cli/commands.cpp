@@ -213,16 +213,40 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
       ->capture_default_str();
 }
 
-void add_verify_option(CLI::App* sub, int* verify_top) {
-  sub->add_option("--verify", *verify_top,
+void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
+  sub->add_option("--verify", verify->top,
                   "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
-                  "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it (infer: write "
-                  "it first); 0: the best grasp, as the paper does")
+                  "cloud (a body of revolution, objects/proxy.hpp) and execute the one that lifts it most often, ties "
+                  "to the better rank (infer: write it first); 0: the best grasp, as the paper does")
+      ->capture_default_str();
+  sub->add_option("--verify-errors", verify->errors,
+                  "with --verify: try each grasp on the proxy also with E wrist errors of --verify-error and "
+                  "--verify-error-deg (directions drawn from the seed); 0: once, as planned")
+      ->capture_default_str();
+  sub->add_option("--verify-error", verify->metres, "the verification's wrist error, metres")->capture_default_str();
+  sub->add_option("--verify-error-deg", verify->degrees, "the verification's wrist error's turn, degrees")
       ->capture_default_str();
 }
 
-void check_verify_option(int verify_top) {
-  if (verify_top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify_top));
+void check_verify_options(const VerifyOptions& verify) {
+  if (verify.top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify.top));
+  if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
+  for (auto [v, flag] : {std::pair<double, const char*>{verify.metres, "--verify-error"}, {verify.degrees, "--verify-error-deg"}})
+    if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+}
+
+eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
+  eval::ProxyCheck check;
+  check.errors = verify.errors;
+  check.error_m = verify.metres;
+  check.error_rad = verify.degrees * M_PI / 180.0;
+  return check;
+}
+
+void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
+  check_verify_options(verify);
+  evaluation->verify_top = verify.top;
+  evaluation->verify = proxy_check(verify);
 }
 
 void check_wrist_error_options(const WristErrorOptions& error) {

@@ -94,6 +94,12 @@ basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" eval
 basin_cli_test(evaluate_default_verify 0 "--verify INT=5" evaluate --help)
 basin_cli_test(reproduce_default_verify 0 "--verify INT=5" reproduce --help)
 basin_cli_test(infer_default_verify 0 "--verify INT=0" infer --help)
+# Its wrist errors per grasp (--verify-errors, session 19) and their size (3 mm, 2 degrees).
+basin_cli_test(evaluate_default_verify_errors 0 "--verify-errors INT=0" evaluate --help)
+basin_cli_test(reproduce_default_verify_errors 0 "--verify-errors INT=0" reproduce --help)
+basin_cli_test(infer_default_verify_errors 0 "--verify-errors INT=0" infer --help)
+basin_cli_test(reproduce_default_verify_error 0 "--verify-error FLOAT=0.003" reproduce --help)
+basin_cli_test(reproduce_default_verify_error_deg 0 "--verify-error-deg FLOAT=2" reproduce --help)
 # --reachable-search (a flag, off by default) on every command that infers.
 foreach(cmd reproduce infer evaluate)
   basin_cli_test(${cmd}_reachable_search_flag 0 "--reachable-search +refuse every annealing step" ${cmd} --help)
@@ -113,5 +119,11 @@ basin_cli_test(execute_negative_wrist_error 2 "--wrist-error must be finite and 
 # The verification step's K (--verify): >= 0, checked before any file is read.
 basin_cli_test(evaluate_negative_verify 2 "--verify must be >= 0, got -2"
                evaluate --models none --objects jug --out r.csv --verify -2)
+basin_cli_test(evaluate_negative_verify_errors 2 "--verify-errors must be >= 0, got -1"
+               evaluate --models none --objects jug --out r.csv --verify-errors -1)
+basin_cli_test(reproduce_nan_verify_error 2 "--verify-error must be finite and >= 0, got nan"
+               reproduce --out never --verify-error nan)
+basin_cli_test(infer_negative_verify_error_deg 2 "--verify-error-deg must be finite and >= 0, got -1"
+               infer --models none --cloud none.pcd --out g.json --verify-error-deg -1)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

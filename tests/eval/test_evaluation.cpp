@@ -1,6 +1,7 @@
 // The experiment layer: success intervals, placements, ablations, the random baseline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "basin/core/rng.hpp"
@@ -8,6 +9,7 @@
 #include "basin/hand/kinematics.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/proxy.hpp"
+#include "basin/sim/grasp_plan.hpp"
 
 namespace basin::eval {
 namespace {
@@ -453,6 +455,80 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   EXPECT_GE(moved_down, 1) << "no trial of this fixture chose below the best: the choice is not exercised";
   o.verify_top = -1;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+// The robust verification (ProxyCheck::errors > 0): the choice against a brute-force
+// oracle that scores every grasp itself (its planned trial plus its E error trials, the
+// errors drawn from errors.split(rank) in order): the highest score wins, ties to the better
+// rank, the trials stop at a full score, and `tried` counts them. A grasp far above the
+// object (it closes in the air, score 0) is put first so that the choice has to move, and the
+// ranked grasps follow in the order 1, 0, 2, where the first that lifts the proxy is not the
+// one that lifts it most often (scores 0, 1, 2, 3 when written).
+TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o = small_inference_options(1);
+  o.infer.top = 4;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const objects::Object placed = place_object(objects::make_object("tumbler"), 0, 1);
+  Rng sense_rng(1), plan_rng(2);
+  const cloud::SensedCloud sensed =
+      cloud::sense(objects::world_mesh(placed), objects::camera_looking_at(placed, o.camera), sense_rng);
+  const infer::InferResult result = infer::infer(models, sensed.cloud, hand, o.infer, plan_rng);
+  ASSERT_GE(result.grasps.size(), 3u);
+  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "tumbler", o.motor_profile);
+  std::vector<sim::Grasp> grasps = {plan.grasps[0]};
+  for (auto& w : grasps[0].wrist_trajectory) w.world_T_wrist.position.z() += 0.5;  // in the air
+  for (std::size_t i : {1u, 0u, 2u}) grasps.push_back(plan.grasps[i]);
+  const objects::Object proxy = objects::proxy_from_cloud(sensed.cloud);
+  ProxyCheck check;
+  check.errors = 2;
+  const Rng errors(11);
+  sim::TrialOptions lift = o.trial;
+  lift.record_interval = 0.0;
+  std::vector<int> score, planned;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    Rng rng = errors.split(i);
+    planned.push_back(sim::run_trial(hand, proxy, grasps[i], lift).success_lift);
+    int s = planned.back();
+    for (int e = 0; e < check.errors; ++e)
+      s += sim::run_trial(hand, proxy, sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)),
+                          lift)
+               .success_lift;
+    score.push_back(s);
+  }
+  EXPECT_EQ(score[0], 0) << "the grasp in the air lifted the proxy";
+  const int best = *std::max_element(score.begin(), score.end());
+  ASSERT_GT(best, 0) << "no grasp of this fixture lifts the proxy: the choice is not exercised";
+  const std::size_t expected = static_cast<std::size_t>(std::find(score.begin(), score.end(), best) - score.begin());
+  int expected_tried = 0;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    expected_tried += 1 + check.errors;
+    if (score[i] == 1 + check.errors) break;
+  }
+  const ProxyChoice c = choose_on_proxy(hand, proxy, grasps, grasps.size(), lift, check, errors);
+  ASSERT_TRUE(c.index.has_value());
+  EXPECT_EQ(*c.index, expected);
+  EXPECT_EQ(c.score, best);
+  EXPECT_EQ(c.tried, expected_tried);
+  // k caps the grasps tried: the air grasp alone scores 0 → none
+  const ProxyChoice none = choose_on_proxy(hand, proxy, grasps, 1, lift, check, errors);
+  EXPECT_FALSE(none.index.has_value());
+  EXPECT_EQ(none.score, 0);
+  EXPECT_EQ(none.tried, 1 + check.errors);
+  // no errors: the first grasp whose planned trial lifts it
+  const auto first = std::find(planned.begin(), planned.end(), 1);
+  const ProxyChoice plain = choose_on_proxy(hand, proxy, grasps, grasps.size(), lift, ProxyCheck{}, errors);
+  ASSERT_EQ(plain.index.has_value(), first != planned.end());
+  if (plain.index) {
+    EXPECT_EQ(*plain.index, static_cast<std::size_t>(first - planned.begin()));
+    EXPECT_EQ(plain.score, 1);
+    EXPECT_EQ(plain.tried, static_cast<int>(*plain.index) + 1);
+    EXPECT_NE(*plain.index, *c.index) << "the fixture's first lifting grasp is also its most robust: the score is not exercised";
+  }
+  for (auto bad : {ProxyCheck{-1}, ProxyCheck{1, std::nan(""), 0.01}, ProxyCheck{1, 0.003, -0.1}}) {
+    EXPECT_THROW(bad.validate(), std::invalid_argument);
+    EXPECT_THROW(choose_on_proxy(hand, proxy, grasps, 1, lift, bad, errors), std::invalid_argument);
+  }
 }
 
 // Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same

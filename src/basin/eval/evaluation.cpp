@@ -58,6 +58,7 @@ void EvaluationOptions::validate() const {
                                 std::to_string(wrist_error_m) + " and " + std::to_string(wrist_error_rad));
   if (verify_top < 0) throw std::invalid_argument("evaluation: verify_top must be >= 0, got " + std::to_string(verify_top));
   proxy.validate();
+  verify.validate();
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -119,18 +120,35 @@ sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cl
   return g;
 }
 
-std::optional<std::size_t> first_lifting_on_proxy(const hand::HandModel& hand, const objects::Object& proxy,
-                                                  const std::vector<sim::Grasp>& grasps, std::size_t k, sim::TrialOptions trial,
-                                                  int* tried) {
+void ProxyCheck::validate() const {
+  if (errors < 0) throw std::invalid_argument("verification: errors must be >= 0, got " + std::to_string(errors));
+  if (!(error_m >= 0) || !std::isfinite(error_m) || !(error_rad >= 0) || !std::isfinite(error_rad))
+    throw std::invalid_argument("verification: error_m and error_rad must be finite and >= 0, got " + std::to_string(error_m) +
+                                " and " + std::to_string(error_rad));
+}
+
+ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
+                            std::size_t k, sim::TrialOptions trial, const ProxyCheck& check, const Rng& errors) {
+  check.validate();
   trial.disturbances = false;
   trial.record_interval = 0.0;
-  if (tried) *tried = 0;
-  for (std::size_t i = 0; i < std::min(k, grasps.size()); ++i) {
-    const sim::TrialResult r = sim::run_trial(hand, proxy, grasps[i], trial);
-    if (tried) ++*tried;
-    if (r.success_lift) return i;
+  ProxyChoice choice;
+  const int full = 1 + check.errors;
+  for (std::size_t i = 0; i < std::min(k, grasps.size()) && choice.score < full; ++i) {
+    auto lifts = [&](const sim::Grasp& g) {
+      ++choice.tried;
+      return sim::run_trial(hand, proxy, g, trial).success_lift ? 1 : 0;
+    };
+    int score = lifts(grasps[i]);
+    Rng rng = errors.split(static_cast<std::uint64_t>(i));
+    for (int e = 0; e < check.errors; ++e)
+      score += lifts(sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)));
+    if (score > choice.score) {
+      choice.index = i;
+      choice.score = score;
+    }
   }
-  return std::nullopt;
+  return choice;
 }
 
 // The verification step of run_placement (EvaluationOptions::verify_top): the first
@@ -141,7 +159,7 @@ std::optional<std::size_t> first_lifting_on_proxy(const hand::HandModel& hand, c
 namespace {
 template <typename AsKept>
 std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& ranked,
-                            const EvaluationOptions& options, const AsKept& as_kept, TrialRecord* rec) {
+                            const EvaluationOptions& options, const AsKept& as_kept, const Rng& errors, TrialRecord* rec) {
   objects::Object proxy;
   try {
     proxy = objects::proxy_from_cloud(cloud, options.proxy);
@@ -151,9 +169,10 @@ std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud
   const std::size_t n = std::min(ranked.size(), static_cast<std::size_t>(options.verify_top));
   std::vector<sim::Grasp> executed;
   for (std::size_t i = 0; i < n; ++i) executed.push_back(sim::with_motor_profile(as_kept(ranked[i]), options.motor_profile));
-  const std::optional<std::size_t> chosen = first_lifting_on_proxy(hand, proxy, executed, n, options.trial, &rec->proxy_tried);
-  rec->proxy_lifted = chosen ? 1 : 0;
-  return chosen.value_or(0);
+  const ProxyChoice chosen = choose_on_proxy(hand, proxy, executed, n, options.trial, options.verify, errors);
+  rec->proxy_tried = chosen.tried;
+  rec->proxy_lifted = chosen.score;
+  return chosen.index.value_or(0);
 }
 }  // namespace
 
@@ -268,7 +287,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         std::size_t chosen = 0;
         if (options.verify_top > 0) {
           const auto tv = std::chrono::steady_clock::now();
-          chosen = verify_on_proxy(hand, sensed.cloud, ranked.grasps, options, as_kept, &rec);
+          chosen = verify_on_proxy(hand, sensed.cloud, ranked.grasps, options, as_kept, stream.split(3), &rec);
           rec.verify_s = seconds_since(tv);
         }
         rec.rank = static_cast<int>(chosen);
@@ -785,7 +804,7 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
       r.rank = v.at("rank").get<int>();
       r.proxy_tried = v.at("proxy_tried").get<int>();
       r.proxy_lifted = v.at("proxy_lifted").get<int>();
-      if (r.rank < 0 || r.proxy_tried < 0 || r.proxy_lifted < 0 || r.proxy_lifted > 1 ||
+      if (r.rank < 0 || r.proxy_tried < 0 || r.proxy_lifted < 0 || r.proxy_lifted > r.proxy_tried ||
           (r.proxy_tried > 0 && r.rank >= r.proxy_tried))
         bad("verification " + v.dump() + " is not a rank within the grasps tried");
     }

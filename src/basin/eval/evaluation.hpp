@@ -44,6 +44,7 @@
 #include "basin/cloud/mesh.hpp"
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/pose.hpp"
+#include "basin/core/rng.hpp"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
@@ -55,6 +56,19 @@
 namespace basin::eval {
 
 enum class Planner { kInference, kRandom };
+
+/// How hard the verification step tries each grasp on the proxy (choose_on_proxy): besides
+/// the planned trial, `errors` trials with the whole wrist trajectory moved by exactly
+/// error_m and turned by error_rad (sim::WristError): a grasp that lifts the proxy only when
+/// executed exactly as planned is a coin (NOTES.md, session 17). Defaults: none; the size
+/// when errors > 0 is 3 mm and 2 degrees.
+struct ProxyCheck {
+  int errors = 0;
+  double error_m = 0.003;
+  double error_rad = 2.0 * 3.14159265358979323846 / 180.0;
+  /// Throws std::invalid_argument naming the field and the value.
+  void validate() const;
+};
 
 struct EvaluationOptions {
   infer::InferOptions infer;
@@ -104,6 +118,11 @@ struct EvaluationOptions {
   /// executes the kept plan (the verified choice) and runs no verification.
   int verify_top = 0;
   objects::ProxyOptions proxy;
+  /// The verification's robustness (past the paper; see ProxyCheck and
+  /// choose_on_proxy): each of the verify_top grasps is also tried on the proxy under
+  /// verify.errors wrist errors, and the grasp that lifts it most often is executed. 0
+  /// errors (the default) is the plain check above.
+  ProxyCheck verify;
   void validate() const;
 };
 
@@ -134,7 +153,9 @@ struct TrialRecord {
   /// The verification step (EvaluationOptions::verify_top): the executed grasp's place in the
   /// ranking (0: the best), how many grasps were tried on the proxy (it stops at the first
   /// that lifts it), whether the executed one lifted it (1) or none did (0), and its wall time.
-  /// 0, 0, 0 without verification.
+  /// 0, 0, 0 without verification. With EvaluationOptions::verify.errors > 0, proxy_tried
+  /// counts trials (each grasp up to 1 + errors) and proxy_lifted is the executed grasp's
+  /// score (how many of its proxy trials lifted it, 0 when none of any grasp did).
   int rank = 0;
   int proxy_tried = 0;
   int proxy_lifted = 0;
@@ -162,12 +183,20 @@ struct TrialDetail {
 };
 
 /// The verification step's choice (EvaluationOptions::verify_top): the first k of `grasps`
-/// (each as it will be executed) tried in order on `proxy` (objects::proxy_from_cloud) under
-/// `trial` with its disturbances off (the lift test); the index of the first that lifts it,
-/// or nullopt when none does. `tried` (if given): how many trials were run.
-std::optional<std::size_t> first_lifting_on_proxy(const hand::HandModel& hand, const objects::Object& proxy,
-                                                  const std::vector<sim::Grasp>& grasps, std::size_t k, sim::TrialOptions trial,
-                                                  int* tried = nullptr);
+/// (each as it will be executed) tried in rank order on `proxy` (objects::proxy_from_cloud)
+/// under `trial` with its disturbances off (the lift test), each once as planned and, with
+/// `check.errors` = E > 0, E more times with a wrist error of exactly check.error_m and
+/// check.error_rad (sim::random_wrist_error; grasp i's errors drawn in order from
+/// errors.split(i)). A grasp's score is how many of its 1 + E trials lifted the proxy; the
+/// choice is the highest score, ties to the better rank (so with E = 0: the first that lifts
+/// it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it.
+struct ProxyChoice {
+  std::optional<std::size_t> index;
+  int score = 0;  ///< the chosen grasp's lifts (0 when none)
+  int tried = 0;  ///< proxy trials run
+};
+ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
+                            std::size_t k, sim::TrialOptions trial, const ProxyCheck& check = {}, const Rng& errors = Rng(0));
 
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg = nullptr,
