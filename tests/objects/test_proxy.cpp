@@ -87,6 +87,48 @@ TEST(Proxy, PointsOutsideTheWallBecomeHandleBoxes) {
   EXPECT_NEAR((handled.table_T_object.position - plain.table_T_object.position).norm(), 0.0, 1e-9);
 }
 
+// A bail raised over the rim (a pail's): a thin arch of points from 1 cm below the rim at +-y
+// up to 8 cm above it. The wall ends within a slab over the rim's slab (the highest holding a
+// quarter of the densest's points) and the arch becomes boxes; with rim_fraction 0 (session
+// 18's proxy) the wall went up to the arch's top.
+TEST(Proxy, TheWallEndsAtTheRimAndARaisedBailBecomesBoxes) {
+  const double r = 0.06, h = 0.15, t = 0.004;
+  cloud::PointCloud view = cylinder_view(0.0, 0.0, r, h, t, false);
+  for (int i = 0; i <= 60; ++i) {  // the arch: y = r cos(a), z = h - 1 cm + 9 cm sin(a), a in [0, pi]
+    const double a = kPi * i / 60.0;
+    for (double dx : {-0.002, 0.002}) view.points.emplace_back(dx, r * std::cos(a), h - 0.01 + 0.09 * std::sin(a));
+  }
+  ProxyOptions rim;
+  rim.rim_fraction = 0.25;
+  ProxyOptions top = rim;
+  top.rim_fraction = 0.0;
+  const Object p = proxy_from_cloud(view, rim), old = proxy_from_cloud(view, top);
+  // wall vertices towards the camera (+x, away from the bail's plane) more than the allowed
+  // slab over the rim's slab (the wall ends one slab over it: at most 2 slabs above the rim)
+  auto wall_above = [&](const Object& o) {
+    int n = 0;
+    for (const Eigen::Vector3d& v : o.mesh.vertices)
+      if (v.x() > 0.8 * r && v.z() > h + 2.0 * rim.rim_slab + 1e-9) ++n;
+    return n;
+  };
+  EXPECT_EQ(wall_above(p), 0) << "the wall goes on above the rim";
+  EXPECT_GT(wall_above(old), 0) << "the fixture's bail does not raise the old proxy's wall";
+  EXPECT_NEAR(p.bounds_max.z(), h + 0.08, 0.01);  // the bail's boxes reach the arch's top
+  EXPECT_LT(p.mass_kg, old.mass_kg);              // boxes of a handle's density instead of a wall
+  EXPECT_GT(p.shapes.size(), proxy_from_cloud(cylinder_view(0.0, 0.0, r, h, t, false), rim).shapes.size());
+  // without a bail nothing changes: the top slab of this even view holds a full share
+  const cloud::PointCloud plain = cylinder_view(0.1, -0.2, 0.05, 0.12, t, false);
+  EXPECT_EQ(proxy_from_cloud(plain, rim).mesh.vertices, proxy_from_cloud(plain, top).mesh.vertices);
+  for (double f : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    ProxyOptions bad;
+    bad.rim_fraction = f;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << f;
+  }
+  ProxyOptions bad;
+  bad.rim_slab = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 // The default areal density is what the header says: the dev objects' median (upper middle)
 // of mass / half the mesh area (a thin wall's two skins).
 TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {

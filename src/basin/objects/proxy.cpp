@@ -59,6 +59,9 @@ void ProxyOptions::validate() const {
   require_positive(handle_margin, "handle_margin");
   require_positive(handle_voxel, "handle_voxel");
   require_positive(handle_density_fraction, "handle_density_fraction");
+  require_positive(rim_slab, "rim_slab");
+  if (!(rim_fraction >= 0 && rim_fraction <= 1))
+    throw std::invalid_argument("proxy options: rim_fraction must be in [0, 1], got " + std::to_string(rim_fraction));
   if (segments < 8) throw std::invalid_argument("proxy options: segments must be >= 8, got " + std::to_string(segments));
   if (band < 2.0 * wall_thickness)
     throw std::invalid_argument("proxy options: band (" + std::to_string(band) + ") must be at least twice wall_thickness");
@@ -99,15 +102,33 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
     r = r2;
   }
 
+  // The wall's top: the rim, seen from above, is the densest slab of the cloud; the wall ends
+  // one slab over the highest slab holding rim_fraction of the densest one's points (the rim's
+  // last millimetres). Points above it are not the wall (a bail, a handle raised over the rim).
+  double ztop = 0;
+  for (const Eigen::Vector3d& p : pts) ztop = std::max(ztop, p.z());
+  double zmax = ztop;  // the wall's top
+  if (options.rim_fraction > 0) {
+    const int ns = std::max(1, static_cast<int>(std::ceil(ztop / options.rim_slab)));
+    std::vector<int> count(static_cast<std::size_t>(ns), 0);
+    for (const Eigen::Vector3d& p : pts) ++count[static_cast<std::size_t>(std::min(ns - 1, static_cast<int>(p.z() / options.rim_slab)))];
+    const int densest = *std::max_element(count.begin(), count.end());
+    int rim = ns - 1;
+    while (rim > 0 && count[static_cast<std::size_t>(rim)] < options.rim_fraction * densest) --rim;
+    const double cut = (rim + 2) * options.rim_slab;
+    zmax = 0;
+    for (const Eigen::Vector3d& p : pts)
+      if (p.z() < cut) zmax = std::max(zmax, p.z());
+  }
+  auto above_wall = [&](const Eigen::Vector3d& p) { return p.z() > zmax; };
+
   // The radius profile by height band.
-  double zmax = 0;
-  for (const Eigen::Vector3d& p : pts) zmax = std::max(zmax, p.z());
   const int nb = std::max(2, static_cast<int>(std::ceil(zmax / band)));
   auto band_of = [&](double z) { return std::min(nb - 1, static_cast<int>(z / band)); };
   std::vector<std::vector<double>> rho(static_cast<std::size_t>(nb));
   for (const Eigen::Vector3d& p : pts) {
     const double q = (Eigen::Vector2d(p.x(), p.y()) - c).norm();
-    if (std::abs(q - r) > 0.04) continue;  // far off the fitted radius: a handle, not the wall
+    if (std::abs(q - r) > 0.04 || above_wall(p)) continue;  // far off the fitted radius or above the rim: not the wall
     rho[static_cast<std::size_t>(band_of(p.z()))].push_back(q);
   }
   std::vector<double> rb(static_cast<std::size_t>(nb), -1.0);
@@ -158,7 +179,7 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
   const double v = options.handle_voxel;
   for (const Eigen::Vector3d& p : pts) {
     const double q = (Eigen::Vector2d(p.x(), p.y()) - c).norm();
-    if (q > rb[static_cast<std::size_t>(band_of(p.z()))] + options.handle_margin)
+    if (above_wall(p) || q > rb[static_cast<std::size_t>(band_of(p.z()))] + options.handle_margin)
       voxels.insert({static_cast<int>(std::floor((p.x() - c.x()) / v)), static_cast<int>(std::floor((p.y() - c.y()) / v)),
                      static_cast<int>(std::floor(p.z() / v))});
   }

@@ -12,10 +12,17 @@
 //     `band` metres (points more than 4 cm off the fitted radius left out: handles); a band
 //     with fewer than 5 points takes its nearest band's radius, and the radius may change by
 //     at most 0.6 m per m of height between bands (so the wall's corners stay gentle);
+//   * the wall ends at the rim (rim_fraction > 0; session 19): seen from above, an open
+//     vessel's rim is the densest horizontal slab of its cloud (every dev object's view shows
+//     it: the counts per 5 mm slab peak there, then one partial slab), so the wall ends one
+//     slab of `rim_slab` over the highest slab holding rim_fraction of the densest one's
+//     points, and what stands above it (a pail's raised bail, a handle over the top) is not
+//     wall but boxes, as below. With rim_fraction 0 the wall reaches the cloud's highest point
+//     (session 18's proxy, whose wall went up to the top of a pail's bail);
 //   * the wall is a thin open shell of `wall_thickness` (a flat bottom on the table, open at
 //     the top), built as the catalogue builds its open vessels (thick_profile, revolve,
 //     wall_shapes), so the simulator treats it like a catalogue object;
-//   * points more than `handle_margin` outside that wall (a handle, a spout, a bail) become
+//   * points above the wall's top or more than `handle_margin` outside it (a handle, a spout, a bail) become
 //     boxes of `handle_voxel` on the occupied voxels, of `handle_density_fraction` of the
 //     wall's density (a voxel is only partly material);
 //   * mass from an areal density (kg per m² of wall mid-surface), since a view gives no
@@ -47,6 +54,11 @@ struct ProxyOptions {
   double handle_margin = 0.012;           ///< m outside the wall for a point to be a handle's
   double handle_voxel = 0.008;            ///< m, the handle boxes' size
   double handle_density_fraction = 0.3;   ///< of the wall's density
+  /// The wall's top (session 19): the highest slab of rim_slab metres holding at least
+  /// rim_fraction of the densest slab's points is the rim's, the wall ends one slab over it;
+  /// 0: the wall reaches the cloud's highest point (session 18's proxy).
+  double rim_slab = 0.005;                ///< m
+  double rim_fraction = 0.0;
   int segments = 48;                      ///< of the revolved mesh
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
