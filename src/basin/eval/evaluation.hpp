@@ -61,7 +61,8 @@ enum class Planner { kInference, kRandom };
 /// the planned trial, `errors` trials with the whole wrist trajectory moved by exactly
 /// error_m and turned by error_rad (sim::WristError): a grasp that lifts the proxy only when
 /// executed exactly as planned is a coin (NOTES.md, session 17). Defaults: none; the size
-/// when errors > 0 is 3 mm and 2 degrees.
+/// when errors > 0 is 3 mm and 2 degrees. Measured on the dev set in session 19 (2 errors:
+/// +5/−4 of 72 paired trials against none) and not adopted (NOTES.md, "Inference").
 struct ProxyCheck {
   int errors = 0;
   double error_m = 0.003;
