@@ -153,9 +153,9 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
 
 // The verification step of run_placement (EvaluationOptions::verify_top): the first
 // verify_top grasps, each as it would be executed (`as_kept`, then the motor profile), on the
-// proxy guessed from `cloud`; the index of the first that lifts it, else 0. A cloud no proxy
-// can be made of (too few points, no circle, a profile the wall builder refuses) verifies
-// nothing: 0, proxy_tried 0.
+// proxy guessed from `cloud`; the index choose_on_proxy picks (under options.verify, its
+// errors drawn from `errors`), else 0. A cloud no proxy can be made of (too few points, no
+// circle, a profile the wall builder refuses) verifies nothing: 0, proxy_tried 0.
 namespace {
 template <typename AsKept>
 std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& ranked,
