@@ -9,7 +9,8 @@
 //      (sim::run_trial: approach, close, settle, lift 0.2 m, hold 2 s, six disturbances) —
 //      or, with the verification step (EvaluationOptions::verify_top > 0; basin's default in
 //      the CLI, past the paper), the first of the best verify_top grasps that lifts a proxy
-//      body guessed from the same cloud (objects/proxy.hpp) is.
+//      body guessed from the same cloud (objects/proxy.hpp) is (with ProxyCheck::errors > 0:
+//      the one that lifts it most often, see choose_on_proxy).
 //
 // Placements. Placement 0 is the object at its rest pose seen by the default view (the one
 // whose coverage the catalogue checks). Placement k > 0 turns the object about the vertical

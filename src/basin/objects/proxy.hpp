@@ -56,7 +56,8 @@ struct ProxyOptions {
   double handle_density_fraction = 0.3;   ///< of the wall's density
   /// The wall's top (session 19): the highest slab of rim_slab metres holding at least
   /// rim_fraction of the densest slab's points is the rim's, the wall ends one slab over it;
-  /// 0: the wall reaches the cloud's highest point (session 18's proxy).
+  /// 0 (the default): the wall reaches the cloud's highest point (session 18's proxy); 0.25 was
+  /// measured on the dev pail and not adopted (NOTES.md, "Inference").
   double rim_slab = 0.005;                ///< m
   double rim_fraction = 0.0;
   int segments = 48;                      ///< of the revolved mesh
