@@ -21,7 +21,6 @@
 // default. Progress goes to stderr; the same seed gives the same file.
 #include <algorithm>
 #include <cstdint>
-#include <optional>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -106,8 +105,7 @@ void run_infer(const InferCliOptions& o) {
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
   sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
-  std::optional<std::size_t> verified;
-  int tried = 0, score = 0;
+  eval::ProxyChoice verified;  // the verification's choice (empty without --verify)
   if (o.verify.top > 0 && !plan.grasps.empty()) {
     objects::Object proxy;
     try {
@@ -121,14 +119,12 @@ void run_infer(const InferCliOptions& o) {
     // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
     const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
     // the wrist errors (--verify-errors) from their own stream of the seed
-    const eval::ProxyChoice choice = eval::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify.top),
-                                                           sim::TrialOptions{}, proxy_check(o.verify), Rng(o.seed).split(3));
-    verified = choice.index;
-    tried = choice.tried;
-    score = choice.score;
-    if (verified && *verified > 0) {  // the verified grasp first, the others in their order
+    verified = eval::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify.top), sim::TrialOptions{},
+                                     proxy_check(o.verify), Rng(o.seed).split(3));
+    if (verified.index && *verified.index > 0) {  // the verified grasp first, the others in their order
       const auto first = plan.grasps.begin();
-      std::rotate(first, first + static_cast<std::ptrdiff_t>(*verified), first + static_cast<std::ptrdiff_t>(*verified) + 1);
+      const auto chosen = first + static_cast<std::ptrdiff_t>(*verified.index);
+      std::rotate(first, chosen, chosen + 1);
     }
   }
   write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
@@ -147,14 +143,15 @@ void run_infer(const InferCliOptions& o) {
                 g.terms.config, g.terms.query, g.terms.collision);
   }
   if (o.verify.top > 0 && !plan.grasps.empty()) {
-    if (verified && o.verify.errors == 0)
-      std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified, tried);
-    else if (verified)
+    if (verified.index && o.verify.errors == 0)
+      std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
+                  verified.tried);
+    else if (verified.index)
       std::printf("verified: rank %zu lifted the proxy body in %d of its %d trials (%d tried); it is the plan's first grasp\n",
-                  *verified, score, 1 + o.verify.errors, tried);
+                  *verified.index, verified.score, 1 + o.verify.errors, verified.tried);
     else
       std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
-                  std::min(o.verify.top, static_cast<int>(plan.grasps.size())), tried);
+                  std::min(o.verify.top, static_cast<int>(plan.grasps.size())), verified.tried);
   }
   if (!o.trace.empty()) std::printf("wrote %s\n", o.trace.c_str());
   std::fflush(stdout);

@@ -115,11 +115,16 @@ void add_pad_options(CLI::App* sub, PadFriction* pad) {
       ->capture_default_str();
 }
 
+namespace {
+// A flag's value that must be finite and >= 0 (UsageError naming the flag and the value).
+void require_finite_non_negative(double v, const char* flag) {
+  if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+}
+}  // namespace
+
 void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
   sim::WorldOptions* world = &trial->world;
-  auto check = [](double v, const char* flag) {
-    if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
-  };
+  const auto check = require_finite_non_negative;
   // --friction at its default (-1) means the object's own; any other value must be a μ > 0.
   if (pad.friction != sim::WorldOptions{}.friction && !(std::isfinite(pad.friction) && pad.friction > 0.0))
     throw UsageError("--friction must be finite and > 0 (omit it for the object's own), got " +
@@ -231,8 +236,8 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
 void check_verify_options(const VerifyOptions& verify) {
   if (verify.top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify.top));
   if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
-  for (auto [v, flag] : {std::pair<double, const char*>{verify.metres, "--verify-error"}, {verify.degrees, "--verify-error-deg"}})
-    if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+  require_finite_non_negative(verify.metres, "--verify-error");
+  require_finite_non_negative(verify.degrees, "--verify-error-deg");
 }
 
 eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
@@ -250,8 +255,8 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
 }
 
 void check_wrist_error_options(const WristErrorOptions& error) {
-  for (auto [v, flag] : {std::pair<double, const char*>{error.metres, "--wrist-error"}, {error.degrees, "--wrist-error-deg"}})
-    if (!(v >= 0.0) || !std::isfinite(v)) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
+  require_finite_non_negative(error.metres, "--wrist-error");
+  require_finite_non_negative(error.degrees, "--wrist-error-deg");
 }
 
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation) {
