@@ -6,6 +6,7 @@
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
 //                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
+//                   [--audit K]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -25,6 +26,9 @@
 //    other trial options (--pad-*, --friction, --tendon-max, --squeeze, --motor), without inference,
 //    or with an error of execution (--wrist-error, --wrist-error-deg; --wrist-error-seed for
 //    another draw of the same size): how sensitive each verdict is to its plan.
+// 6. --audit K (a diagnostic that changes no verdict): each trial's first K ranked grasps are
+//    also tried once, lift test only, on the proxy and on the object itself, one row each in
+//    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -93,6 +97,7 @@ void add_reproduce_command(CLI::App& app) {
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
     std::string replay;
+    int audit = 0;
     std::string selection = kDefaultSelection;
     std::vector<std::string> types;  // empty: every type of the models
   };
@@ -135,6 +140,10 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--replay", opt->replay,
                   "execute the plans an earlier run kept (--plans-out) instead of inferring: same objects, "
                   "placements and seed; other trial options allowed");
+  sub->add_option("--audit", opt->audit,
+                  "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
+                  "the proxy and on the object itself; OUT/audit.csv")
+      ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
   sub->callback([opt] {
@@ -166,6 +175,9 @@ void add_reproduce_command(CLI::App& app) {
       throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
     if (!opt->replay.empty() && !opt->plans_out.empty())
       throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + opt->replay + ")");
+    if (opt->audit < 0) throw UsageError("--audit must be >= 0, got " + std::to_string(opt->audit));
+    if (opt->audit > 0 && !opt->replay.empty())
+      throw UsageError("--audit with --replay: a replay keeps only the executed plan, not the ranked grasps to audit");
     if (!opt->replay.empty() && !std::filesystem::is_directory(opt->replay))
       throw UsageError("--replay: '" + opt->replay + "' is not a folder");
     const sim::MotorProfile motor = motor_profile_option(opt->motor);
@@ -211,6 +223,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
     apply_verify_options(opt->verify, &eo);
+    eo.audit_top = opt->audit;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -229,6 +242,7 @@ void add_reproduce_command(CLI::App& app) {
     const std::vector<eval::TrialRecord> records =
         eval::evaluate(models, hand, objs, eo, progress, scenes_to(opt->out + "/scenes"));
     write_file_atomic(opt->out + "/reproduce.csv", eval::records_csv(records));
+    if (opt->audit > 0) write_file_atomic(opt->out + "/audit.csv", eval::audit_csv(records));
 
     std::printf("%-14s %-4s %-7s %10s %5s %7s %9s %5s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage",
                 "held");
@@ -268,6 +282,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"verify_top", opt->verify.top},
                            // its wrist errors per grasp (0: once, as planned; every run before session 19)
                            {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
+                           // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
+                           {"audit_top", opt->audit},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},
@@ -291,6 +307,7 @@ void add_reproduce_command(CLI::App& app) {
         eval::EvaluationOptions options;
       };
       std::vector<Variant> variants;
+      eo.audit_top = 0;  // the audit is the main run's
       variants.push_back({"single_trajectory", eval::single_trajectory(models), eo});
       variants.push_back({"single_example", eval::single_example(models), eo});
       eval::EvaluationOptions no_collision = eo;

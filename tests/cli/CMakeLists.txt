@@ -125,5 +125,9 @@ basin_cli_test(reproduce_nan_verify_error 2 "--verify-error must be finite and >
                reproduce --out never --verify-error nan)
 basin_cli_test(infer_negative_verify_error_deg 2 "--verify-error-deg must be finite and >= 0, got -1"
                infer --models none --cloud none.pcd --out g.json --verify-error-deg -1)
+# The candidate audit's K (--audit, session 20): >= 0, not with --replay, checked before any file is read.
+basin_cli_test(reproduce_default_audit 0 "--audit INT=0" reproduce --help)
+basin_cli_test(reproduce_negative_audit 2 "--audit must be >= 0, got -1" reproduce --out never --audit -1)
+basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

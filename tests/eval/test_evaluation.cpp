@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "basin/core/rng.hpp"
 #include "basin/eval/evaluation.hpp"
@@ -420,12 +421,14 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   const std::vector<TrialRecord> plain =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { plain_detail.push_back(d); });
   o.verify_top = 3;
+  o.audit_top = 3;  // the candidate audit rides along: it must change nothing and agree with the choice
   const std::vector<TrialRecord> verified =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { verified_detail.push_back(d); });
   ASSERT_EQ(verified.size(), 3u);
   sim::TrialOptions lift = o.trial;
   lift.record_interval = 0.0;
   int moved_down = 0;
+  EXPECT_TRUE(plain[0].candidates.empty());
   for (std::size_t i = 0; i < verified.size(); ++i) {
     const TrialRecord &p = plain[i], &v = verified[i];
     SCOPED_TRACE(v.object + " placement " + std::to_string(v.placement));
@@ -442,7 +445,34 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
       EXPECT_EQ(v.proxy_tried, std::min<int>(3, static_cast<int>(v.grasps)));
     }
     const objects::Object proxy = objects::proxy_from_cloud(verified_detail[i].cloud);
-    EXPECT_EQ(sim::run_trial(hand, proxy, verified_detail[i].grasp, lift).success_lift, v.proxy_lifted == 1);
+    const sim::TrialResult on_proxy = sim::run_trial(hand, proxy, verified_detail[i].grasp, lift);
+    EXPECT_EQ(on_proxy.success_lift, v.proxy_lifted == 1);
+    // The audit: one row per ranked grasp (up to 3); the first-lift rule on its proxy column
+    // is the verification's choice; its object column at the executed rank is the executed
+    // trial itself (this fixture's trial has no disturbances), to the bit.
+    ASSERT_EQ(v.candidates.size(), std::min<std::size_t>(3, v.grasps));
+    int first_lift = -1;
+    for (std::size_t r = 0; r < v.candidates.size(); ++r) {
+      const CandidateRecord& c = v.candidates[r];
+      EXPECT_EQ(c.rank, static_cast<int>(r));
+      EXPECT_TRUE(c.proxy_made);
+      if (c.proxy.lift && first_lift < 0) first_lift = c.rank;
+    }
+    EXPECT_EQ(first_lift < 0 ? 0 : first_lift, v.rank);
+    EXPECT_EQ(first_lift >= 0, v.proxy_lifted == 1);
+    const CandidateRecord& executed = v.candidates[static_cast<std::size_t>(v.rank)];
+    EXPECT_EQ(executed.grasp_type, v.grasp_type);
+    EXPECT_EQ(executed.likelihood, v.likelihood);
+    EXPECT_EQ(executed.object.lift, v.success_lift);
+    EXPECT_EQ(executed.object.held, v.held);
+    if (std::isfinite(v.displacement_m)) {
+      EXPECT_EQ(executed.object.displacement_m, v.displacement_m);
+    }
+    // its proxy column against the proxy rebuilt here from the cloud (an independent run)
+    EXPECT_EQ(executed.proxy.lift, on_proxy.success_lift);
+    if (std::isfinite(on_proxy.displacement_m)) {
+      EXPECT_EQ(executed.proxy.displacement_m, on_proxy.displacement_m);
+    }
     if (v.rank == 0) {
       EXPECT_EQ(v.likelihood, p.likelihood);
       EXPECT_EQ(v.success_lift, p.success_lift);  // the same grasp, executed the same way
@@ -453,6 +483,36 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
     }
   }
   EXPECT_GE(moved_down, 1) << "no trial of this fixture chose below the best: the choice is not exercised";
+  // audit.csv: a header and one row per candidate, the executed one marked
+  const std::string csv = audit_csv(verified);
+  std::size_t rows = 0, marked = 0;
+  for (const TrialRecord& v : verified) rows += v.candidates.size();
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "object,placement,rank,executed,grasp_type,example,likelihood,proxy_made,proxy_lift,proxy_held,"
+                  "proxy_displacement_m,proxy_rotation_deg,object_lift,object_held,object_displacement_m,"
+                  "object_rotation_deg");
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    ++n;
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    if (cells.size() > 3 && cells[3] == "1") ++marked;
+  }
+  EXPECT_EQ(n, rows);
+  EXPECT_EQ(marked, verified.size());
+  o.audit_top = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.audit_top = 2;
+  o.planner = Planner::kRandom;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.planner = Planner::kInference;
+  o.replay_plans = "plans";
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.replay_plans.clear();
+  o.audit_top = 0;
   o.verify_top = -1;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }

@@ -26,3 +26,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_runs.py ${PROJECT_SOURCE_DIR}/paper/scripts/compare-runs)
   set_tests_properties(paper.compare_runs PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.audit_rules
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_audit_rules.py ${PROJECT_SOURCE_DIR}/paper/scripts/audit-rules)
+  set_tests_properties(paper.audit_rules PROPERTIES LABELS paper TIMEOUT 120)
+endif()

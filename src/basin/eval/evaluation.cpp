@@ -59,6 +59,12 @@ void EvaluationOptions::validate() const {
   if (verify_top < 0) throw std::invalid_argument("evaluation: verify_top must be >= 0, got " + std::to_string(verify_top));
   proxy.validate();
   verify.validate();
+  if (audit_top < 0) throw std::invalid_argument("evaluation: audit_top must be >= 0, got " + std::to_string(audit_top));
+  if (audit_top > 0 && !replay_plans.empty())
+    throw std::invalid_argument("evaluation: audit_top with replay_plans (a replay keeps only the executed plan of '" +
+                                replay_plans + "', not the ranked ones)");
+  if (audit_top > 0 && planner == Planner::kRandom)
+    throw std::invalid_argument("evaluation: audit_top with the random planner (it ranks no grasps)");
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -151,28 +157,58 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
   return choice;
 }
 
-// The verification step of run_placement (EvaluationOptions::verify_top): the first
-// verify_top grasps, each as it would be executed (`as_kept`, then the motor profile), on the
-// proxy guessed from `cloud`; the index choose_on_proxy picks (under options.verify, its
-// errors drawn from `errors`), else 0. A cloud no proxy can be made of (too few points, no
-// circle, a profile the wall builder refuses) verifies nothing: 0, proxy_tried 0.
 namespace {
-template <typename AsKept>
-std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& ranked,
-                            const EvaluationOptions& options, const AsKept& as_kept, const Rng& errors, TrialRecord* rec) {
-  objects::Object proxy;
+// The proxy the verification and the audit try grasps on; nullopt for a cloud no proxy can be
+// made of (too few points, no circle, a profile the wall builder refuses).
+std::optional<objects::Object> proxy_or_none(const cloud::PointCloud& cloud, const objects::ProxyOptions& options) {
   try {
-    proxy = objects::proxy_from_cloud(cloud, options.proxy);
+    return objects::proxy_from_cloud(cloud, options);
   } catch (const std::invalid_argument&) {
-    return 0;
+    return std::nullopt;
   }
-  const std::size_t n = std::min(ranked.size(), static_cast<std::size_t>(options.verify_top));
-  std::vector<sim::Grasp> executed;
-  for (std::size_t i = 0; i < n; ++i) executed.push_back(sim::with_motor_profile(as_kept(ranked[i]), options.motor_profile));
-  const ProxyChoice chosen = choose_on_proxy(hand, proxy, executed, n, options.trial, options.verify, errors);
+}
+
+// The verification step of run_placement (EvaluationOptions::verify_top): the first
+// verify_top grasps, each as it would be executed (`executed`), on the proxy guessed from
+// `cloud`; the index choose_on_proxy picks (under options.verify, its errors drawn from
+// `errors`), else 0. A cloud no proxy can be made of verifies nothing: 0, proxy_tried 0.
+std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& executed,
+                            const EvaluationOptions& options, const Rng& errors, TrialRecord* rec) {
+  const std::optional<objects::Object> proxy = proxy_or_none(cloud, options.proxy);
+  if (!proxy) return 0;
+  const std::size_t n = std::min(executed.size(), static_cast<std::size_t>(options.verify_top));
+  const ProxyChoice chosen = choose_on_proxy(hand, *proxy, executed, n, options.trial, options.verify, errors);
   rec->proxy_tried = chosen.tried;
   rec->proxy_lifted = chosen.score;
   return chosen.index.value_or(0);
+}
+
+AuditOutcome audit_outcome(const sim::TrialResult& r) {
+  return AuditOutcome{r.success_lift, r.held, r.displacement_m, r.rotation_deg};
+}
+
+// The candidate audit (EvaluationOptions::audit_top): each of the first audit_top grasps as
+// executed, lift test only, on the proxy (as the verification makes it) and on `placed`.
+std::vector<CandidateRecord> audit_candidates(const hand::HandModel& hand, const objects::Object& placed,
+                                              const cloud::PointCloud& cloud, const infer::InferResult& result,
+                                              const std::vector<sim::Grasp>& executed, const EvaluationOptions& options) {
+  sim::TrialOptions lift = options.trial;
+  lift.disturbances = false;
+  lift.record_interval = 0.0;
+  const std::optional<objects::Object> proxy = proxy_or_none(cloud, options.proxy);
+  std::vector<CandidateRecord> out;
+  for (std::size_t i = 0; i < std::min(executed.size(), static_cast<std::size_t>(options.audit_top)); ++i) {
+    CandidateRecord c;
+    c.rank = static_cast<int>(i);
+    c.grasp_type = result.grasps[i].type;
+    c.example = result.grasps[i].example_id;
+    c.likelihood = result.grasps[i].likelihood();
+    c.proxy_made = proxy.has_value();
+    if (proxy) c.proxy = audit_outcome(sim::run_trial(hand, *proxy, executed[i], lift));
+    c.object = audit_outcome(sim::run_trial(hand, placed, executed[i], lift));
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 }  // namespace
 
@@ -237,6 +273,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
   };
 
   const auto t0 = std::chrono::steady_clock::now();
+  double audit_s = 0.0;  // the candidate audit's wall time, left out of infer_s
   sim::Grasp grasp, recorded;  // recorded: the plan with its recorded motor signal, as kept
   if (!options.replay_plans.empty()) {
     const std::string path = options.replay_plans + "/" + scene_file_name(object.name, placement);
@@ -284,11 +321,22 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         rec.grasps = result.grasps.size();
         // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
         const sim::GraspPlan ranked = infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded);
+        // the ranked grasps the verification and the audit try, each as it would be executed
+        std::vector<sim::Grasp> executed;
+        for (std::size_t i = 0; i < std::min(ranked.grasps.size(), static_cast<std::size_t>(
+                                                                       std::max(options.verify_top, options.audit_top)));
+             ++i)
+          executed.push_back(sim::with_motor_profile(as_kept(ranked.grasps[i]), options.motor_profile));
         std::size_t chosen = 0;
         if (options.verify_top > 0) {
           const auto tv = std::chrono::steady_clock::now();
-          chosen = verify_on_proxy(hand, sensed.cloud, ranked.grasps, options, as_kept, stream.split(3), &rec);
+          chosen = verify_on_proxy(hand, sensed.cloud, executed, options, stream.split(3), &rec);
           rec.verify_s = seconds_since(tv);
+        }
+        if (options.audit_top > 0) {
+          const auto ta = std::chrono::steady_clock::now();
+          rec.candidates = audit_candidates(hand, placed, sensed.cloud, result, executed, options);
+          audit_s = seconds_since(ta);
         }
         rec.rank = static_cast<int>(chosen);
         recorded = as_kept(ranked.grasps[chosen]);
@@ -307,7 +355,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     }
     keep("", &recorded);
   }
-  rec.infer_s = options.replay_plans.empty() ? seconds_since(t0) : 0.0;
+  rec.infer_s = options.replay_plans.empty() ? seconds_since(t0) - audit_s : 0.0;  // the audit is not the planning's
 
   const auto t1 = std::chrono::steady_clock::now();
   sim::TrialOptions trial = options.trial;
@@ -436,19 +484,26 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
   return out;
 }
 
+namespace {
+// CSV cells: a number with 6 significant digits, empty when not finite; a text quoted when it
+// holds a comma, quote or newline.
+std::string csv_number(double x) {
+  if (!std::isfinite(x)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+std::string csv_field(const std::string& t) {
+  if (t.find_first_of(",\"\n") == std::string::npos) return t;
+  std::string q = "\"";
+  for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
 std::string records_csv(const std::vector<TrialRecord>& records) {
-  auto num = [](double x) -> std::string {
-    if (!std::isfinite(x)) return "";
-    char b[64];
-    std::snprintf(b, sizeof b, "%.6g", x);
-    return b;
-  };
-  auto field = [](const std::string& t) {
-    if (t.find_first_of(",\"\n") == std::string::npos) return t;
-    std::string q = "\"";
-    for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-  };
+  const auto num = csv_number;
+  const auto field = csv_field;
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
        "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
@@ -461,6 +516,23 @@ std::string records_csv(const std::vector<TrialRecord>& records) {
       << num(r.rotation_deg) << ',' << field(r.reason) << ',' << num(r.infer_s) << ',' << num(r.trial_s) << ','
       << (r.held ? 1 : 0) << ',' << num(r.seat_displacement_m) << ',' << num(r.seat_rotation_deg) << ',' << r.rank << ','
       << r.proxy_tried << ',' << r.proxy_lifted << ',' << num(r.verify_s) << '\n';
+  return s.str();
+}
+
+std::string audit_csv(const std::vector<TrialRecord>& records) {
+  const auto num = csv_number;
+  auto outcome = [&](const AuditOutcome& o) {
+    return std::to_string(o.lift ? 1 : 0) + ',' + std::to_string(o.held ? 1 : 0) + ',' + num(o.displacement_m) + ',' +
+           num(o.rotation_deg);
+  };
+  std::ostringstream s;
+  s << "object,placement,rank,executed,grasp_type,example,likelihood,proxy_made,proxy_lift,proxy_held,"
+       "proxy_displacement_m,proxy_rotation_deg,object_lift,object_held,object_displacement_m,object_rotation_deg\n";
+  for (const TrialRecord& r : records)
+    for (const CandidateRecord& c : r.candidates)
+      s << csv_field(r.object) << ',' << r.placement << ',' << c.rank << ',' << (c.rank == r.rank ? 1 : 0) << ','
+        << c.grasp_type << ',' << c.example << ',' << num(c.likelihood) << ',' << (c.proxy_made ? 1 : 0) << ','
+        << outcome(c.proxy) << ',' << outcome(c.object) << '\n';
   return s.str();
 }
 

@@ -125,7 +125,37 @@ struct EvaluationOptions {
   /// verify.errors wrist errors, and the grasp that lifts it most often is executed. 0
   /// errors (the default) is the plain check above.
   ProxyCheck verify;
+  /// The candidate audit (a diagnostic past the paper that changes no verdict; 0, off, by
+  /// default): the first audit_top ranked grasps of each inferred trial, each as it would be
+  /// executed, are also tried once, lift test only (`trial` without its disturbances, no error
+  /// of execution), on the proxy guessed from the trial's cloud (as the verification builds it)
+  /// and on the placed object itself; TrialRecord::candidates keeps the outcomes (audit_csv).
+  /// It is what deciding a choice rule offline needs: every candidate's verdict on both bodies.
+  /// Capped by the ranked list's length; not with replay_plans (a replay keeps one plan) or the
+  /// random planner (it ranks nothing).
+  int audit_top = 0;
   void validate() const;
+};
+
+/// One lift-test outcome of the candidate audit (EvaluationOptions::audit_top): the trial's
+/// success_lift, held, and its hold's maximum displacement and rotation (NaN where the hold
+/// was not reached).
+struct AuditOutcome {
+  bool lift = false;
+  bool held = false;
+  double displacement_m = std::numeric_limits<double>::quiet_NaN();
+  double rotation_deg = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// One ranked grasp of a trial as the audit tried it.
+struct CandidateRecord {
+  int rank = 0;                 ///< its place in the ranking (0: the best)
+  std::string grasp_type;
+  int example = -1;
+  double likelihood = 0.0;      ///< Eq. 24
+  bool proxy_made = false;      ///< false: the cloud made no proxy (proxy is then all false/NaN)
+  AuditOutcome proxy;           ///< on the proxy guessed from the cloud
+  AuditOutcome object;          ///< on the placed object itself
 };
 
 /// The outcome of one trial (one row of results.csv).
@@ -150,7 +180,7 @@ struct TrialRecord {
   double seat_displacement_m = std::numeric_limits<double>::quiet_NaN();
   double seat_rotation_deg = std::numeric_limits<double>::quiet_NaN();
   std::string reason;            ///< why the trial failed ("" on strict success)
-  double infer_s = 0.0;
+  double infer_s = 0.0;           ///< planning, the verification included (the candidate audit not)
   double trial_s = 0.0;
   /// The verification step (EvaluationOptions::verify_top): the executed grasp's place in the
   /// ranking (0: the best), how many grasps were tried on the proxy (it stops at the first
@@ -162,6 +192,8 @@ struct TrialRecord {
   int proxy_tried = 0;
   int proxy_lifted = 0;
   double verify_s = 0.0;
+  /// The candidate audit's rows (EvaluationOptions::audit_top; empty without it), by rank.
+  std::vector<CandidateRecord> candidates;
 };
 
 using Progress = std::function<void(const std::string&)>;
@@ -230,6 +262,12 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
 /// where undefined; the diagnostic and verification columns last, so readers of the older
 /// header keep working).
 std::string records_csv(const std::vector<TrialRecord>& records);
+
+/// audit.csv: one row per audited candidate, trials in order, header `object,placement,rank,
+/// executed,grasp_type,example,likelihood,proxy_made,proxy_lift,proxy_held,
+/// proxy_displacement_m,proxy_rotation_deg,object_lift,object_held,object_displacement_m,
+/// object_rotation_deg` (executed: the trial executed this rank; booleans 1/0; NaN empty).
+std::string audit_csv(const std::vector<TrialRecord>& records);
 
 /// Successes over trials with the 95 % Wilson score interval.
 struct Rate {
