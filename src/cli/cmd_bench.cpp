@@ -169,20 +169,6 @@ std::vector<opt::TraceRow> merged_trace(const infer::InferResult& r) {
   return out;
 }
 
-std::string num(double x, const char* format = "%.6g") {
-  if (!std::isfinite(x)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
-
-std::string field(const std::string& t) {
-  if (t.find_first_of(",\"\n") == std::string::npos) return t;
-  std::string q = "\"";
-  for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string summary_csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s << "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
@@ -190,14 +176,15 @@ std::string summary_csv(const std::vector<Row>& rows) {
        "pad_spinning_m,selection\n";
   for (const Row& r : rows) {
     const bool trial = r.executed;
-    s << r.optimizer << ',' << field(r.object) << ',' << r.seed << ',' << r.evaluations << ',' << num(r.wall_s, "%.4f") << ','
-      << (r.has_grasp ? num(r.best_nll, "%.9g") : "") << ',' << (trial ? (r.success_lift ? "1" : "0") : "") << ','
-      << (trial ? (r.success_strict ? "1" : "0") : "") << ','
-      << (r.evals_to_sa_final >= 0 ? std::to_string(r.evals_to_sa_final) : "") << ',' << num(r.objective_best, "%.9g") << ','
-      << r.gradient_evaluations << ',' << r.budget << ',' << num(r.infer_s, "%.4f") << ','
-      << (trial ? num(r.trial_s, "%.3f") : "") << ',' << r.grasp_type << ',' << (trial ? num(r.displacement_m) : "") << ','
-      << (trial ? num(r.rotation_deg) : "") << ',' << field(r.reason) << ',' << num(r.pad_rolling_m, "%.6g") << ','
-      << num(r.pad_spinning_m, "%.6g") << ',' << r.selection << '\n';
+    s << r.optimizer << ',' << csv_field(r.object) << ',' << r.seed << ',' << r.evaluations << ','
+      << csv_number(r.wall_s, "%.4f") << ',' << (r.has_grasp ? csv_number(r.best_nll, "%.9g") : "") << ','
+      << (trial ? (r.success_lift ? "1" : "0") : "") << ',' << (trial ? (r.success_strict ? "1" : "0") : "") << ','
+      << (r.evals_to_sa_final >= 0 ? std::to_string(r.evals_to_sa_final) : "") << ','
+      << csv_number(r.objective_best, "%.9g") << ',' << r.gradient_evaluations << ',' << r.budget << ','
+      << csv_number(r.infer_s, "%.4f") << ',' << (trial ? csv_number(r.trial_s, "%.3f") : "") << ',' << r.grasp_type
+      << ',' << (trial ? csv_number(r.displacement_m) : "") << ',' << (trial ? csv_number(r.rotation_deg) : "") << ','
+      << csv_field(r.reason) << ',' << csv_number(r.pad_rolling_m, "%.6g") << ','
+      << csv_number(r.pad_spinning_m, "%.6g") << ',' << r.selection << '\n';
   }
   return s.str();
 }
@@ -425,12 +412,12 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
         throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
                                           ") has budget " + std::to_string(r.budget) + ", this run's is " +
                                           std::to_string(budget) + "; use another --out");
-      if (num(r.pad_rolling_m) != num(trial_options.world.pad_rolling_friction) ||
-          num(r.pad_spinning_m) != num(trial_options.world.pad_spinning_friction))  // as written (%.6g)
+      if (csv_number(r.pad_rolling_m) != csv_number(trial_options.world.pad_rolling_friction) ||
+          csv_number(r.pad_spinning_m) != csv_number(trial_options.world.pad_spinning_friction))  // as written (%.6g)
         throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
-                                          ") has pad friction " + num(r.pad_rolling_m, "%.6g") + "/" + num(r.pad_spinning_m, "%.6g") +
-                                          " m, this run's is " + num(trial_options.world.pad_rolling_friction, "%.6g") + "/" +
-                                          num(trial_options.world.pad_spinning_friction, "%.6g") + "; use another --out");
+                                          ") has pad friction " + csv_number(r.pad_rolling_m, "%.6g") + "/" + csv_number(r.pad_spinning_m, "%.6g") +
+                                          " m, this run's is " + csv_number(trial_options.world.pad_rolling_friction, "%.6g") + "/" +
+                                          csv_number(trial_options.world.pad_spinning_friction, "%.6g") + "; use another --out");
       if (r.selection != o.selection)
         throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
                                           ") has selection " + r.selection + ", this run's is " + o.selection + "; use another --out");
@@ -509,7 +496,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
         ++done;
         std::fprintf(stderr, "bench: [%d/%d] %s seed %llu %s: %lld evaluations, %.2f s, best -log L %s, lift %s (trial %.1f s)\n",
                      done, total, object_name.c_str(), static_cast<unsigned long long>(seed), optimizer.c_str(),
-                     static_cast<long long>(row.evaluations), row.wall_s, row.has_grasp ? num(row.best_nll, "%.3f").c_str() : "-",
+                     static_cast<long long>(row.evaluations), row.wall_s, row.has_grasp ? csv_number(row.best_nll, "%.3f").c_str() : "-",
                      row.executed ? (row.success_lift ? "yes" : "no") : "-", row.trial_s);
         group.push_back(std::move(row));
       }

@@ -484,46 +484,27 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
   return out;
 }
 
-namespace {
-// CSV cells: a number with 6 significant digits, empty when not finite; a text quoted when it
-// holds a comma, quote or newline.
-std::string csv_number(double x) {
-  if (!std::isfinite(x)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-std::string csv_field(const std::string& t) {
-  if (t.find_first_of(",\"\n") == std::string::npos) return t;
-  std::string q = "\"";
-  for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-}  // namespace
 
 std::string records_csv(const std::vector<TrialRecord>& records) {
-  const auto num = csv_number;
-  const auto field = csv_field;
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
        "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
        "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s\n";
   for (const TrialRecord& r : records)
-    s << field(r.object) << ',' << r.placement << ',' << num(r.azimuth_deg) << ',' << num(r.shift_x_m) << ','
-      << num(r.shift_y_m) << ',' << num(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ',' << r.grasp_type
-      << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ',' << (r.grasp_type.empty() ? "" : num(r.likelihood))
-      << ',' << (r.success_lift ? 1 : 0) << ',' << (r.success_strict ? 1 : 0) << ',' << num(r.displacement_m) << ','
-      << num(r.rotation_deg) << ',' << field(r.reason) << ',' << num(r.infer_s) << ',' << num(r.trial_s) << ','
-      << (r.held ? 1 : 0) << ',' << num(r.seat_displacement_m) << ',' << num(r.seat_rotation_deg) << ',' << r.rank << ','
-      << r.proxy_tried << ',' << r.proxy_lifted << ',' << num(r.verify_s) << '\n';
+    s << csv_field(r.object) << ',' << r.placement << ',' << csv_number(r.azimuth_deg) << ',' << csv_number(r.shift_x_m) << ','
+      << csv_number(r.shift_y_m) << ',' << csv_number(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ',' << r.grasp_type
+      << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ',' << (r.grasp_type.empty() ? "" : csv_number(r.likelihood))
+      << ',' << (r.success_lift ? 1 : 0) << ',' << (r.success_strict ? 1 : 0) << ',' << csv_number(r.displacement_m) << ','
+      << csv_number(r.rotation_deg) << ',' << csv_field(r.reason) << ',' << csv_number(r.infer_s) << ',' << csv_number(r.trial_s) << ','
+      << (r.held ? 1 : 0) << ',' << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ',' << r.rank << ','
+      << r.proxy_tried << ',' << r.proxy_lifted << ',' << csv_number(r.verify_s) << '\n';
   return s.str();
 }
 
 std::string audit_csv(const std::vector<TrialRecord>& records) {
-  const auto num = csv_number;
   auto outcome = [&](const AuditOutcome& o) {
-    return std::to_string(o.lift ? 1 : 0) + ',' + std::to_string(o.held ? 1 : 0) + ',' + num(o.displacement_m) + ',' +
-           num(o.rotation_deg);
+    return std::to_string(o.lift ? 1 : 0) + ',' + std::to_string(o.held ? 1 : 0) + ',' + csv_number(o.displacement_m) + ',' +
+           csv_number(o.rotation_deg);
   };
   std::ostringstream s;
   s << "object,placement,rank,executed,grasp_type,example,likelihood,proxy_made,proxy_lift,proxy_held,"
@@ -531,7 +512,7 @@ std::string audit_csv(const std::vector<TrialRecord>& records) {
   for (const TrialRecord& r : records)
     for (const CandidateRecord& c : r.candidates)
       s << csv_field(r.object) << ',' << r.placement << ',' << c.rank << ',' << (c.rank == r.rank ? 1 : 0) << ','
-        << c.grasp_type << ',' << c.example << ',' << num(c.likelihood) << ',' << (c.proxy_made ? 1 : 0) << ','
+        << c.grasp_type << ',' << c.example << ',' << csv_number(c.likelihood) << ',' << (c.proxy_made ? 1 : 0) << ','
         << outcome(c.proxy) << ',' << outcome(c.object) << '\n';
   return s.str();
 }
