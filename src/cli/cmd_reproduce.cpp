@@ -6,7 +6,7 @@
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
 //                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
-//                   [--audit K]
+//                   [--audit K] [--verify-per-type N]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -29,6 +29,8 @@
 // 6. --audit K (a diagnostic that changes no verdict): each trial's first K ranked grasps are
 //    also tried once, lift test only, on the proxy and on the object itself, one row each in
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
+//    --verify-per-type N (an experiment): the verification (and the audit) try the best N
+//    grasps of each type, in rank order, instead of the best --verify overall.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -98,6 +100,7 @@ void add_reproduce_command(CLI::App& app) {
     std::string plans_out;
     std::string replay;
     int audit = 0;
+    int verify_per_type = 0;
     std::string selection = kDefaultSelection;
     std::vector<std::string> types;  // empty: every type of the models
   };
@@ -140,6 +143,10 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--replay", opt->replay,
                   "execute the plans an earlier run kept (--plans-out) instead of inferring: same objects, "
                   "placements and seed; other trial options allowed");
+  sub->add_option("--verify-per-type", opt->verify_per_type,
+                  "experiment: the verification tries the best N grasps of each type (rank order) instead of the "
+                  "best --verify overall (0: off)")
+      ->capture_default_str();
   sub->add_option("--audit", opt->audit,
                   "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
                   "the proxy and on the object itself; OUT/audit.csv")
@@ -175,6 +182,8 @@ void add_reproduce_command(CLI::App& app) {
       throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
     if (!opt->replay.empty() && !opt->plans_out.empty())
       throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + opt->replay + ")");
+    if (opt->verify_per_type < 0)
+      throw UsageError("--verify-per-type must be >= 0, got " + std::to_string(opt->verify_per_type));
     if (opt->audit < 0) throw UsageError("--audit must be >= 0, got " + std::to_string(opt->audit));
     if (opt->audit > 0 && !opt->replay.empty())
       throw UsageError("--audit with --replay: a replay keeps only the executed plan, not the ranked grasps to audit");
@@ -224,6 +233,7 @@ void add_reproduce_command(CLI::App& app) {
     apply_wrist_error_options(opt->wrist_error, &eo);
     apply_verify_options(opt->verify, &eo);
     eo.audit_top = opt->audit;
+    eo.verify_per_type = opt->verify_per_type;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -284,6 +294,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
+                           // the verification's candidates: the best N of each type (0: the best --verify overall)
+                           {"verify_per_type", opt->verify_per_type},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -128,6 +128,9 @@ basin_cli_test(infer_negative_verify_error_deg 2 "--verify-error-deg must be fin
 # The candidate audit's K (--audit, session 20): >= 0, not with --replay, checked before any file is read.
 basin_cli_test(reproduce_default_audit 0 "--audit INT=0" reproduce --help)
 basin_cli_test(reproduce_negative_audit 2 "--audit must be >= 0, got -1" reproduce --out never --audit -1)
+basin_cli_test(reproduce_default_verify_per_type 0 "--verify-per-type INT=0" reproduce --help)
+basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >= 0, got -1"
+               reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

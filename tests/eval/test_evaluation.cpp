@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "basin/core/rng.hpp"
@@ -594,6 +595,61 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
 // Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
 // order, as one at a time; only the wall times differ. The observer is called in order from
 // the calling thread, and an observer's exception stops the run and comes out of evaluate.
+// verify_per_type: the verification's (and the audit's) candidates are the best N of each
+// grasp type in rank order. Against the same trials without it (inference unchanged, so the
+// ranking's head is the same): the first candidate is the best grasp, the ranks rise, no type
+// comes more than N times, each candidate is the best of its type that the plain top 10 shows
+// (where it shows one), and the executed grasp is the first candidate that lifts the proxy.
+TEST(Evaluate, VerificationPerTypeTriesTheBestOfEachType) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o = small_inference_options(1);
+  o.infer.top = 10;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
+  o.audit_top = 10;
+  const std::vector<TrialRecord> plain = evaluate(models, hand, objs, o);
+  o.verify_top = 6;
+  o.audit_top = 6;
+  o.verify_per_type = 1;
+  const std::vector<TrialRecord> per_type = evaluate(models, hand, objs, o);
+  ASSERT_EQ(per_type.size(), plain.size());
+  for (std::size_t i = 0; i < per_type.size(); ++i) {
+    const TrialRecord &p = plain[i], &v = per_type[i];
+    SCOPED_TRACE(v.object + " placement " + std::to_string(v.placement));
+    ASSERT_FALSE(v.candidates.empty());
+    EXPECT_GE(v.grasps, p.grasps);  // every ranked grasp kept
+    EXPECT_EQ(v.candidates.front().rank, 0);
+    EXPECT_EQ(v.candidates.front().likelihood, p.candidates.front().likelihood);
+    std::map<std::string, int> seen;
+    int first_lift = -1;
+    for (std::size_t r = 0; r < v.candidates.size(); ++r) {
+      const CandidateRecord& c = v.candidates[r];
+      if (r > 0) {
+        EXPECT_GT(c.rank, v.candidates[r - 1].rank);
+      }
+      EXPECT_EQ(++seen[c.grasp_type], 1) << c.grasp_type << " twice";
+      // the plain run's top 10: the first of this type there is this one, if it is there at all
+      for (const CandidateRecord& q : p.candidates)
+        if (q.grasp_type == c.grasp_type) {
+          if (q.rank < 10 && c.rank < 10) {
+            EXPECT_EQ(q.rank, c.rank);
+            EXPECT_EQ(q.likelihood, c.likelihood);
+          }
+          break;
+        }
+      if (c.proxy.lift && first_lift < 0) first_lift = c.rank;
+    }
+    EXPECT_EQ(seen.size(), models.types.size()) << "not one candidate of every type";
+    EXPECT_EQ(v.rank, first_lift < 0 ? 0 : first_lift);
+    const auto executed = std::find_if(v.candidates.begin(), v.candidates.end(),
+                                       [&](const CandidateRecord& c) { return c.rank == v.rank; });
+    ASSERT_NE(executed, v.candidates.end());
+    EXPECT_EQ(executed->object.lift, v.success_lift);
+  }
+  o.verify_per_type = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   const hand::HandModel hand = hand::HandModel::softhand();
   EvaluationOptions o = random_lift_options(3);

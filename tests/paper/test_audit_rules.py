@@ -89,6 +89,15 @@ with tempfile.TemporaryDirectory() as root:
     r = call(f1, "--baseline", "rank1")
     check(r.returncode == 0 and "(baseline)" in r.stdout, "another baseline")
 
+    # a --verify-per-type audit: ranks rise but skip (0, 3, 7); the rules pick by position
+    p = write(root, "skip.csv", [("S", 0, 0, 0, 0, 0, "", "", 0), ("S", 0, 3, 1, 1, 0, 0.03, 1, 1),
+                                 ("S", 0, 7, 0, 1, 0, 0.001, 1, 0)])
+    r = call(p, "--json", os.path.join(root, "skip.json"))
+    check(r.returncode == 0, f"skipping ranks accepted: {r.stderr}")
+    k = json.load(open(os.path.join(root, "skip.json")))["rules"]
+    check(k["first-lift"]["lift"] == 1 and k["margin"]["lift"] == 0 and k["rank1"]["lift"] == 0,
+          f"skipping ranks: {k['first-lift']['lift']} {k['margin']['lift']} {k['rank1']['lift']}")
+
     # refusals
     def refused(path_or_args, needle, what):
         args = path_or_args if isinstance(path_or_args, list) else [path_or_args]
@@ -105,6 +114,9 @@ with tempfile.TemporaryDirectory() as root:
     refused(p, "executed must be 0 or 1, got '2'", "bad flag")
     p = write(root, "order.csv", [("A", 0, 1, 0, 0, 0, "", "", 0)])
     refused(p, "rank 1 where rank 0 was expected", "ranks out of order")
+    p = write(root, "down.csv", [("A", 0, 0, 0, 0, 0, "", "", 0), ("A", 0, 3, 0, 0, 0, "", "", 0),
+                                 ("A", 0, 2, 0, 0, 0, "", "", 0)])
+    refused(p, "rank 2 where a rank above 3 was expected", "ranks going down")
     p = write(root, "nan.csv", [("A", 0, 0, 0, 1, 0, "nan", 1, 0)])
     refused(p, "proxy_displacement_m is not finite: 'nan'", "NaN")
     p = write(root, "emptymargin.csv", [("A", 0, 0, 0, 1, 0, "", 1, 0)])

@@ -59,6 +59,8 @@ void EvaluationOptions::validate() const {
   if (verify_top < 0) throw std::invalid_argument("evaluation: verify_top must be >= 0, got " + std::to_string(verify_top));
   proxy.validate();
   verify.validate();
+  if (verify_per_type < 0)
+    throw std::invalid_argument("evaluation: verify_per_type must be >= 0, got " + std::to_string(verify_per_type));
   if (audit_top < 0) throw std::invalid_argument("evaluation: audit_top must be >= 0, got " + std::to_string(audit_top));
   if (audit_top > 0 && !replay_plans.empty())
     throw std::invalid_argument("evaluation: audit_top with replay_plans (a replay keeps only the executed plan of '" +
@@ -191,18 +193,20 @@ AuditOutcome audit_outcome(const sim::TrialResult& r) {
 // executed, lift test only, on the proxy (as the verification makes it) and on `placed`.
 std::vector<CandidateRecord> audit_candidates(const hand::HandModel& hand, const objects::Object& placed,
                                               const cloud::PointCloud& cloud, const infer::InferResult& result,
-                                              const std::vector<sim::Grasp>& executed, const EvaluationOptions& options) {
+                                              const std::vector<std::size_t>& ranks, const std::vector<sim::Grasp>& executed,
+                                              const EvaluationOptions& options) {
   sim::TrialOptions lift = options.trial;
   lift.disturbances = false;
   lift.record_interval = 0.0;
   const std::optional<objects::Object> proxy = proxy_or_none(cloud, options.proxy);
   std::vector<CandidateRecord> out;
   for (std::size_t i = 0; i < std::min(executed.size(), static_cast<std::size_t>(options.audit_top)); ++i) {
+    const infer::RankedGrasp& ranked = result.grasps[ranks[i]];
     CandidateRecord c;
-    c.rank = static_cast<int>(i);
-    c.grasp_type = result.grasps[i].type;
-    c.example = result.grasps[i].example_id;
-    c.likelihood = result.grasps[i].likelihood();
+    c.rank = static_cast<int>(ranks[i]);
+    c.grasp_type = ranked.type;
+    c.example = ranked.example_id;
+    c.likelihood = ranked.likelihood();
     c.proxy_made = proxy.has_value();
     if (proxy) c.proxy = audit_outcome(sim::run_trial(hand, *proxy, executed[i], lift));
     c.object = audit_outcome(sim::run_trial(hand, placed, executed[i], lift));
@@ -309,9 +313,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         predicted_wrist = grasp.wrist_trajectory.back().world_T_wrist;
         predicted_configuration = hand::free_space_closing(hand, std::clamp(grasp.motor.back().sigma, 0.0, 1.0));
       } else {
-        const infer::InferResult result =
-            infer::infer(models, sensed.cloud, hand, infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha),
-                         plan_rng, progress);
+        infer::InferOptions io = infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha);
+        if (options.verify_per_type > 0) io.top = std::numeric_limits<int>::max();  // truncation only: the ranking is the same
+        const infer::InferResult result = infer::infer(models, sensed.cloud, hand, io, plan_rng, progress);
         if (result.grasps.empty()) {
           rec.reason = "no reachable grasp found";
           rec.infer_s = seconds_since(t0);
@@ -321,21 +325,24 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         rec.grasps = result.grasps.size();
         // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
         const sim::GraspPlan ranked = infer::to_grasp_plan(result, hand, object.name, sim::MotorProfile::kRecorded);
-        // the ranked grasps the verification and the audit try, each as it would be executed
+        // the ranked grasps the verification and the audit try (their places in the ranking:
+        // the first ones, or with verify_per_type the best of each type), each as it would be executed
+        const std::size_t wanted = static_cast<std::size_t>(std::max(options.verify_top, options.audit_top));
+        std::vector<std::size_t> ranks;
+        std::map<std::string, int> per_type;
+        for (std::size_t i = 0; i < ranked.grasps.size() && ranks.size() < wanted; ++i)
+          if (options.verify_per_type == 0 || per_type[result.grasps[i].type]++ < options.verify_per_type) ranks.push_back(i);
         std::vector<sim::Grasp> executed;
-        for (std::size_t i = 0; i < std::min(ranked.grasps.size(), static_cast<std::size_t>(
-                                                                       std::max(options.verify_top, options.audit_top)));
-             ++i)
-          executed.push_back(sim::with_motor_profile(as_kept(ranked.grasps[i]), options.motor_profile));
+        for (std::size_t i : ranks) executed.push_back(sim::with_motor_profile(as_kept(ranked.grasps[i]), options.motor_profile));
         std::size_t chosen = 0;
         if (options.verify_top > 0) {
           const auto tv = std::chrono::steady_clock::now();
-          chosen = verify_on_proxy(hand, sensed.cloud, executed, options, stream.split(3), &rec);
+          chosen = ranks.empty() ? 0 : ranks[verify_on_proxy(hand, sensed.cloud, executed, options, stream.split(3), &rec)];
           rec.verify_s = seconds_since(tv);
         }
         if (options.audit_top > 0) {
           const auto ta = std::chrono::steady_clock::now();
-          rec.candidates = audit_candidates(hand, placed, sensed.cloud, result, executed, options);
+          rec.candidates = audit_candidates(hand, placed, sensed.cloud, result, ranks, executed, options);
           audit_s = seconds_since(ta);
         }
         rec.rank = static_cast<int>(chosen);

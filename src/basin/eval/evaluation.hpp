@@ -125,6 +125,14 @@ struct EvaluationOptions {
   /// verify.errors wrist errors, and the grasp that lifts it most often is executed. 0
   /// errors (the default) is the plain check above.
   ProxyCheck verify;
+  /// Which ranked grasps the verification (and the audit) try (past the paper; 0, the best
+  /// verify_top overall, by default): > 0 makes them the best verify_per_type grasps of each
+  /// grasp type, in rank order (rank 0 first, up to verify_per_type × types grasps; verify_top
+  /// and audit_top still cap how many are tried), inference then keeping every ranked grasp
+  /// (infer.top is raised, which changes no ranking). The idea: across types the best five are
+  /// usually one type (105 of 144 dev trials, session 20), so the verification cannot switch
+  /// the type where the type is what fails. The record's rank stays the place in the full ranking.
+  int verify_per_type = 0;
   /// The candidate audit (a diagnostic past the paper that changes no verdict; 0, off, by
   /// default): the first audit_top ranked grasps of each inferred trial, each as it would be
   /// executed, are also tried once, lift test only (`trial` without its disturbances, no error
@@ -149,7 +157,7 @@ struct AuditOutcome {
 
 /// One ranked grasp of a trial as the audit tried it.
 struct CandidateRecord {
-  int rank = 0;                 ///< its place in the ranking (0: the best)
+  int rank = 0;                 ///< its place in the ranking (0: the best; with verify_per_type not consecutive)
   std::string grasp_type;
   int example = -1;
   double likelihood = 0.0;      ///< Eq. 24
