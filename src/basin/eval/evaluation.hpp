@@ -10,7 +10,9 @@
 //      or, with the verification step (EvaluationOptions::verify_top > 0; basin's default in
 //      the CLI, past the paper), the first of the best verify_top grasps that lifts a proxy
 //      body guessed from the same cloud (objects/proxy.hpp) is (with ProxyCheck::errors > 0:
-//      the one that lifts it most often, see choose_on_proxy).
+//      the one that lifts it most often, see choose_on_proxy). With the candidate audit
+//      (EvaluationOptions::audit_top, a diagnostic) each of the best K is also tried on the
+//      proxy and on the object itself, so that choice rules can be scored offline (audit_csv).
 //
 // Placements. Placement 0 is the object at its rest pose seen by the default view (the one
 // whose coverage the catalogue checks). Placement k > 0 turns the object about the vertical
