@@ -171,8 +171,8 @@ std::optional<objects::Object> proxy_or_none(const cloud::PointCloud& cloud, con
 }
 
 // The verification step of run_placement (EvaluationOptions::verify_top): the first
-// verify_top grasps, each as it would be executed (`executed`), on the proxy guessed from
-// `cloud`; the index choose_on_proxy picks (under options.verify, its errors drawn from
+// verify_top of the candidates (`executed`: each as it would be executed, the first ranked or
+// with verify_per_type the best of each type) on the proxy guessed from `cloud`; the index choose_on_proxy picks (under options.verify, its errors drawn from
 // `errors`), else 0. A cloud no proxy can be made of verifies nothing: 0, proxy_tried 0.
 std::size_t verify_on_proxy(const hand::HandModel& hand, const cloud::PointCloud& cloud, const std::vector<sim::Grasp>& executed,
                             const EvaluationOptions& options, const Rng& errors, TrialRecord* rec) {
@@ -491,19 +491,19 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
   return out;
 }
 
-
 std::string records_csv(const std::vector<TrialRecord>& records) {
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
        "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
        "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s\n";
   for (const TrialRecord& r : records)
-    s << csv_field(r.object) << ',' << r.placement << ',' << csv_number(r.azimuth_deg) << ',' << csv_number(r.shift_x_m) << ','
-      << csv_number(r.shift_y_m) << ',' << csv_number(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ',' << r.grasp_type
-      << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ',' << (r.grasp_type.empty() ? "" : csv_number(r.likelihood))
-      << ',' << (r.success_lift ? 1 : 0) << ',' << (r.success_strict ? 1 : 0) << ',' << csv_number(r.displacement_m) << ','
-      << csv_number(r.rotation_deg) << ',' << csv_field(r.reason) << ',' << csv_number(r.infer_s) << ',' << csv_number(r.trial_s) << ','
-      << (r.held ? 1 : 0) << ',' << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ',' << r.rank << ','
+    s << csv_field(r.object) << ',' << r.placement << ',' << csv_number(r.azimuth_deg) << ',' << csv_number(r.shift_x_m)
+      << ',' << csv_number(r.shift_y_m) << ',' << csv_number(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ','
+      << r.grasp_type << ',' << (r.example >= 0 ? std::to_string(r.example) : "") << ','
+      << (r.grasp_type.empty() ? "" : csv_number(r.likelihood)) << ',' << (r.success_lift ? 1 : 0) << ','
+      << (r.success_strict ? 1 : 0) << ',' << csv_number(r.displacement_m) << ',' << csv_number(r.rotation_deg) << ','
+      << csv_field(r.reason) << ',' << csv_number(r.infer_s) << ',' << csv_number(r.trial_s) << ',' << (r.held ? 1 : 0)
+      << ',' << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ',' << r.rank << ','
       << r.proxy_tried << ',' << r.proxy_lifted << ',' << csv_number(r.verify_s) << '\n';
   return s.str();
 }
