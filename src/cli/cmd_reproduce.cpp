@@ -148,8 +148,9 @@ void add_reproduce_command(CLI::App& app) {
                   "best --verify overall (0: off)")
       ->capture_default_str();
   sub->add_option("--audit", opt->audit,
-                  "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
-                  "the proxy and on the object itself; OUT/audit.csv")
+                  "diagnostic (changes no verdict): also try each trial's first K candidates (the best ranked, or "
+                  "with --verify-per-type the best of each type), lift test only, on the proxy and on the object "
+                  "itself; OUT/audit.csv")
       ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");

@@ -592,9 +592,6 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   }
 }
 
-// Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
-// order, as one at a time; only the wall times differ. The observer is called in order from
-// the calling thread, and an observer's exception stops the run and comes out of evaluate.
 // verify_per_type: the verification's (and the audit's) candidates are the best N of each
 // grasp type in rank order. Against the same trials without it (inference unchanged, so the
 // ranking's head is the same): the first candidate is the best grasp, the ranks rise, no type
@@ -631,10 +628,8 @@ TEST(Evaluate, VerificationPerTypeTriesTheBestOfEachType) {
       // the plain run's top 10: the first of this type there is this one, if it is there at all
       for (const CandidateRecord& q : p.candidates)
         if (q.grasp_type == c.grasp_type) {
-          if (q.rank < 10 && c.rank < 10) {
-            EXPECT_EQ(q.rank, c.rank);
-            EXPECT_EQ(q.likelihood, c.likelihood);
-          }
+          EXPECT_EQ(q.rank, c.rank);
+          EXPECT_EQ(q.likelihood, c.likelihood);
           break;
         }
       if (c.proxy.lift && first_lift < 0) first_lift = c.rank;
@@ -650,6 +645,9 @@ TEST(Evaluate, VerificationPerTypeTriesTheBestOfEachType) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
+// Placements run concurrently (EvaluationOptions::jobs) give the same records, in the same
+// order, as one at a time; only the wall times differ. The observer is called in order from
+// the calling thread, and an observer's exception stops the run and comes out of evaluate.
 TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   const hand::HandModel hand = hand::HandModel::softhand();
   EvaluationOptions o = random_lift_options(3);

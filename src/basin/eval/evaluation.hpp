@@ -136,8 +136,8 @@ struct EvaluationOptions {
   /// the type where the type is what fails. The record's rank stays the place in the full ranking.
   int verify_per_type = 0;
   /// The candidate audit (a diagnostic past the paper that changes no verdict; 0, off, by
-  /// default): the first audit_top ranked grasps of each inferred trial, each as it would be
-  /// executed, are also tried once, lift test only (`trial` without its disturbances, no error
+  /// default): the first audit_top ranked grasps of each inferred trial (with verify_per_type:
+  /// of its candidates, the best of each type), each as it would be executed, are also tried once, lift test only (`trial` without its disturbances, no error
   /// of execution), on the proxy guessed from the trial's cloud (as the verification builds it)
   /// and on the placed object itself; TrialRecord::candidates keeps the outcomes (audit_csv).
   /// It is what deciding a choice rule offline needs: every candidate's verdict on both bodies.
