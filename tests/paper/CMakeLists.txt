@@ -31,3 +31,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_audit_rules.py ${PROJECT_SOURCE_DIR}/paper/scripts/audit-rules)
   set_tests_properties(paper.audit_rules PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.report_gap
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report_gap.py ${PROJECT_SOURCE_DIR}/paper/scripts/make-report)
+  set_tests_properties(paper.report_gap PROPERTIES LABELS paper TIMEOUT 120)
+endif()
