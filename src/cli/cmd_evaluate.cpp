@@ -68,6 +68,7 @@ struct EvaluateOptions {
   PadFriction pad;
   WristErrorOptions wrist_error;
   VerifyOptions verify{kDefaultVerifyTop};
+  RefineOptions refine;
   std::string selection = kDefaultSelection;
   std::string scenes;
   std::string out;
@@ -106,6 +107,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.reach_alpha = o.reach_alpha;
   apply_wrist_error_options(o.wrist_error, &eo);
   apply_verify_options(o.verify, &eo);
+  apply_refine_options(o.refine, o.verify, &eo);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -179,6 +181,7 @@ void add_evaluate_command(CLI::App& app) {
   add_pad_options(sub, &opts->pad);
   add_wrist_error_options(sub, &opts->wrist_error);
   add_verify_options(sub, &opts->verify);
+  add_refine_options(sub, &opts->refine);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
   sub->callback([opts, sub] { run_evaluate(*opts, *sub); });

@@ -6,7 +6,7 @@
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
 //                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
-//                   [--audit K] [--verify-per-type N]
+//                   [--audit K] [--verify-per-type N] [--refine M --refine-errors E]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -31,6 +31,9 @@
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 //    --verify-per-type N (an experiment): the verification (and the audit) try the best N
 //    grasps of each type, in rank order, instead of the best --verify overall.
+//    --refine M (an experiment): the plan about to be executed and six copies moved by +-M
+//    along its final wrist frame's axes are tried on the proxy (also under --refine-errors
+//    wrist errors each) and the one that lifts it most often is executed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -95,6 +98,7 @@ void add_reproduce_command(CLI::App& app) {
     PadFriction pad;
     WristErrorOptions wrist_error;
     VerifyOptions verify{kDefaultVerifyTop};
+    RefineOptions refine;
     learn::LearnOptions learn;  // only --sigma-position is exposed
     double cutoff = infer::QueryOptions{}.cutoff_sigmas;
     std::string plans_out;
@@ -134,6 +138,7 @@ void add_reproduce_command(CLI::App& app) {
   add_pad_options(sub, &opt->pad);
   add_wrist_error_options(sub, &opt->wrist_error);
   add_verify_options(sub, &opt->verify);
+  add_refine_options(sub, &opt->refine);
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
@@ -165,6 +170,10 @@ void add_reproduce_command(CLI::App& app) {
     check_reachability_options(opt->reachability);  // before the models are learned
     check_wrist_error_options(opt->wrist_error);  // before the models are learned
     check_verify_options(opt->verify);
+    {
+      eval::EvaluationOptions check;  // --refine's values, before the models are learned
+      apply_refine_options(opt->refine, opt->verify, &check);
+    }
     try {
       opt->learn.contact.validate();
     } catch (const std::invalid_argument& e) {
@@ -233,6 +242,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
     apply_verify_options(opt->verify, &eo);
+    apply_refine_options(opt->refine, opt->verify, &eo);
     eo.audit_top = opt->audit;
     eo.verify_per_type = opt->verify_per_type;
     eo.validate();
@@ -297,6 +307,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"audit_top", opt->audit},
                            // the verification's candidates: the best N of each type (0: the best --verify overall)
                            {"verify_per_type", opt->verify_per_type},
+                           // the local refinement on the proxy (0 m: none; every run before session 21)
+                           {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},
@@ -328,6 +340,7 @@ void add_reproduce_command(CLI::App& app) {
       variants.push_back({"no_collision_expert", models, no_collision});
       eval::EvaluationOptions random = eo;
       random.planner = eval::Planner::kRandom;
+      random.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
       variants.push_back({"random_grasp", models, random});
       std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
       char row[256];

@@ -160,6 +160,19 @@ void check_verify_options(const VerifyOptions& verify);
 eval::ProxyCheck proxy_check(const VerifyOptions& verify);
 void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
 
+/// The local refinement on the proxy (eval::EvaluationOptions::refine_offset_m and refine;
+/// an experiment, off by default) for evaluate and reproduce: --refine M tries the plan about
+/// to be executed and six copies moved by +-M metres along its final wrist frame's axes on the
+/// proxy, each also under --refine-errors E wrist errors of the verification's size
+/// (--verify-error, --verify-error-deg), and executes the one that lifts it most often.
+/// apply_refine_options throws UsageError naming a bad value, else copies them in.
+struct RefineOptions {
+  double metres = 0.0;
+  int errors = 2;
+};
+void add_refine_options(CLI::App* sub, RefineOptions* refine);
+void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
+
 /// A mesh's own import settings: the file FILE.json beside the mesh FILE (scans/mug.stl →
 /// scans/mug.stl.json), a JSON object with any of "scale", "up", "density", "mass_kg"
 /// (objects::MeshImport's fields). Its fields replace `defaults` (the command's flags), so a

@@ -254,6 +254,24 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
   evaluation->verify = proxy_check(verify);
 }
 
+void add_refine_options(CLI::App* sub, RefineOptions* refine) {
+  sub->add_option("--refine", refine->metres,
+                  "experiment: try the plan about to be executed and six copies moved by this many metres along its "
+                  "final wrist frame's axes on the proxy (each also under --refine-errors wrist errors of "
+                  "--verify-error, --verify-error-deg) and execute the one that lifts it most often; 0: off")
+      ->capture_default_str();
+  sub->add_option("--refine-errors", refine->errors, "with --refine: wrist errors per plan tried")->capture_default_str();
+}
+
+void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
+  require_finite_non_negative(refine.metres, "--refine");
+  if (refine.errors < 0) throw UsageError("--refine-errors must be >= 0, got " + std::to_string(refine.errors));
+  check_verify_options(verify);
+  evaluation->refine_offset_m = refine.metres;
+  evaluation->refine = proxy_check(verify);
+  evaluation->refine.errors = refine.errors;
+}
+
 void check_wrist_error_options(const WristErrorOptions& error) {
   require_finite_non_negative(error.metres, "--wrist-error");
   require_finite_non_negative(error.degrees, "--wrist-error-deg");

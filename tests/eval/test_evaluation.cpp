@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -121,7 +122,7 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
             "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
-            "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s");
+            "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried");
   EXPECT_NE(csv.find("\"moved 0.2 m, then \"\"dropped\"\"\""), std::string::npos);
 }
 
@@ -592,6 +593,124 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   }
 }
 
+// The local refinement's plans: the plan itself, then moved by exactly +-d along each axis of
+// its final wrist frame, every waypoint by the same vector, orientations and motor unchanged.
+TEST(Refinement, VariantsMoveTheWholeTrajectoryAlongTheFinalWristAxes) {
+  sim::Grasp g;
+  g.type = "rim";
+  const Eigen::Quaterniond q_end(Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()));
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Quaterniond qk = k == 3 ? q_end : Eigen::Quaterniond(Eigen::AngleAxisd(0.2 * k, Eigen::Vector3d::UnitX()));
+    g.wrist_trajectory.push_back({0.5 * k, Pose(Eigen::Vector3d(0.1 * k, -0.05, 0.4 - 0.03 * k), qk)});
+    g.motor.push_back({0.5 * k, 0.25 * k});
+  }
+  const double d = 0.01;
+  const std::vector<sim::Grasp> v = refinement_variants(g, d);
+  ASSERT_EQ(v.size(), 7u);
+  const Eigen::Matrix3d axes = q_end.toRotationMatrix();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    SCOPED_TRACE("variant " + std::to_string(i));
+    const Eigen::Vector3d expected =
+        i == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((i % 2 == 1 ? d : -d) * axes.col(static_cast<int>((i - 1) / 2)));
+    ASSERT_EQ(v[i].wrist_trajectory.size(), g.wrist_trajectory.size());
+    for (std::size_t k = 0; k < g.wrist_trajectory.size(); ++k) {
+      const Pose &a = v[i].wrist_trajectory[k].world_T_wrist, &b = g.wrist_trajectory[k].world_T_wrist;
+      EXPECT_LT((a.position - b.position - expected).norm(), 1e-15);
+      EXPECT_LT(a.rotation.angularDistance(b.rotation), 1e-12);
+      EXPECT_EQ(v[i].wrist_trajectory[k].t, g.wrist_trajectory[k].t);
+      EXPECT_EQ(v[i].motor[k].sigma, g.motor[k].sigma);
+    }
+  }
+  // the moves are along the final frame's x, y, z in that order: orthogonal, +- pairs opposite
+  const Eigen::Vector3d end = g.wrist_trajectory.back().world_T_wrist.position;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR((v[1 + 2 * a].wrist_trajectory.back().world_T_wrist.position - end).dot(axes.col(a)), d, 1e-15);
+  EXPECT_THROW(refinement_variants(g, -0.01), std::invalid_argument);
+  EXPECT_THROW(refinement_variants(g, std::nan("")), std::invalid_argument);
+}
+
+// The local refinement (refine_offset_m) executes the first of the seven variants that lifts
+// the proxy (no errors: the choice is choose_on_proxy's first-lift), else the plan itself.
+// Checked against the same trials without it (same inference) and against each variant run
+// here on the proxy rebuilt from the trial's cloud; the refined plan is the one kept by
+// plans_out, and its replay reproduces the trial.
+TEST(Evaluate, RefinementExecutesTheFirstVariantThatLiftsTheProxy) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o = small_inference_options(3);
+  o.infer.top = 4;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
+  std::vector<TrialDetail> plain_detail, refined_detail;
+  const std::vector<TrialRecord> plain =
+      evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { plain_detail.push_back(d); });
+  o.refine_offset_m = 0.01;
+  o.refine.errors = 0;
+  const std::string kept = ::testing::TempDir() + "basin_refine_plans";
+  std::filesystem::remove_all(kept);
+  std::filesystem::create_directories(kept);
+  o.plans_out = kept;
+  const std::vector<TrialRecord> refined =
+      evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { refined_detail.push_back(d); });
+  ASSERT_EQ(refined.size(), 3u);
+  sim::TrialOptions lift = o.trial;
+  lift.record_interval = 0.0;
+  int moved = 0;
+  for (std::size_t i = 0; i < refined.size(); ++i) {
+    const TrialRecord &p = plain[i], &r = refined[i];
+    SCOPED_TRACE(r.object + " placement " + std::to_string(r.placement));
+    ASSERT_FALSE(r.grasp_type.empty());
+    EXPECT_EQ(r.likelihood, p.likelihood);  // the same grasp, refined
+    EXPECT_EQ(p.refined, 0);
+    EXPECT_EQ(p.refine_tried, 0);
+    const objects::Object proxy = objects::proxy_from_cloud(refined_detail[i].cloud);
+    // the plan as plans_out keeps it (quaternions renormalised by the JSON round trip), as the run refines it
+    sim::GraspPlan one;
+    one.grasps.push_back(plain_detail[i].grasp);
+    const sim::Grasp as_kept = sim::parse_grasp_plan(sim::grasp_plan_to_json(one), "plan").grasps.front();
+    const std::vector<sim::Grasp> variants = refinement_variants(as_kept, o.refine_offset_m);
+    int first = -1, tried = 0;
+    for (std::size_t k = 0; k < variants.size() && first < 0; ++k) {
+      ++tried;
+      if (sim::run_trial(hand, proxy, variants[k], lift).success_lift) first = static_cast<int>(k);
+    }
+    EXPECT_EQ(r.refined, std::max(first, 0));
+    EXPECT_EQ(r.refine_tried, tried);
+    // the executed plan is that variant: the final wrist moved by the variant's vector
+    const Eigen::Vector3d executed = refined_detail[i].grasp.wrist_trajectory.back().world_T_wrist.position;
+    EXPECT_LT((executed - variants[static_cast<std::size_t>(r.refined)].wrist_trajectory.back().world_T_wrist.position).norm(),
+              1e-12);
+    EXPECT_LT((refined_detail[i].world_T_wrist.position - plain_detail[i].world_T_wrist.position -
+               (executed - plain_detail[i].grasp.wrist_trajectory.back().world_T_wrist.position)).norm(),
+              1e-12);  // the predicted equilibrium moved with it
+    if (r.refined == 0) {
+      EXPECT_EQ(r.success_lift, p.success_lift);
+    } else {
+      ++moved;
+    }
+  }
+  EXPECT_GE(moved, 1) << "no trial of this fixture refined its plan: the choice is not exercised";
+  // the kept plans are the refined ones: a replay executes them to the same verdicts
+  EvaluationOptions replay = o;
+  replay.plans_out.clear();
+  replay.replay_plans = kept;
+  const std::vector<TrialRecord> again = evaluate(models, hand, objs, replay);
+  ASSERT_EQ(again.size(), refined.size());
+  for (std::size_t i = 0; i < again.size(); ++i) {
+    EXPECT_EQ(again[i].refined, refined[i].refined);
+    EXPECT_EQ(again[i].refine_tried, refined[i].refine_tried);
+    EXPECT_EQ(again[i].success_lift, refined[i].success_lift);
+    EXPECT_EQ(again[i].displacement_m, refined[i].displacement_m);
+  }
+  std::filesystem::remove_all(kept);
+  EvaluationOptions bad = o;
+  bad.refine_offset_m = -1.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.refine_offset_m = 0.01;
+  bad.planner = Planner::kRandom;
+  bad.plans_out.clear();
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 // verify_per_type: the verification's (and the audit's) candidates are the best N of each
 // grasp type in rank order. Against the same trials without it (inference unchanged, so the
 // ranking's head is the same): the first candidate is the best grasp, the ranks rise, no type
@@ -736,6 +855,20 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   EXPECT_EQ(back.rank, 2);
   EXPECT_EQ(back.proxy_tried, 3);
   EXPECT_EQ(back.proxy_lifted, 1);
+  EXPECT_EQ(back.refined, 0);
+  {  // the local refinement's fields round trip; absent (older records): 0, 0; a variant past 6 is refused
+    PlanRecord refined = once;
+    refined.refined = 4;
+    refined.refine_tried = 11;
+    const PlanRecord rb = parse_plan_record(plan_record_json(refined), "r.json");
+    EXPECT_EQ(rb.refined, 4);
+    EXPECT_EQ(rb.refine_tried, 11);
+    nlohmann::json j = nlohmann::json::parse(plan_record_json(refined));
+    j.erase("refinement");
+    EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 0);
+    j["refinement"] = {{"refined", 7}, {"refine_tried", 11}};
+    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
+  }
   // A record kept before the verification existed has none (0, 0, 0); a rank outside the
   // grasps tried is refused, naming the file.
   nlohmann::json old_record = nlohmann::json::parse(text);

@@ -67,6 +67,11 @@ void EvaluationOptions::validate() const {
                                 replay_plans + "', not the ranked ones)");
   if (audit_top > 0 && planner == Planner::kRandom)
     throw std::invalid_argument("evaluation: audit_top with the random planner (it ranks no grasps)");
+  if (!(refine_offset_m >= 0) || !std::isfinite(refine_offset_m))
+    throw std::invalid_argument("evaluation: refine_offset_m must be finite and >= 0, got " + std::to_string(refine_offset_m));
+  refine.validate();
+  if (refine_offset_m > 0 && planner == Planner::kRandom)
+    throw std::invalid_argument("evaluation: refine_offset_m with the random planner (it plans no grasps to refine)");
 }
 
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg,
@@ -157,6 +162,21 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
     }
   }
   return choice;
+}
+
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m) {
+  grasp.validate();
+  if (!(offset_m >= 0) || !std::isfinite(offset_m))
+    throw std::invalid_argument("refinement_variants: the offset must be finite and >= 0, got " + std::to_string(offset_m));
+  const Eigen::Matrix3d axes = grasp.wrist_trajectory.back().world_T_wrist.rotation.toRotationMatrix();
+  std::vector<sim::Grasp> out{grasp};
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      sim::WristError move;
+      move.shift = sign * offset_m * axes.col(axis);
+      out.push_back(sim::with_wrist_error(grasp, move));
+    }
+  return out;
 }
 
 namespace {
@@ -256,6 +276,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     kept.rank = rec.rank;
     kept.proxy_tried = rec.proxy_tried;
     kept.proxy_lifted = rec.proxy_lifted;
+    kept.refined = rec.refined;
+    kept.refine_tried = rec.refine_tried;
     if (recorded) {
       kept.grasp = *recorded;
       kept.grasp_type = rec.grasp_type;
@@ -295,6 +317,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
     rec.rank = r.rank;
     rec.proxy_tried = r.proxy_tried;
     rec.proxy_lifted = r.proxy_lifted;
+    rec.refined = r.refined;
+    rec.refine_tried = r.refine_tried;
     if (!r.grasp) {
       rec.reason = r.reason.empty() ? "no plan" : r.reason;
       return rec;
@@ -335,6 +359,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         std::vector<sim::Grasp> executed;
         for (std::size_t i : ranks) executed.push_back(sim::with_motor_profile(as_kept(ranked.grasps[i]), options.motor_profile));
         std::size_t chosen = 0;
+        Eigen::Vector3d result_shift = Eigen::Vector3d::Zero();
         if (options.verify_top > 0) {
           const auto tv = std::chrono::steady_clock::now();
           chosen = ranks.empty() ? 0 : ranks[verify_on_proxy(hand, sensed.cloud, executed, options, stream.split(3), &rec)];
@@ -347,11 +372,31 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         }
         rec.rank = static_cast<int>(chosen);
         recorded = as_kept(ranked.grasps[chosen]);
+        if (options.refine_offset_m > 0) {
+          const auto tr = std::chrono::steady_clock::now();
+          if (const std::optional<objects::Object> proxy = proxy_or_none(sensed.cloud, options.proxy)) {
+            const std::vector<sim::Grasp> variants =
+                refinement_variants(sim::with_motor_profile(recorded, options.motor_profile), options.refine_offset_m);
+            const ProxyChoice best = choose_on_proxy(hand, *proxy, variants, variants.size(), options.trial,
+                                                     options.refine, stream.split(4));
+            rec.refined = static_cast<int>(best.index.value_or(0));
+            rec.refine_tried = best.tried;
+            if (rec.refined > 0) {
+              const sim::Grasp moved = refinement_variants(recorded, options.refine_offset_m)[rec.refined];
+              const Eigen::Vector3d shift = moved.wrist_trajectory.back().world_T_wrist.position -
+                                            recorded.wrist_trajectory.back().world_T_wrist.position;
+              recorded = as_kept(moved);
+              result_shift = shift;
+            }
+          }
+          rec.verify_s += seconds_since(tr);
+        }
         grasp = sim::with_motor_profile(recorded, options.motor_profile);
         rec.grasp_type = result.grasps[chosen].type;
         rec.example = result.grasps[chosen].example_id;
         rec.likelihood = result.grasps[chosen].likelihood();
         predicted_wrist = result.grasps[chosen].world_T_wrist;
+        predicted_wrist.position += result_shift;  // the refinement's move (zero without one)
         predicted_configuration = result.grasps[chosen].configuration;
       }
     } catch (const std::invalid_argument& e) {
@@ -495,7 +540,7 @@ std::string records_csv(const std::vector<TrialRecord>& records) {
   std::ostringstream s;
   s << "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
        "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
-       "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s\n";
+       "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried\n";
   for (const TrialRecord& r : records)
     s << csv_field(r.object) << ',' << r.placement << ',' << csv_number(r.azimuth_deg) << ',' << csv_number(r.shift_x_m)
       << ',' << csv_number(r.shift_y_m) << ',' << csv_number(r.coverage) << ',' << r.cloud_points << ',' << r.grasps << ','
@@ -504,7 +549,8 @@ std::string records_csv(const std::vector<TrialRecord>& records) {
       << (r.success_strict ? 1 : 0) << ',' << csv_number(r.displacement_m) << ',' << csv_number(r.rotation_deg) << ','
       << csv_field(r.reason) << ',' << csv_number(r.infer_s) << ',' << csv_number(r.trial_s) << ',' << (r.held ? 1 : 0)
       << ',' << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ',' << r.rank << ','
-      << r.proxy_tried << ',' << r.proxy_lifted << ',' << csv_number(r.verify_s) << '\n';
+      << r.proxy_tried << ',' << r.proxy_lifted << ',' << csv_number(r.verify_s) << ',' << r.refined << ','
+      << r.refine_tried << '\n';
   return s.str();
 }
 
@@ -827,6 +873,7 @@ std::string plan_record_json(const PlanRecord& r) {
   j["grasps"] = r.grasps;
   j["reason"] = r.reason;
   j["verification"] = {{"rank", r.rank}, {"proxy_tried", r.proxy_tried}, {"proxy_lifted", r.proxy_lifted}};
+  j["refinement"] = {{"refined", r.refined}, {"refine_tried", r.refine_tried}};
   if (r.grasp) {
     j["grasp_type"] = r.grasp_type;
     j["example"] = r.example;
@@ -867,6 +914,13 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
       if (r.rank < 0 || r.proxy_tried < 0 || r.proxy_lifted < 0 || r.proxy_lifted > r.proxy_tried ||
           (r.proxy_tried > 0 && r.rank >= r.proxy_tried))
         bad("verification " + v.dump() + " is not a rank within the grasps tried");
+    }
+    if (j.contains("refinement")) {  // (absent in plans kept before session 21: no refinement)
+      const nlohmann::json& v = j.at("refinement");
+      r.refined = v.at("refined").get<int>();
+      r.refine_tried = v.at("refine_tried").get<int>();
+      if (r.refined < 0 || r.refined > 6 || r.refine_tried < 0 || (r.refined > 0 && r.refine_tried == 0))
+        bad("refinement " + v.dump() + " is not a variant (0-6) of the trials run");
     }
     if (j.contains("plan")) {
       r.grasp_type = j.at("grasp_type").get<std::string>();

@@ -144,6 +144,18 @@ struct EvaluationOptions {
   /// Capped by the ranked list's length; not with replay_plans (a replay keeps one plan) or the
   /// random planner (it ranks nothing).
   int audit_top = 0;
+  /// Local refinement on the proxy (past the paper; an experiment, 0 = off by default): the
+  /// plan about to be executed (the verification's choice, else the best grasp) and six copies
+  /// of it with the whole wrist trajectory moved by +-refine_offset_m along each axis of its
+  /// final wrist frame (refinement_variants) are tried on the proxy the verification uses,
+  /// each as planned and under refine.errors wrist errors of refine.error_m / error_rad
+  /// (choose_on_proxy), and the one that lifts the proxy most often is executed, ties to the
+  /// plan itself (so the trials stop at once if it lifts the proxy every time). The idea: a
+  /// verdict often flips under millimetres (session 17), so prefer a plan whose neighbourhood
+  /// lifts the guessed body. No proxy: no refinement. plans_out keeps the refined plan; a replay
+  /// executes it and refines nothing. Not with the random planner.
+  double refine_offset_m = 0.0;
+  ProxyCheck refine{2};
   void validate() const;
 };
 
@@ -202,6 +214,11 @@ struct TrialRecord {
   int proxy_tried = 0;
   int proxy_lifted = 0;
   double verify_s = 0.0;
+  /// The local refinement (EvaluationOptions::refine_offset_m): which of refinement_variants was
+  /// executed (0: the plan itself, also without refinement; 1..6: moved along +x, -x, +y, -y,
+  /// +z, -z of its final wrist frame) and how many proxy trials it ran (its time is in verify_s).
+  int refined = 0;
+  int refine_tried = 0;
   /// The candidate audit's rows (EvaluationOptions::audit_top; empty without it), by rank.
   std::vector<CandidateRecord> candidates;
 };
@@ -242,6 +259,12 @@ struct ProxyChoice {
 ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check = {}, const Rng& errors = Rng(0));
 
+/// The local refinement's plans (EvaluationOptions::refine_offset_m): `grasp` itself, then
+/// `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn) by
+/// +offset_m and -offset_m along the x, then y, then z axis of its final wrist frame.
+/// Throws std::invalid_argument for an invalid grasp or an offset that is not finite and >= 0.
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m);
+
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg = nullptr,
                              Eigen::Vector2d* shift = nullptr);
@@ -268,7 +291,7 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
 /// results.csv: header `object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,
 /// cloud_points,grasps,grasp_type,example,likelihood,success_lift,success_strict,
 /// displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,
-/// seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s` (successes and held 1/0; empty
+/// seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried` (successes and held 1/0; empty
 /// where undefined; the diagnostic and verification columns last, so readers of the older
 /// header keep working).
 std::string records_csv(const std::vector<TrialRecord>& records);
@@ -379,7 +402,8 @@ std::string scene_file_name(const std::string& object, int placement);
 /// ({"world_T_wrist": [x y z qw qx qy qz], "configuration": [...]}) and "plan" (a grasp plan,
 /// sim/grasp_plan.hpp, holding the executed grasp with the RECORDED motor signal, or none),
 /// and "verification" ({"rank", "proxy_tried", "proxy_lifted"}; optional on reading: plans
-/// kept before it existed had no verification, 0, 0, 0).
+/// kept before it existed had no verification, 0, 0, 0), and "refinement" ({"refined",
+/// "refine_tried"}, EvaluationOptions::refine_offset_m; optional on reading: 0, 0).
 struct PlanRecord {
   std::string object;
   int placement = 0;
@@ -396,6 +420,8 @@ struct PlanRecord {
   int rank = 0;          ///< TrialRecord::rank, proxy_tried, proxy_lifted (the verification step)
   int proxy_tried = 0;
   int proxy_lifted = 0;
+  int refined = 0;       ///< TrialRecord::refined, refine_tried (the local refinement)
+  int refine_tried = 0;
 };
 std::string plan_record_json(const PlanRecord& record);
 /// Parses plan_record_json's output; std::invalid_argument naming `name` for bad content.
