@@ -146,6 +146,11 @@ with tempfile.TemporaryDirectory() as d:
     r, _ = report(res, out)
     check(r.returncode == 1 and "placements5/reproduce.csv:2" in r.stderr and "held" in r.stderr, r.stderr)
 
+    bad = p5[:1] + [p5[1][:7] + ("x",)] + p5[2:]  # a re-seat that is not a number
+    write_run(os.path.join(res, "placements5"), summary(1 / 3, placements=3), bad)
+    r, _ = report(res, out)
+    check(r.returncode == 1 and "placements5/reproduce.csv:3" in r.stderr and "seat_rotation_deg" in r.stderr
+          and "Traceback" not in r.stderr, r.stderr)
     # No held column, no experiments, no audits: no section.
     shutil.rmtree(os.path.join(res, "placements5"))
     shutil.rmtree(exp)

@@ -471,6 +471,11 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
                       r.proxy_lifted ? "" : ", none lifted", r.verify_s);
         text += v;
       }
+      if (r.refine_tried > 0) {
+        static const char* const kMoves[] = {"the plan itself", "+x", "-x", "+y", "-y", "+z", "-z"};
+        text += std::string("; refined: ") + kMoves[std::clamp(r.refined, 0, 6)] + " after " +
+                std::to_string(r.refine_tried) + " proxy trial(s)";
+      }
       locked(text);
     }
     out.push_back(std::move(r));
