@@ -3,7 +3,7 @@
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
 //                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
 //                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--verify K]
-//                  [--scenes DIR] --out results.csv
+//                  [--refine M --refine-errors E] [--scenes DIR] --out results.csv
 //
 // For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
@@ -21,7 +21,7 @@
 // Columns: eval::records_csv (object, placement, azimuth_deg, shift_x_m, shift_y_m, coverage,
 // cloud_points, grasps, grasp_type, example, likelihood, success_lift, success_strict (1/0),
 // displacement_m, rotation_deg, reason, infer_s, trial_s, held, seat_displacement_m,
-// seat_rotation_deg, rank, proxy_tried, proxy_lifted, verify_s). The success rates are printed last. Same seed → the same table (wall times
+// seat_rotation_deg, rank, proxy_tried, proxy_lifted, verify_s, refined, refine_tried). The success rates are printed last. Same seed → the same table (wall times
 // aside).
 #include <algorithm>
 #include <cmath>
