@@ -238,6 +238,13 @@ with tempfile.TemporaryDirectory() as d:
     # the set-up names the verification and its errors when the main run had them
     text = report_with(dict(base, verify_top=5, verify_errors={"n": 2, "m": 0.003, "deg": 2.0}), res, out)
     assert "`--verify 5`" in text and "under 2 wrist errors of 3 mm and 2° (`--verify-errors 2`)" in text, text
+    assert "Local refinement" not in text, text  # none recorded: none stated
+    text = report_with(dict(base, refine={"m": 0.01, "errors": 2}), res, out)
+    assert "- Local refinement (basin's, past the paper; `--refine 0.01`)" in text and "±10 mm" in text, text
+    json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)
+    json.dump(base, open(os.path.join(res, "summary.json"), "w"))
     for name in ("jitter", "nojitter"):
         shutil.rmtree(os.path.join(res, "experiments", name))
     assert text.index("## Other settings") < text.index("## Ablations"), text
