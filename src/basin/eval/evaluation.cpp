@@ -375,18 +375,18 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         if (options.refine_offset_m > 0) {
           const auto tr = std::chrono::steady_clock::now();
           if (const std::optional<objects::Object> proxy = proxy_or_none(sensed.cloud, options.proxy)) {
-            const std::vector<sim::Grasp> variants =
-                refinement_variants(sim::with_motor_profile(recorded, options.motor_profile), options.refine_offset_m);
+            const std::vector<sim::Grasp> moves = refinement_variants(recorded, options.refine_offset_m);  // as kept
+            std::vector<sim::Grasp> variants;  // each as it would be executed
+            for (const sim::Grasp& g : moves) variants.push_back(sim::with_motor_profile(g, options.motor_profile));
             const ProxyChoice best = choose_on_proxy(hand, *proxy, variants, variants.size(), options.trial,
                                                      options.refine, stream.split(4));
             rec.refined = static_cast<int>(best.index.value_or(0));
             rec.refine_tried = best.tried;
             if (rec.refined > 0) {
-              const sim::Grasp moved = refinement_variants(recorded, options.refine_offset_m)[rec.refined];
-              const Eigen::Vector3d shift = moved.wrist_trajectory.back().world_T_wrist.position -
-                                            recorded.wrist_trajectory.back().world_T_wrist.position;
+              const sim::Grasp& moved = moves[static_cast<std::size_t>(rec.refined)];
+              result_shift = moved.wrist_trajectory.back().world_T_wrist.position -
+                             recorded.wrist_trajectory.back().world_T_wrist.position;
               recorded = as_kept(moved);
-              result_shift = shift;
             }
           }
           rec.verify_s += seconds_since(tr);
