@@ -31,9 +31,9 @@
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 //    --verify-per-type N (an experiment): the verification (and the audit) try the best N
 //    grasps of each type, in rank order, instead of the best --verify overall.
-//    --refine M (an experiment): the plan about to be executed and six copies moved by +-M
-//    along its final wrist frame's axes are tried on the proxy (also under --refine-errors
-//    wrist errors each) and the one that lifts it most often is executed.
+//    --refine M (default 0.01 since session 22; 0: off): the plan about to be executed and six
+//    copies moved by +-M along its final wrist frame's axes are tried on the proxy (also under
+//    --refine-errors wrist errors each) and the one that lifts it most often is executed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

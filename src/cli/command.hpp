@@ -75,6 +75,10 @@ inline constexpr int kDefaultVerifyTop = 5;
 /// The verification's wrist errors per grasp for evaluate and reproduce (eval::ProxyCheck);
 /// the library's and `basin infer`'s default is 0.
 inline constexpr int kDefaultVerifyErrors = 0;
+/// The local refinement's offset for evaluate and reproduce (basin's method since session 22,
+/// decided on fresh dev seeds 5-8: NOTES.md "Inference"); 0 turns it off. The library's
+/// eval::EvaluationOptions::refine_offset_m defaults to 0.
+inline constexpr double kDefaultRefineMetres = 0.01;
 void add_selection_option(CLI::App* sub, std::string* selection);
 bool selection_across_types(const std::string& selection);
 
@@ -161,13 +165,13 @@ eval::ProxyCheck proxy_check(const VerifyOptions& verify);
 void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
 
 /// The local refinement on the proxy (eval::EvaluationOptions::refine_offset_m and refine;
-/// an experiment, off by default) for evaluate and reproduce: --refine M tries the plan about
+/// on by default, kDefaultRefineMetres) for evaluate and reproduce: --refine M tries the plan about
 /// to be executed and six copies moved by +-M metres along its final wrist frame's axes on the
 /// proxy, each also under --refine-errors E wrist errors of the verification's size
 /// (--verify-error, --verify-error-deg), and executes the one that lifts it most often.
 /// apply_refine_options throws UsageError naming a bad value, else copies them in.
 struct RefineOptions {
-  double metres = 0.0;
+  double metres = kDefaultRefineMetres;
   int errors = 2;
 };
 void add_refine_options(CLI::App* sub, RefineOptions* refine);

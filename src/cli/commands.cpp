@@ -256,7 +256,7 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
 
 void add_refine_options(CLI::App* sub, RefineOptions* refine) {
   sub->add_option("--refine", refine->metres,
-                  "experiment: try the plan about to be executed and six copies moved by this many metres along its "
+                  "try the plan about to be executed and six copies moved by this many metres along its "
                   "final wrist frame's axes on the proxy (each also under --refine-errors wrist errors of "
                   "--verify-error, --verify-error-deg) and execute the one that lifts it most often; 0: off")
       ->capture_default_str();

@@ -132,9 +132,11 @@ basin_cli_test(reproduce_default_verify_per_type 0 "--verify-per-type INT=0" rep
 basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >= 0, got -1"
                reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
-# The local refinement (--refine, session 21; an experiment, off by default): its values are
-# checked before the models are learned, on reproduce and on evaluate.
-basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0" reproduce --help)
+# The local refinement (--refine, session 21; on by default since session 22, 1 cm with two
+# errors): its values are checked before the models are learned, on reproduce and on evaluate.
+basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0[.]01 " reproduce --help)
+basin_cli_test(evaluate_default_refine 0 "--refine FLOAT=0[.]01 " evaluate --help)
+basin_cli_test(reproduce_default_refine_errors 0 "--refine-errors INT=2 " reproduce --help)
 basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out never --refine -0.01)
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)
 basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0, got -1"

@@ -136,10 +136,10 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "--types: the models learned from .* have n
    OR EXISTS ${OUT}/badtype/reproduce.csv)
   message(FATAL_ERROR "unknown grasp type: exit ${rc}, ${err}")
 endif()
-# --verify K: the verification step's columns (rank < proxy_tried <= K, proxy_lifted 0 or 1,
+# --verify K (with --refine 0, the verification alone): the verification step's columns (rank < proxy_tried <= K, proxy_lifted 0 or 1,
 # the 22nd to 24th) and the summary's verify_top; a replay of its kept plans runs no
 # verification but reports the kept plan's rank and proxy columns, column for column.
-reproduce_ok("--verify 2" --objects jug --seeds-per-type 100 --verify 2 --no-scenes --plans-out ${OUT}/verify_plans
+reproduce_ok("--verify 2" --objects jug --seeds-per-type 100 --verify 2 --refine 0 --no-scenes --plans-out ${OUT}/verify_plans
              --out ${OUT}/verify)
 expect_summary(${OUT}/verify "\"verify_top\": 2" "--verify")
 expect_summary(${OUT} "\"verify_top\": 5" "the default verification (basin's method; 0 is the paper's)")
@@ -151,7 +151,7 @@ if(NOT row MATCHES "^${lead}(0,1,[01]|0,2,[01]|1,2,1),[0-9.e+-]+,0,0$")
 endif()
 # --verify-errors E: each grasp also under E wrist errors; proxy_tried counts trials (at most
 # K(1 + E)), proxy_lifted is the executed grasp's score (0 to 1 + E); the summary records it.
-reproduce_ok("--verify-errors 1" --objects jug --seeds-per-type 100 --verify 2 --verify-errors 1 --no-scenes
+reproduce_ok("--verify-errors 1" --objects jug --seeds-per-type 100 --verify 2 --verify-errors 1 --refine 0 --no-scenes
              --out ${OUT}/verify_errors)
 expect_summary(${OUT}/verify_errors "\"verify_errors\": {[^}]*\"n\": 1" "--verify-errors")
 file(STRINGS ${OUT}/verify_errors/reproduce.csv erows)
@@ -162,13 +162,14 @@ endif()
 if(CMAKE_MATCH_1 EQUAL 1 AND CMAKE_MATCH_2 LESS 3)
   message(FATAL_ERROR "--verify-errors 1: rank 1 chosen after fewer than 3 proxy trials:\n${erow}")
 endif()
-# --refine M (session 21, an experiment): the last two columns are the variant executed (0-6)
-# and the proxy trials the refinement ran (1-7 without errors); the summary records it, and
-# without it both columns are 0 (checked on the --verify 2 row above).
+# --refine M (on by default since session 22, M = 0.01 with 2 errors): the last two columns are
+# the variant executed (0-6) and the proxy trials the refinement ran (1-7 without errors); the
+# summary records it, and with --refine 0 both columns are 0 (checked on the --verify 2 row above).
 reproduce_ok("--refine" --objects jug --seeds-per-type 100 --verify 2 --refine 0.01 --refine-errors 0 --no-scenes
              --out ${OUT}/refine)
 expect_summary(${OUT}/refine "\"refine\": {\n *\"errors\": 0,\n *\"m\": 0.01\n *}" "--refine")
-expect_summary(${OUT}/verify "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.0\n *}" "no refinement by default")
+expect_summary(${OUT}/verify "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.0\n *}" "--refine 0 (off)")
+expect_summary(${OUT} "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.01\n *}" "the default refinement")
 file(STRINGS ${OUT}/refine/reproduce.csv rrows)
 list(GET rrows 1 rrow)
 if(NOT rrow MATCHES ",([0-6]),([1-7])$" OR CMAKE_MATCH_1 GREATER_EQUAL CMAKE_MATCH_2)
@@ -177,7 +178,7 @@ endif()
 # --audit K: OUT/audit.csv holds the first K ranked grasps, one row each, the executed one
 # marked (the verification's choice), and the summary records K; the verdict columns are the
 # --verify 2 run's (the audit changes no verdict).
-reproduce_ok("--audit 2" --objects jug --seeds-per-type 100 --verify 2 --audit 2 --no-scenes
+reproduce_ok("--audit 2" --objects jug --seeds-per-type 100 --verify 2 --audit 2 --refine 0 --no-scenes
              --plans-out ${OUT}/audit_plans --out ${OUT}/audit)  # plans kept as in the --verify 2 run: the same bits executed
 expect_summary(${OUT}/audit "\"audit_top\": 2" "--audit")
 expect_summary(${OUT}/verify "\"audit_top\": 0" "no audit by default")
