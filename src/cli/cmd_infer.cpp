@@ -109,7 +109,7 @@ void run_infer(const InferCliOptions& o) {
   if (o.verify.top > 0 && !plan.grasps.empty()) {
     objects::Object proxy;
     try {
-      proxy = objects::proxy_from_cloud(cloud);
+      proxy = objects::proxy_from_cloud(cloud, proxy_options(o.verify));
     } catch (const std::invalid_argument& e) {
       throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
     }

@@ -15,6 +15,7 @@
 
 #include "basin/infer/pipeline.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/objects/proxy.hpp"
 #include "basin/sim/trial.hpp"
 #include "basin/sim/world.hpp"
 
@@ -153,15 +154,22 @@ void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationO
 /// planned, and the first that lifts it is chosen). The defaults are the fields' values as
 /// given. check_verify_options throws UsageError naming a bad value; apply_verify_options
 /// checks them and copies them into `evaluation`; proxy_check is the eval::ProxyCheck they give.
+/// --proxy-mass chooses the proxy's mass prior (proxy_options).
 struct VerifyOptions {
   int top = 0;
   int errors = kDefaultVerifyErrors;
   double metres = 0.003;
   double degrees = 2.0;
+  /// The proxy's mass prior, --proxy-mass: "areal" (one areal density, the default) or "size"
+  /// (session 22, an experiment: objects::kDevMassCoefficient * area^kDevMassExponent).
+  std::string proxy_mass = "areal";
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);
 void check_verify_options(const VerifyOptions& verify);
 eval::ProxyCheck proxy_check(const VerifyOptions& verify);
+/// The proxy body's options --proxy-mass gives (objects::ProxyOptions; throws UsageError
+/// naming an unknown prior).
+objects::ProxyOptions proxy_options(const VerifyOptions& verify);
 void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
 
 /// The local refinement on the proxy (eval::EvaluationOptions::refine_offset_m and refine;

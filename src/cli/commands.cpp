@@ -231,9 +231,14 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   sub->add_option("--verify-error", verify->metres, "the verification's wrist error, metres")->capture_default_str();
   sub->add_option("--verify-error-deg", verify->degrees, "the verification's wrist error's turn, degrees")
       ->capture_default_str();
+  sub->add_option("--proxy-mass", verify->proxy_mass,
+                  "experiment: the proxy body's mass prior: areal (one areal density for every size) or size "
+                  "(mass = 1.52 kg/m^0.88 * area^0.44, fitted on the dev objects: large vessels are thin)")
+      ->capture_default_str();
 }
 
 void check_verify_options(const VerifyOptions& verify) {
+  proxy_options(verify);  // names an unknown --proxy-mass
   if (verify.top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify.top));
   if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
   require_finite_non_negative(verify.metres, "--verify-error");
@@ -248,10 +253,22 @@ eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
   return check;
 }
 
+objects::ProxyOptions proxy_options(const VerifyOptions& verify) {
+  objects::ProxyOptions proxy;
+  if (verify.proxy_mass == "size") {
+    proxy.areal_density = objects::kDevMassCoefficient;
+    proxy.mass_exponent = objects::kDevMassExponent;
+  } else if (verify.proxy_mass != "areal") {
+    throw UsageError("--proxy-mass must be areal or size, got '" + verify.proxy_mass + "'");
+  }
+  return proxy;
+}
+
 void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
   check_verify_options(verify);
   evaluation->verify_top = verify.top;
   evaluation->verify = proxy_check(verify);
+  evaluation->proxy = proxy_options(verify);
 }
 
 void add_refine_options(CLI::App* sub, RefineOptions* refine) {

@@ -141,6 +141,15 @@ basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out ne
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)
 basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0, got -1"
                reproduce --out never --refine 0.01 --refine-errors -1)
+# The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
+# commands that build a proxy: an unknown prior is refused before any file is read.
+basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)
+basin_cli_test(reproduce_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'heavy'"
+               reproduce --out never --proxy-mass heavy)
+basin_cli_test(evaluate_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'heavy'"
+               evaluate --models never --objects jug --out never.csv --proxy-mass heavy)
+basin_cli_test(infer_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'light'"
+               infer --models never --cloud never.pcd --out never.json --verify 1 --proxy-mass light)
 basin_cli_test(evaluate_negative_refine 2 "--refine must be" evaluate --models never --objects jug --out never.csv --refine -1)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

@@ -412,7 +412,10 @@ EvaluationOptions small_inference_options(int placements) {
 // that lifts the proxy guessed from the trial's cloud, else the best. Checked against the
 // same trials without it (inference is the same, so the ranking is) and against the proxy
 // rebuilt here from the trial's own cloud: the executed grasp lifts it when the record says
-// so, and the unverified best does not when a lower-ranked grasp was chosen.
+// so, and the unverified best does not when a lower-ranked grasp was chosen. The proxy is
+// made with the size-aware mass prior (EvaluationOptions::proxy, --proxy-mass size), so the
+// bit-for-bit agreement of the audit's proxy column with the body rebuilt here also shows that
+// the verification and the audit build their proxy with the options given.
 TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   const hand::HandModel hand = hand::HandModel::softhand();
   EvaluationOptions o = small_inference_options(3);
@@ -423,6 +426,8 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   const std::vector<TrialRecord> plain =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { plain_detail.push_back(d); });
   o.verify_top = 3;
+  o.proxy.areal_density = objects::kDevMassCoefficient;
+  o.proxy.mass_exponent = objects::kDevMassExponent;
   o.audit_top = 3;  // the candidate audit rides along: it must change nothing and agree with the choice
   const std::vector<TrialRecord> verified =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { verified_detail.push_back(d); });
@@ -446,7 +451,8 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
       EXPECT_EQ(v.rank, 0);
       EXPECT_EQ(v.proxy_tried, std::min<int>(3, static_cast<int>(v.grasps)));
     }
-    const objects::Object proxy = objects::proxy_from_cloud(verified_detail[i].cloud);
+    const objects::Object proxy = objects::proxy_from_cloud(verified_detail[i].cloud, o.proxy);
+    EXPECT_NE(proxy.mass_kg, objects::proxy_from_cloud(verified_detail[i].cloud).mass_kg);
     const sim::TrialResult on_proxy = sim::run_trial(hand, proxy, verified_detail[i].grasp, lift);
     EXPECT_EQ(on_proxy.success_lift, v.proxy_lifted == 1);
     // The audit: one row per ranked grasp (up to 3); the first-lift rule on its proxy column

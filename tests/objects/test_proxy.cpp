@@ -143,6 +143,54 @@ TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {
   EXPECT_EQ(ProxyOptions{}.areal_density, kDevArealDensity);
 }
 
+// The size-aware prior's constants are what the header says: the least-squares line of
+// log(mass) on log(half the mesh area) over the dev objects (closed form, normal equations).
+TEST(Proxy, SizeAwareMassPriorIsTheDevObjectsLeastSquaresFit) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const std::string& name : catalogue_names("dev")) {
+    const Object o = make_object(name);
+    const double x = std::log(0.5 * o.mesh.surface_area()), y = std::log(o.mass_kg);
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  ASSERT_EQ(n, 12.0);
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), c = std::exp((sy - b * sx) / n);
+  EXPECT_NEAR(kDevMassExponent, b, 1e-12);
+  EXPECT_NEAR(kDevMassCoefficient, c, 1e-12);
+  EXPECT_GT(b, 0.3);  // the point of the prior: mass grows much slower than the area
+  EXPECT_LT(b, 0.6);
+}
+
+// With mass_exponent b the mass is areal_density * A^b, A the area the linear prior
+// multiplies (its mass over its areal density); the shape, the centre of mass and the inertia
+// per kilogram are the linear prior's; b = 1 is the linear prior bit for bit.
+TEST(Proxy, SizeAwareMassPriorScalesOnlyTheMass) {
+  for (bool handle : {false, true}) {
+    const cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.09, 0.25, 0.004, handle);
+    const Object linear = proxy_from_cloud(view);
+    ProxyOptions one;
+    one.mass_exponent = 1.0;
+    const Object same = proxy_from_cloud(view, one);
+    EXPECT_EQ(same.mass_kg, linear.mass_kg);
+    EXPECT_EQ(same.inertia, linear.inertia);
+    ProxyOptions sized;
+    sized.areal_density = kDevMassCoefficient;
+    sized.mass_exponent = kDevMassExponent;
+    const Object p = proxy_from_cloud(view, sized);
+    const double area = linear.mass_kg / kDevArealDensity;
+    EXPECT_NEAR(p.mass_kg, kDevMassCoefficient * std::pow(area, kDevMassExponent), 1e-12);
+    EXPECT_LT(p.mass_kg, 0.8 * linear.mass_kg) << "a large thin vessel is lighter than the linear prior says";
+    EXPECT_EQ(p.mesh.vertices, linear.mesh.vertices);
+    EXPECT_EQ(p.shapes.size(), linear.shapes.size());
+    EXPECT_NEAR((p.centre_of_mass - linear.centre_of_mass).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((p.inertia / p.mass_kg - linear.inertia / linear.mass_kg).norm(), 0.0, 1e-12);
+    EXPECT_EQ(p.material_volume_m3, linear.material_volume_m3);
+  }
+}
+
 TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
   cloud::PointCloud few;
   for (int i = 0; i < 9; ++i) few.points.emplace_back(0.05 * std::cos(i), 0.05 * std::sin(i), 0.05);
@@ -159,6 +207,16 @@ TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
     FAIL() << "areal_density 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("areal_density"), std::string::npos) << e.what();
+  }
+  for (double b : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    bad = ProxyOptions{};
+    bad.mass_exponent = b;
+    try {
+      bad.validate();
+      FAIL() << "mass_exponent " << b << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("mass_exponent"), std::string::npos) << e.what();
+    }
   }
   bad = ProxyOptions{};
   bad.band = 0.005;  // under twice the wall

@@ -56,6 +56,7 @@ void ProxyOptions::validate() const {
   require_positive(wall_thickness, "wall_thickness");
   require_positive(band, "band");
   require_positive(areal_density, "areal_density");
+  require_positive(mass_exponent, "mass_exponent");
   require_positive(handle_margin, "handle_margin");
   require_positive(handle_voxel, "handle_voxel");
   require_positive(handle_density_fraction, "handle_density_fraction");
@@ -189,6 +190,13 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
     const cloud::TriangleMesh box = transformed(box_mesh(Eigen::Vector3d::Constant(v)), at);
     mass += solid_mass_properties(box, options.handle_density_fraction * density);
     o.mesh.append(box);
+  }
+  if (options.mass_exponent != 1.0) {  // the size-aware prior: every density scaled by one factor
+    const double area = mass.mass / options.areal_density;  // what the linear prior multiplies, m^2
+    const double scale = options.areal_density * std::pow(area, options.mass_exponent) / mass.mass;
+    mass.mass *= scale;
+    mass.inertia *= scale;
+    o.material = "a thin wall, " + std::to_string(mass.mass) + " kg from its area by a size-aware prior (not measured)";
   }
   apply_mass_and_bounds(o, mass);
   o.table_T_object = Pose(Eigen::Vector3d(c.x(), c.y(), 0.0), Eigen::Quaterniond::Identity());

@@ -30,7 +30,14 @@
 //     the twelve DEV objects (objects::catalogue_names("dev"); the upper of the two middle
 //     values, tea_mug's, 9.56 kg/m²; they range 2.7–12.9), kept to all its digits so that the
 //     session-18 measurement that chose it is reproduced bit for bit — chosen on the dev set,
-//     never on the test set (a test checks it against the catalogue).
+//     never on the test set (a test checks it against the catalogue). With mass_exponent
+//     b != 1 (session 22, an experiment, off by default) the mass is areal_density * A^b
+//     instead, A being the area today's prior multiplies (the wall's mid-surface area plus the
+//     handle boxes' share, m^2): kDevMassCoefficient and kDevMassExponent, the least-squares fit
+//     of log(mass) on log(half the mesh area) over the twelve dev objects (mass grows with
+//     about the square root of the size: the large dev vessels are thin, the small ones
+//     thick), make a size-aware prior; the densities are scaled together, so the centre of
+//     mass and the inertia's shape are today's;
 // What it cannot know: the hidden side (a body of revolution is assumed; a second handle, an
 // uneven wall or a sealed top are not seen), the real mass and its distribution, the
 // material's friction (the catalogue's 1.0 is kept). It is a guess for ranking grasps, not a
@@ -47,10 +54,18 @@ namespace basin::objects {
 /// The dev objects' median areal density (see the header comment), kg/m².
 inline constexpr double kDevArealDensity = 9.5613884024928097;
 
+/// The size-aware mass prior (see the header comment): mass = kDevMassCoefficient *
+/// A^kDevMassExponent, the least-squares fit over the dev objects (a test recomputes both).
+inline constexpr double kDevMassExponent = 0.43959191809263981;
+inline constexpr double kDevMassCoefficient = 1.5219448548959127;
+
 struct ProxyOptions {
   double wall_thickness = 0.004;          ///< m
   double band = 0.015;                    ///< m, height of one radius band
-  double areal_density = kDevArealDensity;  ///< kg/m² of wall mid-surface
+  double areal_density = kDevArealDensity;  ///< kg/m² of wall mid-surface (with mass_exponent b: kg/m^(2b))
+  /// 1 (the default): mass = areal_density * A; otherwise areal_density * A^mass_exponent (the
+  /// size-aware prior with kDevMassCoefficient, kDevMassExponent). Finite, > 0.
+  double mass_exponent = 1.0;
   double handle_margin = 0.012;           ///< m outside the wall for a point to be a handle's
   double handle_voxel = 0.008;            ///< m, the handle boxes' size
   double handle_density_fraction = 0.3;   ///< of the wall's density
