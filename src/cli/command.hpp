@@ -161,7 +161,8 @@ struct VerifyOptions {
   double metres = 0.003;
   double degrees = 2.0;
   /// The proxy's mass prior, --proxy-mass: "areal" (one areal density, the default) or "size"
-  /// (session 22, an experiment: objects::kDevMassCoefficient * area^kDevMassExponent).
+  /// (session 22, an experiment: objects::kDevMassCoefficient * area^kDevMassExponent; +3/-3
+  /// of 72 fresh dev trials, not adopted: NOTES.md, "Inference").
   std::string proxy_mass = "areal";
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);

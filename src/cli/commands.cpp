@@ -233,7 +233,8 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
       ->capture_default_str();
   sub->add_option("--proxy-mass", verify->proxy_mass,
                   "experiment: the proxy body's mass prior: areal (one areal density for every size) or size "
-                  "(mass = 1.52 kg/m^0.88 * area^0.44, fitted on the dev objects: large vessels are thin)")
+                  "(mass = 1.52 kg/m^0.88 * area^0.44, fitted on the dev objects: large vessels are thin; measured on dev, "
+                  "not adopted)")
       ->capture_default_str();
 }
 

@@ -37,7 +37,8 @@
 //     of log(mass) on log(half the mesh area) over the twelve dev objects (mass grows with
 //     about the square root of the size: the large dev vessels are thin, the small ones
 //     thick), make a size-aware prior; the densities are scaled together, so the centre of
-//     mass and the inertia's shape are today's;
+//     mass and the inertia's shape are today's (rule W of PREREG-session22: +3/-3 of 72 fresh
+//     dev trials against the linear prior, not adopted);
 // What it cannot know: the hidden side (a body of revolution is assumed; a second handle, an
 // uneven wall or a sealed top are not seen), the real mass and its distribution, the
 // material's friction (the catalogue's 1.0 is kept). It is a guess for ranking grasps, not a
