@@ -166,16 +166,18 @@ TEST(Proxy, SizeAwareMassPriorIsTheDevObjectsLeastSquaresFit) {
 
 // With mass_exponent b the mass is areal_density * A^b, A the area the linear prior
 // multiplies (its mass over its areal density); the shape, the centre of mass and the inertia
-// per kilogram are the linear prior's; b = 1 is the linear prior bit for bit.
+// per kilogram are the linear prior's; as b -> 1 (with the linear prior's coefficient) the
+// scaled path tends to the linear prior, so A is the area the linear prior multiplies.
 TEST(Proxy, SizeAwareMassPriorScalesOnlyTheMass) {
   for (bool handle : {false, true}) {
     const cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.09, 0.25, 0.004, handle);
     const Object linear = proxy_from_cloud(view);
-    ProxyOptions one;
-    one.mass_exponent = 1.0;
-    const Object same = proxy_from_cloud(view, one);
-    EXPECT_EQ(same.mass_kg, linear.mass_kg);
-    EXPECT_EQ(same.inertia, linear.inertia);
+    ProxyOptions near_one;
+    near_one.mass_exponent = 1.0 + 1e-9;
+    const Object same = proxy_from_cloud(view, near_one);
+    EXPECT_NE(same.mass_kg, linear.mass_kg);  // the scaled path ran
+    EXPECT_NEAR(same.mass_kg, linear.mass_kg, 1e-8 * linear.mass_kg);
+    EXPECT_NEAR((same.inertia - linear.inertia).norm(), 0.0, 1e-8 * linear.inertia.norm());
     ProxyOptions sized;
     sized.areal_density = kDevMassCoefficient;
     sized.mass_exponent = kDevMassExponent;
