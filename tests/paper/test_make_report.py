@@ -224,20 +224,23 @@ with tempfile.TemporaryDirectory() as d:
     # that lacks them ran without them, and an error of size 0 is none whatever its draw
     os.makedirs(os.path.join(res, "experiments", "jitter", "placements5"))
     jitter = dict(five, wrist_error={"m": 0.002, "deg": 1.0, "seed": 2}, squeeze_s=0.25, types=["pinch"],
-                  verify_errors={"n": 2, "m": 0.003, "deg": 2.0}, refine={"m": 0.01, "errors": 2})
+                  verify_errors={"n": 2, "m": 0.003, "deg": 2.0}, refine={"m": 0.01, "errors": 2}, proxy_mass="size")
     json.dump(jitter, open(os.path.join(res, "experiments", "jitter", "placements5", "summary.json"), "w"))
     os.makedirs(os.path.join(res, "experiments", "nojitter"))
     json.dump(dict(base, wrist_error={"m": 0.0, "deg": 0.0, "seed": 7}, squeeze_s=0.0, types="all",
-                   verify_errors={"n": 0, "m": 0.01, "deg": 5.0}, refine={"m": 0.0, "errors": 7}),
+                   verify_errors={"n": 0, "m": 0.01, "deg": 5.0}, refine={"m": 0.0, "errors": 7}, proxy_mass="areal"),
               open(os.path.join(res, "experiments", "nojitter", "summary.json"), "w"))
     text = report_with(base, res, out)
     assert ("| jitter | selection per-type, σ_p 12 mm, squeeze 0.25 s, types pinch, error of execution 2 mm, 1°, "
-            "draw 2, verification under 2 wrist errors of 3 mm, 2°, refined on the proxy by ±10 mm moves, 2 wrist errors each "
-            "| – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
+            "draw 2, verification under 2 wrist errors of 3 mm, 2°, proxy mass prior size, refined on the proxy by ±10 mm "
+            "moves, 2 wrist errors each | – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
     assert "| nojitter | nothing recorded | " in text, text
     # the set-up names the verification and its errors when the main run had them
     text = report_with(dict(base, verify_top=5, verify_errors={"n": 2, "m": 0.003, "deg": 2.0}), res, out)
     assert "`--verify 5`" in text and "under 2 wrist errors of 3 mm and 2° (`--verify-errors 2`)" in text, text
+    assert "a mass from the dev objects' areal density" in text, text  # no prior recorded: the areal one
+    text = report_with(dict(base, verify_top=5, proxy_mass="size"), res, out)
+    assert "a mass from a size-aware prior fitted on the dev objects, `--proxy-mass size`" in text, text
     assert "Local refinement" not in text, text  # none recorded: none stated
     text = report_with(dict(base, refine={"m": 0.01, "errors": 2}), res, out)
     assert "- Local refinement (basin's, past the paper; `--refine 0.01`)" in text and "±10 mm" in text, text
