@@ -231,10 +231,12 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   sub->add_option("--verify-error", verify->metres, "the verification's wrist error, metres")->capture_default_str();
   sub->add_option("--verify-error-deg", verify->degrees, "the verification's wrist error's turn, degrees")
       ->capture_default_str();
+  char prior[96];  // the size prior's numbers from its constants, so the help cannot drift from them
+  std::snprintf(prior, sizeof prior, "mass = %.2f kg/m^%.2f * area^%.2f", objects::kDevMassCoefficient,
+                2.0 * objects::kDevMassExponent, objects::kDevMassExponent);
   sub->add_option("--proxy-mass", verify->proxy_mass,
-                  "experiment: the proxy body's mass prior: areal (one areal density for every size) or size "
-                  "(mass = 1.52 kg/m^0.88 * area^0.44, fitted on the dev objects: large vessels are thin; measured on dev, "
-                  "not adopted)")
+                  std::string("experiment: the proxy body's mass prior: areal (one areal density for every size) or size (") +
+                      prior + ", fitted on the dev objects: large vessels are thin; measured on dev, not adopted)")
       ->capture_default_str();
 }
 
