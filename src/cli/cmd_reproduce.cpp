@@ -311,6 +311,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"verify_per_type", opt->verify_per_type},
                            // the local refinement on the proxy (0 m: none; every run before session 21)
                            {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
+                           // the refinement's turns, degrees (0: moves only; every run before session 23)
+                           {"refine_turn_deg", opt->refine.turn_deg},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

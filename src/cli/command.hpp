@@ -177,11 +177,14 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
 /// on by default, kDefaultRefineMetres) for evaluate and reproduce: --refine M tries the plan about
 /// to be executed and six copies moved by +-M metres along its final wrist frame's axes on the
 /// proxy, each also under --refine-errors E wrist errors of the verification's size
-/// (--verify-error, --verify-error-deg), and executes the one that lifts it most often.
+/// (--verify-error, --verify-error-deg), and executes the one that lifts it most often;
+/// --refine-turn-deg D > 0 (an experiment, session 23) adds six copies turned by +-D degrees
+/// about the same axes, tried after the moves.
 /// apply_refine_options throws UsageError naming a bad value, else copies them in.
 struct RefineOptions {
   double metres = kDefaultRefineMetres;
   int errors = 2;
+  double turn_deg = 0.0;  ///< --refine-turn-deg (EvaluationOptions::refine_turn_rad; an experiment, 0: off)
 };
 void add_refine_options(CLI::App* sub, RefineOptions* refine);
 void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation);

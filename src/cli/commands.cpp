@@ -281,13 +281,21 @@ void add_refine_options(CLI::App* sub, RefineOptions* refine) {
                   "--verify-error, --verify-error-deg) and execute the one that lifts it most often; 0: off")
       ->capture_default_str();
   sub->add_option("--refine-errors", refine->errors, "with --refine: wrist errors per plan tried")->capture_default_str();
+  sub->add_option("--refine-turn-deg", refine->turn_deg,
+                  "experiment: with --refine, also try six copies turned by this many degrees about the final "
+                  "wrist frame's axes (about the final wrist position), after the moves; 0: moves only")
+      ->capture_default_str();
 }
 
 void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
   require_finite_non_negative(refine.metres, "--refine");
   if (refine.errors < 0) throw UsageError("--refine-errors must be >= 0, got " + std::to_string(refine.errors));
+  require_finite_non_negative(refine.turn_deg, "--refine-turn-deg");
+  if (!(refine.turn_deg < 180.0)) throw UsageError("--refine-turn-deg must be below 180, got " + std::to_string(refine.turn_deg));
+  if (refine.turn_deg > 0 && !(refine.metres > 0)) throw UsageError("--refine-turn-deg needs --refine > 0 (the turns extend its moves)");
   check_verify_options(verify);
   evaluation->refine_offset_m = refine.metres;
+  evaluation->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
   evaluation->refine = proxy_check(verify);
   evaluation->refine.errors = refine.errors;
 }

@@ -141,6 +141,19 @@ basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out ne
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)
 basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0, got -1"
                reproduce --out never --refine 0.01 --refine-errors -1)
+# The refinement's turns (--refine-turn-deg, session 23; an experiment, off by default).
+basin_cli_test(reproduce_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " reproduce --help)
+basin_cli_test(evaluate_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " evaluate --help)
+basin_cli_test(reproduce_negative_refine_turn 2 "--refine-turn-deg must be finite and >= 0, got -1"
+               reproduce --out never --refine-turn-deg -1)
+basin_cli_test(reproduce_nan_refine_turn 2 "--refine-turn-deg must be finite and >= 0, got nan"
+               reproduce --out never --refine-turn-deg nan)
+basin_cli_test(reproduce_half_turn_refine_turn 2 "--refine-turn-deg must be below 180, got 180"
+               reproduce --out never --refine-turn-deg 180)
+basin_cli_test(reproduce_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
+               reproduce --out never --refine 0 --refine-turn-deg 5)
+basin_cli_test(evaluate_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
+               evaluate --models never --objects jug --out never.csv --refine 0 --refine-turn-deg 5)
 # The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
 # commands that build a proxy: an unknown prior is refused before any file is read.
 basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)

@@ -635,6 +635,69 @@ TEST(Refinement, VariantsMoveTheWholeTrajectoryAlongTheFinalWristAxes) {
   EXPECT_THROW(refinement_variants(g, std::nan("")), std::invalid_argument);
 }
 
+// The refinement's turns (refine_turn_rad): after the seven plans above, six more, the whole
+// trajectory turned by exactly +-a about the x, y, z axes of the final wrist frame, about the
+// final wrist position: each waypoint p -> p_e + R (p - p_e), q -> R q with R = AngleAxis(+-a,
+// axis), checked against that formula built here; the first seven are refinement_variants
+// without turns to the bit, the motor and times unchanged.
+TEST(Refinement, TurnsTurnTheWholeTrajectoryAboutTheFinalWristPosition) {
+  sim::Grasp g;
+  g.type = "pinch";
+  const Eigen::Quaterniond q_end(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, 1, -0.7).normalized()));
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Quaterniond qk = k == 4 ? q_end : Eigen::Quaterniond(Eigen::AngleAxisd(0.15 * k, Eigen::Vector3d::UnitY()));
+    g.wrist_trajectory.push_back({0.4 * k, Pose(Eigen::Vector3d(0.2 - 0.04 * k, 0.03 * k, 0.35 - 0.05 * k), qk)});
+    g.motor.push_back({0.4 * k, 0.2 * k});
+  }
+  const double d = 0.01, a = 5.0 * EIGEN_PI / 180.0;
+  const std::vector<sim::Grasp> moves = refinement_variants(g, d);
+  const std::vector<sim::Grasp> v = refinement_variants(g, d, a);
+  ASSERT_EQ(v.size(), 13u);
+  for (std::size_t i = 0; i < moves.size(); ++i)
+    for (std::size_t k = 0; k < g.wrist_trajectory.size(); ++k) {
+      EXPECT_EQ(v[i].wrist_trajectory[k].world_T_wrist.position, moves[i].wrist_trajectory[k].world_T_wrist.position);
+      EXPECT_EQ(v[i].wrist_trajectory[k].world_T_wrist.rotation.coeffs(), moves[i].wrist_trajectory[k].world_T_wrist.rotation.coeffs());
+    }
+  const Eigen::Matrix3d axes = q_end.toRotationMatrix();
+  const Eigen::Vector3d p_e = g.wrist_trajectory.back().world_T_wrist.position;
+  for (std::size_t i = 7; i < v.size(); ++i) {
+    SCOPED_TRACE("variant " + std::to_string(i) + " (" + refinement_variant_name(static_cast<int>(i)) + ")");
+    const int axis = static_cast<int>(i - 7) / 2;
+    const double angle = (i - 7) % 2 == 0 ? a : -a;
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(angle, axes.col(axis)));
+    ASSERT_EQ(v[i].wrist_trajectory.size(), g.wrist_trajectory.size());
+    for (std::size_t k = 0; k < g.wrist_trajectory.size(); ++k) {
+      const Pose &t = v[i].wrist_trajectory[k].world_T_wrist, &o = g.wrist_trajectory[k].world_T_wrist;
+      EXPECT_LT((t.position - (p_e + r * (o.position - p_e))).norm(), 1e-14);
+      EXPECT_LT(t.rotation.angularDistance(r * o.rotation), 1e-12);
+      EXPECT_EQ(v[i].wrist_trajectory[k].t, g.wrist_trajectory[k].t);
+      EXPECT_EQ(v[i].motor[k].sigma, g.motor[k].sigma);
+    }
+    // the final pose keeps its position and turns by exactly a about its own axis
+    EXPECT_LT((v[i].wrist_trajectory.back().world_T_wrist.position - p_e).norm(), 1e-15);
+    EXPECT_NEAR(v[i].wrist_trajectory.back().world_T_wrist.rotation.angularDistance(q_end), a, 1e-12);
+  }
+  EXPECT_STREQ(refinement_variant_name(0), "the plan itself");
+  EXPECT_STREQ(refinement_variant_name(6), "-z");
+  EXPECT_STREQ(refinement_variant_name(7), "+rx");
+  EXPECT_STREQ(refinement_variant_name(kMaxRefinementVariant), "-rz");
+  EXPECT_THROW(refinement_variant_name(kMaxRefinementVariant + 1), std::invalid_argument);
+  EXPECT_THROW(refinement_variant_name(-1), std::invalid_argument);
+  EXPECT_EQ(refinement_variants(g, d, 0.0).size(), 7u);
+  EXPECT_THROW(refinement_variants(g, d, -0.1), std::invalid_argument);
+  EXPECT_THROW(refinement_variants(g, d, static_cast<double>(EIGEN_PI)), std::invalid_argument);
+  EXPECT_THROW(refinement_variants(g, d, std::nan("")), std::invalid_argument);
+  EvaluationOptions o;
+  o.refine_offset_m = 0.01;
+  o.refine_turn_rad = a;
+  EXPECT_NO_THROW(o.validate());
+  o.refine_turn_rad = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.refine_turn_rad = a;
+  o.refine_offset_m = 0.0;  // turns without the moves: refused
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 // The local refinement (refine_offset_m) executes the first of the seven variants that lifts
 // the proxy (no errors: the choice is choose_on_proxy's first-lift), else the plan itself.
 // Checked against the same trials without it (same inference) and against each variant run
@@ -872,7 +935,11 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
     nlohmann::json j = nlohmann::json::parse(plan_record_json(refined));
     j.erase("refinement");
     EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 0);
-    j["refinement"] = {{"refined", 7}, {"refine_tried", 11}};
+    j["refinement"] = {{"refined", 12}, {"refine_tried", 30}};  // the last turn (refine_turn_rad)
+    EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 12);
+    j["refinement"] = {{"refined", 13}, {"refine_tried", 39}};
+    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
+    j["refinement"] = {{"refined", -1}, {"refine_tried", 3}};
     EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
   }
   // A record kept before the verification existed has none (0, 0, 0); a rank outside the

@@ -224,16 +224,18 @@ with tempfile.TemporaryDirectory() as d:
     # that lacks them ran without them, and an error of size 0 is none whatever its draw
     os.makedirs(os.path.join(res, "experiments", "jitter", "placements5"))
     jitter = dict(five, wrist_error={"m": 0.002, "deg": 1.0, "seed": 2}, squeeze_s=0.25, types=["pinch"],
-                  verify_errors={"n": 2, "m": 0.003, "deg": 2.0}, refine={"m": 0.01, "errors": 2}, proxy_mass="size")
+                  verify_errors={"n": 2, "m": 0.003, "deg": 2.0}, refine={"m": 0.01, "errors": 2}, proxy_mass="size",
+                  refine_turn_deg=5.0)
     json.dump(jitter, open(os.path.join(res, "experiments", "jitter", "placements5", "summary.json"), "w"))
     os.makedirs(os.path.join(res, "experiments", "nojitter"))
     json.dump(dict(base, wrist_error={"m": 0.0, "deg": 0.0, "seed": 7}, squeeze_s=0.0, types="all",
-                   verify_errors={"n": 0, "m": 0.01, "deg": 5.0}, refine={"m": 0.0, "errors": 7}, proxy_mass="areal"),
+                   verify_errors={"n": 0, "m": 0.01, "deg": 5.0}, refine={"m": 0.0, "errors": 7}, proxy_mass="areal",
+                   refine_turn_deg=0.0),
               open(os.path.join(res, "experiments", "nojitter", "summary.json"), "w"))
     text = report_with(base, res, out)
     assert ("| jitter | selection per-type, σ_p 12 mm, squeeze 0.25 s, types pinch, error of execution 2 mm, 1°, "
             "draw 2, verification under 2 wrist errors of 3 mm, 2°, proxy mass prior size, refined on the proxy by ±10 mm "
-            "moves, 2 wrist errors each | – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
+            "moves, 2 wrist errors each, refinement turns ±5° | – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
     assert "| nojitter | nothing recorded | " in text, text
     # the set-up names the verification and its errors when the main run had them
     text = report_with(dict(base, verify_top=5, verify_errors={"n": 2, "m": 0.003, "deg": 2.0}), res, out)
@@ -244,6 +246,9 @@ with tempfile.TemporaryDirectory() as d:
     assert "Local refinement" not in text, text  # none recorded: none stated
     text = report_with(dict(base, refine={"m": 0.01, "errors": 2}), res, out)
     assert "- Local refinement (basin's, past the paper; `--refine 0.01`)" in text and "±10 mm" in text, text
+    assert "--refine-turn-deg" not in text, text  # no turns recorded: none stated
+    text = report_with(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg=5.0), res, out)
+    assert "With `--refine-turn-deg 5` (an experiment): six more copies, turned ±5°" in text, text
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)

@@ -69,6 +69,10 @@ void EvaluationOptions::validate() const {
     throw std::invalid_argument("evaluation: audit_top with the random planner (it ranks no grasps)");
   if (!(refine_offset_m >= 0) || !std::isfinite(refine_offset_m))
     throw std::invalid_argument("evaluation: refine_offset_m must be finite and >= 0, got " + std::to_string(refine_offset_m));
+  if (!(refine_turn_rad >= 0) || !(refine_turn_rad < static_cast<double>(EIGEN_PI)))
+    throw std::invalid_argument("evaluation: refine_turn_rad must be finite and in [0, pi), got " + std::to_string(refine_turn_rad));
+  if (refine_turn_rad > 0 && !(refine_offset_m > 0))
+    throw std::invalid_argument("evaluation: refine_turn_rad without refine_offset_m (the turns extend the refinement's moves)");
   refine.validate();
   if (refine_offset_m > 0 && planner == Planner::kRandom)
     throw std::invalid_argument("evaluation: refine_offset_m with the random planner (it plans no grasps to refine)");
@@ -164,10 +168,12 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
   return choice;
 }
 
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m) {
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad) {
   grasp.validate();
   if (!(offset_m >= 0) || !std::isfinite(offset_m))
     throw std::invalid_argument("refinement_variants: the offset must be finite and >= 0, got " + std::to_string(offset_m));
+  if (!(turn_rad >= 0) || !(turn_rad < static_cast<double>(EIGEN_PI)))
+    throw std::invalid_argument("refinement_variants: the turn must be finite and in [0, pi), got " + std::to_string(turn_rad));
   const Eigen::Matrix3d axes = grasp.wrist_trajectory.back().world_T_wrist.rotation.toRotationMatrix();
   std::vector<sim::Grasp> out{grasp};
   for (int axis = 0; axis < 3; ++axis)
@@ -176,7 +182,23 @@ std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offs
       move.shift = sign * offset_m * axes.col(axis);
       out.push_back(sim::with_wrist_error(grasp, move));
     }
+  if (turn_rad > 0)
+    for (int axis = 0; axis < 3; ++axis)
+      for (double sign : {1.0, -1.0}) {
+        sim::WristError turn;
+        turn.rotation = sign * turn_rad * axes.col(axis);
+        out.push_back(sim::with_wrist_error(grasp, turn));
+      }
   return out;
+}
+
+const char* refinement_variant_name(int index) {
+  static const char* const kNames[] = {"the plan itself", "+x", "-x", "+y", "-y", "+z", "-z",
+                                       "+rx", "-rx", "+ry", "-ry", "+rz", "-rz"};
+  static_assert(sizeof kNames / sizeof kNames[0] == kMaxRefinementVariant + 1);
+  if (index < 0 || index > kMaxRefinementVariant)
+    throw std::invalid_argument("refinement_variant_name: no variant " + std::to_string(index));
+  return kNames[index];
 }
 
 namespace {
@@ -360,6 +382,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         for (std::size_t i : ranks) executed.push_back(sim::with_motor_profile(as_kept(ranked.grasps[i]), options.motor_profile));
         std::size_t chosen = 0;
         Eigen::Vector3d result_shift = Eigen::Vector3d::Zero();
+        Eigen::Quaterniond result_turn = Eigen::Quaterniond::Identity();
         if (options.verify_top > 0) {
           const auto tv = std::chrono::steady_clock::now();
           chosen = ranks.empty() ? 0 : ranks[verify_on_proxy(hand, sensed.cloud, executed, options, stream.split(3), &rec)];
@@ -375,7 +398,8 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         if (options.refine_offset_m > 0) {
           const auto tr = std::chrono::steady_clock::now();
           if (const std::optional<objects::Object> proxy = proxy_or_none(sensed.cloud, options.proxy)) {
-            const std::vector<sim::Grasp> moves = refinement_variants(recorded, options.refine_offset_m);  // as kept
+            const std::vector<sim::Grasp> moves =
+                refinement_variants(recorded, options.refine_offset_m, options.refine_turn_rad);  // as kept
             std::vector<sim::Grasp> variants;  // each as it would be executed
             for (const sim::Grasp& g : moves) variants.push_back(sim::with_motor_profile(g, options.motor_profile));
             const ProxyChoice best = choose_on_proxy(hand, *proxy, variants, variants.size(), options.trial,
@@ -386,6 +410,9 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
               const sim::Grasp& moved = moves[static_cast<std::size_t>(rec.refined)];
               result_shift = moved.wrist_trajectory.back().world_T_wrist.position -
                              recorded.wrist_trajectory.back().world_T_wrist.position;
+              // a turn keeps the final position (result_shift ~0) and turns the final frame
+              result_turn = moved.wrist_trajectory.back().world_T_wrist.rotation *
+                            recorded.wrist_trajectory.back().world_T_wrist.rotation.conjugate();
               recorded = as_kept(moved);
             }
           }
@@ -397,6 +424,11 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         rec.likelihood = result.grasps[chosen].likelihood();
         predicted_wrist = result.grasps[chosen].world_T_wrist;
         predicted_wrist.position += result_shift;  // the refinement's move (zero without one)
+        if (rec.refined > 6) {  // a turn: about the final wrist position, which the prediction is near
+          const Eigen::Vector3d p_e = recorded.wrist_trajectory.back().world_T_wrist.position;
+          predicted_wrist.position = p_e + result_turn * (predicted_wrist.position - p_e);
+          predicted_wrist.rotation = (result_turn * predicted_wrist.rotation).normalized();
+        }
         predicted_configuration = result.grasps[chosen].configuration;
       }
     } catch (const std::invalid_argument& e) {
@@ -472,8 +504,7 @@ std::vector<TrialRecord> evaluate(const learn::GraspModels& models, const hand::
         text += v;
       }
       if (r.refine_tried > 0) {
-        static const char* const kMoves[] = {"the plan itself", "+x", "-x", "+y", "-y", "+z", "-z"};
-        text += std::string("; refined: ") + kMoves[std::clamp(r.refined, 0, 6)] + " after " +
+        text += std::string("; refined: ") + refinement_variant_name(std::clamp(r.refined, 0, kMaxRefinementVariant)) + " after " +
                 std::to_string(r.refine_tried) + " proxy trial(s)";
       }
       locked(text);
@@ -924,8 +955,8 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
       const nlohmann::json& v = j.at("refinement");
       r.refined = v.at("refined").get<int>();
       r.refine_tried = v.at("refine_tried").get<int>();
-      if (r.refined < 0 || r.refined > 6 || r.refine_tried < 0 || (r.refined > 0 && r.refine_tried == 0))
-        bad("refinement " + v.dump() + " is not a variant (0-6) of the trials run");
+      if (r.refined < 0 || r.refined > kMaxRefinementVariant || r.refine_tried < 0 || (r.refined > 0 && r.refine_tried == 0))
+        bad("refinement " + v.dump() + " is not a variant (0-" + std::to_string(kMaxRefinementVariant) + ") of the trials run");
     }
     if (j.contains("plan")) {
       r.grasp_type = j.at("grasp_type").get<std::string>();

@@ -155,6 +155,12 @@ struct EvaluationOptions {
   /// lifts the guessed body. No proxy: no refinement. plans_out keeps the refined plan; a replay
   /// executes it and refines nothing. Not with the random planner.
   double refine_offset_m = 0.0;
+  /// The refinement's turns (session 23, an experiment; 0, off, by default): > 0 appends six
+  /// more variants, the plan turned by +-refine_turn_rad about the x, y, z axes of its final
+  /// wrist frame about the final wrist position (refinement_variants), tried after the six
+  /// moves (so a move that lifts the proxy every time still stops the search first). Needs
+  /// refine_offset_m > 0; finite, in [0, pi).
+  double refine_turn_rad = 0.0;
   ProxyCheck refine{2};
   void validate() const;
 };
@@ -216,7 +222,8 @@ struct TrialRecord {
   double verify_s = 0.0;
   /// The local refinement (EvaluationOptions::refine_offset_m): which of refinement_variants was
   /// executed (0: the plan itself, also without refinement; 1..6: moved along +x, -x, +y, -y,
-  /// +z, -z of its final wrist frame) and how many proxy trials it ran (its time is in verify_s).
+  /// +z, -z of its final wrist frame; 7..12, with refine_turn_rad: turned about +x, -x, +y,
+  /// -y, +z, -z) and how many proxy trials it ran (its time is in verify_s).
   int refined = 0;
   int refine_tried = 0;
   /// The candidate audit's rows (EvaluationOptions::audit_top; empty without it), by rank.
@@ -259,11 +266,19 @@ struct ProxyChoice {
 ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check = {}, const Rng& errors = Rng(0));
 
-/// The local refinement's plans (EvaluationOptions::refine_offset_m): `grasp` itself, then
-/// `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn) by
-/// +offset_m and -offset_m along the x, then y, then z axis of its final wrist frame.
-/// Throws std::invalid_argument for an invalid grasp or an offset that is not finite and >= 0.
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m);
+/// The local refinement's plans (EvaluationOptions::refine_offset_m, refine_turn_rad): `grasp`
+/// itself, then `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn)
+/// by +offset_m and -offset_m along the x, then y, then z axis of its final wrist frame; with
+/// turn_rad > 0 six more, the trajectory turned (sim::with_wrist_error, no shift) by +turn_rad
+/// and -turn_rad about the x, then y, then z axis of that frame, about the final wrist
+/// position (7 variants, or 13). Throws std::invalid_argument for an invalid grasp, an offset
+/// that is not finite and >= 0, or a turn that is not finite and in [0, pi).
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad = 0.0);
+
+/// The largest variant index refinement_variants makes (with turns), and its variants' names
+/// by index ("the plan itself", "+x", …, "-z", "+rx", …, "-rz").
+inline constexpr int kMaxRefinementVariant = 12;
+const char* refinement_variant_name(int index);
 
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
 objects::Object place_object(const objects::Object& object, int placement, std::uint64_t seed, double* azimuth_deg = nullptr,
