@@ -424,7 +424,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
         rec.likelihood = result.grasps[chosen].likelihood();
         predicted_wrist = result.grasps[chosen].world_T_wrist;
         predicted_wrist.position += result_shift;  // the refinement's move (zero without one)
-        if (rec.refined > 6) {  // a turn: about the final wrist position, which the prediction is near
+        if (rec.refined > kRefinementMoves) {  // a turn: about the final wrist position, which the prediction is near
           const Eigen::Vector3d p_e = recorded.wrist_trajectory.back().world_T_wrist.position;
           predicted_wrist.position = p_e + result_turn * (predicted_wrist.position - p_e);
           predicted_wrist.rotation = (result_turn * predicted_wrist.rotation).normalized();

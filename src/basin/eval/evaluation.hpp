@@ -275,9 +275,11 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
 /// that is not finite and >= 0, or a turn that is not finite and in [0, pi).
 std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad = 0.0);
 
-/// The largest variant index refinement_variants makes (with turns), and its variants' names
-/// by index ("the plan itself", "+x", …, "-z", "+rx", …, "-rz").
-inline constexpr int kMaxRefinementVariant = 12;
+/// refinement_variants' indices: 1..kRefinementMoves are the moves, the turns follow up to
+/// kMaxRefinementVariant; refinement_variant_name gives the names by index ("the plan itself",
+/// "+x", …, "-z", "+rx", …, "-rz").
+inline constexpr int kRefinementMoves = 6;
+inline constexpr int kMaxRefinementVariant = 2 * kRefinementMoves;
 const char* refinement_variant_name(int index);
 
 /// The object at placement k (see the header comment), its azimuth (deg) and shift (m).
