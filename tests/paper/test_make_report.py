@@ -249,6 +249,9 @@ with tempfile.TemporaryDirectory() as d:
     assert "--refine-turn-deg" not in text, text  # no turns recorded: none stated
     text = report_with(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg=5.0), res, out)
     assert "With `--refine-turn-deg 5` (an experiment): six more copies, turned ±5°" in text, text
+    json.dump(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg="five"), open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "refine_turn_deg = 'five'" in r.stderr, (r.returncode, r.stderr)
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)
