@@ -77,9 +77,10 @@ inline constexpr int kDefaultVerifyTop = 5;
 /// the library's and `basin infer`'s default is 0.
 inline constexpr int kDefaultVerifyErrors = 0;
 /// The local refinement's offset for evaluate and reproduce (basin's method since session 22,
-/// decided on fresh dev seeds 5-8: NOTES.md "Inference"); 0 turns it off. The library's
+/// decided on fresh dev seeds 5-8 at 1 cm; 2 cm since session 24, decided on fresh dev seeds
+/// 11-14 by PREREG-session23: NOTES.md "Inference"); 0 turns it off. The library's
 /// eval::EvaluationOptions::refine_offset_m defaults to 0.
-inline constexpr double kDefaultRefineMetres = 0.01;
+inline constexpr double kDefaultRefineMetres = 0.02;
 void add_selection_option(CLI::App* sub, std::string* selection);
 bool selection_across_types(const std::string& selection);
 

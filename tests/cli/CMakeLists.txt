@@ -132,10 +132,10 @@ basin_cli_test(reproduce_default_verify_per_type 0 "--verify-per-type INT=0" rep
 basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >= 0, got -1"
                reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
-# The local refinement (--refine, session 21; on by default since session 22, 1 cm with two
-# errors): its values are checked before the models are learned, on reproduce and on evaluate.
-basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0[.]01 " reproduce --help)
-basin_cli_test(evaluate_default_refine 0 "--refine FLOAT=0[.]01 " evaluate --help)
+# The local refinement (--refine, session 21; on by default since session 22 with two errors,
+# 1 cm, 2 cm since session 24): its values are checked before the models are learned, on reproduce and on evaluate.
+basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0[.]02 " reproduce --help)
+basin_cli_test(evaluate_default_refine 0 "--refine FLOAT=0[.]02 " evaluate --help)
 basin_cli_test(reproduce_default_refine_errors 0 "--refine-errors INT=2 " reproduce --help)
 basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out never --refine -0.01)
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)

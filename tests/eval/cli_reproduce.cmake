@@ -162,7 +162,7 @@ endif()
 if(CMAKE_MATCH_1 EQUAL 1 AND CMAKE_MATCH_2 LESS 3)
   message(FATAL_ERROR "--verify-errors 1: rank 1 chosen after fewer than 3 proxy trials:\n${erow}")
 endif()
-# --refine M (on by default since session 22, M = 0.01 with 2 errors; here with the turns of
+# --refine M (on by default since session 22 with 2 errors, M = 0.02 since session 24; here with the turns of
 # --refine-turn-deg, an experiment): the last two columns are the variant executed (0-12) and
 # the proxy trials the refinement ran (1-13 without errors); the summary records both, and with
 # --refine 0 both columns are 0 (checked on the --verify 2 row above).
@@ -172,7 +172,7 @@ expect_summary(${OUT}/refine "\"refine\": {\n *\"errors\": 0,\n *\"m\": 0.01\n *
 expect_summary(${OUT}/refine "\"refine_turn_deg\": 5.0" "--refine-turn-deg 5")
 expect_summary(${OUT} "\"refine_turn_deg\": 0.0" "the default refinement (moves only)")
 expect_summary(${OUT}/verify "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.0\n *}" "--refine 0 (off)")
-expect_summary(${OUT} "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.01\n *}" "the default refinement")
+expect_summary(${OUT} "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.02\n *}" "the default refinement")
 expect_summary(${OUT} "\"proxy_mass\": \"areal\"" "the default proxy mass prior")
 expect_summary(${OUT}/refine "\"proxy_mass\": \"size\"" "--proxy-mass size")
 file(STRINGS ${OUT}/refine/reproduce.csv rrows)
