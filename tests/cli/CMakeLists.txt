@@ -133,7 +133,8 @@ basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >
                reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
 # The local refinement (--refine, session 21; on by default since session 22 with two errors,
-# 1 cm, 2 cm since session 24): its values are checked before the models are learned, on reproduce and on evaluate.
+# 1 cm, 2 cm since session 24): its values are checked before the models are learned, on
+# reproduce and on evaluate.
 basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0[.]02 " reproduce --help)
 basin_cli_test(evaluate_default_refine 0 "--refine FLOAT=0[.]02 " evaluate --help)
 basin_cli_test(reproduce_default_refine_errors 0 "--refine-errors INT=2 " reproduce --help)
