@@ -31,9 +31,10 @@
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 //    --verify-per-type N (an experiment): the verification (and the audit) try the best N
 //    grasps of each type, in rank order, instead of the best --verify overall.
-//    --refine M (default 0.01 since session 22; 0: off): the plan about to be executed and six
-//    copies moved by +-M along its final wrist frame's axes are tried on the proxy (also under
-//    --refine-errors wrist errors each) and the one that lifts it most often is executed.
+//    --refine M (on since session 22, M = 0.02 since session 24; 0: off): the plan about to be
+//    executed and six copies moved by +-M along its final wrist frame's axes are tried on the
+//    proxy (also under --refine-errors wrist errors each) and the one that lifts it most often
+//    is executed; --refine-turn-deg and --refine-margin are experiments on it (off).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -313,6 +314,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
                            // the refinement's turns, degrees (0: moves only; every run before session 23)
                            {"refine_turn_deg", opt->refine.turn_deg},
+                           // the refinement's margin (0: a plan lifting the proxy every time ends it; every run before session 25)
+                           {"refine_margin", opt->refine.margin},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -180,12 +180,15 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
 /// proxy, each also under --refine-errors E wrist errors of the verification's size
 /// (--verify-error, --verify-error-deg), and executes the one that lifts it most often;
 /// --refine-turn-deg D > 0 (an experiment, session 23) adds six copies turned by +-D degrees
-/// about the same axes, tried after the moves.
+/// about the same axes, tried after the moves; --refine-margin X > 0 (an experiment, session
+/// 25) goes on past a plan that lifts the proxy every time unless it held it within X of the
+/// lift test's limits, and prefers the variant that held it stillest (eval::ProxyCheck::margin).
 /// apply_refine_options throws UsageError naming a bad value, else copies them in.
 struct RefineOptions {
   double metres = kDefaultRefineMetres;
   int errors = 2;
   double turn_deg = 0.0;  ///< --refine-turn-deg (EvaluationOptions::refine_turn_rad; an experiment, 0: off)
+  double margin = 0.0;    ///< --refine-margin (eval::ProxyCheck::margin of the refinement; an experiment, 0: off)
 };
 void add_refine_options(CLI::App* sub, RefineOptions* refine);
 void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation);

@@ -285,6 +285,12 @@ void add_refine_options(CLI::App* sub, RefineOptions* refine) {
                   "experiment: with --refine, also try six copies turned by this many degrees about the final "
                   "wrist frame's axes (about the final wrist position), after the moves; 0: moves only")
       ->capture_default_str();
+  sub->add_option("--refine-margin", refine->margin,
+                  "experiment: with --refine, a plan that lifts the proxy every time ends the search only if "
+                  "its hold stayed below this fraction of the lift test's limits (max of displacement/5 cm, "
+                  "rotation/15 deg over its trials); else the variant that held the proxy stillest is executed. "
+                  "0: off; at most 1")
+      ->capture_default_str();
 }
 
 void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
@@ -293,11 +299,14 @@ void apply_refine_options(const RefineOptions& refine, const VerifyOptions& veri
   require_finite_non_negative(refine.turn_deg, "--refine-turn-deg");
   if (!(refine.turn_deg < 180.0)) throw UsageError("--refine-turn-deg must be below 180, got " + std::to_string(refine.turn_deg));
   if (refine.turn_deg > 0 && !(refine.metres > 0)) throw UsageError("--refine-turn-deg needs --refine > 0 (the turns extend its moves)");
+  require_finite_non_negative(refine.margin, "--refine-margin");
+  if (!(refine.margin <= 1.0)) throw UsageError("--refine-margin must be at most 1, got " + std::to_string(refine.margin));
   check_verify_options(verify);
   evaluation->refine_offset_m = refine.metres;
   evaluation->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
   evaluation->refine = proxy_check(verify);
   evaluation->refine.errors = refine.errors;
+  evaluation->refine.margin = refine.margin;
 }
 
 void check_wrist_error_options(const WristErrorOptions& error) {

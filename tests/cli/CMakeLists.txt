@@ -155,6 +155,15 @@ basin_cli_test(reproduce_refine_turn_without_refine 2 "--refine-turn-deg needs -
                reproduce --out never --refine 0 --refine-turn-deg 5)
 basin_cli_test(evaluate_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
                evaluate --models never --objects jug --out never.csv --refine 0 --refine-turn-deg 5)
+# The refinement's margin (--refine-margin, session 25; an experiment, off by default).
+basin_cli_test(reproduce_default_refine_margin 0 "--refine-margin FLOAT=0 " reproduce --help)
+basin_cli_test(evaluate_default_refine_margin 0 "--refine-margin FLOAT=0 " evaluate --help)
+basin_cli_test(reproduce_negative_refine_margin 2 "--refine-margin must be finite and >= 0, got -0.5"
+               reproduce --out never --refine-margin -0.5)
+basin_cli_test(reproduce_large_refine_margin 2 "--refine-margin must be at most 1, got 1.5"
+               reproduce --out never --refine-margin 1.5)
+basin_cli_test(evaluate_nan_refine_margin 2 "--refine-margin must be finite and >= 0, got nan"
+               evaluate --models never --objects jug --out never.csv --refine-margin nan)
 # The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
 # commands that build a proxy: an unknown prior is refused before any file is read.
 basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -532,6 +533,99 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
 // object (it closes in the air, score 0) is put first so that the choice has to move, and the
 // ranked grasps follow in the order 1, 0, 2, where the first that lifts the proxy is not the
 // one that lifts it most often (scores 0, 1, 2, 3 when written).
+// The choice rule restated as a brute force over a table of outcomes (table[i][j]: grasp i's
+// trial j): the grasps tried are the prefix up to the first that lifts every time (with a
+// margin m > 0: every time, within m); among them the highest score wins, then (m > 0) the
+// smallest worst margin, then the better rank.
+ProxyChoice brute_force_choice(const std::vector<std::vector<ProxyTrial>>& table, double m) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<int> score;
+  std::vector<double> worst;
+  ProxyChoice c;
+  for (const auto& row : table) {
+    int s = 0;
+    double w = 0;
+    for (const ProxyTrial& t : row) {
+      s += t.lift;
+      w = std::max(w, t.lift ? t.margin : inf);
+    }
+    score.push_back(s);
+    worst.push_back(w);
+    c.tried += static_cast<int>(row.size());
+    if (s == static_cast<int>(row.size()) && (m <= 0 || w < m)) break;
+  }
+  for (std::size_t i = 0; i < score.size(); ++i) {
+    if (score[i] == 0) continue;
+    const bool better = !c.index || score[i] > c.score || (m > 0 && score[i] == c.score && worst[i] < c.margin);
+    if (better) {
+      c.index = i;
+      c.score = score[i];
+      c.margin = worst[i];
+    }
+  }
+  return c;
+}
+
+TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
+  Rng rng(2025);
+  const double margins[] = {0.1, 0.3, 0.5, 0.5, 0.7, 0.95};  // repeated values make ties
+  int stopped_by_margin = 0, moved_by_margin = 0, skipped = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const std::size_t k = 1 + rng.index(5);
+    const int per = 1 + static_cast<int>(rng.index(3));
+    std::vector<std::vector<ProxyTrial>> table(k, std::vector<ProxyTrial>(static_cast<std::size_t>(per)));
+    for (auto& row : table)
+      for (ProxyTrial& t : row) {
+        t.lift = rng.uniform() < 0.7;
+        t.margin = t.lift ? margins[rng.index(6)] : std::numeric_limits<double>::infinity();
+      }
+    for (double m : {0.0, 0.4, 0.5, 1.0}) {
+      std::vector<std::pair<std::size_t, int>> calls;
+      const ProxyChoice got = choose_by_trials(k, per, m, [&](std::size_t i, int j) {
+        calls.emplace_back(i, j);
+        return table[i][static_cast<std::size_t>(j)];
+      });
+      const ProxyChoice want = brute_force_choice(table, m);
+      ASSERT_EQ(got.index, want.index) << "table " << n << ", margin " << m;
+      EXPECT_EQ(got.score, want.score);
+      EXPECT_EQ(got.tried, static_cast<int>(calls.size()));
+      if (got.index) {
+        EXPECT_EQ(got.margin, want.margin);
+      } else {
+        EXPECT_TRUE(std::isnan(got.margin));
+      }
+      // in order, grasp by grasp from its trial 0, trial by trial; without a margin every trial
+      // of every grasp up to the stop, with one some last trials may be skipped (never a choice)
+      for (std::size_t c = 0; c < calls.size(); ++c) {
+        const auto [i, j] = calls[c];
+        if (c == 0 || i != calls[c - 1].first) {
+          EXPECT_EQ(j, 0);
+          if (c > 0) {
+            EXPECT_EQ(i, calls[c - 1].first + 1);
+          }
+        } else {
+          EXPECT_EQ(j, calls[c - 1].second + 1);
+        }
+      }
+      if (m == 0) {
+        EXPECT_EQ(got.tried, want.tried);
+      } else {
+        EXPECT_LE(got.tried, want.tried);
+      }
+      skipped += got.tried < want.tried;
+      if (m == 0.5) {
+        const ProxyChoice plain = brute_force_choice(table, 0.0);
+        stopped_by_margin += want.tried > plain.tried;
+        moved_by_margin += got.index != plain.index;
+      }
+    }
+  }
+  // the fixture exercises the margin: it searched on past a full score, and chose otherwise
+  EXPECT_GT(stopped_by_margin, 100);
+  EXPECT_GT(moved_by_margin, 100);
+  EXPECT_GT(skipped, 100);
+}
+
 TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   const hand::HandModel hand = hand::HandModel::softhand();
   EvaluationOptions o = small_inference_options(1);
@@ -554,14 +648,18 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   sim::TrialOptions lift = o.trial;
   lift.record_interval = 0.0;
   std::vector<int> score, planned;
+  std::vector<std::vector<ProxyTrial>> table;  // every trial's outcome, for the margin's check below
   for (std::size_t i = 0; i < grasps.size(); ++i) {
     Rng rng = errors.split(i);
-    planned.push_back(sim::run_trial(hand, proxy, grasps[i], lift).success_lift);
+    auto outcome = [&](const sim::TrialResult& r) { return ProxyTrial{r.success_lift, lift_margin(r, lift)}; };
+    table.push_back({outcome(sim::run_trial(hand, proxy, grasps[i], lift))});
+    planned.push_back(table.back().back().lift);
     int s = planned.back();
-    for (int e = 0; e < check.errors; ++e)
-      s += sim::run_trial(hand, proxy, sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)),
-                          lift)
-               .success_lift;
+    for (int e = 0; e < check.errors; ++e) {
+      table.back().push_back(outcome(sim::run_trial(
+          hand, proxy, sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)), lift)));
+      s += table.back().back().lift;
+    }
     score.push_back(s);
   }
   EXPECT_EQ(score[0], 0) << "the grasp in the air lifted the proxy";
@@ -592,6 +690,30 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
     EXPECT_EQ(plain.score, 1);
     EXPECT_EQ(plain.tried, static_cast<int>(*plain.index) + 1);
     EXPECT_NE(*plain.index, *c.index) << "the fixture's first lifting grasp is also its most robust: the score is not exercised";
+  }
+  // with a margin: the brute force on the measured outcomes (a margin just above the lowest
+  // full-score grasp's worst, so that the search stops there, and one no grasp meets)
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& row : table) {
+    double w = 0;
+    for (const ProxyTrial& t : row) w = std::max(w, t.margin);
+    lowest = std::min(lowest, w);
+  }
+  ASSERT_LT(lowest, 0.99) << "no grasp of this fixture lifts the proxy every time";
+  for (double m : {std::min(1.0, lowest + 1e-6), std::max(lowest * 0.5, 1e-9)}) {
+    ProxyCheck with_margin = check;
+    with_margin.margin = m;
+    const ProxyChoice got = choose_on_proxy(hand, proxy, grasps, grasps.size(), lift, with_margin, errors);
+    const ProxyChoice want = brute_force_choice(table, m);
+    ASSERT_EQ(got.index, want.index) << "margin " << m;
+    EXPECT_EQ(got.score, want.score);
+    EXPECT_LE(got.tried, want.tried);
+    EXPECT_DOUBLE_EQ(got.margin, want.margin);
+  }
+  for (double m : {-0.1, 1.5, std::nan("")}) {
+    ProxyCheck bad;
+    bad.margin = m;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << m;
   }
   for (auto bad : {ProxyCheck{-1}, ProxyCheck{1, std::nan(""), 0.01}, ProxyCheck{1, 0.003, -0.1}}) {
     EXPECT_THROW(bad.validate(), std::invalid_argument);

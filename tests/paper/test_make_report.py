@@ -252,6 +252,12 @@ with tempfile.TemporaryDirectory() as d:
     json.dump(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg="five"), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine_turn_deg = 'five'" in r.stderr, (r.returncode, r.stderr)
+    assert "--refine-margin" not in text, text  # no margin recorded: none stated
+    text = report_with(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin=0.5), res, out)
+    assert "With `--refine-margin 0.5` (an experiment): a plan that lifts the proxy every time" in text, text
+    json.dump(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin="half"), open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "refine_margin = 'half'" in r.stderr, (r.returncode, r.stderr)
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)

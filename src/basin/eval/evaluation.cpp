@@ -142,6 +142,40 @@ void ProxyCheck::validate() const {
   if (!(error_m >= 0) || !std::isfinite(error_m) || !(error_rad >= 0) || !std::isfinite(error_rad))
     throw std::invalid_argument("verification: error_m and error_rad must be finite and >= 0, got " + std::to_string(error_m) +
                                 " and " + std::to_string(error_rad));
+  if (!(margin >= 0 && margin <= 1))
+    throw std::invalid_argument("verification: margin must be in [0, 1], got " + std::to_string(margin));
+}
+
+double lift_margin(const sim::TrialResult& result, const sim::TrialOptions& trial) {
+  if (!result.success_lift) return std::numeric_limits<double>::infinity();
+  return std::max(result.displacement_m / trial.max_displacement, result.rotation_deg / trial.max_rotation_deg);
+}
+
+ProxyChoice choose_by_trials(std::size_t k, int per_grasp, double margin,
+                             const std::function<ProxyTrial(std::size_t, int)>& run) {
+  ProxyChoice choice;
+  auto done = [&] { return choice.score == per_grasp && (margin <= 0 || choice.margin < margin); };
+  for (std::size_t i = 0; i < k && !done(); ++i) {
+    int score = 0;
+    double worst = 0.0;
+    bool out = false;  // with a margin: this grasp can no longer be chosen, its last trials are skipped
+    for (int j = 0; j < per_grasp && !out; ++j) {
+      const ProxyTrial t = run(i, j);
+      ++choice.tried;
+      if (t.lift) ++score;
+      worst = std::max(worst, t.lift ? t.margin : std::numeric_limits<double>::infinity());
+      const int most = score + per_grasp - 1 - j;  // its score if every trial left lifts
+      out = margin > 0 && j + 1 < per_grasp && choice.score > 0 &&
+            (most < choice.score || (most == choice.score && worst >= choice.margin));
+    }
+    if (out) continue;
+    if (score > choice.score || (margin > 0 && score > 0 && score == choice.score && worst < choice.margin)) {
+      choice.index = i;
+      choice.score = score;
+      choice.margin = worst;
+    }
+  }
+  return choice;
 }
 
 ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
@@ -149,23 +183,14 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
   check.validate();
   trial.disturbances = false;
   trial.record_interval = 0.0;
-  ProxyChoice choice;
-  const int full = 1 + check.errors;
-  for (std::size_t i = 0; i < std::min(k, grasps.size()) && choice.score < full; ++i) {
-    auto lifts = [&](const sim::Grasp& g) {
-      ++choice.tried;
-      return sim::run_trial(hand, proxy, g, trial).success_lift ? 1 : 0;
-    };
-    int score = lifts(grasps[i]);
-    Rng rng = errors.split(static_cast<std::uint64_t>(i));
-    for (int e = 0; e < check.errors; ++e)
-      score += lifts(sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)));
-    if (score > choice.score) {
-      choice.index = i;
-      choice.score = score;
-    }
-  }
-  return choice;
+  Rng rng(0);  // grasp i's wrist errors, drawn in order from errors.split(i)
+  return choose_by_trials(std::min(k, grasps.size()), 1 + check.errors, check.margin, [&](std::size_t i, int j) {
+    if (j == 0) rng = errors.split(static_cast<std::uint64_t>(i));
+    const sim::Grasp g = j == 0 ? grasps[i]
+                                : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
+    const sim::TrialResult r = sim::run_trial(hand, proxy, g, trial);
+    return ProxyTrial{r.success_lift, lift_margin(r, trial)};
+  });
 }
 
 std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad) {

@@ -66,10 +66,20 @@ enum class Planner { kInference, kRandom };
 /// executed exactly as planned is a coin (NOTES.md, session 17). Defaults: none; the size
 /// when errors > 0 is 3 mm and 2 degrees. Measured on the dev set in session 19 (2 errors:
 /// +5/−4 of 72 paired trials against none) and not adopted (NOTES.md, "Inference").
+///
+/// `margin` (session 25, an experiment; 0, off, by default): a trial's margin is how close its
+/// hold came to the lift test's limits, max(displacement / max_displacement, rotation /
+/// max_rotation_deg) (in [0, 1) for a lift; a trial that does not lift has none), and a grasp's
+/// is the worst of its trials'. With margin m > 0 a grasp that lifts every time stops the
+/// search only if its margin is below m, and between grasps of one score the smaller margin
+/// wins (ties to the better rank): a plan whose proxy turned 12 degrees in the hand is kept
+/// only if no neighbour holds it stiller (on the dev audits, a proxy that re-seated in the hand
+/// foretold an object that re-seated past the limit: NOTES.md, "Inference").
 struct ProxyCheck {
   int errors = 0;
   double error_m = 0.003;
   double error_rad = 2.0 * 3.14159265358979323846 / 180.0;
+  double margin = 0.0;
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };
@@ -161,6 +171,9 @@ struct EvaluationOptions {
   /// moves (so a move that lifts the proxy every time still stops the search first). Needs
   /// refine_offset_m > 0; finite, in [0, pi).
   double refine_turn_rad = 0.0;
+  /// The refinement's trials (2 wrist errors each; with refine.margin > 0, session 25, an
+  /// experiment: a variant that lifts the proxy every time stops the search only if it held it
+  /// within that margin, see ProxyCheck).
   ProxyCheck refine{2};
   void validate() const;
 };
@@ -257,12 +270,34 @@ struct TrialDetail {
 /// check.error_rad (sim::random_wrist_error; grasp i's errors drawn in order from
 /// errors.split(i)). A grasp's score is how many of its 1 + E trials lifted the proxy; the
 /// choice is the highest score, ties to the better rank (so with E = 0: the first that lifts
-/// it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it.
+/// it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it. With
+/// check.margin > 0 a grasp of score 1 + E stops them only if its margin is below
+/// check.margin, and one score's ties go to the smaller margin first (ProxyCheck).
 struct ProxyChoice {
   std::optional<std::size_t> index;
   int score = 0;  ///< the chosen grasp's lifts (0 when none)
   int tried = 0;  ///< proxy trials run
+  /// the chosen grasp's margin (ProxyCheck::margin: the worst of its trials'; +inf when one
+  /// of them did not lift, NaN when none was chosen)
+  double margin = std::numeric_limits<double>::quiet_NaN();
 };
+/// One proxy trial's outcome as choose_by_trials sees it: lifted, and its margin (ProxyCheck).
+struct ProxyTrial {
+  bool lift = false;
+  double margin = std::numeric_limits<double>::infinity();
+};
+/// The margin of a lift test's verdict under `trial`'s limits (ProxyCheck::margin); +inf when
+/// it did not lift.
+double lift_margin(const sim::TrialResult& result, const sim::TrialOptions& trial);
+/// choose_on_proxy's rule on given outcomes: grasps 0..k-1 in order, each by `per_grasp`
+/// trials run(i, j), called in the order j = 0 (as planned), 1, ..., per_grasp - 1, with
+/// ProxyCheck::margin `margin`; it stops as documented above. With margin > 0 a grasp's last
+/// trials are also skipped once it can no longer be chosen (even if they all lifted it would
+/// not beat the best so far: a lower score, or the same with a margin no smaller): the same
+/// choice for fewer trials, `tried` counting those run. choose_on_proxy is this with run = a
+/// proxy trial.
+ProxyChoice choose_by_trials(std::size_t k, int per_grasp, double margin,
+                             const std::function<ProxyTrial(std::size_t, int)>& run);
 ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check = {}, const Rng& errors = Rng(0));
 
