@@ -143,12 +143,13 @@ void run_infer(const InferCliOptions& o) {
                 g.terms.config, g.terms.query, g.terms.collision);
   }
   if (o.verify.top > 0 && !plan.grasps.empty()) {
-    if (verified.index && o.verify.errors == 0)
+    const int per_grasp = proxy_check(o.verify).trials();
+    if (verified.index && per_grasp == 1)
       std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
                   verified.tried);
     else if (verified.index)
       std::printf("verified: rank %zu lifted the proxy body in %d of its %d trials (%d tried); it is the plan's first grasp\n",
-                  *verified.index, verified.score, 1 + o.verify.errors, verified.tried);
+                  *verified.index, verified.score, per_grasp, verified.tried);
     else
       std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
                   std::min(o.verify.top, static_cast<int>(plan.grasps.size())), verified.tried);

@@ -306,6 +306,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
                            // the proxy's mass prior (areal: one areal density; every run before session 22)
                            {"proxy_mass", opt->verify.proxy_mass},
+                           // the light proxy's mass fraction (0: no light trial; every run before session 25)
+                           {"proxy_light", opt->verify.light},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
                            // the verification's candidates: the best N of each type (0: the best --verify overall)

@@ -165,6 +165,10 @@ struct VerifyOptions {
   /// (session 22, an experiment: objects::kDevMassCoefficient * area^kDevMassExponent; +3/-3
   /// of 72 fresh dev trials, not adopted: NOTES.md, "Inference").
   std::string proxy_mass = "areal";
+  /// --proxy-light F (session 25, an experiment; 0: off): each grasp also tried once on a copy
+  /// of the proxy of F times its mass (eval::ProxyCheck::light), in the verification and the
+  /// refinement alike.
+  double light = 0.0;
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);
 void check_verify_options(const VerifyOptions& verify);

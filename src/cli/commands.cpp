@@ -234,6 +234,11 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   char prior[96];  // the size prior's numbers from its constants, so the help cannot drift from them
   std::snprintf(prior, sizeof prior, "mass = %.2f kg/m^%.2f * area^%.2f", objects::kDevMassCoefficient,
                 2.0 * objects::kDevMassExponent, objects::kDevMassExponent);
+  sub->add_option("--proxy-light", verify->light,
+                  "experiment: with --verify (and --refine), each grasp is also tried once, as planned, on a copy "
+                  "of the proxy of this fraction of its mass (a light body the closing fingers can push away); "
+                  "0: off; at most 1")
+      ->capture_default_str();
   sub->add_option("--proxy-mass", verify->proxy_mass,
                   std::string("experiment: the proxy body's mass prior: areal (one areal density for every size) or size (") +
                       prior + ", fitted on the dev objects: large vessels are thin; measured on dev, not adopted)")
@@ -246,6 +251,8 @@ void check_verify_options(const VerifyOptions& verify) {
   if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
   require_finite_non_negative(verify.metres, "--verify-error");
   require_finite_non_negative(verify.degrees, "--verify-error-deg");
+  require_finite_non_negative(verify.light, "--proxy-light");
+  if (!(verify.light <= 1.0)) throw UsageError("--proxy-light must be at most 1, got " + std::to_string(verify.light));
 }
 
 eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
@@ -253,6 +260,7 @@ eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
   check.errors = verify.errors;
   check.error_m = verify.metres;
   check.error_rad = verify.degrees * M_PI / 180.0;
+  check.light = verify.light;
   return check;
 }
 

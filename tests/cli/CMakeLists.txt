@@ -164,6 +164,13 @@ basin_cli_test(reproduce_large_refine_margin 2 "--refine-margin must be at most 
                reproduce --out never --refine-margin 1.5)
 basin_cli_test(evaluate_nan_refine_margin 2 "--refine-margin must be finite and >= 0, got nan"
                evaluate --models never --objects jug --out never.csv --refine-margin nan)
+# The light proxy (--proxy-light, session 25; an experiment, off by default).
+basin_cli_test(reproduce_default_proxy_light 0 "--proxy-light FLOAT=0 " reproduce --help)
+basin_cli_test(infer_default_proxy_light 0 "--proxy-light FLOAT=0 " infer --help)
+basin_cli_test(reproduce_negative_proxy_light 2 "--proxy-light must be finite and >= 0, got -0.3"
+               reproduce --out never --proxy-light -0.3)
+basin_cli_test(evaluate_large_proxy_light 2 "--proxy-light must be at most 1, got 2"
+               evaluate --models never --objects jug --out never.csv --proxy-light 2)
 # The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
 # commands that build a proxy: an unknown prior is refused before any file is read.
 basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)

@@ -710,9 +710,30 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
     EXPECT_LE(got.tried, want.tried);
     EXPECT_DOUBLE_EQ(got.margin, want.margin);
   }
+  // with a light copy: each grasp's last trial, as planned, on the proxy of 0.3 of its mass and
+  // inertia (the brute force on the measured outcomes, one more column)
+  objects::Object light = proxy;
+  light.mass_kg *= 0.3;
+  light.inertia *= 0.3;
+  std::vector<std::vector<ProxyTrial>> with_light = table;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const sim::TrialResult r = sim::run_trial(hand, light, grasps[i], lift);
+    with_light[i].push_back(ProxyTrial{r.success_lift, lift_margin(r, lift)});
+  }
+  ProxyCheck light_check = check;
+  light_check.light = 0.3;
+  EXPECT_EQ(light_check.trials(), 2 + check.errors);
+  const ProxyChoice got_light = choose_on_proxy(hand, proxy, grasps, grasps.size(), lift, light_check, errors);
+  const ProxyChoice want_light = brute_force_choice(with_light, 0.0);
+  ASSERT_EQ(got_light.index, want_light.index);
+  EXPECT_EQ(got_light.score, want_light.score);
+  EXPECT_EQ(got_light.tried, want_light.tried);
   for (double m : {-0.1, 1.5, std::nan("")}) {
     ProxyCheck bad;
     bad.margin = m;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << m;
+    bad = ProxyCheck{};
+    bad.light = m;
     EXPECT_THROW(bad.validate(), std::invalid_argument) << m;
   }
   for (auto bad : {ProxyCheck{-1}, ProxyCheck{1, std::nan(""), 0.01}, ProxyCheck{1, 0.003, -0.1}}) {

@@ -258,6 +258,13 @@ with tempfile.TemporaryDirectory() as d:
     json.dump(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin="half"), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine_margin = 'half'" in r.stderr, (r.returncode, r.stderr)
+    text = report_with(dict(base, verify_top=5), res, out)
+    assert "--proxy-light" not in text, text  # no light proxy recorded: none stated
+    text = report_with(dict(base, verify_top=5, proxy_light=0.3), res, out)
+    assert "With `--proxy-light 0.3` (an experiment): each grasp is also tried once" in text, text
+    json.dump(dict(base, verify_top=5, proxy_light="light"), open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode == 1 and "proxy_light = 'light'" in r.stderr, (r.returncode, r.stderr)
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)

@@ -144,6 +144,8 @@ void ProxyCheck::validate() const {
                                 " and " + std::to_string(error_rad));
   if (!(margin >= 0 && margin <= 1))
     throw std::invalid_argument("verification: margin must be in [0, 1], got " + std::to_string(margin));
+  if (!(light >= 0 && light <= 1))
+    throw std::invalid_argument("verification: light must be in [0, 1], got " + std::to_string(light));
 }
 
 double lift_margin(const sim::TrialResult& result, const sim::TrialOptions& trial) {
@@ -183,12 +185,20 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
   check.validate();
   trial.disturbances = false;
   trial.record_interval = 0.0;
+  objects::Object light;  // the light copy (check.light > 0): the same shapes, a fraction of the mass
+  if (check.light > 0) {
+    light = proxy;
+    light.mass_kg *= check.light;
+    light.inertia *= check.light;
+  }
   Rng rng(0);  // grasp i's wrist errors, drawn in order from errors.split(i)
-  return choose_by_trials(std::min(k, grasps.size()), 1 + check.errors, check.margin, [&](std::size_t i, int j) {
+  return choose_by_trials(std::min(k, grasps.size()), check.trials(), check.margin, [&](std::size_t i, int j) {
     if (j == 0) rng = errors.split(static_cast<std::uint64_t>(i));
-    const sim::Grasp g = j == 0 ? grasps[i]
-                                : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
-    const sim::TrialResult r = sim::run_trial(hand, proxy, g, trial);
+    const bool on_light = check.light > 0 && j == 1 + check.errors;
+    const sim::Grasp g = j == 0 || on_light
+                             ? grasps[i]
+                             : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
+    const sim::TrialResult r = sim::run_trial(hand, on_light ? light : proxy, g, trial);
     return ProxyTrial{r.success_lift, lift_margin(r, trial)};
   });
 }

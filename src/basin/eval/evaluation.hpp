@@ -75,11 +75,20 @@ enum class Planner { kInference, kRandom };
 /// wins (ties to the better rank): a plan whose proxy turned 12 degrees in the hand is kept
 /// only if no neighbour holds it stiller (on the dev audits, a proxy that re-seated in the hand
 /// foretold an object that re-seated past the limit: NOTES.md, "Inference").
+///
+/// `light` (session 25, an experiment; 0, off, by default): one more trial per grasp, as
+/// planned, on a copy of the proxy whose mass (and inertia) is `light` times the proxy's, in
+/// (0, 1]: a view gives no weight, and the prior's one mass cannot stand for both a heavy body
+/// (which a weak grasp drops) and a light one (which the closing fingers push away before they
+/// hold it). A grasp then scores out of 2 + errors.
 struct ProxyCheck {
   int errors = 0;
   double error_m = 0.003;
   double error_rad = 2.0 * 3.14159265358979323846 / 180.0;
   double margin = 0.0;
+  double light = 0.0;
+  /// Trials per grasp: 1 (as planned) + errors + (1 with light > 0).
+  int trials() const { return 1 + errors + (light > 0 ? 1 : 0); }
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };
@@ -268,7 +277,8 @@ struct TrialDetail {
 /// under `trial` with its disturbances off (the lift test), each once as planned and, with
 /// `check.errors` = E > 0, E more times with a wrist error of exactly check.error_m and
 /// check.error_rad (sim::random_wrist_error; grasp i's errors drawn in order from
-/// errors.split(i)). A grasp's score is how many of its 1 + E trials lifted the proxy; the
+/// errors.split(i)), then with check.light > 0 once more as planned on the light copy. A grasp's
+/// score is how many of its check.trials() (1 + E without light) trials lifted the proxy; the
 /// choice is the highest score, ties to the better rank (so with E = 0: the first that lifts
 /// it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it. With
 /// check.margin > 0 a grasp of score 1 + E stops them only if its margin is below
