@@ -247,24 +247,24 @@ with tempfile.TemporaryDirectory() as d:
     text = report_with(dict(base, refine={"m": 0.01, "errors": 2}), res, out)
     assert "- Local refinement (basin's, past the paper; `--refine 0.01`)" in text and "±10 mm" in text, text
     assert "--refine-turn-deg" not in text, text  # no turns recorded: none stated
-    text = report_with(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg=5.0), res, out)
-    assert "With `--refine-turn-deg 5` (an experiment): six more copies, turned ±5°" in text, text
-    json.dump(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg="five"), open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 1 and "refine_turn_deg = 'five'" in r.stderr, (r.returncode, r.stderr)
+    def stated_and_refused(summary, sentence, key, malformed):
+        """The set-up states SUMMARY's experiment by SENTENCE; KEY = MALFORMED is refused (exit 1)."""
+        text = report_with(summary, res, out)
+        assert sentence in text, text
+        json.dump(dict(summary, **{key: malformed}), open(os.path.join(res, "summary.json"), "w"))
+        r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+        assert r.returncode == 1 and f"{key} = {malformed!r}" in r.stderr, (r.returncode, r.stderr)
+        return text
+
+    text = stated_and_refused(dict(base, refine={"m": 0.01, "errors": 2}, refine_turn_deg=5.0),
+                              "With `--refine-turn-deg 5` (an experiment): six more copies, turned ±5°", "refine_turn_deg", "five")
     assert "--refine-margin" not in text, text  # no margin recorded: none stated
-    text = report_with(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin=0.5), res, out)
-    assert "With `--refine-margin 0.5` (an experiment): a plan that lifts the proxy every time" in text, text
-    json.dump(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin="half"), open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 1 and "refine_margin = 'half'" in r.stderr, (r.returncode, r.stderr)
+    stated_and_refused(dict(base, refine={"m": 0.02, "errors": 2}, refine_margin=0.5),
+                       "With `--refine-margin 0.5` (an experiment): a plan that lifts the proxy every time", "refine_margin", "half")
     text = report_with(dict(base, verify_top=5), res, out)
     assert "--proxy-light" not in text, text  # no light proxy recorded: none stated
-    text = report_with(dict(base, verify_top=5, proxy_light=0.3), res, out)
-    assert "With `--proxy-light 0.3` (an experiment): each grasp is also tried once" in text, text
-    json.dump(dict(base, verify_top=5, proxy_light="light"), open(os.path.join(res, "summary.json"), "w"))
-    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
-    assert r.returncode == 1 and "proxy_light = 'light'" in r.stderr, (r.returncode, r.stderr)
+    stated_and_refused(dict(base, verify_top=5, proxy_light=0.3),
+                       "With `--proxy-light 0.3` (an experiment): each grasp is also tried once", "proxy_light", "light")
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)
