@@ -280,8 +280,8 @@ struct TrialDetail {
 /// errors.split(i)), then with check.light > 0 once more as planned on the light copy. A grasp's
 /// score is how many of its check.trials() (1 + E without light) trials lifted the proxy; the
 /// choice is the highest score, ties to the better rank (so with E = 0: the first that lifts
-/// it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it. With
-/// check.margin > 0 a grasp of score 1 + E stops them only if its margin is below
+/// it), and the trials stop once a grasp scores check.trials(). nullopt when no trial lifted it.
+/// With check.margin > 0 a grasp of that full score stops them only if its margin is below
 /// check.margin, and one score's ties go to the smaller margin first (ProxyCheck).
 struct ProxyChoice {
   std::optional<std::size_t> index;
