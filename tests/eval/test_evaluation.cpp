@@ -526,13 +526,6 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
-// The robust verification (ProxyCheck::errors > 0): the choice against a brute-force
-// oracle that scores every grasp itself (its planned trial plus its E error trials, the
-// errors drawn from errors.split(rank) in order): the highest score wins, ties to the better
-// rank, the trials stop at a full score, and `tried` counts them. A grasp far above the
-// object (it closes in the air, score 0) is put first so that the choice has to move, and the
-// ranked grasps follow in the order 1, 0, 2, where the first that lifts the proxy is not the
-// one that lifts it most often (scores 0, 1, 2, 3 when written).
 // The choice rule restated as a brute force over a table of outcomes (table[i][j]: grasp i's
 // trial j): the grasps tried are the prefix up to the first that lifts every time (with a
 // margin m > 0: every time, within m); among them the highest score wins, then (m > 0) the
@@ -566,6 +559,9 @@ ProxyChoice brute_force_choice(const std::vector<std::vector<ProxyTrial>>& table
   return c;
 }
 
+// choose_by_trials against the brute force on 4000 random outcome tables (1-5 grasps, 1-3
+// trials each, margins from a few values so that ties occur), at margins 0, 0.4, 0.5, 1: the
+// same choice, score and margin, its calls in order, and with a margin never more trials.
 TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
   Rng rng(2025);
   const double margins[] = {0.1, 0.3, 0.5, 0.5, 0.7, 0.95};  // repeated values make ties
@@ -626,6 +622,15 @@ TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
   EXPECT_GT(skipped, 100);
 }
 
+// The robust verification (ProxyCheck::errors > 0): the choice against a brute-force
+// oracle that scores every grasp itself (its planned trial plus its E error trials, the
+// errors drawn from errors.split(rank) in order): the highest score wins, ties to the better
+// rank, the trials stop at a full score, and `tried` counts them. A grasp far above the
+// object (it closes in the air, score 0) is put first so that the choice has to move, and the
+// ranked grasps follow in the order 1, 0, 2, where the first that lifts the proxy is not the
+// one that lifts it most often (scores 0, 1, 2, 3 when written). The same measured outcomes
+// then check the margin (ProxyCheck::margin) and the light copy (ProxyCheck::light) against
+// brute_force_choice.
 TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   const hand::HandModel hand = hand::HandModel::softhand();
   EvaluationOptions o = small_inference_options(1);
