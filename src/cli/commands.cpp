@@ -120,6 +120,11 @@ namespace {
 void require_finite_non_negative(double v, const char* flag) {
   if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
 }
+// A flag's value that must be a fraction in [0, 1] (the same messages as above, then "at most 1").
+void require_fraction(double v, const char* flag) {
+  require_finite_non_negative(v, flag);
+  if (v > 1.0) throw UsageError(std::string(flag) + " must be at most 1, got " + std::to_string(v));
+}
 }  // namespace
 
 void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
@@ -234,14 +239,14 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   char prior[96];  // the size prior's numbers from its constants, so the help cannot drift from them
   std::snprintf(prior, sizeof prior, "mass = %.2f kg/m^%.2f * area^%.2f", objects::kDevMassCoefficient,
                 2.0 * objects::kDevMassExponent, objects::kDevMassExponent);
+  sub->add_option("--proxy-mass", verify->proxy_mass,
+                  std::string("experiment: the proxy body's mass prior: areal (one areal density for every size) or size (") +
+                      prior + ", fitted on the dev objects: large vessels are thin; measured on dev, not adopted)")
+      ->capture_default_str();
   sub->add_option("--proxy-light", verify->light,
                   "experiment: with --verify (and --refine), each grasp is also tried once, as planned, on a copy "
                   "of the proxy of this fraction of its mass (a light body the closing fingers can push away); "
                   "0: off; at most 1")
-      ->capture_default_str();
-  sub->add_option("--proxy-mass", verify->proxy_mass,
-                  std::string("experiment: the proxy body's mass prior: areal (one areal density for every size) or size (") +
-                      prior + ", fitted on the dev objects: large vessels are thin; measured on dev, not adopted)")
       ->capture_default_str();
 }
 
@@ -251,8 +256,7 @@ void check_verify_options(const VerifyOptions& verify) {
   if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
   require_finite_non_negative(verify.metres, "--verify-error");
   require_finite_non_negative(verify.degrees, "--verify-error-deg");
-  require_finite_non_negative(verify.light, "--proxy-light");
-  if (!(verify.light <= 1.0)) throw UsageError("--proxy-light must be at most 1, got " + std::to_string(verify.light));
+  require_fraction(verify.light, "--proxy-light");
 }
 
 eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
@@ -307,8 +311,7 @@ void apply_refine_options(const RefineOptions& refine, const VerifyOptions& veri
   require_finite_non_negative(refine.turn_deg, "--refine-turn-deg");
   if (!(refine.turn_deg < 180.0)) throw UsageError("--refine-turn-deg must be below 180, got " + std::to_string(refine.turn_deg));
   if (refine.turn_deg > 0 && !(refine.metres > 0)) throw UsageError("--refine-turn-deg needs --refine > 0 (the turns extend its moves)");
-  require_finite_non_negative(refine.margin, "--refine-margin");
-  if (!(refine.margin <= 1.0)) throw UsageError("--refine-margin must be at most 1, got " + std::to_string(refine.margin));
+  require_fraction(refine.margin, "--refine-margin");
   check_verify_options(verify);
   evaluation->refine_offset_m = refine.metres;
   evaluation->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
