@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -280,6 +281,26 @@ TEST(Catalogue, SetsNamesAndCounts) {
     const auto& g = o.grasp_types;
     EXPECT_TRUE(std::count(g.begin(), g.end(), "rim") || std::count(g.begin(), g.end(), "handle")) << name;
   }
+}
+
+// The dev set reaches both ends of the test set's masses (session 26: the light and the heavy
+// vessel were added so that a change decided on dev is tried where the proxy's one mass prior is
+// most wrong): its lightest within 10 % of the test set's lightest or lighter, its heaviest
+// within 25 % of the test set's heaviest or heavier.
+TEST(Catalogue, TheDevSetSpansTheTestSetsMasses) {
+  const auto range = [](const std::vector<std::string>& names) {
+    double lo = 1e9, hi = 0.0;
+    for (const auto& name : names) {
+      const double m = make_object(name).mass_kg;
+      lo = std::min(lo, m);
+      hi = std::max(hi, m);
+    }
+    return std::pair<double, double>(lo, hi);
+  };
+  const auto [test_lo, test_hi] = range(catalogue_names("test"));
+  const auto [dev_lo, dev_hi] = range(catalogue_names("dev"));
+  EXPECT_LE(dev_lo, 1.10 * test_lo) << dev_lo << " kg against " << test_lo;
+  EXPECT_GE(dev_hi, 0.75 * test_hi) << dev_hi << " kg against " << test_hi;
 }
 
 TEST(Catalogue, ThePapersTestObjectsTheValidationSetAndTheDevSetPartitionTheCatalogue) {

@@ -129,11 +129,26 @@ TEST(Proxy, TheWallEndsAtTheRimAndARaisedBailBecomesBoxes) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
-// The default areal density is what the header says: the dev objects' median (upper middle)
-// of mass / half the mesh area (a thin wall's two skins).
+// The twelve dev objects the mass priors were fitted on (session 18 and 22); the dev set grew
+// by two in session 26 (catalogue.cpp), the priors did not.
+const std::vector<std::string>& prior_fit_names() {
+  static const std::vector<std::string> names = {"tea_mug", "conical_mug", "tankard",     "milk_jug",
+                                                 "sauce_pot", "wine_cooler", "pail",      "tumbler",
+                                                 "storage_jar", "planter",   "paper_bin", "bud_vase"};
+  return names;
+}
+
+TEST(Proxy, ThePriorsFitSetIsTheDevSetsFirstTwelve) {
+  const std::vector<std::string> dev = catalogue_names("dev");
+  ASSERT_GE(dev.size(), prior_fit_names().size());
+  EXPECT_TRUE(std::equal(prior_fit_names().begin(), prior_fit_names().end(), dev.begin()));
+}
+
+// The default areal density is what the header says: the median (upper middle) of mass / half
+// the mesh area (a thin wall's two skins) over the twelve dev objects it was fitted on.
 TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {
   std::vector<double> per_object;
-  for (const std::string& name : catalogue_names("dev")) {
+  for (const std::string& name : prior_fit_names()) {
     const Object o = make_object(name);
     per_object.push_back(o.mass_kg / (0.5 * o.mesh.surface_area()));
   }
@@ -144,10 +159,11 @@ TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {
 }
 
 // The size-aware prior's constants are what the header says: the least-squares line of
-// log(mass) on log(half the mesh area) over the dev objects (closed form, normal equations).
+// log(mass) on log(half the mesh area) over the twelve dev objects it was fitted on (closed
+// form, normal equations).
 TEST(Proxy, SizeAwareMassPriorIsTheDevObjectsLeastSquaresFit) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const std::string& name : catalogue_names("dev")) {
+  for (const std::string& name : prior_fit_names()) {
     const Object o = make_object(name);
     const double x = std::log(0.5 * o.mesh.surface_area()), y = std::log(o.mass_kg);
     n += 1;

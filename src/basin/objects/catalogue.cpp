@@ -1,6 +1,6 @@
 // The object catalogue: two training objects (the paper's colander and saucepan), eighteen
 // novel test objects (open vessels), twelve extra ones (wide shallow open objects and
-// sealed bodies) and twelve dev ones (open vessels of the test set's kinds, for deciding on
+// sealed bodies) and fourteen dev ones (open vessels of the test set's kinds, for deciding on
 // changes; object.hpp explains the sets and the open/sealed rule), built
 // procedurally from revolved wall profiles, swept tubes and boxes (mesh_builder.hpp). A
 // revolved wall whose midline ends on the axis (a closed top) is a sealed body: Assembly
@@ -908,6 +908,35 @@ Object bud_vase() {
                         "stoneware, 5 mm walls (2400 kg/m^3)", t));
 }
 
+// The dev set's two ends of mass (session 26): the first twelve span 0.20-0.83 kg, the test
+// set 0.125-2.0 kg, so a change decided on the twelve was never tried where the proxy's one
+// areal density is most wrong. These two were chosen by the physical range the catalogue's
+// open vessels span (mass, size, wall), not by which test objects fail, and are left out of
+// the priors fitted on the twelve (proxy.hpp).
+
+// Biscuit tin: an opened tinplate biscuit tin (its lid removed), 10.5 cm across, 13 cm tall,
+// a small outward bead round the rim: light for its size (0.12 kg).
+Object biscuit_tin() {
+  const double t = 0.002, h = 0.5 * t;
+  const Profile mid = {{0.0, h}, {0.0525 - h, h}, {0.0525 - h, 0.126}, {0.055, 0.13 - h}};
+  Assembly as;
+  as.wall(mid, t, 56, kTinplateTin);
+  return as.finish(meta("biscuit_tin", "open: an opened biscuit tin without its lid, 10.5 cm across, 13 cm tall, beaded rim",
+                        {"rim", "pinch"}, "0.3 mm tinplate modelled as a 2 mm wall (effective 1178 kg/m^3)", t));
+}
+
+// Pasta pot: a cast-aluminium pot without its lid, 22 cm across, 18 cm tall, 3.5 mm walls,
+// two U handles of 10 mm steel rod: heavy for a vessel the hand can hold (1.6 kg).
+Object pasta_pot() {
+  const double t = 0.0035, h = 0.5 * t, rm = 0.11 - h;
+  const Profile mid = {{0.0, h}, {rm, h}, {rm, 0.18 - h}};
+  Assembly as;
+  as.wall(mid, t, 72, kAluminium);
+  for (double phi : {0.0, kPi}) as.tube(u_handle(mid, 0.155, phi, 0.3, 0.04), 0.005, kSteelWire, true, true);
+  return as.finish(meta("pasta_pot", "open: a cast-aluminium pot without its lid, 22 cm across, 18 cm tall, two side loop handles",
+                        {"handle", "rim"}, "cast aluminium, 3.5 mm walls (2700 kg/m^3); 10 mm steel rod handles", t));
+}
+
 using Recipe = Object (*)();
 struct Entry {
   const char* name;
@@ -940,7 +969,8 @@ const std::vector<Entry>& recipes() {
       {"sauce_pot", "dev", sauce_pot},          {"wine_cooler", "dev", wine_cooler},
       {"pail", "dev", pail},                    {"tumbler", "dev", tumbler},
       {"storage_jar", "dev", storage_jar},      {"planter", "dev", planter},
-      {"paper_bin", "dev", paper_bin},          {"bud_vase", "dev", bud_vase}};
+      {"paper_bin", "dev", paper_bin},          {"bud_vase", "dev", bud_vase},
+      {"biscuit_tin", "dev", biscuit_tin},      {"pasta_pot", "dev", pasta_pot}};
   return table;
 }
 

@@ -41,9 +41,10 @@
 // surface, kept out of the test set but usable by name like any other: wide shallow open
 // objects (bowls, a plate, a frying pan, a basket: a table-top view shows most of their
 // inside, 37–50 %), and the sealed bodies (teapot, kettle, paint tin, jerrycan, bottle,
-// can, box: a view sees the near half of their outer skin, 39–50 %). "dev": twelve
+// can, box: a view sees the near half of their outer skin, 39–50 %). "dev": fourteen
 // further open vessels of the test set's kinds (mugs, a tankard, a jug, pots with side
-// handles, a pail, a glass, a jar, a planter, a bin, a vase), none of them a test object, each
+// handles, a pail, a glass, a jar, a planter, a bin, a vase, a tin; since session 26 a light tin
+// and a heavy pot at the two ends of the test set's masses), none of them a test object, each
 // of which the default view also sees less than 30 % of: the development set on which a change
 // is decided before the test set is measured (session 15; the older "validation" harness is
 // mostly shallow and sealed objects, unlike the test set). "user": a mesh loaded with

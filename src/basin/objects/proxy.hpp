@@ -27,14 +27,15 @@
 //     wall's density (a voxel is only partly material);
 //   * mass from an areal density (kg per m² of wall mid-surface), since a view gives no
 //     weight: the default, kDevArealDensity, is the median of mass / (half the mesh area) over
-//     the twelve DEV objects (objects::catalogue_names("dev"); the upper of the two middle
+//     the twelve DEV objects of session 18 (the dev set's first twelve; the two added in session
+//     26 for its ends of mass are not in the fit; the upper of the two middle
 //     values, tea_mug's, 9.56 kg/m²; they range 2.7–12.9), kept to all its digits so that the
 //     session-18 measurement that chose it is reproduced bit for bit — chosen on the dev set,
 //     never on the test set (a test checks it against the catalogue). With mass_exponent
 //     b != 1 (session 22, an experiment, off by default) the mass is areal_density * A^b
 //     instead, A being the area today's prior multiplies (the wall's mid-surface area plus the
 //     handle boxes' share, m^2): kDevMassCoefficient and kDevMassExponent, the least-squares fit
-//     of log(mass) on log(half the mesh area) over the twelve dev objects (mass grows with
+//     of log(mass) on log(half the mesh area) over the same twelve dev objects (mass grows with
 //     about the square root of the size: the large dev vessels are thin, the small ones
 //     thick), make a size-aware prior; the densities are scaled together, so the centre of
 //     mass and the inertia's shape are today's (rule W of PREREG-session22: +3/-3 of 72 fresh
