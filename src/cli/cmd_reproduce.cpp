@@ -308,6 +308,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"proxy_mass", opt->verify.proxy_mass},
                            // the light proxy's mass fraction (0: no light trial; every run before session 25)
                            {"proxy_light", opt->verify.light},
+                           // the proxy handle's hidden back, metres (0: the seen voxels only; every run before session 26)
+                           {"proxy_handle_depth", opt->verify.handle_depth},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
                            // the verification's candidates: the best N of each type (0: the best --verify overall)

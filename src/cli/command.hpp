@@ -169,12 +169,16 @@ struct VerifyOptions {
   /// of the proxy of F times its mass (eval::ProxyCheck::light), in the verification and the
   /// refinement alike.
   double light = 0.0;
+  /// --proxy-handle-depth D (session 26, an experiment; 0: off): the proxy's handle boxes also
+  /// fill D metres behind each seen handle point along the camera's ray
+  /// (objects::ProxyOptions::handle_depth).
+  double handle_depth = 0.0;
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);
 void check_verify_options(const VerifyOptions& verify);
 eval::ProxyCheck proxy_check(const VerifyOptions& verify);
-/// The proxy body's options --proxy-mass gives (objects::ProxyOptions; throws UsageError
-/// naming an unknown prior).
+/// The proxy body's options --proxy-mass and --proxy-handle-depth give (objects::ProxyOptions;
+/// throws UsageError naming an unknown prior).
 objects::ProxyOptions proxy_options(const VerifyOptions& verify);
 void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation);
 

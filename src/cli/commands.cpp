@@ -120,11 +120,17 @@ namespace {
 void require_finite_non_negative(double v, const char* flag) {
   if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
 }
-// A flag's value that must be a fraction in [0, 1] (the same messages as above, then "at most 1").
-void require_fraction(double v, const char* flag) {
+// A flag's value that must be in [0, most] (the same messages as above, then "at most <most>").
+void require_at_most(double v, const char* flag, double most) {
   require_finite_non_negative(v, flag);
-  if (v > 1.0) throw UsageError(std::string(flag) + " must be at most 1, got " + std::to_string(v));
+  if (v > most) {
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", most);
+    throw UsageError(std::string(flag) + " must be at most " + bound + ", got " + std::to_string(v));
+  }
 }
+// A flag's value that must be a fraction in [0, 1].
+void require_fraction(double v, const char* flag) { require_at_most(v, flag, 1.0); }
 }  // namespace
 
 void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
@@ -248,6 +254,13 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
                   "of the proxy of this fraction of its mass (a light body the closing fingers can push away); "
                   "0: off; at most 1")
       ->capture_default_str();
+  char most[32];
+  std::snprintf(most, sizeof most, "%g", objects::kMaxHandleDepth);
+  sub->add_option("--proxy-handle-depth", verify->handle_depth,
+                  std::string("experiment: the proxy's handle boxes also fill this far (metres) behind each seen handle "
+                              "point along the camera's ray (a handle's hidden back; one view sees its near side only); "
+                              "0: off; at most ") + most)
+      ->capture_default_str();
 }
 
 void check_verify_options(const VerifyOptions& verify) {
@@ -257,6 +270,7 @@ void check_verify_options(const VerifyOptions& verify) {
   require_finite_non_negative(verify.metres, "--verify-error");
   require_finite_non_negative(verify.degrees, "--verify-error-deg");
   require_fraction(verify.light, "--proxy-light");
+  require_at_most(verify.handle_depth, "--proxy-handle-depth", objects::kMaxHandleDepth);
 }
 
 eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
@@ -276,6 +290,7 @@ objects::ProxyOptions proxy_options(const VerifyOptions& verify) {
   } else if (verify.proxy_mass != "areal") {
     throw UsageError("--proxy-mass must be areal or size, got '" + verify.proxy_mass + "'");
   }
+  proxy.handle_depth = verify.handle_depth;
   return proxy;
 }
 

@@ -171,6 +171,13 @@ basin_cli_test(reproduce_negative_proxy_light 2 "--proxy-light must be finite an
                reproduce --out never --proxy-light -0.3)
 basin_cli_test(evaluate_large_proxy_light 2 "--proxy-light must be at most 1, got 2"
                evaluate --models never --objects jug --out never.csv --proxy-light 2)
+# The proxy handle's hidden back (--proxy-handle-depth, session 26; an experiment, off by default).
+basin_cli_test(reproduce_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " reproduce --help)
+basin_cli_test(infer_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " infer --help)
+basin_cli_test(reproduce_negative_proxy_handle_depth 2 "--proxy-handle-depth must be finite and >= 0, got -0.01"
+               reproduce --out never --proxy-handle-depth -0.01)
+basin_cli_test(evaluate_large_proxy_handle_depth 2 "--proxy-handle-depth must be at most 0.1, got 0.5"
+               evaluate --models never --objects jug --out never.csv --proxy-handle-depth 0.5)
 # The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
 # commands that build a proxy: an unknown prior is refused before any file is read.
 basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)

@@ -167,11 +167,13 @@ endif()
 # the proxy trials the refinement ran (1-13 without errors); the summary records both, and with
 # --refine 0 both columns are 0 (checked on the --verify 2 row above).
 reproduce_ok("--refine" --objects jug --seeds-per-type 100 --verify 2 --refine 0.01 --refine-errors 0 --refine-turn-deg 5
-             --proxy-mass size --refine-margin 0.5 --proxy-light 0.3 --no-scenes --out ${OUT}/refine)
+             --proxy-mass size --refine-margin 0.5 --proxy-light 0.3 --proxy-handle-depth 0.01 --no-scenes --out ${OUT}/refine)
 expect_summary(${OUT}/refine "\"refine\": {\n *\"errors\": 0,\n *\"m\": 0.01\n *}" "--refine")
 expect_summary(${OUT}/refine "\"refine_turn_deg\": 5.0" "--refine-turn-deg 5")
 expect_summary(${OUT}/refine "\"refine_margin\": 0.5" "--refine-margin 0.5")
 expect_summary(${OUT}/refine "\"proxy_light\": 0.3" "--proxy-light 0.3")
+expect_summary(${OUT}/refine "\"proxy_handle_depth\": 0.01" "--proxy-handle-depth 0.01")
+expect_summary(${OUT} "\"proxy_handle_depth\": 0.0" "the default proxy handles (as seen)")
 expect_summary(${OUT} "\"proxy_light\": 0.0" "the default proxy (no light copy)")
 expect_summary(${OUT} "\"refine_margin\": 0.0" "the default refinement margin (off)")
 expect_summary(${OUT} "\"refine_turn_deg\": 0.0" "the default refinement (moves only)")

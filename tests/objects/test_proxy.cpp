@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
+#include <tuple>
 #include <string>
 #include <vector>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
+#include "basin/cloud/sensor.hpp"
+#include "basin/core/rng.hpp"
 #include "basin/objects/mass_properties.hpp"
 #include "basin/objects/proxy.hpp"
 
@@ -85,6 +89,127 @@ TEST(Proxy, PointsOutsideTheWallBecomeHandleBoxes) {
   EXPECT_NEAR(max_radial(plain), 0.05, 0.002);
   // The wall's fit is not pulled by the handle (its points are left out of the refits).
   EXPECT_NEAR((handled.table_T_object.position - plain.table_T_object.position).norm(), 0.0, 1e-9);
+}
+
+// The handle's hidden back (handle_depth): the seen voxels are kept, and exactly the voxels on
+// the segments from each handle point to handle_depth behind it along the ray from the
+// viewpoint are added (against a brute force over the voxels near each segment); the wall and
+// its mass are untouched, the mass grows by the added boxes'.
+TEST(Proxy, AHandlesHiddenBackFillsTheVoxelsBehindItAlongTheViewRay) {
+  const double cx = 0.1, cy = -0.2, r = 0.05, h = 0.12, t = 0.004;
+  cloud::PointCloud view = cylinder_view(cx, cy, r, h, t, true);
+  view.viewpoint = Eigen::Vector3d(cx + 0.5, cy + 0.2, 0.4);
+  const Object plain = proxy_from_cloud(view);
+  ProxyOptions zero;
+  zero.handle_depth = 0.0;
+  EXPECT_EQ(proxy_from_cloud(view, zero).mesh.vertices, plain.mesh.vertices);
+  ProxyOptions deep;
+  deep.handle_depth = 0.01;
+  const Object p = proxy_from_cloud(view, deep);
+  ASSERT_EQ((p.table_T_object.position - plain.table_T_object.position).norm(), 0.0);
+  const Eigen::Vector3d axis = plain.table_T_object.position;
+  const double v = deep.handle_voxel;
+  // the boxes' voxels (object frame: the axis at the origin), each proxy's
+  auto boxes = [&](const Object& o) {
+    std::set<std::tuple<int, int, int>> out;
+    for (const Shape& sh : o.shapes)
+      if (sh.kind == Shape::Kind::Box && std::abs(sh.size.x() - v) < 1e-12) {
+        const Eigen::Vector3d q = sh.object_T_shape.position / v;
+        out.insert({static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z()))});
+      }
+    return out;
+  };
+  auto voxel = [&](const Eigen::Vector3d& world) {
+    const Eigen::Vector3d q = (world - axis) / v;
+    return std::tuple<int, int, int>{static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+                                     static_cast<int>(std::floor(q.z()))};
+  };
+  // The brute force: every voxel near each of the fixture's 30 handle points' segments, kept if
+  // the segment meets it (the slab test: the parameter intervals inside the three slabs overlap).
+  std::set<std::tuple<int, int, int>> expected;
+  for (std::size_t n = view.points.size() - 30; n < view.points.size(); ++n) {
+    const Eigen::Vector3d a = (view.points[n] - axis) / v;
+    const Eigen::Vector3d b = a + (deep.handle_depth / v) * (view.points[n] - view.viewpoint).normalized();
+    const auto [i0, j0, k0] = voxel(view.points[n]);
+    for (int i = i0 - 3; i <= i0 + 3; ++i)
+      for (int j = j0 - 3; j <= j0 + 3; ++j)
+        for (int k = std::max(0, k0 - 3); k <= k0 + 3; ++k) {
+          double lo = 0.0, hi = 1.0;
+          const Eigen::Vector3d cell(i, j, k);
+          for (int ax = 0; ax < 3; ++ax) {
+            const double d = b[ax] - a[ax];
+            if (std::abs(d) < 1e-15) {
+              if (a[ax] < cell[ax] || a[ax] >= cell[ax] + 1.0) hi = -1.0;
+            } else {
+              const double t0 = (cell[ax] - a[ax]) / d, t1 = (cell[ax] + 1.0 - a[ax]) / d;
+              lo = std::max(lo, std::min(t0, t1));
+              hi = std::min(hi, std::max(t0, t1));
+            }
+          }
+          if (lo < hi) expected.insert({i, j, k});
+        }
+  }
+  const auto seen = boxes(plain), all = boxes(p);
+  EXPECT_EQ(all, expected);
+  EXPECT_GT(all.size(), seen.size() + 5);
+  for (const auto& b : seen) EXPECT_TRUE(all.count(b));
+  EXPECT_EQ(p.shapes.size() - all.size(), plain.shapes.size() - seen.size());  // the wall's shapes
+  const double box_mass = deep.handle_density_fraction * deep.areal_density / deep.wall_thickness * v * v * v;
+  EXPECT_NEAR(p.mass_kg - plain.mass_kg, box_mass * static_cast<double>(all.size() - seen.size()), 1e-9);
+  // a cloud whose viewpoint is unknown (the default origin, inside its box) is refused
+  cloud::PointCloud no_camera = cylinder_view(0.0, 0.0, r, h, t, true);
+  EXPECT_THROW(proxy_from_cloud(no_camera, deep), std::invalid_argument);
+  EXPECT_NO_THROW(proxy_from_cloud(no_camera));
+  for (double d : {-0.001, 0.2, std::numeric_limits<double>::quiet_NaN()}) {
+    ProxyOptions bad;
+    bad.handle_depth = d;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << d;
+  }
+}
+
+// On a real handle seen by the default camera (the dev tankard's 17 mm D handle), the boxes
+// behind the seen side hold more of the handle's hidden surface: the share of the handle's mesh
+// vertices inside some box grows, and the added boxes stay on the handle (their centres within a
+// voxel of its surface).
+TEST(Proxy, TheHandlesBackPriorCoversMoreOfARealHandle) {
+  const Object tankard = make_object("tankard");
+  Rng rng(5);
+  const cloud::PointCloud view = cloud::sense(world_mesh(tankard), camera_looking_at(tankard), rng).cloud;
+  ProxyOptions deep;
+  deep.handle_depth = 0.01;
+  const Object plain = proxy_from_cloud(view), p = proxy_from_cloud(view, deep);
+  // the handle's vertices: more than 5 mm outside the 43 mm wall, world frame
+  std::vector<Eigen::Vector3d> handle;
+  for (const Eigen::Vector3d& q : world_mesh(tankard).vertices)
+    if (std::hypot(q.x() - tankard.table_T_object.position.x(), q.y() - tankard.table_T_object.position.y()) > 0.048)
+      handle.push_back(q);
+  ASSERT_GT(handle.size(), 50u);
+  auto covered = [&](const Object& o) {
+    int n = 0;
+    for (const Eigen::Vector3d& q : handle) {
+      const Eigen::Vector3d local = q - o.table_T_object.position;
+      for (const Shape& sh : o.shapes)
+        if (sh.kind == Shape::Kind::Box && signed_distance(sh, local) <= 0.0) {
+          ++n;
+          break;
+        }
+    }
+    return static_cast<double>(n) / static_cast<double>(handle.size());
+  };
+  const double before = covered(plain), after = covered(p);
+  RecordProperty("handle_vertices_covered_before", std::to_string(before));
+  RecordProperty("handle_vertices_covered_after", std::to_string(after));
+  EXPECT_GT(after, before + 0.1) << before << " -> " << after;
+  std::vector<double> off;  // the added boxes' centres' distance to the handle's nearest vertex
+  for (std::size_t i = plain.shapes.size(); i < p.shapes.size(); ++i) {
+    const Eigen::Vector3d c = p.shapes[i].object_T_shape.position + p.table_T_object.position;
+    double best = 1e9;
+    for (const Eigen::Vector3d& q : handle) best = std::min(best, (q - c).norm());
+    off.push_back(best);
+  }
+  ASSERT_FALSE(off.empty());
+  std::sort(off.begin(), off.end());
+  EXPECT_LT(off[off.size() / 2], deep.handle_voxel) << "the added boxes are off the handle";
 }
 
 // A bail raised over the rim (a pail's): a thin arch of points from 1 cm below the rim at +-y

@@ -263,8 +263,12 @@ with tempfile.TemporaryDirectory() as d:
                        "With `--refine-margin 0.5` (an experiment): a plan that lifts the proxy every time", "refine_margin", "half")
     text = report_with(dict(base, verify_top=5), res, out)
     assert "--proxy-light" not in text, text  # no light proxy recorded: none stated
+    assert "--proxy-handle-depth" not in text, text  # no handle depth recorded: none stated
     stated_and_refused(dict(base, verify_top=5, proxy_light=0.3),
                        "With `--proxy-light 0.3` (an experiment): each grasp is also tried once", "proxy_light", "light")
+    stated_and_refused(dict(base, verify_top=5, proxy_handle_depth=0.01),
+                       "With `--proxy-handle-depth 0.01` (an experiment): the proxy's handle boxes also fill 10 mm",
+                       "proxy_handle_depth", "deep")
     json.dump(dict(base, refine={"m": "one"}), open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
     assert r.returncode == 1 and "refine" in r.stderr, (r.returncode, r.stderr)

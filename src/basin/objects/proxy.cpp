@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,40 @@ double median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Calls visit(i, j, k) for every unit cell [i, i+1) x [j, j+1) x [k, k+1) the segment from a to b
+// passes through, in order from a's (Amanatides and Woo's traversal); a == b: a's cell only.
+template <typename Visit>
+void voxel_walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit visit) {
+  Eigen::Vector3i cell(static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y())),
+                       static_cast<int>(std::floor(a.z())));
+  const Eigen::Vector3i last(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
+                             static_cast<int>(std::floor(b.z())));
+  const Eigen::Vector3d d = b - a;
+  Eigen::Vector3i step;
+  Eigen::Vector3d t_next, t_delta;  // segment parameter of the next boundary per axis, and per cell
+  for (int ax = 0; ax < 3; ++ax) {
+    step[ax] = d[ax] > 0 ? 1 : (d[ax] < 0 ? -1 : 0);
+    if (step[ax] == 0) {
+      t_next[ax] = t_delta[ax] = std::numeric_limits<double>::infinity();
+    } else {
+      const double boundary = step[ax] > 0 ? cell[ax] + 1.0 : static_cast<double>(cell[ax]);
+      t_next[ax] = (boundary - a[ax]) / d[ax];
+      t_delta[ax] = 1.0 / std::abs(d[ax]);
+    }
+  }
+  visit(cell.x(), cell.y(), cell.z());
+  const int n = (last - cell).cwiseAbs().sum();
+  for (int s = 0; s < n; ++s) {
+    int ax = 0;
+    if (t_next[1] < t_next[ax]) ax = 1;
+    if (t_next[2] < t_next[ax]) ax = 2;
+    if (t_next[ax] > 1.0) break;
+    cell[ax] += step[ax];
+    t_next[ax] += t_delta[ax];
+    visit(cell.x(), cell.y(), cell.z());
+  }
+}
+
 void require_positive(double v, const char* field) {
   if (!(v > 0) || !std::isfinite(v))
     throw std::invalid_argument(std::string("proxy options: ") + field + " must be finite and > 0, got " + std::to_string(v));
@@ -61,6 +96,9 @@ void ProxyOptions::validate() const {
   require_positive(handle_voxel, "handle_voxel");
   require_positive(handle_density_fraction, "handle_density_fraction");
   require_positive(rim_slab, "rim_slab");
+  if (!(handle_depth >= 0 && handle_depth <= kMaxHandleDepth))
+    throw std::invalid_argument("proxy options: handle_depth must be in [0, " + std::to_string(kMaxHandleDepth) + "] m, got " +
+                                std::to_string(handle_depth));
   if (!(rim_fraction >= 0 && rim_fraction <= 1))
     throw std::invalid_argument("proxy options: rim_fraction must be in [0, 1], got " + std::to_string(rim_fraction));
   if (segments < 8) throw std::invalid_argument("proxy options: segments must be >= 8, got " + std::to_string(segments));
@@ -83,6 +121,13 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
   if (pts.size() < kMinProxyPoints)
     throw std::invalid_argument("proxy_from_cloud: " + std::to_string(pts.size()) + " points above the table, need " +
                                 std::to_string(kMinProxyPoints));
+  if (options.handle_depth > 0) {  // the rays need a camera outside the cloud (not the default origin)
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : pts) box.extend(p);
+    if (!cloud.viewpoint.allFinite() || !(cloud.viewpoint.z() > 0.0) || box.contains(cloud.viewpoint))
+      throw std::invalid_argument("proxy_from_cloud: handle_depth needs the cloud's viewpoint (its camera) above the table and "
+                                  "outside its points' box");
+  }
 
   // The vertical axis: a circle fit, refitted on its inliers.
   Eigen::Vector2d c;
@@ -175,14 +220,20 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
   o.shapes = wall_shapes(mid, t, 0.03);
   o.mesh = material;
 
-  // Points outside the wall: boxes on their voxels (object frame: the axis at the origin).
+  // Points outside the wall: boxes on their voxels (object frame: the axis at the origin);
+  // with handle_depth, also every voxel the segment from the point to handle_depth behind it
+  // along the view ray passes through (voxel_walk), those under the table left out.
   std::set<std::tuple<int, int, int>> voxels;
   const double v = options.handle_voxel;
+  const Eigen::Vector3d origin(c.x(), c.y(), 0.0);
   for (const Eigen::Vector3d& p : pts) {
     const double q = (Eigen::Vector2d(p.x(), p.y()) - c).norm();
-    if (above_wall(p) || q > rb[static_cast<std::size_t>(band_of(p.z()))] + options.handle_margin)
-      voxels.insert({static_cast<int>(std::floor((p.x() - c.x()) / v)), static_cast<int>(std::floor((p.y() - c.y()) / v)),
-                     static_cast<int>(std::floor(p.z() / v))});
+    if (!above_wall(p) && q <= rb[static_cast<std::size_t>(band_of(p.z()))] + options.handle_margin) continue;
+    const Eigen::Vector3d a = (p - origin) / v;
+    const Eigen::Vector3d b = options.handle_depth > 0 ? a + (options.handle_depth / v) * (p - cloud.viewpoint).normalized() : a;
+    voxel_walk(a, b, [&](int i, int j, int k) {
+      if (k >= 0) voxels.insert({i, j, k});
+    });
   }
   for (const auto& [i, j, k] : voxels) {
     const Pose at(Eigen::Vector3d((i + 0.5) * v, (j + 0.5) * v, (k + 0.5) * v), Eigen::Quaterniond::Identity());

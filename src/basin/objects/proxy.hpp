@@ -25,6 +25,11 @@
 //   * points above the wall's top or more than `handle_margin` outside it (a handle, a spout, a bail) become
 //     boxes of `handle_voxel` on the occupied voxels, of `handle_density_fraction` of the
 //     wall's density (a voxel is only partly material);
+//   * a handle's hidden back (handle_depth > 0, session 26; an experiment, off by default): one
+//     view sees the near side of a handle only, so its boxes are one voxel deep along the view;
+//     with handle_depth d every point taken as a handle's also stands for material up to d
+//     behind it along the ray from the cloud's viewpoint (its camera), and the voxels on that
+//     segment are boxes too (the catalogue's dev handles are 6–17 mm across, median 10.5 mm);
 //   * mass from an areal density (kg per m² of wall mid-surface), since a view gives no
 //     weight: the default, kDevArealDensity, is the median of mass / (half the mesh area) over
 //     the twelve DEV objects of session 18 (the dev set's first twelve; the two added in session
@@ -61,6 +66,9 @@ inline constexpr double kDevArealDensity = 9.5613884024928097;
 inline constexpr double kDevMassExponent = 0.43959191809263981;
 inline constexpr double kDevMassCoefficient = 1.5219448548959127;
 
+/// The largest ProxyOptions::handle_depth accepted, m (a handle is not 10 cm thick).
+inline constexpr double kMaxHandleDepth = 0.1;
+
 struct ProxyOptions {
   double wall_thickness = 0.004;          ///< m
   double band = 0.015;                    ///< m, height of one radius band
@@ -71,6 +79,10 @@ struct ProxyOptions {
   double handle_margin = 0.012;           ///< m outside the wall for a point to be a handle's
   double handle_voxel = 0.008;            ///< m, the handle boxes' size
   double handle_density_fraction = 0.3;   ///< of the wall's density
+  /// m behind each handle point along the ray from cloud.viewpoint also taken as the handle's
+  /// (the header comment); 0 (the default): the seen voxels only. Finite, >= 0, at most kMaxHandleDepth; with
+  /// d > 0 the viewpoint must lie outside the cloud's bounding box (a camera, not the default 0).
+  double handle_depth = 0.0;
   /// The wall's top (session 19): the highest slab of rim_slab metres holding at least
   /// rim_fraction of the densest slab's points is the rim's, the wall ends one slab over it;
   /// 0 (the default): the wall reaches the cloud's highest point (session 18's proxy); 0.25 was
