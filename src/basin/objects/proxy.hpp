@@ -80,8 +80,9 @@ struct ProxyOptions {
   double handle_voxel = 0.008;            ///< m, the handle boxes' size
   double handle_density_fraction = 0.3;   ///< of the wall's density
   /// m behind each handle point along the ray from cloud.viewpoint also taken as the handle's
-  /// (the header comment); 0 (the default): the seen voxels only. Finite, >= 0, at most kMaxHandleDepth; with
-  /// d > 0 the viewpoint must lie outside the cloud's bounding box (a camera, not the default 0).
+  /// (the header comment); 0 (the default): the seen voxels only. Finite, >= 0, at most
+  /// kMaxHandleDepth; with d > 0 the viewpoint must be above the table (z > 0) and outside the
+  /// points' bounding box (a camera, not the default origin), else proxy_from_cloud throws.
   double handle_depth = 0.0;
   /// The wall's top (session 19): the highest slab of rim_slab metres holding at least
   /// rim_fraction of the densest slab's points is the rim's, the wall ends one slab over it;
