@@ -33,12 +33,13 @@ include(BasinHelpers)
 add_subdirectory(src)
 add_subdirectory(optimizers)
 
+# benchmarks before tests: a test runs the measurement program benchmarks/ builds (proxy_factorial).
+if(BASIN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
 if(BASIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(BASIN_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
 endif()
 
 # Exported package config: find_package(basin) in another project.

@@ -8,3 +8,11 @@ foreach(module core density cloud objects hand sim learn infer optimizers)
     set_target_properties(bench_${module} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   endif()
 endforeach()
+
+# A measurement program (not Google Benchmark): why the proxy's verdict differs from the
+# object's, on the plans a reproduce run kept (proxy_factorial.cpp's header; session 27).
+if(TARGET basin::eval)
+  add_executable(proxy_factorial proxy_factorial.cpp)
+  target_link_libraries(proxy_factorial PRIVATE basin::eval)
+  set_target_properties(proxy_factorial PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()

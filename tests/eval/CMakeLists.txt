@@ -5,3 +5,11 @@ add_test(NAME eval.cli_reproduce_small
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-small
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce.cmake)
 set_tests_properties(eval.cli_reproduce_small PROPERTIES LABELS cli TIMEOUT 600)
+# proxy_factorial (benchmarks/proxy_factorial.cpp) on the plan the small reproduce kept.
+if(TARGET proxy_factorial)
+  set_tests_properties(eval.cli_reproduce_small PROPERTIES FIXTURES_SETUP reproduce_small_plans)
+  add_test(NAME eval.proxy_factorial
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:proxy_factorial> -DRUN=${CMAKE_CURRENT_BINARY_DIR}/reproduce-small
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/proxy-factorial -P ${CMAKE_CURRENT_SOURCE_DIR}/proxy_factorial.cmake)
+  set_tests_properties(eval.proxy_factorial PROPERTIES LABELS cli TIMEOUT 600 FIXTURES_REQUIRED reproduce_small_plans)
+endif()

@@ -3,6 +3,7 @@
 // cylinders and boxes, and an independent edge count for closedness and winding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -209,6 +210,59 @@ TEST(BoxMesh, ClosedExactVolumeAndSubdivided) {
   EXPECT_TRUE(closed_and_consistent(inverted));
   EXPECT_NEAR(signed_volume(inverted), -size.prod(), 1e-15);
   EXPECT_THROW(box_mesh(Eigen::Vector3d(0.1, 0.0, 0.1)), std::invalid_argument);
+}
+
+// Distance from q to the segment ab.
+double to_segment(const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double s = std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (q - (a + s * ab)).norm();
+}
+
+TEST(Simplify, KeepsCornersEndsAndAlwaysAndEveryDroppedPointNearItsChord) {
+  // An L of 41 points with a 0.4 mm zigzag: within 1.5 mm only the ends and the corner stay.
+  Profile p;
+  for (int i = 0; i <= 20; ++i) p.emplace_back(0.005 * i, (i % 2 ? 0.0004 : 0.0));
+  for (int i = 1; i <= 20; ++i) p.emplace_back(0.1 + (i % 2 ? 0.0004 : 0.0), 0.005 * i);
+  const Profile q = simplify(p, 0.0015);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_EQ(q[0], p.front());
+  EXPECT_EQ(q[1], p[20]);
+  EXPECT_EQ(q[2], p.back());
+  // `always` keeps its points, negative indices from the end.
+  const Profile k = simplify(p, 0.0015, {5, -2});
+  ASSERT_EQ(k.size(), 5u);
+  EXPECT_EQ(k[1], p[5]);
+  EXPECT_EQ(k[3], p[p.size() - 2]);
+  // Brute force on a noisy curve: the kept points are a subsequence with both ends, and every
+  // dropped point lies within the tolerance of the chord between its kept neighbours.
+  Profile c;
+  for (int i = 0; i <= 200; ++i) {
+    const double a = 0.01 * i;
+    c.emplace_back(0.05 + 0.03 * std::sin(3.0 * a) + 0.0003 * std::sin(97.0 * i), 0.2 * a);
+  }
+  for (double tol : {0.0005, 0.0015, 0.005}) {
+    const Profile s = simplify(c, tol);
+    EXPECT_EQ(s.front(), c.front());
+    EXPECT_EQ(s.back(), c.back());
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (j < s.size() && c[i] == s[j]) {
+        ++j;
+        continue;
+      }
+      ASSERT_GT(j, 0u);
+      ASSERT_LT(j, s.size());
+      EXPECT_LE(to_segment(c[i], s[j - 1], s[j]), tol + 1e-15) << "point " << i << " at tol " << tol;
+    }
+    EXPECT_EQ(j, s.size()) << "the kept points are not a subsequence";
+    EXPECT_LT(s.size(), c.size());
+  }
+  // Short polylines come back as they are; 3D polylines the same way.
+  EXPECT_EQ(simplify(Profile{}, 0.001).size(), 0u);
+  EXPECT_EQ(simplify(Profile{{0, 0}, {1, 0}}, 0.001).size(), 2u);
+  const Polyline line = {{0, 0, 0}, {0.05, 0.0001, 0}, {0.1, 0, 0}, {0.1, 0, 0.1}};
+  EXPECT_EQ(simplify(line, 0.001).size(), 3u);
 }
 
 TEST(Bezier, EndsAndTangents) {

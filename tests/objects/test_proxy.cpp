@@ -15,6 +15,7 @@
 #include "basin/core/rng.hpp"
 #include "basin/objects/mass_properties.hpp"
 #include "basin/objects/proxy.hpp"
+#include "basin/objects/shape.hpp"
 
 namespace basin::objects {
 namespace {
@@ -334,6 +335,57 @@ TEST(Proxy, SizeAwareMassPriorScalesOnlyTheMass) {
   }
 }
 
+TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
+  // A straight wall seen with 0.5 mm depth noise: its band radii scatter, so the default
+  // proxy has a ring of boxes per band; within 1.5 mm chords the side is one ring. The mesh,
+  // the mass and the inertia are the full midline's either way.
+  cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.08, 0.2, 0.004, true);
+  Rng rng(5);
+  for (Eigen::Vector3d& q : view.points) q += 0.0005 * Eigen::Vector3d(rng.normal(), rng.normal(), 0.0);
+  const Object banded = proxy_from_cloud(view);
+  ProxyOptions o;
+  o.wall_chord_tolerance = 0.0015;
+  const Object chords = proxy_from_cloud(view, o);
+  EXPECT_EQ(chords.mesh.vertices, banded.mesh.vertices);
+  EXPECT_EQ(chords.mass_kg, banded.mass_kg);
+  EXPECT_EQ(chords.inertia, banded.inertia);
+  EXPECT_EQ(chords.centre_of_mass, banded.centre_of_mass);
+  auto count = [](const Object& b, Shape::Kind kind, double size_min) {
+    int n = 0;
+    for (const Shape& sh : b.shapes) n += sh.kind == kind && sh.size.maxCoeff() > size_min;
+    return n;
+  };
+  // The handle's voxels (8 mm boxes) are the same; the wall's boxes (3 cm wide) fewer: one ring.
+  const int handle_boxes = static_cast<int>(banded.shapes.size()) - count(banded, Shape::Kind::Box, 0.0085) -
+                           count(banded, Shape::Kind::Cylinder, 0.0);
+  EXPECT_GT(handle_boxes, 0);
+  EXPECT_EQ(static_cast<int>(chords.shapes.size()) - count(chords, Shape::Kind::Box, 0.0085) -
+                count(chords, Shape::Kind::Cylinder, 0.0),
+            handle_boxes);
+  const int ring = count(chords, Shape::Kind::Box, 0.0085);
+  EXPECT_LT(ring, count(banded, Shape::Kind::Box, 0.0085) / 4);
+  EXPECT_EQ(count(chords, Shape::Kind::Cylinder, 0.0), 1);  // the bottom
+  // The same wall: every outer mesh vertex of the side (radius within 3 mm of the largest; the inner skin is 4 mm in)
+  // lies on both bodies' shapes to within the boxes' polygon sag r (1 - cos(pi / n)) (a ring
+  // of n = 2 pi r / 3 cm flat boxes), the chords' tolerance and 1 mm of the noise's scatter.
+  double rmax = 0;  // the side's outer radius (the handle's boxes, 3 cm out, left out)
+  for (const Eigen::Vector3d& v : banded.mesh.vertices)
+    if (std::hypot(v.x(), v.y()) < 0.09) rmax = std::max(rmax, std::hypot(v.x(), v.y()));
+  const double sag = rmax * (1.0 - std::cos(kPi / std::round(2.0 * kPi * rmax / 0.03)));
+  int checked = 0;
+  for (const Eigen::Vector3d& v : banded.mesh.vertices) {
+    const double q = std::hypot(v.x(), v.y());
+    if (q < rmax - 0.003 || q > rmax || v.z() < 0.01 || v.z() > 0.19) continue;
+    for (const Object* b : {&banded, &chords}) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const Shape& sh : b->shapes) d = std::min(d, signed_distance(sh, v));
+      EXPECT_LT(std::abs(d), sag + 0.0015 + 0.001) << "vertex " << v.transpose();
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
 TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
   cloud::PointCloud few;
   for (int i = 0; i < 9; ++i) few.points.emplace_back(0.05 * std::cos(i), 0.05 * std::sin(i), 0.05);
@@ -364,6 +416,16 @@ TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
   bad = ProxyOptions{};
   bad.band = 0.005;  // under twice the wall
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+  for (double w : {-0.001, 0.011, std::numeric_limits<double>::quiet_NaN()}) {
+    bad = ProxyOptions{};
+    bad.wall_chord_tolerance = w;
+    try {
+      bad.validate();
+      FAIL() << "wall_chord_tolerance " << w << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("wall_chord_tolerance"), std::string::npos) << e.what();
+    }
+  }
   bad = ProxyOptions{};
   bad.segments = 3;
   EXPECT_THROW(bad.validate(), std::invalid_argument);

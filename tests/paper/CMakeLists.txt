@@ -36,3 +36,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report_gap.py ${PROJECT_SOURCE_DIR}/paper/scripts/make-report)
   set_tests_properties(paper.report_gap PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.proxy_factorial
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_proxy_factorial.py ${PROJECT_SOURCE_DIR}/paper/scripts/proxy-factorial)
+  set_tests_properties(paper.proxy_factorial PROPERTIES LABELS paper TIMEOUT 120)
+endif()

@@ -42,6 +42,45 @@ Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& d) {
   return (axis - axis.dot(d) * d).normalized();
 }
 
+template <typename V>
+void douglas_peucker(const std::vector<V>& p, int i0, int i1, double tol, std::vector<bool>& keep) {
+  if (i1 <= i0 + 1) return;
+  const V a = p[i0], b = p[i1];
+  const V ab = b - a;
+  const double l2 = ab.squaredNorm();
+  double worst = -1.0;
+  int at = -1;
+  for (int i = i0 + 1; i < i1; ++i) {
+    const double s = l2 > 0 ? std::clamp((p[i] - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    const double dist = (p[i] - (a + s * ab)).norm();
+    if (dist > worst) worst = dist, at = i;
+  }
+  if (worst > tol) {
+    keep[at] = true;
+    douglas_peucker(p, i0, at, tol, keep);
+    douglas_peucker(p, at, i1, tol, keep);
+  }
+}
+
+template <typename V>
+std::vector<V> simplify_any(const std::vector<V>& p, double tol, const std::vector<int>& always) {
+  const int n = static_cast<int>(p.size());
+  if (n <= 2) return p;
+  std::vector<bool> keep(n, false);
+  keep[0] = keep[n - 1] = true;
+  for (int i : always) keep[(i % n + n) % n] = true;
+  int prev = 0;
+  for (int i = 1; i < n; ++i) {
+    if (!keep[i]) continue;
+    douglas_peucker(p, prev, i, tol, keep);
+    prev = i;
+  }
+  std::vector<V> out;
+  for (int i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(p[i]);
+  return out;
+}
+
 }  // namespace
 
 cloud::TriangleMesh revolve(const Profile& polygon_in, int segments, const std::vector<RevolveHole>& holes) {
@@ -391,5 +430,8 @@ cloud::TriangleMesh flipped(const cloud::TriangleMesh& mesh) {
   for (auto& t : out.triangles) std::swap(t[1], t[2]);
   return out;
 }
+
+Profile simplify(const Profile& p, double tol, const std::vector<int>& always) { return simplify_any(p, tol, always); }
+Polyline simplify(const Polyline& p, double tol, const std::vector<int>& always) { return simplify_any(p, tol, always); }
 
 }  // namespace basin::objects

@@ -59,6 +59,12 @@ using Profile = std::vector<Eigen::Vector2d>;
 /// A polyline in 3D.
 using Polyline = std::vector<Eigen::Vector3d>;
 
+/// A coarse copy of a polyline (Douglas–Peucker): chords within `tol` of it, keeping its end
+/// points and the points whose indices `always` lists (negative: from the end). A polyline
+/// of one or two points is returned as it is.
+Profile simplify(const Profile& polyline, double tol, const std::vector<int>& always = {});
+Polyline simplify(const Polyline& polyline, double tol, const std::vector<int>& always = {});
+
 /// One perforation of a revolved wall (see the header comment). `outer_edge` and
 /// `inner_edge` index edges of the profile polygon (edge e runs from vertex e to e + 1,
 /// cyclically); the inner edge must run opposite to the outer one (its first vertex

@@ -91,9 +91,18 @@ struct ProxyOptions {
   double rim_slab = 0.005;                ///< m
   double rim_fraction = 0.0;
   int segments = 48;                      ///< of the revolved mesh
+  /// The wall's collision shapes (session 27, an experiment; 0, off, by default): > 0 builds
+  /// them on the midline simplified to chords within this many metres (objects::simplify,
+  /// the bottom's corner kept), as the catalogue builds its walls (1.5 mm), instead of on one
+  /// midline point per band; the mesh, the mass and the inertia stay those of the full
+  /// midline. Finite, >= 0, at most kMaxWallChordTolerance.
+  double wall_chord_tolerance = 0.0;
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };
+
+/// The largest ProxyOptions::wall_chord_tolerance accepted, m.
+inline constexpr double kMaxWallChordTolerance = 0.01;
 
 /// Points of the cloud a proxy needs at the least (above the table's first 5 mm).
 inline constexpr std::size_t kMinProxyPoints = 10;

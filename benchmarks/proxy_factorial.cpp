@@ -1,0 +1,207 @@
+// proxy_factorial — why does the proxy's verdict differ from the object's? (session 27)
+//
+// A measurement, not a benchmark of speed: each plan a `basin reproduce --plans-out DIR` run
+// kept is executed again, lift test only (no disturbances, the hold run to its end), on the
+// placed object and on bodies that differ from it in one respect at a time:
+//   O       the placed object (what the trial judged);
+//   P       the verification's proxy, from the trial's one view (objects::proxy_from_cloud);
+//   Pc      P with its wall's collision shapes on 1.5 mm chords (ProxyOptions::wall_chord_tolerance);
+//   F       the proxy of a full view: the trial's cloud and five more default-camera views at
+//           azimuths +60, +120, ... +300 degrees (noise streams Rng(1001) ... Rng(1005));
+//   Fc      F on 1.5 mm chords;
+//   FOd     F with the object's mass, centre of mass and inertia (its dynamics);
+//   FhOd    FOd with its handle boxes (handle_voxel cubes) replaced by the object's own handle
+//           pieces (its capsules and the cylinders off its axis, in F's frame);
+//   FcOd    Fc with the object's dynamics;  FchOd  FcOd with the object's handle pieces;
+//   Ox05, Oy05, Ox2, Oy2   the object moved 0.5 mm or 2 mm along world x or y (how often a
+//           verdict flips under a millimetre-sized difference that is no representation at all).
+// So: P against F is what one view cannot see; F against FOd the mass prior; FOd against FhOd
+// the handle's boxes; F against Fc (FOd against FcOd) the wall's banded rings; and O against
+// its shifted copies the floor any proxy, however exact, is held to.
+//
+// Usage:
+//   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] --out factorial.csv
+// Writes one CSV row per plan and body: object,placement,seed,grasp_type,body,mass_kg,
+// success_lift,held,seat_displacement_m,seat_rotation_deg,displacement_m,rotation_deg,
+// contacts,shapes (contacts: at the equilibrium, summed over links; shapes: the body's
+// collision shapes; numbers as reproduce.csv writes them, empty where undefined). Plans without a grasp are skipped. Progress on stderr; the CSV written
+// atomically. Errors (a missing folder, a bad plan file, a seed that does not match): one line
+// on stderr, exit 1. The summary tables: paper/scripts/proxy-factorial CSV...
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "basin/cloud/sensor.hpp"
+#include "basin/core/io.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/eval/evaluation.hpp"
+#include "basin/hand/hand_model.hpp"
+#include "basin/objects/object.hpp"
+#include "basin/objects/proxy.hpp"
+#include "basin/sim/trial.hpp"
+
+namespace {
+
+using namespace basin;
+
+// `to` with the mass, centre of mass and inertia of `from` (both placed in the world).
+objects::Object with_dynamics(objects::Object to, const objects::Object& from) {
+  to.centre_of_mass = to.table_T_object.inverse() * (from.table_T_object * from.centre_of_mass);
+  const Eigen::Matrix3d r = (to.table_T_object.rotation.inverse() * from.table_T_object.rotation).toRotationMatrix();
+  to.inertia = r * from.inertia * r.transpose();
+  to.mass_kg = from.mass_kg;
+  return to;
+}
+
+// `to` (a proxy) without its handle boxes, with the handle pieces of `from` (a catalogue
+// object: its capsules and the cylinders off its axis) in `to`'s frame.
+objects::Object with_handles(objects::Object to, const objects::Object& from, double voxel) {
+  std::vector<objects::Shape> kept;
+  for (const objects::Shape& s : to.shapes) {
+    const bool box = s.kind == objects::Shape::Kind::Box && (s.size.array() - voxel).abs().maxCoeff() < 1e-9;
+    if (!box) kept.push_back(s);
+  }
+  const Pose to_T_from = to.table_T_object.inverse() * from.table_T_object;
+  for (const objects::Shape& s : from.shapes) {
+    const bool on_axis = s.object_T_shape.position.head<2>().norm() < 1e-9;
+    if (s.kind == objects::Shape::Kind::Capsule || (s.kind == objects::Shape::Kind::Cylinder && !on_axis)) {
+      objects::Shape t = s;
+      t.object_T_shape = to_T_from * s.object_T_shape;
+      kept.push_back(t);
+    }
+  }
+  to.shapes = kept;
+  return to;
+}
+
+objects::Object shifted(objects::Object o, double dx, double dy) {
+  o.table_T_object.position += Eigen::Vector3d(dx, dy, 0.0);
+  return o;
+}
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "proxy_factorial: %s\nusage: proxy_factorial --plans DIR --seed S [--objects a,b] --out FILE.csv\n",
+               why.c_str());
+  std::exit(1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string plans, out, only;
+  std::uint64_t seed = 0;
+  bool have_seed = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::printf("proxy_factorial --plans DIR --seed S [--objects a,b] --out FILE.csv\n"
+                  "  each kept plan of a reproduce run, lift test only, on the object and on proxies that differ\n"
+                  "  from it in one respect at a time (see the header of benchmarks/proxy_factorial.cpp)\n");
+      return 0;
+    }
+    if (i + 1 >= argc) usage(a + " needs a value");
+    const std::string v = argv[++i];
+    if (a == "--plans") plans = v;
+    else if (a == "--out") out = v;
+    else if (a == "--objects") only = v;
+    else if (a == "--seed") {
+      char* end = nullptr;
+      seed = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || v[0] == '-') usage("--seed must be a non-negative integer, got '" + v + "'");
+      have_seed = true;
+    } else {
+      usage("unknown option " + a);
+    }
+  }
+  if (plans.empty() || out.empty() || !have_seed) usage("--plans, --seed and --out are required");
+  try {
+    std::set<std::string> wanted;
+    std::stringstream ss(only);
+    for (std::string name; std::getline(ss, name, ',');)
+      if (!name.empty()) wanted.insert(name);
+    if (!std::filesystem::is_directory(plans)) throw std::runtime_error(plans + ": not a folder");
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(plans))
+      if (e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw std::runtime_error(plans + ": no plan files (*.json)");
+
+    const hand::HandModel hand = hand::HandModel::softhand();
+    eval::EvaluationOptions opt;
+    opt.seed = seed;
+    opt.replay_plans = plans;
+    opt.trial.disturbances = false;
+    sim::TrialOptions trial = opt.trial;
+    trial.record_interval = 0;
+    trial.stop_on_failure = false;  // the hold runs to its end: its maxima are comparable
+    objects::ProxyOptions chords = opt.proxy;
+    chords.wall_chord_tolerance = 0.0015;
+
+    std::ostringstream csv;
+    csv << "object,placement,seed,grasp_type,body,mass_kg,success_lift,held,seat_displacement_m,seat_rotation_deg,"
+           "displacement_m,rotation_deg,contacts,shapes\n";
+    std::size_t done = 0;
+    for (const std::string& file : files) {
+      const eval::PlanRecord kept = eval::parse_plan_record(read_file(file), file);
+      if (!wanted.empty() && !wanted.count(kept.object)) continue;
+      if (kept.seed != seed)
+        throw std::runtime_error(file + ": seed " + std::to_string(kept.seed) + ", not --seed " + std::to_string(seed));
+      if (!kept.grasp) continue;
+      const objects::Object object = objects::make_object(kept.object);
+      eval::TrialDetail detail;
+      const eval::TrialRecord rec = eval::run_placement({}, hand, object, kept.placement, opt, {}, &detail);
+      const objects::Object& o = detail.placed;
+      cloud::PointCloud full = detail.cloud;
+      for (int k = 1; k < 6; ++k) {
+        cloud::CameraParams camera;
+        camera.azimuth_deg += 60.0 * k;
+        Rng rng(1000 + static_cast<std::uint64_t>(k));
+        const cloud::SensedCloud s = cloud::sense(objects::world_mesh(o), objects::camera_looking_at(o, camera), rng);
+        full.points.insert(full.points.end(), s.cloud.points.begin(), s.cloud.points.end());
+        if (!full.normals.empty()) full.normals.insert(full.normals.end(), s.cloud.normals.begin(), s.cloud.normals.end());
+      }
+      const double voxel = opt.proxy.handle_voxel;
+      const objects::Object p = objects::proxy_from_cloud(detail.cloud, opt.proxy);
+      const objects::Object f = objects::proxy_from_cloud(full, opt.proxy);
+      const objects::Object fc = objects::proxy_from_cloud(full, chords);
+      const std::vector<std::pair<const char*, objects::Object>> bodies = {
+          {"O", o},
+          {"P", p},
+          {"Pc", objects::proxy_from_cloud(detail.cloud, chords)},
+          {"F", f},
+          {"Fc", fc},
+          {"FOd", with_dynamics(f, o)},
+          {"FhOd", with_dynamics(with_handles(f, o, voxel), o)},
+          {"FcOd", with_dynamics(fc, o)},
+          {"FchOd", with_dynamics(with_handles(fc, o, voxel), o)},
+          {"Ox05", shifted(o, 0.0005, 0)},
+          {"Oy05", shifted(o, 0, 0.0005)},
+          {"Ox2", shifted(o, 0.002, 0)},
+          {"Oy2", shifted(o, 0, 0.002)}};
+      for (const auto& [tag, body] : bodies) {
+        const sim::TrialResult r = sim::run_trial(hand, body, detail.grasp, trial);
+        int contacts = 0;
+        for (int n : r.equilibrium.contacts_per_link) contacts += n;
+        csv << csv_field(kept.object) << ',' << kept.placement << ',' << seed << ',' << rec.grasp_type << ',' << tag << ','
+            << csv_number(body.mass_kg) << ',' << (r.success_lift ? 1 : 0) << ',' << (r.held ? 1 : 0) << ','
+            << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ','
+            << csv_number(r.displacement_m) << ',' << csv_number(r.rotation_deg) << ',' << contacts << ','
+            << body.shapes.size() << '\n';
+      }
+      std::fprintf(stderr, "proxy_factorial: %s p%d (%zu)\n", kept.object.c_str(), kept.placement, ++done);
+    }
+    write_file_atomic(out, csv.str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "proxy_factorial: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
