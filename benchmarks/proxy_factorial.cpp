@@ -14,13 +14,18 @@
 //           pieces (its capsules and the cylinders off its axis, in F's frame);
 //   FcOd    Fc with the object's dynamics;  FchOd  FcOd with the object's handle pieces;
 //   Ox05, Oy05, Ox2, Oy2   the object moved 0.5 mm or 2 mm along world x or y (how often a
-//           verdict flips under a millimetre-sized difference that is no representation at all).
+//           verdict flips under a millimetre-sized difference that is no representation at all);
+//   Of25, Of50   the object with its wall's boxes (objects::wall_shapes: rings of flat boxes,
+//           one ring per chord of its midline) turned about its axis by a quarter or a half of
+//           their ring's pitch: the same object polygonised in another phase (how much of a
+//           verdict is where the fingers meet the facets' corners).
 // So: P against F is what one view cannot see; F against FOd the mass prior; FOd against FhOd
 // the handle's boxes; F against Fc (FOd against FcOd) the wall's banded rings; and O against
 // its shifted copies the floor any proxy, however exact, is held to.
 //
 // Usage:
-//   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] --out factorial.csv
+//   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] [--bodies O,P,...] --out factorial.csv
+// (--bodies: only these bodies, in the order above; default all).
 // Writes one CSV row per plan and body: object,placement,seed,grasp_type,body,mass_kg,
 // success_lift,held,seat_displacement_m,seat_rotation_deg,displacement_m,rotation_deg,
 // contacts,shapes (contacts: at the equilibrium, summed over links; shapes: the body's
@@ -33,9 +38,11 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -82,13 +89,36 @@ objects::Object with_handles(objects::Object to, const objects::Object& from, do
   return to;
 }
 
+// The object's wall boxes (boxes as thick as its wall, off its axis) turned about its z axis by
+// `fraction` of their ring's pitch 2 pi / n, n the boxes of the same size, height and radius.
+objects::Object facets_turned(objects::Object o, double fraction) {
+  auto wall_box = [&](const objects::Shape& s) {
+    return s.kind == objects::Shape::Kind::Box && std::abs(s.size.z() - o.wall_thickness_m) < 1e-9 &&
+           s.object_T_shape.position.head<2>().norm() > 1e-6;
+  };
+  auto ring = [](const objects::Shape& s) {
+    const Eigen::Vector3d& c = s.object_T_shape.position;
+    return std::make_tuple(std::lround(s.size.x() * 1e6), std::lround(s.size.y() * 1e6), std::lround(c.z() * 1e6),
+                           std::lround(c.head<2>().norm() * 1e6));
+  };
+  std::map<std::tuple<long, long, long, long>, int> boxes;
+  for (const objects::Shape& s : o.shapes)
+    if (wall_box(s)) ++boxes[ring(s)];
+  for (objects::Shape& s : o.shapes) {
+    if (!wall_box(s)) continue;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(fraction * 2.0 * M_PI / boxes[ring(s)], Eigen::Vector3d::UnitZ()));
+    s.object_T_shape = Pose(q * s.object_T_shape.position, q * s.object_T_shape.rotation);
+  }
+  return o;
+}
+
 objects::Object shifted(objects::Object o, double dx, double dy) {
   o.table_T_object.position += Eigen::Vector3d(dx, dy, 0.0);
   return o;
 }
 
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "proxy_factorial: %s\nusage: proxy_factorial --plans DIR --seed S [--objects a,b] --out FILE.csv\n",
+  std::fprintf(stderr, "proxy_factorial: %s\nusage: proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv\n",
                why.c_str());
   std::exit(1);
 }
@@ -96,13 +126,13 @@ objects::Object shifted(objects::Object o, double dx, double dy) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string plans, out, only;
+  std::string plans, out, only, only_bodies;
   std::uint64_t seed = 0;
   bool have_seed = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
-      std::printf("proxy_factorial --plans DIR --seed S [--objects a,b] --out FILE.csv\n"
+      std::printf("proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv\n"
                   "  each kept plan of a reproduce run, lift test only, on the object and on proxies that differ\n"
                   "  from it in one respect at a time (see the header of benchmarks/proxy_factorial.cpp)\n");
       return 0;
@@ -112,6 +142,7 @@ int main(int argc, char** argv) {
     if (a == "--plans") plans = v;
     else if (a == "--out") out = v;
     else if (a == "--objects") only = v;
+    else if (a == "--bodies") only_bodies = v;
     else if (a == "--seed") {
       char* end = nullptr;
       seed = std::strtoull(v.c_str(), &end, 10);
@@ -123,10 +154,19 @@ int main(int argc, char** argv) {
   }
   if (plans.empty() || out.empty() || !have_seed) usage("--plans, --seed and --out are required");
   try {
-    std::set<std::string> wanted;
-    std::stringstream ss(only);
-    for (std::string name; std::getline(ss, name, ',');)
-      if (!name.empty()) wanted.insert(name);
+    auto names = [](const std::string& list) {
+      std::set<std::string> out;
+      std::stringstream ss(list);
+      for (std::string name; std::getline(ss, name, ',');)
+        if (!name.empty()) out.insert(name);
+      return out;
+    };
+    const std::set<std::string> wanted = names(only), bodies_wanted = names(only_bodies);
+    const std::vector<std::string> all_bodies = {"O",    "P",     "Pc",    "F",    "Fc",   "FOd",  "FhOd", "FcOd",
+                                                 "FchOd", "Ox05", "Oy05", "Ox2", "Oy2", "Of25", "Of50"};
+    for (const std::string& b : bodies_wanted)
+      if (std::find(all_bodies.begin(), all_bodies.end(), b) == all_bodies.end())
+        throw std::runtime_error("--bodies: unknown body '" + b + "'");
     if (!std::filesystem::is_directory(plans)) throw std::runtime_error(plans + ": not a folder");
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::directory_iterator(plans))
@@ -185,8 +225,11 @@ int main(int argc, char** argv) {
           {"Ox05", shifted(o, 0.0005, 0)},
           {"Oy05", shifted(o, 0, 0.0005)},
           {"Ox2", shifted(o, 0.002, 0)},
-          {"Oy2", shifted(o, 0, 0.002)}};
+          {"Oy2", shifted(o, 0, 0.002)},
+          {"Of25", facets_turned(o, 0.25)},
+          {"Of50", facets_turned(o, 0.5)}};
       for (const auto& [tag, body] : bodies) {
+        if (!bodies_wanted.empty() && !bodies_wanted.count(tag)) continue;
         const sim::TrialResult r = sim::run_trial(hand, body, detail.grasp, trial);
         int contacts = 0;
         for (int n : r.equilibrium.contacts_per_link) contacts += n;

@@ -1,7 +1,7 @@
 # proxy_factorial on the plan eval.cli_reproduce_small kept (its fixture): one row per body, the
 # object's row repeating the reproduce trial's lift verdict and hold rotation (the same
-# simulation up to the hold's end), and the refusals (another seed, a missing folder: exit 1,
-# one line naming the file, no CSV).
+# simulation up to the hold's end), --bodies picking rows, and the refusals (another seed, a
+# missing folder, an unknown body: exit 1, one line naming the file or value, no CSV).
 # cmake -DEXE=proxy_factorial -DRUN=reproduce-small-dir -DOUT=dir -P proxy_factorial.cmake
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
@@ -11,9 +11,10 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "proxy_factorial failed (${rc}):\n${out}\n${err}")
 endif()
 file(STRINGS ${OUT}/factorial.csv rows)
+list(GET rows 0 header)
 list(LENGTH rows n)
-if(NOT n EQUAL 14)
-  message(FATAL_ERROR "expected a header and 13 bodies, got ${n} lines:\n${rows}")
+if(NOT n EQUAL 16)
+  message(FATAL_ERROR "expected a header and 15 bodies, got ${n} lines:\n${rows}")
 endif()
 set(bodies "")
 foreach(row ${rows})
@@ -25,7 +26,7 @@ foreach(row ${rows})
     list(GET f 11 rot)
   endif()
 endforeach()
-if(NOT bodies STREQUAL "body;O;P;Pc;F;Fc;FOd;FhOd;FcOd;FchOd;Ox05;Oy05;Ox2;Oy2")
+if(NOT bodies STREQUAL "body;O;P;Pc;F;Fc;FOd;FhOd;FcOd;FchOd;Ox05;Oy05;Ox2;Oy2;Of25;Of50")
   message(FATAL_ERROR "bodies: ${bodies}")
 endif()
 file(STRINGS ${RUN}/reproduce.csv trials)
@@ -39,11 +40,20 @@ endif()
 if(NOT rot STREQUAL want_rot)
   message(FATAL_ERROR "the object's hold rotation ${rot}, the reproduce trial's ${want_rot}")
 endif()
-foreach(bad "--plans;${RUN}/plans;--seed;2" "--plans;${OUT}/none;--seed;1")
+# --bodies: only those, each row equal to the full run's
+execute_process(COMMAND ${EXE} --plans ${RUN}/plans --seed 1 --bodies Of50,O --out ${OUT}/some.csv
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(STRINGS ${OUT}/some.csv some)
+list(GET rows 1 row_o)
+list(GET rows 15 row_of50)
+if(NOT rc EQUAL 0 OR NOT some STREQUAL "${header};${row_o};${row_of50}")
+  message(FATAL_ERROR "--bodies Of50,O (${rc}): ${some}\n${err}")
+endif()
+foreach(bad "--plans;${RUN}/plans;--seed;2" "--plans;${OUT}/none;--seed;1" "--plans;${RUN}/plans;--seed;1;--bodies;O,Q")
   execute_process(COMMAND ${EXE} ${bad} --out ${OUT}/bad.csv RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   string(REGEX REPLACE "[*][*] WARNING [*][*][^\n]*\n" "" err "${err}")  # PCL's io notices
   string(STRIP "${err}" err)
-  if(NOT rc EQUAL 1 OR NOT err MATCHES "^proxy_factorial: [^\n]*(plans/jug__p0.json: seed 1, not --seed 2|none: not a folder)$"
+  if(NOT rc EQUAL 1 OR NOT err MATCHES "^proxy_factorial: [^\n]*(plans/jug__p0.json: seed 1, not --seed 2|none: not a folder|--bodies: unknown body 'Q')$"
      OR EXISTS ${OUT}/bad.csv)
     message(FATAL_ERROR "${bad}: exit ${rc}, stderr '${err}'")
   endif()
