@@ -39,6 +39,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -117,10 +118,72 @@ objects::Object shifted(objects::Object o, double dx, double dy) {
   return o;
 }
 
+constexpr const char* kUsage = "proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv";
+
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "proxy_factorial: %s\nusage: proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv\n",
-               why.c_str());
+  std::fprintf(stderr, "proxy_factorial: %s\nusage: %s\n", why.c_str(), kUsage);
   std::exit(1);
+}
+
+// What the bodies of one plan are made from; the proxies are built when a body first needs them
+// (so --bodies O,Of50 senses no extra view and fits no proxy).
+struct Plan {
+  const objects::Object& placed;
+  const cloud::PointCloud& cloud;  // the trial's one view
+  const objects::ProxyOptions& proxy;
+  const objects::ProxyOptions& chords;
+  std::optional<cloud::PointCloud> full_cloud;
+  std::optional<objects::Object> f, fc;
+
+  // The trial's cloud and five more default-camera views at +60, ..., +300 degrees of azimuth.
+  const cloud::PointCloud& full() {
+    if (!full_cloud) {
+      full_cloud = cloud;
+      for (int k = 1; k < 6; ++k) {
+        cloud::CameraParams camera;
+        camera.azimuth_deg += 60.0 * k;
+        Rng rng(1000 + static_cast<std::uint64_t>(k));
+        const cloud::SensedCloud s = cloud::sense(objects::world_mesh(placed), objects::camera_looking_at(placed, camera), rng);
+        full_cloud->points.insert(full_cloud->points.end(), s.cloud.points.begin(), s.cloud.points.end());
+        if (!full_cloud->normals.empty())
+          full_cloud->normals.insert(full_cloud->normals.end(), s.cloud.normals.begin(), s.cloud.normals.end());
+      }
+    }
+    return *full_cloud;
+  }
+  const objects::Object& F() {
+    if (!f) f = objects::proxy_from_cloud(full(), proxy);
+    return *f;
+  }
+  const objects::Object& Fc() {
+    if (!fc) fc = objects::proxy_from_cloud(full(), chords);
+    return *fc;
+  }
+};
+
+// The bodies in the header's order (the CSV's order).
+struct Body {
+  const char* name;
+  objects::Object (*make)(Plan&);
+};
+const std::vector<Body>& bodies() {
+  static const std::vector<Body> table = {
+      {"O", [](Plan& p) { return p.placed; }},
+      {"P", [](Plan& p) { return objects::proxy_from_cloud(p.cloud, p.proxy); }},
+      {"Pc", [](Plan& p) { return objects::proxy_from_cloud(p.cloud, p.chords); }},
+      {"F", [](Plan& p) { return p.F(); }},
+      {"Fc", [](Plan& p) { return p.Fc(); }},
+      {"FOd", [](Plan& p) { return with_dynamics(p.F(), p.placed); }},
+      {"FhOd", [](Plan& p) { return with_dynamics(with_handles(p.F(), p.placed, p.proxy.handle_voxel), p.placed); }},
+      {"FcOd", [](Plan& p) { return with_dynamics(p.Fc(), p.placed); }},
+      {"FchOd", [](Plan& p) { return with_dynamics(with_handles(p.Fc(), p.placed, p.proxy.handle_voxel), p.placed); }},
+      {"Ox05", [](Plan& p) { return shifted(p.placed, 0.0005, 0); }},
+      {"Oy05", [](Plan& p) { return shifted(p.placed, 0, 0.0005); }},
+      {"Ox2", [](Plan& p) { return shifted(p.placed, 0.002, 0); }},
+      {"Oy2", [](Plan& p) { return shifted(p.placed, 0, 0.002); }},
+      {"Of25", [](Plan& p) { return facets_turned(p.placed, 0.25); }},
+      {"Of50", [](Plan& p) { return facets_turned(p.placed, 0.5); }}};
+  return table;
 }
 
 }  // namespace
@@ -132,9 +195,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
-      std::printf("proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv\n"
+      std::printf("%s\n"
                   "  each kept plan of a reproduce run, lift test only, on the object and on proxies that differ\n"
-                  "  from it in one respect at a time (see the header of benchmarks/proxy_factorial.cpp)\n");
+                  "  from it in one respect at a time (see the header of benchmarks/proxy_factorial.cpp)\n", kUsage);
       return 0;
     }
     if (i + 1 >= argc) usage(a + " needs a value");
@@ -162,10 +225,8 @@ int main(int argc, char** argv) {
       return out;
     };
     const std::set<std::string> wanted = names(only), bodies_wanted = names(only_bodies);
-    const std::vector<std::string> all_bodies = {"O",    "P",     "Pc",    "F",    "Fc",   "FOd",  "FhOd", "FcOd",
-                                                 "FchOd", "Ox05", "Oy05", "Ox2", "Oy2", "Of25", "Of50"};
     for (const std::string& b : bodies_wanted)
-      if (std::find(all_bodies.begin(), all_bodies.end(), b) == all_bodies.end())
+      if (std::none_of(bodies().begin(), bodies().end(), [&](const Body& body) { return b == body.name; }))
         throw std::runtime_error("--bodies: unknown body '" + b + "'");
     if (!std::filesystem::is_directory(plans)) throw std::runtime_error(plans + ": not a folder");
     std::vector<std::string> files;
@@ -182,6 +243,7 @@ int main(int argc, char** argv) {
     sim::TrialOptions trial = opt.trial;
     trial.record_interval = 0;
     trial.stop_on_failure = false;  // the hold runs to its end: its maxima are comparable
+    opt.trial.last_phase = sim::TrialPhase::kSettle;  // run_placement senses and reads the plan; its own trial judges nothing here
     objects::ProxyOptions chords = opt.proxy;
     chords.wall_chord_tolerance = 0.0015;
 
@@ -198,38 +260,11 @@ int main(int argc, char** argv) {
       const objects::Object object = objects::make_object(kept.object);
       eval::TrialDetail detail;
       const eval::TrialRecord rec = eval::run_placement({}, hand, object, kept.placement, opt, {}, &detail);
-      const objects::Object& o = detail.placed;
-      cloud::PointCloud full = detail.cloud;
-      for (int k = 1; k < 6; ++k) {
-        cloud::CameraParams camera;
-        camera.azimuth_deg += 60.0 * k;
-        Rng rng(1000 + static_cast<std::uint64_t>(k));
-        const cloud::SensedCloud s = cloud::sense(objects::world_mesh(o), objects::camera_looking_at(o, camera), rng);
-        full.points.insert(full.points.end(), s.cloud.points.begin(), s.cloud.points.end());
-        if (!full.normals.empty()) full.normals.insert(full.normals.end(), s.cloud.normals.begin(), s.cloud.normals.end());
-      }
-      const double voxel = opt.proxy.handle_voxel;
-      const objects::Object p = objects::proxy_from_cloud(detail.cloud, opt.proxy);
-      const objects::Object f = objects::proxy_from_cloud(full, opt.proxy);
-      const objects::Object fc = objects::proxy_from_cloud(full, chords);
-      const std::vector<std::pair<const char*, objects::Object>> bodies = {
-          {"O", o},
-          {"P", p},
-          {"Pc", objects::proxy_from_cloud(detail.cloud, chords)},
-          {"F", f},
-          {"Fc", fc},
-          {"FOd", with_dynamics(f, o)},
-          {"FhOd", with_dynamics(with_handles(f, o, voxel), o)},
-          {"FcOd", with_dynamics(fc, o)},
-          {"FchOd", with_dynamics(with_handles(fc, o, voxel), o)},
-          {"Ox05", shifted(o, 0.0005, 0)},
-          {"Oy05", shifted(o, 0, 0.0005)},
-          {"Ox2", shifted(o, 0.002, 0)},
-          {"Oy2", shifted(o, 0, 0.002)},
-          {"Of25", facets_turned(o, 0.25)},
-          {"Of50", facets_turned(o, 0.5)}};
-      for (const auto& [tag, body] : bodies) {
-        if (!bodies_wanted.empty() && !bodies_wanted.count(tag)) continue;
+      Plan plan{detail.placed, detail.cloud, opt.proxy, chords, {}, {}, {}};
+      for (const Body& b : bodies()) {
+        if (!bodies_wanted.empty() && !bodies_wanted.count(b.name)) continue;
+        const std::string tag = b.name;
+        const objects::Object body = b.make(plan);
         const sim::TrialResult r = sim::run_trial(hand, body, detail.grasp, trial);
         int contacts = 0;
         for (int n : r.equilibrium.contacts_per_link) contacts += n;
