@@ -24,11 +24,15 @@
 // its shifted copies the floor any proxy, however exact, is held to.
 //
 // Usage:
-//   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] [--bodies O,P,...] --out factorial.csv
-// (--bodies: only these bodies, in the order above; default all).
+//   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] [--bodies O,P,...]
+//                             [--wall-box-width W] --out factorial.csv
+// (--bodies: only these bodies, in the order above; default all. --wall-box-width: the object
+// built with its walls' rings of boxes about W metres wide (objects::CatalogueOptions, 0.03 the
+// catalogue's default) and the proxies' walls too (ProxyOptions::wall_box_width): the plans, made
+// on the default walls, executed on walls of another pitch (session 28).)
 // Writes one CSV row per plan and body: object,placement,seed,grasp_type,body,mass_kg,
 // success_lift,held,seat_displacement_m,seat_rotation_deg,displacement_m,rotation_deg,
-// contacts,shapes (contacts: at the equilibrium, summed over links; shapes: the body's
+// contacts,shapes,wall_box_width_m (contacts: at the equilibrium, summed over links; shapes: the body's
 // collision shapes; numbers as reproduce.csv writes them, empty where undefined). Plans without a grasp are skipped. Progress on stderr; the CSV written
 // atomically. Errors (a missing folder, a bad plan file, a seed that does not match): one line
 // on stderr, exit 1. The summary tables: paper/scripts/proxy-factorial CSV...
@@ -118,7 +122,8 @@ objects::Object shifted(objects::Object o, double dx, double dy) {
   return o;
 }
 
-constexpr const char* kUsage = "proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] --out FILE.csv";
+constexpr const char* kUsage =
+    "proxy_factorial --plans DIR --seed S [--objects a,b] [--bodies O,P,...] [--wall-box-width W] --out FILE.csv";
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr, "proxy_factorial: %s\nusage: %s\n", why.c_str(), kUsage);
@@ -192,6 +197,7 @@ int main(int argc, char** argv) {
   std::string plans, out, only, only_bodies;
   std::uint64_t seed = 0;
   bool have_seed = false;
+  objects::CatalogueOptions catalogue;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
@@ -206,6 +212,14 @@ int main(int argc, char** argv) {
     else if (a == "--out") out = v;
     else if (a == "--objects") only = v;
     else if (a == "--bodies") only_bodies = v;
+    else if (a == "--wall-box-width") {
+      char* end = nullptr;
+      catalogue.wall_box_width = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(catalogue.wall_box_width >= objects::kMinWallBoxWidth &&
+                                         catalogue.wall_box_width <= objects::kMaxWallBoxWidth))
+        usage("--wall-box-width must be a number in [" + std::to_string(objects::kMinWallBoxWidth) + ", " +
+              std::to_string(objects::kMaxWallBoxWidth) + "] (m), got '" + v + "'");
+    }
     else if (a == "--seed") {
       char* end = nullptr;
       seed = std::strtoull(v.c_str(), &end, 10);
@@ -244,12 +258,13 @@ int main(int argc, char** argv) {
     trial.record_interval = 0;
     trial.stop_on_failure = false;  // the hold runs to its end: its maxima are comparable
     opt.trial.last_phase = sim::TrialPhase::kSettle;  // run_placement senses and reads the plan; its own trial judges nothing here
+    opt.proxy.wall_box_width = catalogue.wall_box_width;
     objects::ProxyOptions chords = opt.proxy;
     chords.wall_chord_tolerance = 0.0015;
 
     std::ostringstream csv;
     csv << "object,placement,seed,grasp_type,body,mass_kg,success_lift,held,seat_displacement_m,seat_rotation_deg,"
-           "displacement_m,rotation_deg,contacts,shapes\n";
+           "displacement_m,rotation_deg,contacts,shapes,wall_box_width_m\n";
     std::size_t done = 0;
     for (const std::string& file : files) {
       const eval::PlanRecord kept = eval::parse_plan_record(read_file(file), file);
@@ -257,7 +272,7 @@ int main(int argc, char** argv) {
       if (kept.seed != seed)
         throw std::runtime_error(file + ": seed " + std::to_string(kept.seed) + ", not --seed " + std::to_string(seed));
       if (!kept.grasp) continue;
-      const objects::Object object = objects::make_object(kept.object);
+      const objects::Object object = objects::make_object(kept.object, catalogue);
       eval::TrialDetail detail;
       const eval::TrialRecord rec = eval::run_placement({}, hand, object, kept.placement, opt, {}, &detail);
       Plan plan{detail.placed, detail.cloud, opt.proxy, chords, {}, {}, {}};
@@ -272,7 +287,7 @@ int main(int argc, char** argv) {
             << csv_number(body.mass_kg) << ',' << (r.success_lift ? 1 : 0) << ',' << (r.held ? 1 : 0) << ','
             << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ','
             << csv_number(r.displacement_m) << ',' << csv_number(r.rotation_deg) << ',' << contacts << ','
-            << body.shapes.size() << '\n';
+            << body.shapes.size() << ',' << csv_number(catalogue.wall_box_width) << '\n';
       }
       std::fprintf(stderr, "proxy_factorial: %s p%d (%zu)\n", kept.object.c_str(), kept.placement, ++done);
     }

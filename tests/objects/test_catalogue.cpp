@@ -204,8 +204,9 @@ TEST_P(EachObject, RestsOnTheTableWithTheCentreOfMassOverTheSupport) {
   EXPECT_LT(lowest, 5e-4);
 }
 
-TEST_P(EachObject, ShapesCoverTheSurfaceAndStayInItsBox) {
-  const Object o = make_object(GetParam());
+// The object's shapes stay within its bounding box (3 mm of slack) and reach every surface
+// sample to within 3 mm.
+void expect_shapes_cover_the_surface(const Object& o) {
   ASSERT_FALSE(o.shapes.empty());
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.003);
   for (const auto& s : o.shapes) {
@@ -221,8 +222,63 @@ TEST_P(EachObject, ShapesCoverTheSurfaceAndStayInItsBox) {
     for (const auto& s : o.shapes) best = std::min(best, signed_distance(s, p));
     if (best > worst) worst = best, at = p;
   }
-  RecordProperty("worst_surface_to_shape_mm", std::to_string(worst * 1000));
+  ::testing::Test::RecordProperty("worst_surface_to_shape_mm", std::to_string(worst * 1000));
   EXPECT_LT(worst, 0.003) << "surface point " << at.transpose() << " is " << worst * 1000 << " mm from every shape";
+}
+
+TEST_P(EachObject, ShapesCoverTheSurfaceAndStayInItsBox) { expect_shapes_cover_the_surface(make_object(GetParam())); }
+
+// The finest wall boxes studied (session 28) cover the surface as the default ones do.
+TEST_P(EachObject, FineWallBoxesCoverTheSurfaceToo) {
+  CatalogueOptions fine;
+  fine.wall_box_width = 0.0075;
+  expect_shapes_cover_the_surface(make_object(GetParam(), fine));
+}
+
+// The wall's rings of boxes (boxes as thick as the wall, off the axis), keyed by their
+// centres' height and radius (µm): how many boxes each has.
+std::map<std::pair<long, long>, int> wall_rings(const Object& o) {
+  std::map<std::pair<long, long>, int> rings;
+  for (const Shape& s : o.shapes) {
+    const Eigen::Vector3d& c = s.object_T_shape.position;
+    if (s.kind == Shape::Kind::Box && std::abs(s.size.z() - o.wall_thickness_m) < 1e-9 && c.head<2>().norm() > 1e-6)
+      ++rings[{std::lround(c.z() * 1e6), std::lround(c.head<2>().norm() * 1e6)}];
+  }
+  return rings;
+}
+
+// CatalogueOptions::wall_box_width changes the wall's rings and nothing else: the same mesh,
+// mass, centre of mass and inertia, the same other shapes, the same rings (heights and radii)
+// each with boxes about half as wide at half the width — n boxes round(2 pi r / w), so at w/2
+// round(2x) against 2 round(x): within one — unless the default's ring is at the 12-box floor.
+TEST_P(EachObject, WallBoxWidthChangesOnlyTheWallsRings) {
+  const Object a = make_object(GetParam());
+  CatalogueOptions half;
+  half.wall_box_width = 0.015;
+  const Object b = make_object(GetParam(), half);
+  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+  for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) ASSERT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
+  EXPECT_EQ(a.mass_kg, b.mass_kg);
+  EXPECT_EQ(a.centre_of_mass, b.centre_of_mass);
+  EXPECT_EQ(a.inertia, b.inertia);
+  const auto ra = wall_rings(a), rb = wall_rings(b);
+  ASSERT_EQ(ra.size(), rb.size());
+  int boxes_a = 0, boxes_b = 0;
+  for (const auto& [key, n] : ra) {
+    ASSERT_TRUE(rb.count(key)) << "ring at z " << key.first << " um, r " << key.second << " um";
+    const int m = rb.at(key);
+    if (n > 12) {
+      EXPECT_LE(std::abs(m - 2 * n), 1) << "ring at z " << key.first << " um: " << n << " then " << m;
+    } else {
+      EXPECT_GE(m, 12);
+    }
+    boxes_a += n;
+    boxes_b += m;
+  }
+  EXPECT_EQ(a.shapes.size() - boxes_a, b.shapes.size() - boxes_b);  // the other shapes: as many
+  if (!a.sealed && !ra.empty()) {
+    EXPECT_GT(boxes_b, boxes_a);
+  }
 }
 
 // The mesh is the object's real surface. A sealed body (no opening to the outside) is its
@@ -329,6 +385,30 @@ TEST(Catalogue, UnknownNameListsTheValidOnes) {
     const std::string what = e.what();
     EXPECT_NE(what.find("'teacup'"), std::string::npos);
     for (const auto& name : catalogue_names()) EXPECT_NE(what.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(Catalogue, WallBoxWidthOutOfRangeIsRefusedAndTheDefaultIsTheCatalogues) {
+  for (double w : {0.0, 0.001, 0.2, -0.03, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    CatalogueOptions o;
+    o.wall_box_width = w;
+    try {
+      make_object("tea_mug", o);
+      FAIL() << "no exception for " << w;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("wall_box_width"), std::string::npos) << e.what();
+    }
+  }
+  // A call with another width leaves the next default call as it was (the width is the call's).
+  const Object before = make_object("pail");
+  CatalogueOptions fine;
+  fine.wall_box_width = 0.01;
+  EXPECT_GT(make_object("pail", fine).shapes.size(), before.shapes.size());
+  const Object after = make_object("pail", CatalogueOptions{});
+  ASSERT_EQ(before.shapes.size(), after.shapes.size());
+  for (std::size_t i = 0; i < before.shapes.size(); ++i) {
+    EXPECT_EQ(before.shapes[i].size, after.shapes[i].size);
+    EXPECT_EQ(before.shapes[i].object_T_shape.position, after.shapes[i].object_T_shape.position);
   }
 }
 

@@ -2,6 +2,7 @@
 // analytic shapes (the points of a known cylinder wall seen from one side).
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <tuple>
@@ -386,6 +387,29 @@ TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
   EXPECT_GT(checked, 100);
 }
 
+TEST(Proxy, WallBoxWidthOnlyChangesTheWallsRings) {
+  // The catalogue's walls and the proxy's follow one width (CatalogueOptions, ProxyOptions):
+  // at half of it each band's ring has about twice the boxes (round(2 pi r / w)); the mesh,
+  // mass, inertia and the handle's voxels are the same.
+  const cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.08, 0.2, 0.004, true);
+  const Object wide = proxy_from_cloud(view);
+  ProxyOptions o;
+  o.wall_box_width = 0.015;
+  const Object fine = proxy_from_cloud(view, o);
+  EXPECT_EQ(fine.mesh.vertices, wide.mesh.vertices);
+  EXPECT_EQ(fine.mass_kg, wide.mass_kg);
+  EXPECT_EQ(fine.inertia, wide.inertia);
+  auto wall_boxes = [](const Object& b) {
+    int n = 0;
+    for (const Shape& sh : b.shapes) n += sh.kind == Shape::Kind::Box && sh.size.maxCoeff() > 0.0085;
+    return n;
+  };
+  const int extra = static_cast<int>(fine.shapes.size() - wide.shapes.size());
+  EXPECT_EQ(extra, wall_boxes(fine) - wall_boxes(wide));  // nothing but wall boxes added
+  EXPECT_GT(wall_boxes(wide), 0);
+  EXPECT_NEAR(static_cast<double>(wall_boxes(fine)) / wall_boxes(wide), 2.0, 0.15);
+}
+
 TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
   cloud::PointCloud few;
   for (int i = 0; i < 9; ++i) few.points.emplace_back(0.05 * std::cos(i), 0.05 * std::sin(i), 0.05);
@@ -403,29 +427,26 @@ TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("areal_density"), std::string::npos) << e.what();
   }
-  for (double b : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    bad = ProxyOptions{};
-    bad.mass_exponent = b;
-    try {
-      bad.validate();
-      FAIL() << "mass_exponent " << b << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("mass_exponent"), std::string::npos) << e.what();
+  // Each value refused by validate() with a message naming the field.
+  auto refused = [](const char* field, double ProxyOptions::*member, std::initializer_list<double> values) {
+    for (double v : values) {
+      ProxyOptions o;
+      o.*member = v;
+      try {
+        o.validate();
+        ADD_FAILURE() << field << " " << v << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      }
     }
-  }
+  };
+  const double qnan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  refused("mass_exponent", &ProxyOptions::mass_exponent, {0.0, -0.5, qnan, inf});
   bad = ProxyOptions{};
   bad.band = 0.005;  // under twice the wall
   EXPECT_THROW(bad.validate(), std::invalid_argument);
-  for (double w : {-0.001, 0.011, std::numeric_limits<double>::quiet_NaN()}) {
-    bad = ProxyOptions{};
-    bad.wall_chord_tolerance = w;
-    try {
-      bad.validate();
-      FAIL() << "wall_chord_tolerance " << w << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("wall_chord_tolerance"), std::string::npos) << e.what();
-    }
-  }
+  refused("wall_chord_tolerance", &ProxyOptions::wall_chord_tolerance, {-0.001, 0.011, qnan});
+  refused("wall_box_width", &ProxyOptions::wall_box_width, {0.0, 0.004, 0.11, qnan, inf});
   bad = ProxyOptions{};
   bad.segments = 3;
   EXPECT_THROW(bad.validate(), std::invalid_argument);

@@ -217,6 +217,52 @@ TEST(Shapes, WallShapesOfAPotAreADiscAndARingOfBoxes) {
   EXPECT_THROW(wall_shapes({{0, 0}, {0.05, 0.01}, {0.05, 0.1}}, t), std::invalid_argument);  // sloping base from the axis
 }
 
+// The ring's outer surface, as a function of azimuth, is a polygon: at a box's centre it is
+// the wall's outer radius R, at its corner (each box 1.02 times as wide as its sector's
+// chord, so corners overlap) R sqrt(1 + (1.02 tan(pi/n))^2). Measured by bisection along
+// horizontal rays on the union's signed distance; wall_max_boxes scales the clamp with the
+// width.
+TEST(Shapes, WallRingsOuterRadiusSpreadsAsThePolygonsCorners) {
+  const double t = 0.003, r = 0.1, h = 0.1, R = r + t / 2;
+  const Profile mid = {{0, t / 2}, {r, t / 2}, {r, h}};
+  double previous = 1e9;
+  for (double w : {0.03, 0.015, 0.0075}) {
+    const std::vector<Shape> s = wall_shapes(mid, t, w, 12, wall_max_boxes(w));
+    const int n = static_cast<int>(s.size()) - 1;
+    ASSERT_EQ(n, static_cast<int>(std::lround(2 * kPi * R / w))) << w;
+    auto outer = [&](double phi) {  // largest radius at mid-height where the union is solid
+      double lo = r, hi = r + 0.02;
+      for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (lo + hi);
+        double d = 1e9;
+        for (const Shape& x : s) d = std::min(d, signed_distance(x, Eigen::Vector3d(m * std::cos(phi), m * std::sin(phi), 0.05)));
+        (d <= 0 ? lo : hi) = m;
+      }
+      return lo;
+    };
+    const double tn = 1.02 * std::tan(kPi / n), corner = R * std::sqrt(1 + tn * tn);
+    for (int i = 0; i < n; i += 5) {  // box i is centred at azimuth 2 pi (i + 1/2) / n
+      const double centre = 2 * kPi * (i + 0.5) / n;
+      EXPECT_NEAR(outer(centre), R, 1e-9) << w << " box " << i;
+      EXPECT_NEAR(outer(centre + std::atan(tn) - 1e-9), corner, 1e-8) << w << " box " << i;
+    }
+    double least = 1e9, most = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double rho = outer(2 * kPi * k / 2000.0);
+      least = std::min(least, rho);
+      most = std::max(most, rho);
+    }
+    EXPECT_GE(least, R - 1e-9) << w;      // nowhere inside the round wall
+    EXPECT_LE(most, corner + 1e-9) << w;  // nowhere beyond the corners
+    EXPECT_LT(corner - R, previous / 3) << w;  // half the width: about a quarter of the spread
+    previous = corner - R;
+  }
+  EXPECT_EQ(wall_max_boxes(0.03), 32);
+  EXPECT_EQ(wall_max_boxes(0.015), 64);
+  EXPECT_EQ(wall_max_boxes(0.1), 12);
+  EXPECT_THROW(wall_max_boxes(0.0), std::invalid_argument);
+}
+
 TEST(Shapes, TubeShapesUseCylindersAtBuriedEnds) {
   const Polyline p = {{0, 0, 0}, {0.02, 0, 0}, {0.04, 0, 0.02}, {0.04, 0, 0.05}};
   const std::vector<Shape> s = tube_shapes(p, 0.006, true, false);

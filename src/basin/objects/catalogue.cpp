@@ -111,9 +111,13 @@ Profile outer_curve(const ShellProfile& shell) {
 // thin wall — outer skin plus the inward-facing skin of the hollow inside — and the
 // surface mesh is the outer skin alone, a solid closed mesh.
 // Open walls get wall_shapes() of their midline simplified to chords within 1.5 mm (one
-// ring of ~3 cm boxes per chord); sealed walls get a stack of frusta on their outer curve
+// ring of boxes per chord, each about CatalogueOptions::wall_box_width wide: 3 cm by default); sealed walls get a stack of frusta on their outer curve
 // (their inside is unreachable); tubes get capsule chains along their path simplified to
 // within 1.5 mm.
+// The wall box width of the make_object call running on this thread (the recipes take no
+// arguments; make_object sets it around the recipe's call).
+thread_local double t_wall_box_width = CatalogueOptions{}.wall_box_width;
+
 class Assembly {
  public:
   // An open part (or a solid one): material and surface are the same closed mesh.
@@ -139,7 +143,8 @@ class Assembly {
       const Profile outer = outer_curve(shell);
       add_sealed(material, revolve(outer, segments), density, revolved_solid_shapes(simplify(outer, 0.001), 24));
     } else {
-      add(material, density, wall_shapes(simplify(midline, 0.0015, {1}), thickness, 0.03));
+      add(material, density,
+          wall_shapes(simplify(midline, 0.0015, {1}), thickness, t_wall_box_width, 12, wall_max_boxes(t_wall_box_width)));
     }
     return shell;
   }
@@ -971,9 +976,18 @@ bool is_catalogue_name(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-Object make_object(const std::string& name) {
+Object make_object(const std::string& name, const CatalogueOptions& options) {
+  const double w = options.wall_box_width;
+  if (!(w >= kMinWallBoxWidth && w <= kMaxWallBoxWidth))
+    throw std::invalid_argument("make_object: wall_box_width must be in [" + std::to_string(kMinWallBoxWidth) + ", " +
+                                std::to_string(kMaxWallBoxWidth) + "] m, got " + std::to_string(w));
   for (const Entry& e : recipes()) {
     if (name != e.name) continue;
+    struct Restore {
+      double saved = t_wall_box_width;
+      ~Restore() { t_wall_box_width = saved; }
+    } restore;
+    t_wall_box_width = w;
     Object o = e.make();
     o.set = e.set;
     return o;

@@ -160,9 +160,21 @@ std::vector<std::string> paper_test_names();
 /// order). No name is in paper_test_names().
 std::vector<std::string> validation_names();
 
-/// Builds a catalogue object (deterministic: the same name gives the same object). Throws
-/// std::invalid_argument "unknown object 'NAME'; valid names: a, b, ..." for another name.
-Object make_object(const std::string& name);
+/// How the catalogue builds an object's simulator shapes. The default is the catalogue as
+/// every shipped result used it.
+struct CatalogueOptions {
+  /// About how wide (m) each flat box of an open wall's rings is (wall_shapes' box_width;
+  /// each ring gets round(2 pi r / width) boxes, at least 12): the wall is a polygon of that
+  /// pitch, the mesh (and so every cloud) stays round. In [kMinWallBoxWidth, kMaxWallBoxWidth].
+  double wall_box_width = 0.03;
+};
+inline constexpr double kMinWallBoxWidth = 0.005;
+inline constexpr double kMaxWallBoxWidth = 0.1;
+
+/// Builds a catalogue object (deterministic: the same name and options give the same
+/// object). Throws std::invalid_argument "unknown object 'NAME'; valid names: a, b, ..." for
+/// another name, and one naming the value for a wall_box_width outside its range (or NaN).
+Object make_object(const std::string& name, const CatalogueOptions& options = {});
 
 /// Bounds (m) on a user mesh's largest bounding-box extent, after scaling (see "Units").
 inline constexpr double kMinUserExtent = 0.005;

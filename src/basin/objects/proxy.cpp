@@ -104,6 +104,9 @@ void ProxyOptions::validate() const {
   if (!(wall_chord_tolerance >= 0 && wall_chord_tolerance <= kMaxWallChordTolerance))
     throw std::invalid_argument("proxy options: wall_chord_tolerance must be in [0, " + std::to_string(kMaxWallChordTolerance) +
                                 "] m, got " + std::to_string(wall_chord_tolerance));
+  if (!(wall_box_width >= kMinWallBoxWidth && wall_box_width <= kMaxWallBoxWidth))
+    throw std::invalid_argument("proxy options: wall_box_width must be in [" + std::to_string(kMinWallBoxWidth) + ", " +
+                                std::to_string(kMaxWallBoxWidth) + "] m, got " + std::to_string(wall_box_width));
   if (segments < 8) throw std::invalid_argument("proxy options: segments must be >= 8, got " + std::to_string(segments));
   if (band < 2.0 * wall_thickness)
     throw std::invalid_argument("proxy options: band (" + std::to_string(band) + ") must be at least twice wall_thickness");
@@ -220,7 +223,8 @@ Object proxy_from_cloud(const cloud::PointCloud& cloud, const ProxyOptions& opti
   const cloud::TriangleMesh material = revolve(shell.polygon, options.segments);
   const double density = options.areal_density / t;
   MassProperties mass = solid_mass_properties(material, density);
-  o.shapes = wall_shapes(options.wall_chord_tolerance > 0 ? simplify(mid, options.wall_chord_tolerance, {1}) : mid, t, 0.03);
+  o.shapes = wall_shapes(options.wall_chord_tolerance > 0 ? simplify(mid, options.wall_chord_tolerance, {1}) : mid, t,
+                         options.wall_box_width, 12, wall_max_boxes(options.wall_box_width));
   o.mesh = material;
 
   // Points outside the wall: boxes on their voxels (object frame: the axis at the origin);

@@ -97,6 +97,10 @@ struct ProxyOptions {
   /// midline point per band; the mesh, the mass and the inertia stay those of the full
   /// midline. Finite, >= 0, at most kMaxWallChordTolerance.
   double wall_chord_tolerance = 0.0;
+  /// About how wide (m) each flat box of the wall's rings is, as CatalogueOptions::wall_box_width
+  /// for the catalogue's walls (session 28; 3 cm, the catalogue's default, by default). In
+  /// [kMinWallBoxWidth, kMaxWallBoxWidth].
+  double wall_box_width = 0.03;
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };

@@ -282,6 +282,11 @@ std::vector<Shape> wall_shapes(const Profile& midline, double thickness, double 
   return out;
 }
 
+int wall_max_boxes(double box_width) {
+  if (!(box_width > 0.0)) throw std::invalid_argument("wall_max_boxes: box_width must be positive");
+  return std::max(12, static_cast<int>(std::lround(32 * 0.03 / box_width)));
+}
+
 std::vector<Shape> revolved_solid_shapes(const Profile& outer, int sides) {
   std::vector<Shape> out;
   for (std::size_t k = 0; k + 1 < outer.size(); ++k) {

@@ -83,6 +83,11 @@ cloud::TriangleMesh shape_mesh(const Shape& shape);
 std::vector<Shape> wall_shapes(const Profile& midline, double thickness, double box_width = 0.025,
                                int min_boxes = 12, int max_boxes = 32);
 
+/// The max_boxes the catalogue and the proxy give wall_shapes for a box_width (m): 32 at
+/// 3 cm (what every shipped result used), in proportion at other widths (so the clamp is at
+/// the same radius, 0.153 m, at any width), and at least 12.
+int wall_max_boxes(double box_width);
+
 /// Shapes for a closed body of revolution whose outer surface is the (r, z) curve `outer`
 /// (z non-decreasing): one cylinder or frustum per rising segment, `sides`-gon frusta.
 std::vector<Shape> revolved_solid_shapes(const Profile& outer, int sides = 24);
