@@ -27,9 +27,9 @@
 //   build/bin/proxy_factorial --plans RUN/plans --seed S [--objects a,b] [--bodies O,P,...]
 //                             [--wall-box-width W] --out factorial.csv
 // (--bodies: only these bodies, in the order above; default all. --wall-box-width: the object
-// built with its walls' rings of boxes about W metres wide (objects::CatalogueOptions, 0.03 the
-// catalogue's default) and the proxies' walls too (ProxyOptions::wall_box_width): the plans, made
-// on the default walls, executed on walls of another pitch (session 28).)
+// built with its walls' rings of boxes about W metres wide (objects::CatalogueOptions; the
+// catalogue's default, 0.0075 since session 28, 0.03 before) and the proxies' walls too
+// (ProxyOptions::wall_box_width): a run's plans executed on walls of another pitch.)
 // Writes one CSV row per plan and body: object,placement,seed,grasp_type,body,mass_kg,
 // success_lift,held,seat_displacement_m,seat_rotation_deg,displacement_m,rotation_deg,
 // contacts,shapes,wall_box_width_m (contacts: at the equilibrium, summed over links; shapes: the body's

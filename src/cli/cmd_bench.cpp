@@ -428,7 +428,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   const int total = static_cast<int>(names.size()) * o.repetitions * static_cast<int>(optimizers.size());
   int done = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const objects::Object object = paths.empty() ? objects::make_object(names[i]) : load_user_mesh(names[i], o.import, "bench");
+    const objects::Object object = paths.empty() ? objects::make_object(names[i], catalogue_options(o.pad)) : load_user_mesh(names[i], o.import, "bench");
     const std::string object_name = paths.empty() ? object.name : safe_name(names[i]);
     const objects::Object placed = eval::place_object(object, 0, o.seed);
     Rng sense_rng = Rng(o.seed).split(kSenseStream).split(i);

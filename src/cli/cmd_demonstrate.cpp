@@ -1,6 +1,7 @@
 // `basin demonstrate` — regenerate the demonstration set in simulation.
 //
-//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--re-aim K] [--friction MU] [--pad-rolling M --pad-spinning M] --out DIR
+//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--re-aim K] [--friction MU] [--pad-rolling M --pad-spinning M]
+//                    [--wall-box-width W] --out DIR
 //
 // Runs the scripted teacher (sim/teacher.hpp): 3 grasp types × 3 examples on the training
 // objects, each with a bundle of reach-to-grasp trajectories, and writes DIR/demos.json
@@ -52,6 +53,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   options.threads = o.threads;
   options.re_aims = o.re_aims;
   apply_pad_options(o.pad, &options.trial);
+  options.catalogue = catalogue_options(o.pad);
   options.validate();
   const sim::Progress progress = [](const std::string& line) {
     std::fprintf(stderr, "demonstrate: %s\n", line.c_str());
@@ -60,8 +62,8 @@ void run_demonstrate(const DemonstrateOptions& o) {
   sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
   // The generator line records the flags that change the set (the threads do not).
   char flags[200];
-  std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g", o.trajectories,
-                o.max_tries, o.pad.rolling, o.pad.spinning);
+  std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g --wall-box-width %g",
+                o.trajectories, o.max_tries, o.pad.rolling, o.pad.spinning, o.pad.wall_box_width);
   set.generator += flags;
   // A flag whose value was given (≠ its default) goes on the line too.
   auto add_if_given = [&](const char* flag, double value, bool given) {
@@ -82,7 +84,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   for (const sim::DemoExample& e : set.examples) {
     if (done[e.object]) continue;
     done[e.object] = true;
-    const objects::Object object = objects::make_object(e.object);
+    const objects::Object object = objects::make_object(e.object, options.catalogue);
     sim::DemoCloud entry;
     entry.object = e.object;
     entry.voxel_m = options.cloud_voxel;

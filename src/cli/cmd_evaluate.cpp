@@ -107,6 +107,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.reach_alpha = o.reach_alpha;
   apply_wrist_error_options(o.wrist_error, &eo);
   apply_verify_options(o.verify, &eo);
+  eo.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
   apply_refine_options(o.refine, o.verify, &eo);
   eo.validate();
 
@@ -116,7 +117,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
 
   std::vector<objects::Object> objs;
   for (const std::string& name : names)
-    objs.push_back(paths.empty() ? objects::make_object(name) : load_user_mesh(name, o.import, "evaluate"));
+    objs.push_back(paths.empty() ? objects::make_object(name, catalogue_options(o.pad)) : load_user_mesh(name, o.import, "evaluate"));
   eval::TrialObserver observer;
   if (!o.scenes.empty()) {
     std::error_code ec;

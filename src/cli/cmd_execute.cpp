@@ -71,7 +71,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   const bool moved = o.wrist_error.metres > 0 || o.wrist_error.degrees > 0;
   const sim::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
   const sim::Grasp grasp = moved ? sim::with_wrist_error(planned, error) : planned;
-  const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object);
+  const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object, catalogue_options(o.pad));
   const hand::HandModel hand = hand::HandModel::softhand();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   if (moved)

@@ -212,7 +212,7 @@ void add_reproduce_command(CLI::App& app) {
       names = catalogue_selection(opt->objects);  // names and set names (test, extra, ...)
     }
     std::vector<objects::Object> objs;
-    for (const std::string& n : names) objs.push_back(objects::make_object(n));  // unknown name → exit 2
+    for (const std::string& n : names) objs.push_back(objects::make_object(n, catalogue_options(opt->pad)));  // unknown name → exit 2
     const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
     const hand::HandModel hand = hand::HandModel::softhand();
     std::cerr << "basin reproduce: learning from " << demos << "\n";
@@ -243,6 +243,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
     apply_verify_options(opt->verify, &eo);
+    eo.proxy.wall_box_width = opt->pad.wall_box_width;  // the proxy's walls are the objects'
     apply_refine_options(opt->refine, opt->verify, &eo);
     eo.audit_top = opt->audit;
     eo.verify_per_type = opt->verify_per_type;
@@ -297,6 +298,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"joint_damping_nms_per_rad", world.joint_damping},
                            // the squeeze's ramp after closing (0: none; every run before session 16)
                            {"squeeze_s", trial.squeeze_duration},
+                           // the walls' box width, objects' and proxy's (0.03 m in every run before session 28)
+                           {"wall_box_width_m", opt->pad.wall_box_width},
                            // an error of execution (0 and 0: the plans as planned; every run before session 17)
                            {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
                                             {"seed", opt->wrist_error.seed}}},

@@ -103,6 +103,9 @@ struct PadFriction {
   double tendon_stiffness = sim::WorldOptions{}.tendon_stiffness;
   double joint_damping = sim::WorldOptions{}.joint_damping;
   double squeeze = sim::TrialOptions{}.squeeze_duration;
+  /// The simulated objects' walls: rings of flat boxes about this wide, m (the catalogue's and
+  /// the proxy's; objects::CatalogueOptions, objects::ProxyOptions::wall_box_width).
+  double wall_box_width = objects::CatalogueOptions{}.wall_box_width;
 };
 void add_pad_options(CLI::App* sub, PadFriction* pad);
 /// Copies the pad friction and the tendon cap into `trial->world` and the squeeze into
@@ -110,6 +113,9 @@ void add_pad_options(CLI::App* sub, PadFriction* pad);
 /// not > 0 or a --tendon-max, --tendon-stiffness or --joint-damping that is not > 0 throws
 /// UsageError naming it.
 void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial);
+/// The catalogue's options --wall-box-width gives (UsageError naming a value out of
+/// [objects::kMinWallBoxWidth, objects::kMaxWallBoxWidth]).
+objects::CatalogueOptions catalogue_options(const PadFriction& pad);
 
 /// Adds the reachability flags to `sub`, bound to `reachability`: --start-penetration (m, ≥ 0,
 /// inf: not checked; start_penetration, the deepest the cloud may reach into the open hand

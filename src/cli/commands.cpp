@@ -109,6 +109,10 @@ void add_pad_options(CLI::App* sub, PadFriction* pad) {
       ->capture_default_str();
   sub->add_option("--joint-damping", pad->joint_damping, "the hand joints' viscous damping b, N m s/rad")
       ->capture_default_str();
+  sub->add_option("--wall-box-width", pad->wall_box_width,
+                  "the simulated objects' walls (the catalogue's and the verification proxy's) are rings of flat "
+                  "boxes about this wide, m (the meshes and clouds stay round)")
+      ->capture_default_str();
   sub->add_option("--squeeze", pad->squeeze,
                   "seconds over which, once the hand has closed, the motor drives on until the tendon pulls at "
                   "tendon-max (a position-controlled motor closing on an object ends at its current limit); 0: no squeeze")
@@ -154,6 +158,18 @@ void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
   world->joint_damping = positive(pad.joint_damping, "--joint-damping");
   check(pad.squeeze, "--squeeze");
   trial->squeeze_duration = pad.squeeze;
+  catalogue_options(pad);  // --wall-box-width checked with the rest
+}
+
+objects::CatalogueOptions catalogue_options(const PadFriction& pad) {
+  if (!(pad.wall_box_width >= objects::kMinWallBoxWidth && pad.wall_box_width <= objects::kMaxWallBoxWidth)) {
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", objects::kMinWallBoxWidth, objects::kMaxWallBoxWidth);
+    throw UsageError(std::string("--wall-box-width must be in ") + range + " m, got " + std::to_string(pad.wall_box_width));
+  }
+  objects::CatalogueOptions catalogue;
+  catalogue.wall_box_width = pad.wall_box_width;
+  return catalogue;
 }
 
 void add_reachability_options(CLI::App* sub, infer::ReachabilityOptions* reachability) {

@@ -64,6 +64,13 @@ basin_cli_test(execute_negative_squeeze 2 "--squeeze must be finite and >= 0, go
                execute --grasp none.json --object jug --out t.json --squeeze -1)
 basin_cli_test(reproduce_nan_squeeze 2 "--squeeze must be finite and >= 0, got nan"
                reproduce --out never --squeeze nan)
+# --wall-box-width (the simulated walls' rings of boxes, with the pad flags): in [0.005, 0.1] m.
+basin_cli_test(reproduce_fine_wall_box_width 2 "--wall-box-width must be in \\[0.005, 0.1\\] m, got 0.001000"
+               reproduce --out never --wall-box-width 0.001)
+basin_cli_test(execute_nan_wall_box_width 2 "--wall-box-width must be in \\[0.005, 0.1\\] m, got nan"
+               execute --grasp none.json --object jug --out t.json --wall-box-width nan)
+basin_cli_test(demonstrate_wide_wall_box_width 2 "--wall-box-width must be in \\[0.005, 0.1\\] m, got 0.200000"
+               demonstrate --out never --wall-box-width 0.2)
 # The contact models' position bandwidth of the models reproduce learns: checked before learning.
 basin_cli_test(reproduce_bad_sigma_position 2 "--sigma-position: .*sigma_position must be finite and > 0, got -0.001"
                reproduce --out never --sigma-position -0.001)

@@ -56,6 +56,11 @@ expect_summary(${OUT}/replay "\"replay\": \"[^\"]*plans\"" "the replay")
 reproduce_ok("--replay --squeeze" --objects jug --replay ${OUT}/plans --no-scenes --squeeze 0.25 --out ${OUT}/replay_squeeze)
 expect_summary(${OUT}/replay_squeeze "\"squeeze_s\": 0.25" "the squeeze")
 expect_summary(${OUT}/replay "\"squeeze_s\": 0.0" "the default squeeze")
+# ... and the walls' box width (the objects' and the proxy's; 0.0075 m by default).
+reproduce_ok("--replay --wall-box-width" --objects jug --replay ${OUT}/plans --no-scenes --wall-box-width 0.015
+             --out ${OUT}/replay_walls)
+expect_summary(${OUT}/replay_walls "\"wall_box_width_m\": 0.015" "the walls' box width")
+expect_summary(${OUT}/replay "\"wall_box_width_m\": 0.0075" "the default walls' box width")
 # A replay with an error of execution of size 0 is the plain replay, column for column (the
 # draw's seed then does nothing); one of 2 mm and 1 deg is recorded in the summary.
 execute_process(COMMAND ${EXE} reproduce --objects jug --replay ${OUT}/plans --no-scenes --wrist-error-seed 9

@@ -58,9 +58,10 @@ foreach(bad "--plans;${RUN}/plans;--seed;2" "--plans;${OUT}/none;--seed;1" "--pl
     message(FATAL_ERROR "${bad}: exit ${rc}, stderr '${err}'")
   endif()
 endforeach()
-# --wall-box-width: the object's walls (and the proxies') rebuilt with rings of finer boxes: the
-# object's row has more shapes and names the width; a width out of range is refused, no CSV.
-execute_process(COMMAND ${EXE} --plans ${RUN}/plans --seed 1 --bodies O --wall-box-width 0.015 --out ${OUT}/fine.csv
+# --wall-box-width: the object's walls (and the proxies') rebuilt with rings of coarser boxes (3 cm,
+# every run before session 28): the object's row has fewer shapes and names the width; a width
+# out of range is refused, no CSV.
+execute_process(COMMAND ${EXE} --plans ${RUN}/plans --seed 1 --bodies O --wall-box-width 0.03 --out ${OUT}/fine.csv
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 file(STRINGS ${OUT}/fine.csv fine)
 list(LENGTH fine n)
@@ -74,7 +75,7 @@ list(GET f 13 shapes_fine)
 list(GET d 13 shapes_default)
 list(GET f 14 width_fine)
 list(GET d 14 width_default)
-if(NOT shapes_fine GREATER shapes_default OR NOT width_fine STREQUAL "0.015" OR NOT width_default STREQUAL "0.03")
+if(NOT shapes_fine LESS shapes_default OR NOT width_fine STREQUAL "0.03" OR NOT width_default STREQUAL "0.0075")
   message(FATAL_ERROR "shapes ${shapes_default} at ${width_default} m, ${shapes_fine} at ${width_fine} m")
 endif()
 execute_process(COMMAND ${EXE} --plans ${RUN}/plans --seed 1 --wall-box-width 0.001 --out ${OUT}/bad.csv

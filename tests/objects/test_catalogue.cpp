@@ -228,11 +228,15 @@ void expect_shapes_cover_the_surface(const Object& o) {
 
 TEST_P(EachObject, ShapesCoverTheSurfaceAndStayInItsBox) { expect_shapes_cover_the_surface(make_object(GetParam())); }
 
-// The finest wall boxes studied (session 28) cover the surface as the default ones do.
-TEST_P(EachObject, FineWallBoxesCoverTheSurfaceToo) {
-  CatalogueOptions fine;
-  fine.wall_box_width = 0.0075;
-  expect_shapes_cover_the_surface(make_object(GetParam(), fine));
+// The walls of every width studied in session 28 (3 cm, every result before it; 1.5 and
+// 0.75 cm) cover the surface as the default ones do.
+TEST_P(EachObject, OtherWallBoxWidthsCoverTheSurfaceToo) {
+  for (double w : {0.03, 0.015, 0.0075}) {
+    CatalogueOptions o;
+    o.wall_box_width = w;
+    SCOPED_TRACE("wall_box_width " + std::to_string(w));
+    expect_shapes_cover_the_surface(make_object(GetParam(), o));
+  }
 }
 
 // The wall's rings of boxes (boxes as thick as the wall, off the axis), keyed by their
@@ -252,7 +256,9 @@ std::map<std::pair<long, long>, int> wall_rings(const Object& o) {
 // each with boxes about half as wide at half the width — n boxes round(2 pi r / w), so at w/2
 // round(2x) against 2 round(x): within one — unless the default's ring is at the 12-box floor.
 TEST_P(EachObject, WallBoxWidthChangesOnlyTheWallsRings) {
-  const Object a = make_object(GetParam());
+  CatalogueOptions wide;
+  wide.wall_box_width = 0.03;
+  const Object a = make_object(GetParam(), wide);
   CatalogueOptions half;
   half.wall_box_width = 0.015;
   const Object b = make_object(GetParam(), half);
@@ -402,7 +408,7 @@ TEST(Catalogue, WallBoxWidthOutOfRangeIsRefusedAndTheDefaultIsTheCatalogues) {
   // A call with another width leaves the next default call as it was (the width is the call's).
   const Object before = make_object("pail");
   CatalogueOptions fine;
-  fine.wall_box_width = 0.01;
+  fine.wall_box_width = kMinWallBoxWidth;  // finer than the default
   EXPECT_GT(make_object("pail", fine).shapes.size(), before.shapes.size());
   const Object after = make_object("pail", CatalogueOptions{});
   ASSERT_EQ(before.shapes.size(), after.shapes.size());

@@ -356,7 +356,7 @@ TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
     for (const Shape& sh : b.shapes) n += sh.kind == kind && sh.size.maxCoeff() > size_min;
     return n;
   };
-  // The handle's voxels (8 mm boxes) are the same; the wall's boxes (3 cm wide) fewer: one ring.
+  // The handle's voxels (8 mm boxes) are the same; the wall's boxes fewer: one ring.
   const int handle_boxes = static_cast<int>(banded.shapes.size()) - count(banded, Shape::Kind::Box, 0.0085) -
                            count(banded, Shape::Kind::Cylinder, 0.0);
   EXPECT_GT(handle_boxes, 0);
@@ -368,11 +368,11 @@ TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
   EXPECT_EQ(count(chords, Shape::Kind::Cylinder, 0.0), 1);  // the bottom
   // The same wall: every outer mesh vertex of the side (radius within 3 mm of the largest; the inner skin is 4 mm in)
   // lies on both bodies' shapes to within the boxes' polygon sag r (1 - cos(pi / n)) (a ring
-  // of n = 2 pi r / 3 cm flat boxes), the chords' tolerance and 1 mm of the noise's scatter.
+  // of n = 2 pi r / w flat boxes, w the default wall_box_width), the chords' tolerance and 1 mm of the noise's scatter.
   double rmax = 0;  // the side's outer radius (the handle's boxes, 3 cm out, left out)
   for (const Eigen::Vector3d& v : banded.mesh.vertices)
     if (std::hypot(v.x(), v.y()) < 0.09) rmax = std::max(rmax, std::hypot(v.x(), v.y()));
-  const double sag = rmax * (1.0 - std::cos(kPi / std::round(2.0 * kPi * rmax / 0.03)));
+  const double sag = rmax * (1.0 - std::cos(kPi / std::round(2.0 * kPi * rmax / ProxyOptions{}.wall_box_width)));
   int checked = 0;
   for (const Eigen::Vector3d& v : banded.mesh.vertices) {
     const double q = std::hypot(v.x(), v.y());
@@ -392,7 +392,9 @@ TEST(Proxy, WallBoxWidthOnlyChangesTheWallsRings) {
   // at half of it each band's ring has about twice the boxes (round(2 pi r / w)); the mesh,
   // mass, inertia and the handle's voxels are the same.
   const cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.08, 0.2, 0.004, true);
-  const Object wide = proxy_from_cloud(view);
+  ProxyOptions w;
+  w.wall_box_width = 0.03;
+  const Object wide = proxy_from_cloud(view, w);
   ProxyOptions o;
   o.wall_box_width = 0.015;
   const Object fine = proxy_from_cloud(view, o);

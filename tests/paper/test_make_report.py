@@ -1,6 +1,7 @@
 """make-report on generated results: writes the report with the numbers of the files; refuses missing input."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -161,6 +162,10 @@ with tempfile.TemporaryDirectory() as d:
     text = report_with(summary, res, out)
     assert "the open hand at the first waypoint may hold no cloud point deeper than 1 mm." in text, text
     assert "- Grip: the tendon tension is capped at 4 N·m (`--tendon-max`)." in text, text
+    # the walls' box width: a summary without it ran on 30 mm boxes; one with it names it
+    assert "rings of flat boxes about 30 mm wide, one ring per chord" in text, text
+    text = report_with(dict(summary, wall_box_width_m=0.0075), res, out)
+    assert "rings of flat boxes about 7.5 mm wide, one ring per chord" in text, text
     # the selection steps: summaries before session 13 name none and ran per type
     assert "each grasp type's candidates ranked alone, 10 % of each kept (`--selection per-type`" in text, text
     summary["selection"] = "across-types"
@@ -237,6 +242,12 @@ with tempfile.TemporaryDirectory() as d:
             "draw 2, verification under 2 wrist errors of 3 mm, 2°, proxy mass prior size, refined on the proxy by ±10 mm "
             "moves, 2 wrist errors each, refinement turns ±5° | – | – | – | 4/15 (27 %) | 2/15 (13 %) | – |") in text, text
     assert "| nojitter | nothing recorded | " in text, text
+    # a run on other walls than the main run's (one without the key: 30 mm boxes)
+    os.makedirs(os.path.join(res, "experiments", "walls"))
+    json.dump(dict(base, wall_box_width_m=0.0075), open(os.path.join(res, "experiments", "walls", "summary.json"), "w"))
+    assert "| walls | walls of 7.5 mm boxes | " in report_with(base, res, out)
+    assert "| nojitter | walls of 30 mm boxes | " in report_with(dict(base, wall_box_width_m=0.0075), res, out)
+    shutil.rmtree(os.path.join(res, "experiments", "walls"))
     # the set-up names the verification and its errors when the main run had them
     text = report_with(dict(base, verify_top=5, verify_errors={"n": 2, "m": 0.003, "deg": 2.0}), res, out)
     assert "`--verify 5`" in text and "under 2 wrist errors of 3 mm and 2° (`--verify-errors 2`)" in text, text

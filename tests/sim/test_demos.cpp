@@ -105,7 +105,9 @@ TEST(DemoSet, RoundTrip) {
 // Every example's grasp holds: its first (nominal) reach, replayed as a plan with the full
 // 2 s hold of the trial protocol, passes the lift test — under the contact model the set was
 // made with, which its generator line records (rigid point contacts at μ 0.5; the trials'
-// default since session 7 is the soft pads at μ 1.0, under which rim 0 and 2 turn > 15°).
+// default since session 7 is the soft pads at μ 1.0, under which rim 0 and 2 turn > 15°), on
+// the walls it was made on (3 cm boxes: the catalogue's default until session 28; a generator
+// line without --wall-box-width is from before).
 TEST(DemoSet, EveryExampleHolds) {
   const DemoSet& set = shipped();
   ASSERT_NE(set.generator.find("--pad-rolling 0 --pad-spinning 0 --friction 0.5"), std::string::npos) << set.generator;
@@ -124,7 +126,10 @@ TEST(DemoSet, EveryExampleHolds) {
     options.world.friction = 0.5;
     options.world.pad_rolling_friction = 0.0;
     options.world.pad_spinning_friction = 0.0;
-    const TrialResult r = run_trial(softhand(), objects::make_object(e.object), g, options);
+    objects::CatalogueOptions walls;
+    walls.wall_box_width = 0.03;
+    ASSERT_EQ(set.generator.find("--wall-box-width"), std::string::npos) << set.generator;
+    const TrialResult r = run_trial(softhand(), objects::make_object(e.object, walls), g, options);
     EXPECT_TRUE(r.success_lift) << e.type << " " << e.index << ": " << r.reason;
   }
 }

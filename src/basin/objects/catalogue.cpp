@@ -111,7 +111,7 @@ Profile outer_curve(const ShellProfile& shell) {
 // thin wall — outer skin plus the inward-facing skin of the hollow inside — and the
 // surface mesh is the outer skin alone, a solid closed mesh.
 // Open walls get wall_shapes() of their midline simplified to chords within 1.5 mm (one
-// ring of boxes per chord, each about CatalogueOptions::wall_box_width wide: 3 cm by default); sealed walls get a stack of frusta on their outer curve
+// ring of boxes per chord, each about CatalogueOptions::wall_box_width wide: 7.5 mm by default, 3 cm before session 28); sealed walls get a stack of frusta on their outer curve
 // (their inside is unreachable); tubes get capsule chains along their path simplified to
 // within 1.5 mm.
 // The wall box width of the make_object call running on this thread (the recipes take no

@@ -160,13 +160,18 @@ std::vector<std::string> paper_test_names();
 /// order). No name is in paper_test_names().
 std::vector<std::string> validation_names();
 
-/// How the catalogue builds an object's simulator shapes. The default is the catalogue as
-/// every shipped result used it.
+/// The walls' box width of the catalogue and the proxy by default, m (CatalogueOptions).
+inline constexpr double kDefaultWallBoxWidth = 0.0075;
+
+/// How the catalogue builds an object's simulator shapes.
 struct CatalogueOptions {
   /// About how wide (m) each flat box of an open wall's rings is (wall_shapes' box_width;
   /// each ring gets round(2 pi r / width) boxes, at least 12): the wall is a polygon of that
   /// pitch, the mesh (and so every cloud) stays round. In [kMinWallBoxWidth, kMaxWallBoxWidth].
-  double wall_box_width = 0.03;
+  /// 7.5 mm since session 28 (NOTES.md, "The experiment": with 3 cm boxes, every run before,
+  /// the polygon's phase decided as many lift verdicts as a 2 mm error of placement; the
+  /// demonstration set was made on 3 cm walls).
+  double wall_box_width = kDefaultWallBoxWidth;
 };
 inline constexpr double kMinWallBoxWidth = 0.005;
 inline constexpr double kMaxWallBoxWidth = 0.1;

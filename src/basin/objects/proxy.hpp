@@ -98,9 +98,9 @@ struct ProxyOptions {
   /// midline. Finite, >= 0, at most kMaxWallChordTolerance.
   double wall_chord_tolerance = 0.0;
   /// About how wide (m) each flat box of the wall's rings is, as CatalogueOptions::wall_box_width
-  /// for the catalogue's walls (session 28; 3 cm, the catalogue's default, by default). In
-  /// [kMinWallBoxWidth, kMaxWallBoxWidth].
-  double wall_box_width = 0.03;
+  /// for the catalogue's walls (session 28; the catalogue's default, kDefaultWallBoxWidth, by
+  /// default; 3 cm in every run before). In [kMinWallBoxWidth, kMaxWallBoxWidth].
+  double wall_box_width = kDefaultWallBoxWidth;
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };

@@ -382,7 +382,7 @@ DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& optio
   std::map<std::string, objects::Object> objects_by_name;
   const std::vector<TeacherTarget> targets = teacher_targets();
   for (const TeacherTarget& t : targets)
-    if (!objects_by_name.count(t.object)) objects_by_name.emplace(t.object, objects::make_object(t.object));
+    if (!objects_by_name.count(t.object)) objects_by_name.emplace(t.object, objects::make_object(t.object, options.catalogue));
   const Rng root(seed);
   set.examples.resize(targets.size());
   std::mutex progress_mutex;

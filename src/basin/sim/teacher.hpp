@@ -101,6 +101,8 @@ struct TeacherOptions {
   int threads = 1;
   int cloud_views = 3;
   double cloud_voxel = 0.004;  ///< m
+  /// How the training objects' simulator shapes are built (their walls' box width).
+  objects::CatalogueOptions catalogue;
 
   static TrialOptions default_trial() {
     TrialOptions t;
