@@ -336,6 +336,21 @@ TEST(Proxy, SizeAwareMassPriorScalesOnlyTheMass) {
   }
 }
 
+// The same mesh, mass, inertia and centre of mass (only the collision shapes may differ).
+void expect_same_body_but_its_shapes(const Object& a, const Object& b) {
+  EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+  EXPECT_EQ(a.mass_kg, b.mass_kg);
+  EXPECT_EQ(a.inertia, b.inertia);
+  EXPECT_EQ(a.centre_of_mass, b.centre_of_mass);
+}
+
+// The body's shapes of this kind whose largest side exceeds size_min (m).
+int count_shapes(const Object& b, Shape::Kind kind, double size_min) {
+  int n = 0;
+  for (const Shape& sh : b.shapes) n += sh.kind == kind && sh.size.maxCoeff() > size_min;
+  return n;
+}
+
 TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
   // A straight wall seen with 0.5 mm depth noise: its band radii scatter, so the default
   // proxy has a ring of boxes per band; within 1.5 mm chords the side is one ring. The mesh,
@@ -347,15 +362,8 @@ TEST(Proxy, WallChordsGiveFewerShapesOnTheSameWall) {
   ProxyOptions o;
   o.wall_chord_tolerance = 0.0015;
   const Object chords = proxy_from_cloud(view, o);
-  EXPECT_EQ(chords.mesh.vertices, banded.mesh.vertices);
-  EXPECT_EQ(chords.mass_kg, banded.mass_kg);
-  EXPECT_EQ(chords.inertia, banded.inertia);
-  EXPECT_EQ(chords.centre_of_mass, banded.centre_of_mass);
-  auto count = [](const Object& b, Shape::Kind kind, double size_min) {
-    int n = 0;
-    for (const Shape& sh : b.shapes) n += sh.kind == kind && sh.size.maxCoeff() > size_min;
-    return n;
-  };
+  expect_same_body_but_its_shapes(chords, banded);
+  const auto count = count_shapes;
   // The handle's voxels (8 mm boxes) are the same; the wall's boxes fewer: one ring.
   const int handle_boxes = static_cast<int>(banded.shapes.size()) - count(banded, Shape::Kind::Box, 0.0085) -
                            count(banded, Shape::Kind::Cylinder, 0.0);
@@ -398,14 +406,8 @@ TEST(Proxy, WallBoxWidthOnlyChangesTheWallsRings) {
   ProxyOptions o;
   o.wall_box_width = 0.015;
   const Object fine = proxy_from_cloud(view, o);
-  EXPECT_EQ(fine.mesh.vertices, wide.mesh.vertices);
-  EXPECT_EQ(fine.mass_kg, wide.mass_kg);
-  EXPECT_EQ(fine.inertia, wide.inertia);
-  auto wall_boxes = [](const Object& b) {
-    int n = 0;
-    for (const Shape& sh : b.shapes) n += sh.kind == Shape::Kind::Box && sh.size.maxCoeff() > 0.0085;
-    return n;
-  };
+  expect_same_body_but_its_shapes(fine, wide);
+  auto wall_boxes = [](const Object& b) { return count_shapes(b, Shape::Kind::Box, 0.0085); };
   const int extra = static_cast<int>(fine.shapes.size() - wide.shapes.size());
   EXPECT_EQ(extra, wall_boxes(fine) - wall_boxes(wide));  // nothing but wall boxes added
   EXPECT_GT(wall_boxes(wide), 0);
