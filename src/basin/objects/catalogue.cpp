@@ -978,9 +978,7 @@ bool is_catalogue_name(const std::string& name) {
 
 Object make_object(const std::string& name, const CatalogueOptions& options) {
   const double w = options.wall_box_width;
-  if (!(w >= kMinWallBoxWidth && w <= kMaxWallBoxWidth))
-    throw std::invalid_argument("make_object: wall_box_width must be in [" + std::to_string(kMinWallBoxWidth) + ", " +
-                                std::to_string(kMaxWallBoxWidth) + "] m, got " + std::to_string(w));
+  check_wall_box_width(w, "make_object");
   for (const Entry& e : recipes()) {
     if (name != e.name) continue;
     struct Restore {

@@ -104,9 +104,7 @@ void ProxyOptions::validate() const {
   if (!(wall_chord_tolerance >= 0 && wall_chord_tolerance <= kMaxWallChordTolerance))
     throw std::invalid_argument("proxy options: wall_chord_tolerance must be in [0, " + std::to_string(kMaxWallChordTolerance) +
                                 "] m, got " + std::to_string(wall_chord_tolerance));
-  if (!(wall_box_width >= kMinWallBoxWidth && wall_box_width <= kMaxWallBoxWidth))
-    throw std::invalid_argument("proxy options: wall_box_width must be in [" + std::to_string(kMinWallBoxWidth) + ", " +
-                                std::to_string(kMaxWallBoxWidth) + "] m, got " + std::to_string(wall_box_width));
+  check_wall_box_width(wall_box_width, "proxy options");
   if (segments < 8) throw std::invalid_argument("proxy options: segments must be >= 8, got " + std::to_string(segments));
   if (band < 2.0 * wall_thickness)
     throw std::invalid_argument("proxy options: band (" + std::to_string(band) + ") must be at least twice wall_thickness");

@@ -1,5 +1,7 @@
 #include "basin/objects/shape.hpp"
 
+#include "basin/objects/object.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -285,6 +287,12 @@ std::vector<Shape> wall_shapes(const Profile& midline, double thickness, double 
 int wall_max_boxes(double box_width) {
   if (!(box_width > 0.0)) throw std::invalid_argument("wall_max_boxes: box_width must be positive");
   return std::max(12, static_cast<int>(std::lround(32 * 0.03 / box_width)));
+}
+
+void check_wall_box_width(double w, const std::string& who) {
+  if (!(w >= kMinWallBoxWidth && w <= kMaxWallBoxWidth))
+    throw std::invalid_argument(who + ": wall_box_width must be in [" + std::to_string(kMinWallBoxWidth) + ", " +
+                                std::to_string(kMaxWallBoxWidth) + "] m, got " + std::to_string(w));
 }
 
 std::vector<Shape> revolved_solid_shapes(const Profile& outer, int sides) {

@@ -24,6 +24,7 @@
 // object_T_shape offset by −centre_of_mass (see object.hpp).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -87,6 +88,10 @@ std::vector<Shape> wall_shapes(const Profile& midline, double thickness, double 
 /// 3 cm (what every shipped result used), in proportion at other widths (so the clamp is at
 /// the same radius, 0.153 m, at any width), and at least 12.
 int wall_max_boxes(double box_width);
+
+/// Throws std::invalid_argument "<who>: wall_box_width must be in [min, max] m, got <w>" unless
+/// w is in [kMinWallBoxWidth, kMaxWallBoxWidth] (NaN is not).
+void check_wall_box_width(double w, const std::string& who);
 
 /// Shapes for a closed body of revolution whose outer surface is the (r, z) curve `outer`
 /// (z non-decreasing): one cylinder or frustum per rising segment, `sides`-gon frusta.
