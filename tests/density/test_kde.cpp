@@ -565,6 +565,76 @@ TEST(VectorCode, BaselineAndAvx2BuildsAgreeBitwise) {
   std::printf("vector code in use: %s\n", detail::vector_code_in_use());
 }
 
+TEST(VectorCode, FastSumEqualsTheReferenceSum) {
+  // The kernel sum (kde_eval.hpp) against the previous evaluation and brute force: at kernels,
+  // between them, far away, on the cut-off sphere, with kernels turned away, and exact over
+  // more kernels than one buffer holds (the running rescale).
+  Rng rng(37);
+  const auto features = random_features(6000, rng, 0.06, 10.0);
+  std::vector<Pose> poses;
+  for (const auto& f : features) poses.push_back(f.pose);
+  const auto w = random_weights(6000, rng);
+  double worst = 0.0;
+  int on_sphere = 0;
+  for (double cutoff : {0.0, 3.0, 5.0}) {
+    const PoseDensity pose_density(poses, w, 0.005, 200.0, Truncation{cutoff});
+    const FeatureDensity feature_density(features, w, Bandwidth{0.005, 200.0, 3.0}, Truncation{cutoff});
+    for (int i = 0; i < 300; ++i) {
+      const Feature& c = features[rng.index(features.size())];
+      Feature x;
+      const int kind = i % 5;
+      if (kind == 0) {
+        x.pose = c.pose;  // at a kernel
+      } else if (kind == 1) {
+        x.pose = Pose(c.pose.position + 0.006 * rng.normal_vector<3>(), sample_theta(c.pose.rotation, 200.0, rng));
+      } else if (kind == 2) {  // far from every kernel
+        x.pose = Pose(c.pose.position + Eigen::Vector3d(0.5, 0.0, 0.0), c.pose.rotation);
+      } else if (kind == 3) {  // exactly on a kernel's cut-off sphere (where truncated)
+        const double r = (cutoff > 0 ? cutoff : 5.0) * 0.005;
+        x.pose = Pose(c.pose.position + r * rng.unit_vector(), c.pose.rotation);
+        ++on_sphere;
+      } else {  // turned a quarter turn away
+        x.pose = Pose(c.pose.position, c.pose.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, rng.unit_vector())));
+      }
+      x.r = c.r + 3.0 * rng.normal_vector<2>();
+      const double fast_pose = pose_density.log_pdf(x.pose), fast_feature = feature_density.log_pdf(x);
+      double reference_pose, reference_feature;
+      {
+        const detail::ScopedReferenceKernelSum reference;
+        reference_pose = pose_density.log_pdf(x.pose);
+        reference_feature = feature_density.log_pdf(x);
+      }
+      const std::string what = "cutoff " + std::to_string(cutoff) + ", query kind " + std::to_string(kind);
+      if (reference_pose == -kInf) {
+        EXPECT_EQ(fast_pose, -kInf) << what;
+      } else {
+        EXPECT_NEAR(fast_pose, reference_pose, 1e-12 * std::max(1.0, std::abs(reference_pose))) << what;
+        worst = std::max(worst, std::abs(fast_pose - reference_pose));
+      }
+      if (reference_feature == -kInf) {
+        EXPECT_EQ(fast_feature, -kInf) << what;
+      } else {
+        EXPECT_NEAR(fast_feature, reference_feature, 1e-12 * std::max(1.0, std::abs(reference_feature))) << what;
+      }
+      expect_same_log(fast_pose, brute_log_pdf(pose_density, x.pose, cutoff), "brute force, " + what, 200.0);
+      expect_same_log(fast_feature, brute_log_pdf(feature_density, x, cutoff), "brute force (feature), " + what, 200.0);
+    }
+  }
+  EXPECT_GT(on_sphere, 0);
+  // 3 000 equal kernels at one pose: every term is kept, so the buffer fills and is summed
+  // three times; the sum is 3 000 equal terms (log Q = the single kernel's log pdf).
+  const Pose centre(Eigen::Vector3d(0.01, 0.02, 0.03), random_rotation(rng));
+  for (double cutoff : {0.0, 5.0}) {
+    const PoseDensity same(std::vector<Pose>(3000, centre), std::vector<double>(3000, 1.0), 0.005, 200.0, Truncation{cutoff});
+    const PoseDensity single({centre}, {1.0}, 0.005, 200.0, Truncation{cutoff});
+    const Pose x(centre.position + Eigen::Vector3d(0.003, 0.0, 0.0), centre.rotation);
+    EXPECT_NEAR(same.log_pdf(x), single.log_pdf(x), 1e-12 * std::abs(single.log_pdf(x)));
+    const detail::ScopedReferenceKernelSum reference;
+    EXPECT_NEAR(same.log_pdf(x), single.log_pdf(x), 1e-12 * std::abs(single.log_pdf(x)));
+  }
+  std::printf("largest |fast - reference| in log: %.3g\n", worst);
+}
+
 // ---------------------------------------------------------------------------------------
 // Bad input.
 

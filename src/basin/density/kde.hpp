@@ -44,15 +44,15 @@
 // uniform grid over kernel positions (cell n σ_p / 2, built once on construction) that meet
 // the ball of radius n σ_p around the query, kernels stored cell by cell.
 //
-// "Exact" (n = 0) means exact to rounding: every kernel is visited, but groups of 128
-// neighbouring kernels whose terms are all below e^{−60} of the largest so far are not
-// exponentiated, nor are terms below e^{−700} of it (relative error ≤ K · 1e-26 for K
-// kernels).
+// "Exact" (n = 0) means exact to rounding: every kernel is visited, but terms below e^{−60}
+// of the largest seen before them in their vector lane are not exponentiated, nor are terms
+// below e^{−700} of the largest (relative error ≤ K · 1e-26 for K kernels).
 //
 // Performance (double path): precomputed log weights and normalisers, kernels stored as
-// structure-of-arrays in grid order, a 4-lane vectorised inner loop with a branch-free
-// exponential (kde_eval.hpp; an AVX2 build is chosen at run time where the CPU has it, with
-// bitwise identical results), no allocation per query. See benchmarks/bench_density.cpp.
+// structure-of-arrays in grid order, a 4-lane vectorised inner loop that exponentiates only
+// the terms that matter, with a branch-free exponential (kde_eval.hpp; an AVX2 build is
+// chosen at run time where the CPU has it, with bitwise identical results), no allocation
+// per query. See benchmarks/bench_density.cpp.
 //
 // Thread safety: evaluation and sampling are const and may run concurrently (each caller
 // brings its own Rng); evaluation allocates nothing (conditional sampling reuses a

@@ -71,7 +71,7 @@ BASIN_ALWAYS_INLINE void exp_nonpositive(const v4d& x_in, v4d& out) {
 }
 
 template <bool kDescriptor>
-BASIN_ALWAYS_INLINE double log_sum_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
+BASIN_ALWAYS_INLINE double reference_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
   alignas(32) double t_buf[kChunk];
   alignas(32) double g_buf[kChunk];
   v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, qr0, qr1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf;
@@ -163,14 +163,142 @@ BASIN_ALWAYS_INLINE double log_sum_body(const KernelArrays& k, const CandidateRa
   return m + std::log((sum[0] + sum[1]) + (sum[2] + sum[3]));
 }
 
+// The fast path. Pass 1 visits every candidate range without a per-range log-sum-exp step:
+// 4 lanes of t_j, the lanes' running maxima M, and a branch-free compaction that keeps a
+// kernel only if it is within the cut-off and t_j > M_lane − kDropBelow (M_lane ≤ the final
+// maximum m, so each dropped term is below e^{−60} of the largest and at most K·e^{−60}
+// relative is lost). Pass 2 exponentiates the kept terms only, in 4 lanes, shifted by m;
+// the antipodal halves are added when a kept kernel has 2κ|d_j| < kAntipodalBelow. A buffer
+// of kBuffer kept terms is flushed (pass 2, with a running rescale) when it fills, so exact
+// evaluation over many kernels needs no allocation.
+constexpr int kBuffer = 1024;
+
+struct LaneSum {
+  double m = -kInf;  // the shift of `sum`
+  v4d sum = {0.0, 0.0, 0.0, 0.0};
+};
+
+BASIN_ALWAYS_INLINE void flush(double* t_buf, double* g_buf, int& n, double lane_max, double g_min, LaneSum& acc) {
+  if (n == 0) return;
+  if (lane_max > acc.m) {
+    if (acc.m != -kInf) {
+      v4d scale;
+      splat(std::exp(acc.m - lane_max), scale);
+      acc.sum *= scale;
+    }
+    acc.m = lane_max;
+  }
+  for (int l = 0; l < 4; ++l) {  // pad to whole lanes
+    t_buf[n + l] = -kInf;
+    g_buf[n + l] = kInf;
+  }
+  v4d shift;
+  splat(acc.m, shift);
+  for (int i = 0; i < n; i += 4) {
+    v4d t, e;
+    load(&t_buf[i], t);
+    exp_nonpositive(t - shift, e);
+    acc.sum += e;
+  }
+  if (g_min < kAntipodalBelow) {
+    for (int i = 0; i < n; i += 4) {
+      v4d t, g, e;
+      load(&t_buf[i], t);
+      load(&g_buf[i], g);
+      exp_nonpositive(t - g - shift, e);
+      acc.sum += e;
+    }
+  }
+  n = 0;
+}
+
+template <bool kDescriptor>
+BASIN_ALWAYS_INLINE double fast_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
+  alignas(32) double t_buf[kBuffer + 8];
+  alignas(32) double g_buf[kBuffer + 8];
+  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, qr0, qr1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf, drop;
+  splat(x.px, qpx);
+  splat(x.py, qpy);
+  splat(x.pz, qpz);
+  splat(x.qx, qqx);
+  splat(x.qy, qqy);
+  splat(x.qz, qqz);
+  splat(x.qw, qqw);
+  splat(x.r0, qr0);
+  splat(x.r1, qr1);
+  splat(x.cutoff_sq, cutoff_sq);
+  splat(x.inv_two_sigma_sq, inv_s);
+  splat(x.inv_two_sigma_r_sq, inv_sr);
+  splat(x.kappa, kappa);
+  splat(-kInf, minus_inf);
+  splat(kInf, plus_inf);
+  splat(kDropBelow, drop);
+  const v4i lane = {0, 1, 2, 3};
+  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+
+  LaneSum acc;
+  v4d lane_max = minus_inf, lane_gmin = plus_inf;
+  int n = 0;  // kept terms in the buffer
+  for (int range = 0; range < ranges.count; ++range) {
+    const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
+    for (std::int64_t j = begin; j < end; j += 4) {
+      v4d px, py, pz, qx, qy, qz, qw, lw;
+      load(&k.px[j], px);
+      load(&k.py[j], py);
+      load(&k.pz[j], pz);
+      load(&k.qx[j], qx);
+      load(&k.qy[j], qy);
+      load(&k.qz[j], qz);
+      load(&k.qw[j], qw);
+      load(&k.log_w[j], lw);
+      const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
+      const v4d d2 = dx * dx + dy * dy + dz * dz;
+      const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
+      const v4d ad = (v4d)((v4i)dot & abs_mask);
+      v4d a = lw - d2 * inv_s;
+      if constexpr (kDescriptor) {
+        v4d r0, r1;
+        load(&k.r0[j], r0);
+        load(&k.r1[j], r1);
+        const v4d e0 = qr0 - r0, e1 = qr1 - r1;
+        a = a - (e0 * e0 + e1 * e1) * inv_sr;
+      }
+      const v4d t = a + kappa * ad;
+      const v4i in = (d2 <= cutoff_sq) & ((lane + (j - end)) < 0);
+      const v4i keep = in & (t > lane_max - drop);
+      const v4d g = (kappa + kappa) * ad;
+      lane_max = (in & (t > lane_max)) ? t : lane_max;
+      lane_gmin = (keep & (g < lane_gmin)) ? g : lane_gmin;
+      for (int l = 0; l < 4; ++l) {  // branch-free compaction
+        t_buf[n] = t[l];
+        g_buf[n] = g[l];
+        n += static_cast<int>(keep[l] & 1);
+      }
+      if (n > kBuffer - 4) flush(t_buf, g_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+    }
+  }
+  flush(t_buf, g_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+  if (acc.m == -kInf) return -kInf;
+  return acc.m + std::log((acc.sum[0] + acc.sum[1]) + (acc.sum[2] + acc.sum[3]));
+}
+
 double log_sum_baseline(const KernelArrays& k, const CandidateRanges& r, const EvalQuery& x, bool descriptor) {
-  return descriptor ? log_sum_body<true>(k, r, x) : log_sum_body<false>(k, r, x);
+  return descriptor ? fast_body<true>(k, r, x) : fast_body<false>(k, r, x);
+}
+
+double reference_baseline(const KernelArrays& k, const CandidateRanges& r, const EvalQuery& x, bool descriptor) {
+  return descriptor ? reference_body<true>(k, r, x) : reference_body<false>(k, r, x);
 }
 
 #if BASIN_DENSITY_AVX2_BUILD
 __attribute__((target("avx2"))) double log_sum_avx2(const KernelArrays& k, const CandidateRanges& r,
                                                     const EvalQuery& x, bool descriptor) {
-  return descriptor ? log_sum_body<true>(k, r, x) : log_sum_body<false>(k, r, x);
+  return descriptor ? fast_body<true>(k, r, x) : fast_body<false>(k, r, x);
+}
+
+__attribute__((target("avx2"))) double reference_avx2(const KernelArrays& k, const CandidateRanges& r,
+                                                      const EvalQuery& x, bool descriptor) {
+  return descriptor ? reference_body<true>(k, r, x) : reference_body<false>(k, r, x);
 }
 
 bool cpu_has_avx2() {
@@ -180,19 +308,33 @@ bool cpu_has_avx2() {
 #endif
 
 thread_local bool force_baseline = false;
+thread_local bool force_reference = false;
 
 }  // namespace
 
 double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                        bool with_descriptor) {
 #if BASIN_DENSITY_AVX2_BUILD
+  if (force_reference && !force_baseline && cpu_has_avx2()) return reference_avx2(kernels, ranges, query, with_descriptor);
+#endif
+  if (force_reference) return reference_baseline(kernels, ranges, query, with_descriptor);
+#if BASIN_DENSITY_AVX2_BUILD
   if (!force_baseline && cpu_has_avx2()) return log_sum_avx2(kernels, ranges, query, with_descriptor);
 #endif
   return log_sum_baseline(kernels, ranges, query, with_descriptor);
 }
 
+double log_sum_kernels_reference(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                                 bool with_descriptor) {
+  const ScopedReferenceKernelSum reference;
+  return log_sum_kernels(kernels, ranges, query, with_descriptor);
+}
+
 ScopedBaselineVectorCode::ScopedBaselineVectorCode() : previous_(force_baseline) { force_baseline = true; }
 ScopedBaselineVectorCode::~ScopedBaselineVectorCode() { force_baseline = previous_; }
+
+ScopedReferenceKernelSum::ScopedReferenceKernelSum() : previous_(force_reference) { force_reference = true; }
+ScopedReferenceKernelSum::~ScopedReferenceKernelSum() { force_reference = previous_; }
 
 double vector_exp(double x) {
   v4d v, e;

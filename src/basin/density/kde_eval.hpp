@@ -2,16 +2,23 @@
 // PoseDensity::log_pdf and FeatureDensity::log_pdf (double path). Not part of the API;
 // installed because kde.hpp's testing seam below is declared here.
 //
-// Evaluation runs in chunks of 128 candidate kernels, 4 lanes at a time (GCC/Clang vector
-// extensions; compiled twice, for the x86-64 baseline and for AVX2, chosen at run time):
-//   pass 1: t_j = log w_j − |p − p_j|²/2σ² [− |r − r_j|²/2σ_r²] + κ|μ_jᵀq|, −∞ beyond the
-//           cut-off, and the chunk's maximum;
-//   pass 2: Σ_j e^{t_j − m} (+ e^{t_j − 2κ|d_j| − m} for the antipodal half when any
-//           2κ|d_j| < 40), with m the running maximum (the log-sum-exp shift).
-// Chunks whose maximum is below m − 60 are skipped; the exponential is a branch-free
-// polynomial (Cody–Waite reduction, degree-13 Taylor in Estrin form, relative error ≤ 2e-16) that returns 0
-// below e^{−700}. Both builds perform the same IEEE operations in the same order, so
-// they return bitwise identical results.
+// Evaluation (4 lanes at a time, GCC/Clang vector extensions; compiled twice, for the x86-64
+// baseline and for AVX2, chosen at run time):
+//   pass 1, over every candidate range: t_j = log w_j − |p − p_j|²/2σ² [− |r − r_j|²/2σ_r²]
+//           + κ|μ_jᵀq| and the lanes' running maxima; a kernel is kept (compacted into a
+//           buffer, branch-free) when it is within the cut-off and t_j exceeds its lane's
+//           running maximum minus 60, so every term dropped is below e^{−60} of the largest;
+//   pass 2, over the kept terms only: Σ_j e^{t_j − m} (+ e^{t_j − 2κ|d_j| − m}, the
+//           antipodal half, when some kept 2κ|d_j| < 40), with m the maximum (the
+//           log-sum-exp shift). A full buffer (1 024 terms) is summed and rescaled as it
+//           goes, so nothing is allocated.
+// The exponential is a branch-free polynomial (Cody–Waite reduction, degree-13 Taylor in
+// Estrin form, relative error ≤ 2e-16) that returns 0 below e^{−700}. Both builds perform the
+// same IEEE operations in the same order, so they return bitwise identical results.
+//
+// log_sum_kernels_reference is the previous evaluation (chunks of 128 kernels, each with its
+// own log-sum-exp step; chunks below e^{−60} of the running maximum skipped), kept as the
+// oracle of tests and benchmarks: the two agree to rounding (relative ≤ K·e^{−60}).
 #pragma once
 
 #include <cstdint>
@@ -36,6 +43,10 @@ struct EvalQuery {
 double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                        bool with_descriptor);
 
+/// The previous evaluation (see the header comment), for tests and benchmarks.
+double log_sum_kernels_reference(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                                 bool with_descriptor);
+
 /// Testing seam: while an instance lives, evaluations on this thread use the baseline
 /// build of the vector code even where AVX2 is available.
 class ScopedBaselineVectorCode {
@@ -44,6 +55,20 @@ class ScopedBaselineVectorCode {
   ~ScopedBaselineVectorCode();
   ScopedBaselineVectorCode(const ScopedBaselineVectorCode&) = delete;
   ScopedBaselineVectorCode& operator=(const ScopedBaselineVectorCode&) = delete;
+
+ private:
+  bool previous_;
+};
+
+/// Testing and benchmarking seam: while an instance lives, evaluations on this thread use
+/// log_sum_kernels_reference (the previous evaluation), so that one run can time and compare
+/// both paths.
+class ScopedReferenceKernelSum {
+ public:
+  ScopedReferenceKernelSum();
+  ~ScopedReferenceKernelSum();
+  ScopedReferenceKernelSum(const ScopedReferenceKernelSum&) = delete;
+  ScopedReferenceKernelSum& operator=(const ScopedReferenceKernelSum&) = delete;
 
  private:
   bool previous_;
