@@ -307,6 +307,50 @@ TEST(Geometry, GridAndLinearScanAgreeExactlyOnLargeClouds) {
   EXPECT_EQ(none.point, -1);
 }
 
+// Three links, a box, a sphere and a cylinder, each turned on its own hinge: the grid's
+// culling (cells by their centres' depth bound, shapes by their inradius) on every shape type.
+constexpr const char* kThreeShapesUrdf = R"(<?xml version="1.0"?>
+<robot name="three_shapes">
+  <link name="wrist"/>
+  <link name="boxy"><collision><origin xyz="0 0 0.01" rpy="0.3 0.2 0.1"/><geometry><box size="0.05 0.012 0.03"/></geometry></collision></link>
+  <link name="ball"><collision><origin xyz="0 0.01 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision></link>
+  <link name="rod"><collision><origin xyz="0 0 0.02" rpy="0.7 0 0.4"/><geometry><cylinder radius="0.008" length="0.06"/></geometry></collision></link>
+  <joint name="j_boxy" type="revolute"><parent link="wrist"/><child link="boxy"/><origin xyz="0 0 0.03" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="j_ball" type="revolute"><parent link="boxy"/><child link="ball"/><origin xyz="0 0.02 0.03" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="j_rod" type="revolute"><parent link="wrist"/><child link="rod"/><origin xyz="0.03 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+</robot>)";
+constexpr const char* kThreeShapesSynergy = R"({"format_version": 1, "wrist_link": "wrist", "actuator_reduction": 1.0,
+  "joints": [{"name": "j_boxy", "transmission": 1.0, "stiffness": 1.0}, {"name": "j_ball", "transmission": 1.0, "stiffness": 1.0},
+             {"name": "j_rod", "transmission": 1.0, "stiffness": 1.0}],
+  "contact_links": ["boxy", "ball", "rod"]})";
+
+TEST(Geometry, GridCullingAgreesExactlyOnEveryShapeType) {
+  const HandModel m = HandModel::from_strings(kThreeShapesUrdf, kThreeShapesSynergy);
+  Rng rng(60);
+  HandData d(m);
+  int deep = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::VectorXd q(3);
+    for (int i = 0; i < 3; ++i) q[i] = rng.uniform(-1.5, 1.5);
+    forward_kinematics(m, d, random_pose(rng, 0.2), q);
+    const std::vector<Eigen::Vector3d> cloud = cloud_around(m, d, rng, trial % 3 == 0 ? 200 : 3000);
+    for (double cell : {0.003, 0.007, 0.01, 0.04}) {
+      const PointGrid grid(cloud, cell);
+      const Penetration a = max_penetration(m, d, cloud), b = max_penetration(m, d, grid);
+      EXPECT_EQ(a.depth, b.depth) << "trial " << trial << ", cell " << cell;
+      EXPECT_EQ(a.point, b.point) << "trial " << trial << ", cell " << cell;
+      EXPECT_EQ(a.link, b.link) << "trial " << trial << ", cell " << cell;
+      deep += a.depth > 0.005;
+      for (int link = 1; link < m.num_links(); ++link) {
+        const Penetration c = max_penetration(m, d, cloud, {link}), e = max_penetration(m, d, grid, {link});
+        EXPECT_EQ(c.depth, e.depth) << "link " << link << ", trial " << trial << ", cell " << cell;
+        EXPECT_EQ(c.point, e.point) << "link " << link << ", trial " << trial << ", cell " << cell;
+      }
+    }
+  }
+  EXPECT_GT(deep, 20) << "the poses must put points deep inside the shapes";
+}
+
 TEST(Geometry, PointGridVisitsASupersetOfEachBox) {
   Rng rng(61);
   std::vector<Eigen::Vector3d> points;

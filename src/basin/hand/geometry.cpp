@@ -29,6 +29,45 @@ inline double inside_depth(const Shape& shape, const Eigen::Vector3d& p) {
   return -kInf;
 }
 
+/// Half extents of the shape's bounding box in its own frame. Its inside_depth is at least
+/// the shape's at every point (a sphere or cylinder lies inside it), and its smallest half
+/// extent is the largest depth any point can have in the shape.
+inline Eigen::Vector3d bounding_half_extents(const Shape& shape) {
+  switch (shape.type) {
+    case ShapeType::kBox:
+      return shape.half_extents;
+    case ShapeType::kSphere:
+      return Eigen::Vector3d::Constant(shape.radius);
+    case ShapeType::kCylinder:
+      return Eigen::Vector3d(shape.radius, shape.radius, shape.half_length);
+  }
+  return Eigen::Vector3d::Constant(kInf);
+}
+
+/// Narrows the cell offsets [k0, k1] of a column (centres first + k·step·ẑ in the world;
+/// `local` = that first centre and `dz` = the step, both in the shape's frame) to those
+/// whose centre c satisfies |c_i| ≤ bound_i for every axis i. Conservative by a margin of
+/// 1e-9 cells. False if none does.
+inline bool narrow_to_box(const Eigen::Vector3d& local, const Eigen::Vector3d& dz, const Eigen::Vector3d& bound,
+                          int& k0, int& k1) {
+  double t0 = k0, t1 = k1;
+  for (int i = 0; i < 3; ++i) {
+    if (!(bound[i] >= 0.0)) return false;
+    if (std::abs(dz[i]) < 1e-300) {
+      if (std::abs(local[i]) > bound[i]) return false;
+      continue;
+    }
+    double a = (-bound[i] - local[i]) / dz[i], b = (bound[i] - local[i]) / dz[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  if (!(t0 <= t1 + 2e-9)) return false;
+  k0 = std::max(k0, static_cast<int>(std::ceil(t0 - 1e-9)));
+  k1 = std::min(k1, static_cast<int>(std::floor(t1 + 1e-9)));
+  return k0 <= k1;
+}
+
 void ensure_geometry(const HandModel& model, HandData& data) {
   if (!data.geometry_current) update_geometry(model, data);
 }
@@ -228,6 +267,11 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_siz
   }
 }
 
+bool PointGrid::overlaps(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+  Eigen::Vector3i c0, c1;
+  return cell_range(lo, hi, c0, c1);
+}
+
 bool PointGrid::cell_range(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                            Eigen::Vector3i& c0, Eigen::Vector3i& c1) const {
   if (points_.empty()) return false;
@@ -270,21 +314,43 @@ Penetration max_penetration(const HandModel& model, HandData& data,
 Penetration max_penetration(const HandModel& model, HandData& data, const PointGrid& grid,
                             const std::vector<int>& links) {
   ensure_geometry(model, data);
-  const std::vector<int> shapes = selected_shapes(model, data, links);
   Penetration best;
-  for (int s : shapes) {
+  if (!grid.overlaps(data.aabb_min, data.aabb_max)) return best;
+  // inside_depth is 1-Lipschitz in the point and bounded by that of the shape's bounding
+  // box, so a cell whose centre c has box depth δ(c) holds no point deeper than δ(c) + reach:
+  // only cells with |c_i| ≤ h_i + reach − best are visited (and none when the smallest h_i
+  // cannot beat the deepest point so far), one interval of cells per grid column. Ties (for
+  // the lower point index) are still visited.
+  const double reach = grid.cell_reach();
+  auto visit = [&](int s) {
     const PosedShape& posed = data.shapes[static_cast<std::size_t>(s)];
     const Shape& shape = model.link(posed.link).shapes[static_cast<std::size_t>(posed.shape)];
-    grid.for_each_near(posed.aabb_min, posed.aabb_max, [&](const Eigen::Vector3d& p, int index) {
-      if (!in_box(p, posed.aabb_min, posed.aabb_max)) return;
-      const double depth = inside_depth(shape, posed.shape_R_world * (p - posed.world_p_shape));
-      // ties broken by the lower point index, as in the brute-force loop's visiting order
-      if (depth > best.depth || (depth == best.depth && depth > 0.0 && index < best.point)) {
-        best.depth = depth;
-        best.point = index;
-        best.link = posed.link;
+    const Eigen::Vector3d half = bounding_half_extents(shape);
+    if (half.minCoeff() < best.depth || !(half.minCoeff() > 0.0)) return;
+    const Eigen::Vector3d dz = posed.shape_R_world.col(2);  // world +z in the shape's frame
+    auto narrow = [&](const Eigen::Vector3d& first, double step, int& k0, int& k1) {
+      const Eigen::Vector3d bound = half.array() + (reach - best.depth);
+      return narrow_to_box(posed.shape_R_world * (first - posed.world_p_shape), step * dz, bound, k0, k1);
+    };
+    grid.for_each_run_near(posed.aabb_min, posed.aabb_max, narrow,
+                           [&](const Eigen::Vector3d* points, const int* index, int count) {
+      for (int k = 0; k < count; ++k) {
+        const Eigen::Vector3d& p = points[k];
+        if (!in_box(p, posed.aabb_min, posed.aabb_max)) continue;
+        const double depth = inside_depth(shape, posed.shape_R_world * (p - posed.world_p_shape));
+        // ties broken by the lower point index, as in the brute-force loop's visiting order
+        if (depth > best.depth || (depth == best.depth && depth > 0.0 && index[k] < best.point)) {
+          best.depth = depth;
+          best.point = index[k];
+          best.link = posed.link;
+        }
       }
     });
+  };
+  if (links.empty()) {
+    for (int s = 0; s < static_cast<int>(data.shapes.size()); ++s) visit(s);
+  } else {
+    for (int s : selected_shapes(model, data, links)) visit(s);
   }
   return best;
 }

@@ -69,6 +69,19 @@ class PointGrid {
   /// (a superset of the points inside the box).
   template <typename F>
   void for_each_near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f) const;
+  /// Runs of cells along z: for every column (x, y) of cells overlapping [lo, hi], calls
+  /// narrow(first_centre, step, k0, k1) with the world centre of the column's first cell,
+  /// the step between cell centres along z (the cell size) and k0 = 0, k1 = the column's
+  /// last cell offset; narrow may raise k0 and lower k1 (returning false skips the column);
+  /// then f(points, original_indices, count) gets the points of cells k0..k1, contiguous.
+  /// Every point of a cell lies within cell_reach() of its centre.
+  template <typename Narrow, typename F>
+  void for_each_run_near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Narrow&& narrow, F&& f) const;
+  /// A bound on the distance from a cell's centre to any of its points (half the cell's
+  /// diagonal, rounded up).
+  double cell_reach() const { return cell_ * 0.8660254037844387 * (1.0 + 1e-9); }
+  /// Whether [lo, hi] meets the grid's bounds (false for an empty grid).
+  bool overlaps(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
 
  private:
   bool cell_range(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Eigen::Vector3i& c0,
@@ -128,6 +141,26 @@ void PointGrid::for_each_near(const Eigen::Vector3d& lo, const Eigen::Vector3d& 
       const int end = cell_start_[static_cast<std::size_t>(row + c1.z() + 1)];
       for (int k = begin; k < end; ++k)
         f(points_[static_cast<std::size_t>(k)], index_[static_cast<std::size_t>(k)]);
+    }
+  }
+}
+
+template <typename Narrow, typename F>
+void PointGrid::for_each_run_near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Narrow&& narrow,
+                                  F&& f) const {
+  Eigen::Vector3i c0, c1;
+  if (!cell_range(lo, hi, c0, c1)) return;
+  for (int ix = c0.x(); ix <= c1.x(); ++ix) {
+    for (int iy = c0.y(); iy <= c1.y(); ++iy) {
+      const int row = (ix * dims_.y() + iy) * dims_.z() + c0.z();
+      if (cell_start_[static_cast<std::size_t>(row)] == cell_start_[static_cast<std::size_t>(row + c1.z() - c0.z() + 1)])
+        continue;  // no point in this column's cells
+      const Eigen::Vector3d first = origin_ + cell_ * Eigen::Vector3d(ix + 0.5, iy + 0.5, c0.z() + 0.5);
+      int k0 = 0, k1 = c1.z() - c0.z();
+      if (!narrow(first, cell_, k0, k1) || k0 > k1) continue;
+      const int begin = cell_start_[static_cast<std::size_t>(row + k0)];
+      const int end = cell_start_[static_cast<std::size_t>(row + k1 + 1)];
+      if (begin < end) f(&points_[static_cast<std::size_t>(begin)], &index_[static_cast<std::size_t>(begin)], end - begin);
     }
   }
 }

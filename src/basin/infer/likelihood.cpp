@@ -131,12 +131,21 @@ double waypoint_fraction(std::size_t k, std::size_t n) {
   return n < 2 ? 1.0 : static_cast<double>(k) / static_cast<double>(n - 1);
 }
 
-/// h_c(k) = clamp(h_c^traj(k) + s(f_k)·(h_c − h_c^traj(N−1))).
-Eigen::VectorXd warped_configuration(const hand::HandModel& hand, const learn::ReachTrajectory& trajectory,
-                                     std::size_t k, const Eigen::VectorXd& configuration) {
+/// h_c(k) = clamp(h_c^traj(k) + s(f_k)·(h_c − h_c^traj(N−1))), into `out` (sized by the caller's
+/// first call; no allocation once it has the hand's size).
+void warped_configuration(const hand::HandModel& hand, const learn::ReachTrajectory& trajectory, std::size_t k,
+                          const Eigen::VectorXd& configuration, Eigen::VectorXd& out) {
   const std::size_t n = trajectory.size();
   const double s = warp_ramp(waypoint_fraction(k, n));
-  return hand.clamp(trajectory.configuration[k] + s * (configuration - trajectory.configuration[n - 1]));
+  out = trajectory.configuration[k] + s * (configuration - trajectory.configuration[n - 1]);
+  out = out.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
+}
+
+Eigen::VectorXd warped_configuration(const hand::HandModel& hand, const learn::ReachTrajectory& trajectory,
+                                     std::size_t k, const Eigen::VectorXd& configuration) {
+  Eigen::VectorXd out;
+  warped_configuration(hand, trajectory, k, configuration, out);
+  return out;
 }
 
 }  // namespace
@@ -289,13 +298,15 @@ double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>*
     const Pose world_T_candidate = world_T_wrist(x);
     const Eigen::VectorXd hc = configuration(x);
     hand::HandData data(hand);
+    Eigen::VectorXd q(dofs_);
     double w = 0.0;
     const bool open_reach = options_.reach_hand == ReachHand::kOpen;
     const double reach_alpha = options_.reach_alpha > 0 ? options_.reach_alpha : options_.collision_alpha;
     for (const auto& [k, omega] : collision_waypoints_) {  // ω rising to 1 at the final
       const bool reach = k < reach_end_;
+      if (!(reach && open_reach)) warped_configuration(hand, *trajectory_, k, hc, q);
       hand::forward_kinematics(hand, data, world_T_candidate * trajectory_->final_T_wrist[k],
-                               reach && open_reach ? open_hand_ : warped_configuration(hand, *trajectory_, k, hc));
+                               reach && open_reach ? open_hand_ : q);
       const double d = hand::max_penetration(hand, data, *context_.object_points).depth;
       if (depths) depths->push_back(d);
       w += omega * std::expm1((reach ? reach_alpha : options_.collision_alpha) * d);  // Eq. 22's W, as −log W
