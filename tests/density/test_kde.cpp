@@ -635,6 +635,43 @@ TEST(VectorCode, FastSumEqualsTheReferenceSum) {
   std::printf("largest |fast - reference| in log: %.3g\n", worst);
 }
 
+TEST(VectorCode, DescriptorRunningSumsMatchAScalarLoop) {
+  // descriptor_running_sums against the loop it replaces (std::exp), and bitwise between
+  // the builds; sizes that are and are not multiples of the 4 lanes.
+  Rng rng(38);
+  for (std::size_t n : {1u, 3u, 4u, 7u, 64u, 1001u}) {
+    std::vector<double> log_w(n), r0(n), r1(n), a(n), b(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      log_w[k] = k % 5 == 4 ? -kInf : std::log(rng.uniform(1e-6, 1.0));
+      r0[k] = rng.uniform(-80, 80);
+      r1[k] = rng.uniform(-80, 80);
+    }
+    for (int i = 0; i < 20; ++i) {
+      const double x = rng.uniform(-100, 100), y = rng.uniform(-100, 100), inv = 0.5 / (4.0 * 4.0), drop = 40.0;
+      double m = 0.0, m_base = 0.0;
+      const double sum = detail::descriptor_running_sums(log_w.data(), r0.data(), r1.data(), n, x, y, inv, drop, a.data(), &m);
+      double expect_m = -kInf;
+      std::vector<double> t(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        t[k] = log_w[k] - ((x - r0[k]) * (x - r0[k]) + (y - r1[k]) * (y - r1[k])) * inv;
+        expect_m = std::max(expect_m, t[k]);
+      }
+      EXPECT_EQ(m, expect_m);
+      double running = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (t[k] > expect_m - drop) running += std::exp(t[k] - expect_m);
+        EXPECT_NEAR(a[k], running, 1e-14 * running) << "n " << n << ", k " << k;
+      }
+      EXPECT_NEAR(sum, running, 1e-14 * running);
+      EXPECT_GE(sum, 1.0);  // the largest term is e^0
+      const detail::ScopedBaselineVectorCode baseline;
+      EXPECT_EQ(detail::descriptor_running_sums(log_w.data(), r0.data(), r1.data(), n, x, y, inv, drop, b.data(), &m_base), sum);
+      EXPECT_EQ(a, b);
+      EXPECT_EQ(m_base, m);
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // Bad input.
 

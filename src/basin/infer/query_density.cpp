@@ -11,6 +11,7 @@
 
 #include <ceres/jet.h>
 
+#include "basin/density/kde_eval.hpp"
 #include "basin/density/kernels.hpp"
 
 namespace basin::infer {
@@ -109,21 +110,11 @@ double DescriptorConditional::sample(const Eigen::Vector2d& r, Rng& rng, Pose* u
   if (!r.allFinite()) throw std::invalid_argument("DescriptorConditional::sample: descriptor must be finite");
   const std::size_t n = log_w_.size();
   double* a = scratch_.data();
-  // Pass 1: a_k = log w_k − |r − r_k|² / 2σ_r² and their maximum (Eq. 8, 10).
+  // a_k = log w_k − |r − r_k|² / 2σ_r², their maximum m, then running sums of e^{a_k − m}
+  // with negligible terms skipped (Eq. 8, 10), in the density module's vector code.
   double m = kNegInf;
-  const double x = r.x(), y = r.y();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double d0 = x - r0_[k], d1 = y - r1_[k];
-    a[k] = log_w_[k] - (d0 * d0 + d1 * d1) * inv_two_sigma_r_sq_;
-    m = a[k] > m ? a[k] : m;
-  }
-  // Pass 2: running sums of e^{a_k − m}, negligible terms skipped.
-  const double floor = m - kNegligible;
-  double sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (a[k] > floor) sum += std::exp(a[k] - m);
-    a[k] = sum;
-  }
+  const double sum = density::detail::descriptor_running_sums(log_w_.data(), r0_.data(), r1_.data(), n, r.x(), r.y(),
+                                                              inv_two_sigma_r_sq_, kNegligible, a, &m);
   // The kernel: the first whose running sum exceeds u·Σ (as FeatureDensity's pick).
   const double target = rng.uniform() * sum;
   std::size_t j = static_cast<std::size_t>(std::upper_bound(a, a + n, target) - a);

@@ -31,8 +31,8 @@
 // the largest: the sum's relative error is ≤ K_M · 4.3e-18, the selection probabilities'
 // absolute error likewise). This is the same draw as FeatureDensity::log_marginal_descriptor
 // followed by sample_pose_given_descriptor (tested against both), in one pass instead of
-// two and without exponentiating far kernels: 2× faster on the models learned from
-// data/demos (1.5 against 3.1 µs per sample, all 73 contact models, the catalogue mug's view).
+// two, without exponentiating far kernels, and with the density module's vector exponential
+// (density/kde_eval.hpp; docs/performance.md has the timings).
 //
 // Evaluation. Q is evaluated truncated: kernels beyond n σ_p of the query are skipped
 // (n = cutoff_sigmas = 5 by default; density/kde.hpp: 0 ≤ Q − Q_n ≤ e^{−n²/2} sup K).
