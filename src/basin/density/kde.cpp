@@ -18,8 +18,10 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kLog2 = 0.69314718055994530942;
-// Grid cells are cut-off radius / kSubdivisions wide.
+// Grid cells are cut-off radius / kSubdivisions wide in y and z, and kRowSubdivisions times
+// narrower along x (PositionGrid).
 constexpr double kSubdivisions = 2.0;
+constexpr double kRowSubdivisions = 4.0;
 
 std::string number(double x) {
   std::ostringstream s;
@@ -108,7 +110,9 @@ Eigen::Quaterniond checked_rotation(const char* where, const Eigen::Quaterniond&
 
 // ---------------------------------------------------------------------------------------
 // PositionGrid: kernels sorted cell by cell (x fastest), so that the cells of one grid row
-// that meet the query ball form one contiguous index range.
+// that meet the query ball form one contiguous index range. Cells are r/2 wide in y and z
+// (so at most 5 × 5 rows meet the ball: CandidateRanges::kMax) and r/8 along x, where a
+// row's range is clipped to the ball's chord at that finer granularity at no cost in ranges.
 
 class PositionGrid {
  public:
@@ -120,24 +124,25 @@ class PositionGrid {
     }
     origin_ = lo;
     const Eigen::Vector3d extent = hi - lo;
-    cell_ = std::max(radius / kSubdivisions, std::numeric_limits<double>::min());
+    const double base = std::max(radius / kSubdivisions, std::numeric_limits<double>::min());
+    cell_ = Eigen::Vector3d(base / kRowSubdivisions, base, base);
     // Bound the number of cells; larger cells stay correct (the ball test uses the radius).
-    const double limit = std::max(4096.0, 4.0 * static_cast<double>(positions.size()));
+    const double limit = std::max(4096.0, 4.0 * kRowSubdivisions * static_cast<double>(positions.size()));
     for (;;) {
       double cells = 1.0;
-      for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / cell_) + 1.0;
+      for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / cell_[a]) + 1.0;
       if (cells <= limit) break;
       cell_ *= 1.5;
     }
-    inv_cell_ = 1.0 / cell_;
-    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::floor(extent[a] / cell_)) + 1;
+    inv_cell_ = cell_.cwiseInverse();
+    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::floor(extent[a] / cell_[a])) + 1;
     const std::size_t cells = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
     std::vector<std::uint32_t> cell_of(positions.size());
     std::vector<std::uint32_t> count(cells + 1, 0);
     for (std::size_t j = 0; j < positions.size(); ++j) {
       int idx[3];
       for (int a = 0; a < 3; ++a) {
-        const double f = std::floor((positions[j][a] - origin_[a]) * inv_cell_);
+        const double f = std::floor((positions[j][a] - origin_[a]) * inv_cell_[a]);
         idx[a] = static_cast<int>(std::min(std::max(f, 0.0), static_cast<double>(n_[a] - 1)));
       }
       cell_of[j] = static_cast<std::uint32_t>(idx[0] + n_[0] * (idx[1] + static_cast<std::size_t>(n_[1]) * idx[2]));
@@ -161,21 +166,21 @@ class PositionGrid {
     const double r2 = r * r;
     int lo[3], hi[3];
     for (int a = 1; a < 3; ++a) {
-      const double f0 = (p[a] - r - origin_[a]) * inv_cell_, f1 = (p[a] + r - origin_[a]) * inv_cell_;
+      const double f0 = (p[a] - r - origin_[a]) * inv_cell_[a], f1 = (p[a] + r - origin_[a]) * inv_cell_[a];
       if (!(f1 >= 0.0) || !(f0 < n_[a])) return out;  // outside the grid (or NaN)
       lo[a] = static_cast<int>(std::max(0.0, std::floor(f0)));
       hi[a] = static_cast<int>(std::min(static_cast<double>(n_[a] - 1), std::floor(f1)));
     }
     for (int iz = lo[2]; iz <= hi[2]; ++iz) {
-      const double z0 = origin_.z() + iz * cell_;
-      const double ez = std::max({0.0, z0 - p.z(), p.z() - (z0 + cell_)});
+      const double z0 = origin_.z() + iz * cell_.z();
+      const double ez = std::max({0.0, z0 - p.z(), p.z() - (z0 + cell_.z())});
       for (int iy = lo[1]; iy <= hi[1]; ++iy) {
-        const double y0 = origin_.y() + iy * cell_;
-        const double ey = std::max({0.0, y0 - p.y(), p.y() - (y0 + cell_)});
+        const double y0 = origin_.y() + iy * cell_.y();
+        const double ey = std::max({0.0, y0 - p.y(), p.y() - (y0 + cell_.y())});
         const double rem = r2 - ey * ey - ez * ez;
         if (rem < 0.0) continue;
         const double h = std::sqrt(rem);
-        const double f0 = (p.x() - h - origin_.x()) * inv_cell_, f1 = (p.x() + h - origin_.x()) * inv_cell_;
+        const double f0 = (p.x() - h - origin_.x()) * inv_cell_.x(), f1 = (p.x() + h - origin_.x()) * inv_cell_.x();
         if (!(f1 >= 0.0) || !(f0 < n_[0])) continue;
         const int x0 = static_cast<int>(std::max(0.0, std::floor(f0)));
         const int x1 = static_cast<int>(std::min(static_cast<double>(n_[0] - 1), std::floor(f1)));
@@ -186,7 +191,7 @@ class PositionGrid {
           out.bounds[2 * out.count - 1] = e;  // adjacent to the previous range: merge
         } else if (out.count < detail::CandidateRanges::kMax) {
           out.add(b, e);
-        } else {  // cannot happen with cells ≥ r/2; stay correct if it does
+        } else {  // cannot happen with y and z cells ≥ r/2; stay correct if it does
           out.bounds[2 * out.count - 1] = e;
         }
       }
@@ -197,7 +202,7 @@ class PositionGrid {
  private:
   double radius_;
   Eigen::Vector3d origin_;
-  double cell_ = 0.0, inv_cell_ = 0.0;
+  Eigen::Vector3d cell_ = Eigen::Vector3d::Zero(), inv_cell_ = Eigen::Vector3d::Zero();
   int n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> order_;
