@@ -12,12 +12,16 @@
 //   BM_LikelihoodValue       GraspLikelihood::cost (Eq. 21) on one core, at 1 000 seeds of the
 //                            rim type (start of annealing) and at the same after a greedy walk
 //                            (optimised points); K_Q = 2 000 and 10 000
+//   BM_LikelihoodValueReference  the same with the previous kernel sum (the ratio in one run)
+//   BM_LikelihoodValueChains / LockStep  50-step chains per seed, chain by chain (as the
+//                            annealing runs a stage) and in lock step: the cache's effect
 //   BM_LikelihoodGradient    cost_and_gradient (ceres::Jet, 25 derivatives), same points
-//   BM_SelectionCost         normalised_cost (Eq. 24 with the collision expert over 6
-//                            waypoints), at the seeds
+//   BM_SelectionCost         normalised_cost (Eq. 24 with the collision expert over every
+//                            waypoint), at the seeds
 //   BM_TermConfig            −log C^g(h_c) alone (Eq. 17); arg 0 at seeds, 1 at optimised points
 //   BM_TermQuery             −Σ_i log Q_i alone: forward kinematics and the query densities
-//   BM_TermCollision         −log W alone: the warp and the penetration at 6 waypoints (Eq. 22)
+//   BM_TermCollision         −log W alone: the warp and the penetration at every waypoint (Eq. 22;
+//                            the counter `waypoints` says how many)
 //   BM_TermWarp              the reach-to-grasp warp alone (Fig. 4, every waypoint)
 //   BM_CeresManifoldGradient what Ceres evaluates on the quaternion manifold: the likelihood's
 //                            value+gradient, the bound reparametrisation and ∂ω/∂q (Jet<4>)
@@ -39,6 +43,7 @@
 #include "../tests/infer/synthetic_models.hpp"
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
+#include "basin/density/kde_eval.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/hand/kinematics.hpp"
@@ -135,6 +140,28 @@ struct Population {
       annealed_x.push_back(x);
     }
   }
+  /// Per seed, 50 points of a random walk from it (2 mm, 0.01 rad steps), made on first use.
+  const std::vector<std::vector<Eigen::VectorXd>>& chains() {
+    if (chains_.empty()) {
+      Rng rng(4);
+      for (std::size_t i = 0; i < likelihoods.size(); ++i) {
+        const opt::Bounds b = likelihoods[i].bounds();
+        std::vector<Eigen::VectorXd> chain;
+        Eigen::VectorXd x = seeds_x[i];
+        for (int k = 0; k < 50; ++k) {
+          for (int j = 0; j < 3; ++j) x[j] += 0.002 * rng.normal();
+          for (int j = 3; j < x.size(); ++j) x[j] += 0.01 * rng.normal();
+          x = b.clamp(x);
+          chain.push_back(x);
+        }
+        chains_.push_back(std::move(chain));
+      }
+    }
+    return chains_;
+  }
+
+ private:
+  std::vector<std::vector<Eigen::VectorXd>> chains_;
 };
 
 /// Populations by K_Q, the number of kernels per query density.
@@ -173,6 +200,59 @@ void BM_LikelihoodValue(benchmark::State& state) {
                  kernels_label(static_cast<int>(state.range(1))));
 }
 BENCHMARK(BM_LikelihoodValue)->ArgsProduct({{0, 1}, {2000, 10000}})->Unit(benchmark::kMicrosecond);
+
+// The same with the previous kernel sum (density::detail::log_sum_kernels_reference), for
+// the ratio in one run.
+void BM_LikelihoodValueReference(benchmark::State& state) {
+  Population& p = population(static_cast<int>(state.range(1)));
+  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
+  const density::detail::ScopedReferenceKernelSum reference;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost(xs[i]));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") +
+                 kernels_label(static_cast<int>(state.range(1))) + ", reference kernel sum");
+}
+BENCHMARK(BM_LikelihoodValueReference)->ArgsProduct({{0, 1}, {10000}})->Unit(benchmark::kMicrosecond);
+
+// One candidate's chain of 50 steps (small moves) after another's, as the annealing runs its
+// stages (optimizers/annealing.hpp): the same evaluations as BM_LikelihoodValue at seeds,
+// but consecutive ones on the same candidate.
+void BM_LikelihoodValueChains(benchmark::State& state) {
+  Population& p = population();
+  const std::vector<std::vector<Eigen::VectorXd>>& chains = p.chains();
+  std::size_t i = 0, s = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost(chains[i][s]));
+    if (++s == chains[i].size()) {
+      s = 0;
+      i = (i + 1) % chains.size();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + ", chains of 50 steps from the seeds");
+}
+BENCHMARK(BM_LikelihoodValueChains)->Unit(benchmark::kMicrosecond);
+
+// The same points, candidate after candidate (one step of each in turn: lock step).
+void BM_LikelihoodValueLockStep(benchmark::State& state) {
+  Population& p = population();
+  const std::vector<std::vector<Eigen::VectorXd>>& chains = p.chains();
+  std::size_t i = 0, s = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost(chains[i][s]));
+    if (++i == chains.size()) {
+      i = 0;
+      s = (s + 1) % chains[0].size();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + ", the same points in lock step");
+}
+BENCHMARK(BM_LikelihoodValueLockStep)->Unit(benchmark::kMicrosecond);
 
 void BM_LikelihoodGradient(benchmark::State& state) {
   Population& p = population();
@@ -245,6 +325,7 @@ void BM_TermCollision(benchmark::State& state) {
     i = (i + 1) % xs.size();
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["waypoints"] = static_cast<double>(p.likelihoods[0].collision_waypoints().size());
   state.SetLabel(data().source + points_label(state.range(0)));
 }
 BENCHMARK(BM_TermCollision)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);

@@ -145,63 +145,135 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
   std::vector<Eigen::VectorXd> proposals;  // threads > 1: each candidate's proposal of this step
   std::vector<double> values;
   std::vector<char> evaluated;
-  for (int k = 1; k <= options.steps; ++k) {
-    const double t = options.steps == 1 ? options.temperature_start
-                                        : options.temperature_start + (options.temperature_end - options.temperature_start) *
-                                                                          (k - 1) / double(options.steps - 1);
-    // Returns whether the proposal was evaluated (false: the feasibility constraint refused it).
-    auto metropolis = [&](Candidate& c, Rng& rng, Eigen::VectorXd& x, double* f_out, bool serial) -> bool {
-      for (int d = 0; d < n; ++d) x[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
-      x = problems[c.origin]->bounds().clamp(x);
-      const double u = rng.uniform();  // drawn every step so streams stay aligned
-      if (options.feasible && !options.feasible(c.origin, x)) return false;
-      const double f = serial ? evaluate(c.origin, x) : counters[counter_of[c.origin]].value(x);
-      *f_out = f;
-      if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
-        c.x = x;
-        c.cost = f;
-      }
-      return true;
-    };
-    if (threads > 1) {
-      proposals.resize(pop.size());
-      values.resize(pop.size());
-      evaluated.resize(pop.size());
-      for_chunks(pop.size(), [&](std::size_t i) {
-        proposals[i].resize(n);
-        evaluated[i] = metropolis(pop[i], rngs[i], proposals[i], &values[i], false);
+  auto temperature = [&](int k) {
+    return options.steps == 1 ? options.temperature_start
+                              : options.temperature_start + (options.temperature_end - options.temperature_start) *
+                                                                (k - 1) / double(options.steps - 1);
+  };
+  auto is_selection = [&](int k) {
+    return std::find(options.selection_steps.begin(), options.selection_steps.end(), k) != options.selection_steps.end();
+  };
+  // One Metropolis step at temperature t; returns whether the proposal was evaluated (false:
+  // the feasibility constraint refused it).
+  auto metropolis = [&](Candidate& c, Rng& rng, double t, Eigen::VectorXd& x, double* f_out, bool serial) -> bool {
+    for (int d = 0; d < n; ++d) x[d] = c.x[d] + t * options.step_scale[d] * rng.normal();
+    x = problems[c.origin]->bounds().clamp(x);
+    const double u = rng.uniform();  // drawn every step so streams stay aligned
+    if (options.feasible && !options.feasible(c.origin, x)) return false;
+    const double f = serial ? evaluate(c.origin, x) : counters[counter_of[c.origin]].value(x);
+    *f_out = f;
+    if (f <= c.cost || (std::isfinite(f) && u < std::exp(-(f - c.cost) / t))) {
+      c.x = x;
+      c.cost = f;
+    }
+    return true;
+  };
+  auto select = [&]() {
+    std::vector<std::pair<double, std::size_t>> ranked;
+    ranked.resize(pop.size());
+    for_chunks(pop.size(), [&](std::size_t i) {
+      ranked[i] = {selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i};
+    });
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.selection_keep * pop.size())));
+    std::vector<Candidate> kept;
+    std::vector<Rng> kept_rngs;
+    for (std::size_t j = 0; j < keep && j < ranked.size(); ++j) {
+      kept.push_back(pop[ranked[j].second]);
+      kept_rngs.push_back(rngs[ranked[j].second]);
+    }
+    pop = std::move(kept);
+    rngs = std::move(kept_rngs);
+  };
+  // Chain by chain: with one counter per candidate and no budget, the candidates' chains do
+  // not interact between two selection steps, so each runs all the steps of a stage in a row
+  // (its likelihood's data stay in cache) and the notes, trace rows and medians are replayed
+  // afterwards in the lock-step order: the same result, bit for bit, as step by step.
+  const bool chain_major = options.max_evaluations <= 0 && counters.size() == problems.size();
+  struct Record {
+    int step;
+    Eigen::VectorXd x;
+  };
+  for (int k = 1; k <= options.steps;) {
+    int last = k;  // the stage: steps k..last, last a selection step or the final step
+    while (last < options.steps && !is_selection(last)) ++last;
+    if (chain_major) {
+      const std::size_t m = pop.size(), len = static_cast<std::size_t>(last - k + 1);
+      std::vector<double> f_of(m * len), cost_after(m * len);
+      std::vector<char> done(m * len);
+      std::vector<std::vector<Record>> records(m);  // proposals better than every earlier one of the chain
+      for_chunks(m, [&](std::size_t i) {
+        Eigen::VectorXd x(n);
+        double chain_best = kInfinity;
+        for (std::size_t s = 0; s < len; ++s) {
+          const int step = k + static_cast<int>(s);
+          double f = 0.0;
+          done[i * len + s] = metropolis(pop[i], rngs[i], temperature(step), x, &f, false);
+          f_of[i * len + s] = f;
+          cost_after[i * len + s] = pop[i].cost;
+          if (done[i * len + s] && f < chain_best) {
+            chain_best = f;
+            records[i].push_back({step, x});
+          }
+        }
       });
-      for (std::size_t i = 0; i < pop.size(); ++i)
-        if (evaluated[i]) note(pop[i].origin, proposals[i], values[i]);
-    } else {
-      for (std::size_t i = 0; i < pop.size(); ++i) {
-        if (exhausted()) break;
-        double f = 0.0;
-        metropolis(pop[i], rngs[i], proposal, &f, true);
+      std::vector<std::size_t> next_record(m, 0);
+      std::vector<double> costs(m);
+      for (std::size_t s = 0; s < len; ++s) {
+        const int step = k + static_cast<int>(s);
+        for (std::size_t i = 0; i < m; ++i) {
+          if (!done[i * len + s]) continue;
+          const double f = f_of[i * len + s];
+          ++evaluations;
+          // A new best must beat every earlier proposal of its chain: it is a record.
+          while (next_record[i] < records[i].size() && records[i][next_record[i]].step < step) ++next_record[i];
+          if (f < best) {
+            best = f;
+            best_x = records[i][next_record[i]].x;
+            best_origin = pop[i].origin;
+          }
+        }
+        if (step == last && is_selection(step)) select();
+        if (step == last && is_selection(step)) {
+          res.trace.push_back({step, evaluations, best, median_cost(pop), temperature(step), elapsed()});
+        } else {
+          for (std::size_t i = 0; i < m; ++i) costs[i] = cost_after[i * len + s];
+          const std::size_t mid = m / 2;
+          std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(mid), costs.end());
+          res.trace.push_back({step, evaluations, best, m == 0 ? kInfinity : costs[mid], temperature(step), elapsed()});
+        }
+      }
+      k = last + 1;
+      continue;
+    }
+    // Step by step (a budget, or candidates sharing a problem's counter).
+    for (; k <= last; ++k) {
+      const double t = temperature(k);
+      if (threads > 1) {
+        proposals.resize(pop.size());
+        values.resize(pop.size());
+        evaluated.resize(pop.size());
+        for_chunks(pop.size(), [&](std::size_t i) {
+          proposals[i].resize(n);
+          evaluated[i] = metropolis(pop[i], rngs[i], t, proposals[i], &values[i], false);
+        });
+        for (std::size_t i = 0; i < pop.size(); ++i)
+          if (evaluated[i]) note(pop[i].origin, proposals[i], values[i]);
+      } else {
+        for (std::size_t i = 0; i < pop.size(); ++i) {
+          if (exhausted()) break;
+          double f = 0.0;
+          metropolis(pop[i], rngs[i], t, proposal, &f, true);
+        }
+      }
+      if (is_selection(k)) select();
+      res.trace.push_back({k, evaluations, best, median_cost(pop), t, elapsed()});
+      if (exhausted()) {
+        termination = Termination::kBudgetExhausted;
+        break;
       }
     }
-    if (std::find(options.selection_steps.begin(), options.selection_steps.end(), k) != options.selection_steps.end()) {
-      std::vector<std::pair<double, std::size_t>> ranked;
-      ranked.resize(pop.size());
-      for_chunks(pop.size(), [&](std::size_t i) {
-        ranked[i] = {selection_cost ? selection_cost(pop[i].origin, pop[i].x, pop[i].cost) : pop[i].cost, i};
-      });
-      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.selection_keep * pop.size())));
-      std::vector<Candidate> kept;
-      std::vector<Rng> kept_rngs;
-      for (std::size_t j = 0; j < keep && j < ranked.size(); ++j) {
-        kept.push_back(pop[ranked[j].second]);
-        kept_rngs.push_back(rngs[ranked[j].second]);
-      }
-      pop = std::move(kept);
-      rngs = std::move(kept_rngs);
-    }
-    res.trace.push_back({k, evaluations, best, median_cost(pop), t, elapsed()});
-    if (exhausted()) {
-      termination = Termination::kBudgetExhausted;
-      break;
-    }
+    if (termination == Termination::kBudgetExhausted) break;
   }
 
   std::stable_sort(pop.begin(), pop.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });

@@ -16,6 +16,11 @@
 //
 // Each candidate draws from its own stream Rng(seed).split(original index), so the result
 // does not depend on the population's order, and the same seed gives the same trace.
+// Execution order: with one problem per candidate and no evaluation budget, the chains do
+// not interact between two selection steps, so each candidate runs all the steps of a stage
+// in a row (its problem's data stay in the cache: 1.3× faster on the grasp likelihood,
+// docs/performance.md) and the trace is replayed in lock-step order afterwards; otherwise
+// the population steps in lock step. Both orders give the same result, bit for bit.
 // Selection-cost evaluations are part of the shared population strategy and are not
 // charged to the optimiser's evaluation budget.
 #pragma once

@@ -364,26 +364,36 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
     for (const auto& w : own) *calls += w->calls.load();
     return r;
   };
-  std::int64_t serial_calls = 0, threaded_calls = 0;
+  auto expect_same = [](const PopulationResult& a, const PopulationResult& b, const char* what) {
+    EXPECT_EQ(a.summary.evaluations, b.summary.evaluations) << what;
+    EXPECT_EQ(a.summary.x, b.summary.x) << what;
+    EXPECT_EQ(a.summary.final_cost, b.summary.final_cost) << what;
+    EXPECT_EQ(a.best_origin, b.best_origin) << what;
+    ASSERT_EQ(a.population.size(), b.population.size()) << what;
+    for (std::size_t i = 0; i < a.population.size(); ++i) {
+      EXPECT_EQ(a.population[i].origin, b.population[i].origin) << what;
+      EXPECT_EQ(a.population[i].x, b.population[i].x) << what;
+      EXPECT_EQ(a.population[i].cost, b.population[i].cost) << what;
+    }
+    ASSERT_EQ(a.summary.trace.size(), b.summary.trace.size()) << what;
+    for (std::size_t i = 0; i < a.summary.trace.size(); ++i) {
+      EXPECT_EQ(a.summary.trace[i].iteration, b.summary.trace[i].iteration) << what << ", row " << i;
+      EXPECT_EQ(a.summary.trace[i].best, b.summary.trace[i].best) << what << ", row " << i;
+      EXPECT_EQ(a.summary.trace[i].current, b.summary.trace[i].current) << what << ", row " << i;
+      EXPECT_EQ(a.summary.trace[i].evaluations, b.summary.trace[i].evaluations) << what << ", row " << i;
+      EXPECT_EQ(a.summary.trace[i].control, b.summary.trace[i].control) << what << ", row " << i;
+    }
+  };
+  std::int64_t serial_calls = 0, threaded_calls = 0, lock_step_calls = 0;
   const PopulationResult a = run(1, 0, &serial_calls), b = run(4, 0, &threaded_calls);
   EXPECT_EQ(serial_calls, a.summary.evaluations);
   EXPECT_EQ(threaded_calls, b.summary.evaluations);
-  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
-  EXPECT_EQ(a.summary.x, b.summary.x);
-  EXPECT_EQ(a.summary.final_cost, b.summary.final_cost);
-  EXPECT_EQ(a.best_origin, b.best_origin);
-  ASSERT_EQ(a.population.size(), b.population.size());
-  for (std::size_t i = 0; i < a.population.size(); ++i) {
-    EXPECT_EQ(a.population[i].origin, b.population[i].origin);
-    EXPECT_EQ(a.population[i].x, b.population[i].x);
-    EXPECT_EQ(a.population[i].cost, b.population[i].cost);
-  }
-  ASSERT_EQ(a.summary.trace.size(), b.summary.trace.size());
-  for (std::size_t i = 0; i < a.summary.trace.size(); ++i) {
-    EXPECT_EQ(a.summary.trace[i].best, b.summary.trace[i].best) << i;
-    EXPECT_EQ(a.summary.trace[i].current, b.summary.trace[i].current) << i;
-    EXPECT_EQ(a.summary.trace[i].evaluations, b.summary.trace[i].evaluations) << i;
-  }
+  expect_same(a, b, "1 thread against 4");
+  // Without a budget the chains run stage by stage, one after the other; a budget too large
+  // to run out keeps the lock-step order (step by step over the population): the same result.
+  const PopulationResult l = run(1, std::int64_t{1} << 60, &lock_step_calls);
+  EXPECT_EQ(lock_step_calls, l.summary.evaluations);
+  expect_same(a, l, "chain by chain against lock step");
   // The selection cost decided: after step 50, 150 → 15 → 2 survivors, both of even origin.
   for (const Candidate& c : a.population) EXPECT_EQ(c.origin % 2, 0u);
   // With a budget the steps stay serial (the order decides where it runs out): still exact.
