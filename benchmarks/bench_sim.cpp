@@ -1,9 +1,14 @@
 // Simulator benchmarks: the wall time of one full grasp trial (approach 1 s, close 0.5 s,
-// settle 0.5 s, lift 1 s, hold 2 s, six 2 s disturbances = 17 s simulated at 1 ms), its
-// lift-only variant, one trial on the colander (152 primitive shapes), one free-space step,
+// settle 0.5 s, lift 1 s, hold 2 s, six 2 s disturbances = 17 s simulated at 1 ms; the rest
+// rule of sim/trial.hpp ends the hold and the disturbances early, the *FullPhases variants
+// run them for their full durations), its lift-only variant, one trial on the colander (152 primitive shapes), one free-space step,
 // and one step of the colander resting on the table (with and without contact thinning).
-// Counters: steps_per_s (simulated steps per wall second) and us_per_step.
+// Counters: steps_per_s (simulated steps per wall second) and us_per_step; for the trials also
+// per phase (the last iteration): <phase>_ms, _steps, _us_step and _contacts (contact joints
+// per step), the profile of docs/performance-trial.md.
 //   build/bin/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <string>
+
 #include <benchmark/benchmark.h>
 
 #include "basin/hand/hand_model.hpp"
@@ -26,20 +31,33 @@ sim::Grasp teacher_grasp(int example) {
   return sim::reach_grasp(t, 0.07, 1.0);
 }
 
-void run(benchmark::State& state, const char* object_name, int example, bool disturbances) {
+void run(benchmark::State& state, const char* object_name, int example, bool disturbances, bool rest_rule = true) {
   const objects::Object object = objects::make_object(object_name);
   const sim::Grasp g = teacher_grasp(example);
   sim::TrialOptions options;
   options.disturbances = disturbances;
+  options.rest.enabled = rest_rule;
   options.stop_on_failure = false;
   options.record_interval = 0.01;
   long steps = 0;
   bool ok = true;
+  sim::TrialResult last;
   for (auto _ : state) {
-    const sim::TrialResult r = sim::run_trial(softhand(), object, g, options);
+    sim::TrialResult r = sim::run_trial(softhand(), object, g, options);
     steps += r.steps;
     ok = ok && r.success_lift;
     benchmark::DoNotOptimize(r.displacement_m);
+    last = std::move(r);
+  }
+  // Where the time goes (the last iteration): per phase, wall ms, µs per step, contact joints per step.
+  for (int p = 0; p < sim::kNumTrialPhases; ++p) {
+    if (last.phase_steps[p] == 0) continue;
+    const std::string name = sim::phase_name(static_cast<sim::TrialPhase>(p));
+    const double n = static_cast<double>(last.phase_steps[p]);
+    state.counters[name + "_ms"] = 1e3 * last.phase_wall_time_s[p];
+    state.counters[name + "_steps"] = n;
+    state.counters[name + "_us_step"] = 1e6 * last.phase_wall_time_s[p] / n;
+    state.counters[name + "_contacts"] = static_cast<double>(last.phase_contacts[p]) / n;
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["us_per_step"] =
@@ -51,9 +69,15 @@ void run(benchmark::State& state, const char* object_name, int example, bool dis
 void BM_FullTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, true); }
 BENCHMARK(BM_FullTrialSaucepanHandle)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The same with every phase run for its full duration (no rest rule): the long path.
+void BM_FullTrialSaucepanHandleFullPhases(benchmark::State& state) { run(state, "saucepan", 6, true, false); }
+BENCHMARK(BM_FullTrialSaucepanHandleFullPhases)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // Lift test only (5 s simulated).
 void BM_LiftTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, false); }
 BENCHMARK(BM_LiftTrialSaucepanHandle)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_LiftTrialSaucepanHandleFullPhases(benchmark::State& state) { run(state, "saucepan", 6, false, false); }
+BENCHMARK(BM_LiftTrialSaucepanHandleFullPhases)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The full protocol on the colander's rim grasp (teacher example rim 0).
 void BM_FullTrialColanderRim(benchmark::State& state) { run(state, "colander", 0, true); }

@@ -1,11 +1,13 @@
 // `basin execute` — simulate one grasp of a plan on an object → verdict (JSON).
 //
 //   basin execute --grasp PLAN.json [--index K] --object NAME | --mesh FILE [--scale S]
-//                 [--record FILE.csv] [--no-disturbances] [--friction MU]
+//                 [--record FILE.csv] [--no-disturbances] [--full-phases] [--friction MU]
 //                 [--wrist-error M --wrist-error-deg D --wrist-error-seed K] --out TRIAL.json
 //
 // Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
-// six disturbances of the object's weight) with the shipped SoftHand, and writes the
+// six disturbances of the object's weight; the hold and each disturbance end early once hand
+// and object are at rest and no verdict can change, unless --full-phases) with the shipped
+// SoftHand, and writes the
 // verdict: success_lift, success_strict, displacement_m, rotation_deg, the held diagnostic
 // (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and
 // timings. --wrist-error moves the grasp's whole wrist trajectory rigidly by exactly M metres
@@ -42,6 +44,7 @@ struct ExecuteOptions {
   std::string record;
   std::string out;
   bool no_disturbances = false;
+  bool full_phases = false;
   PadFriction pad;
   WristErrorOptions wrist_error;
   double record_interval = 0.01;
@@ -55,6 +58,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");
   sim::TrialOptions options;
   options.disturbances = !o.no_disturbances;
+  options.rest.enabled = !o.full_phases;
   apply_pad_options(o.pad, &options);
   options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
   options.validate();
@@ -124,6 +128,9 @@ void add_execute_command(CLI::App& app) {
   add_pad_options(sub, &opts->pad);
   add_wrist_error_options(sub, &opts->wrist_error);
   sub->add_flag("--no-disturbances", opts->no_disturbances, "stop after the hold (lift test only)");
+  sub->add_flag("--full-phases", opts->full_phases,
+                "run the hold and every disturbance for its full 2 s (no rest rule: by default a phase ends once hand and "
+                "object are at rest and no verdict can change, sim/trial.hpp)");
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");
   sub->add_option("--record-interval", opts->record_interval, "seconds between recorded samples")->capture_default_str();
   sub->add_option("--out", opts->out, "output verdict (.json)")->required();

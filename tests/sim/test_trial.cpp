@@ -28,8 +28,11 @@ bool finite_pose(const Pose& p) { return p.position.allFinite() && p.rotation.co
 
 // The full protocol on a known-good grasp: it lifts, holds and resists all six
 // disturbances; the equilibrium is recorded with contacts on several links.
+// Every phase runs for its full duration here (no rest rule; test_rest_rule.cpp has it).
 TEST(Trial, HandleGraspHoldsUnderDisturbances) {
-  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp());
+  TrialOptions options;
+  options.rest.enabled = false;
+  const TrialResult r = run_trial(softhand(), saucepan(), test::saucepan_handle_grasp(), options);
   EXPECT_TRUE(r.stable) << r.reason;
   EXPECT_TRUE(r.success_lift) << r.reason;
   EXPECT_TRUE(r.success_strict) << r.reason;

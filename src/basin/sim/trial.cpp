@@ -66,6 +66,11 @@ struct Runner {
     const bool ok = sim.step();
     const int p = static_cast<int>(phase);
     ++result.phase_steps[p];
+    const ContactSummary& c = sim.contacts();
+    long n = c.object_table_contacts + c.object_obstacle_contacts;
+    for (std::size_t l = 0; l < c.object_contacts_per_link.size(); ++l)
+      n += c.object_contacts_per_link[l] + c.table_contacts_per_link[l] + c.obstacle_contacts_per_link[l];
+    result.phase_contacts[p] += n;
     if (ok && record_every > 0 && sim.steps() % record_every == 0) record();
     return ok;
   }
@@ -86,6 +91,12 @@ struct Runner {
   }
 
   long steps_for(double duration) const { return std::lround(duration / options.world.time_step); }
+
+  /// Feeds the rest detector this step's sample: the object in the wrist frame, q.
+  bool at_rest(RestDetector& rest) const {
+    const Pose wrist_T_world = sim.wrist_pose().inverse();
+    return rest.update(wrist_T_world * sim.object_com(), (wrist_T_world * sim.object_pose()).rotation, sim.raw_configuration());
+  }
 };
 
 }  // namespace
@@ -102,8 +113,46 @@ const char* phase_name(TrialPhase phase) {
   return "?";
 }
 
+void RestRule::validate() const {
+  auto check = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw std::invalid_argument(std::string("RestRule: ") + name + " must be finite and > 0, got " + std::to_string(v));
+  };
+  check(window, "window");
+  check(position_tolerance, "position_tolerance");
+  check(rotation_tolerance_deg, "rotation_tolerance_deg");
+  check(joint_tolerance, "joint_tolerance");
+}
+
+RestDetector::RestDetector(const RestRule& rule, double time_step) : rule_(rule) {
+  rule.validate();
+  if (!std::isfinite(time_step) || time_step <= 0.0)
+    throw std::invalid_argument("RestDetector: time_step must be finite and > 0, got " + std::to_string(time_step));
+  window_steps_ = std::max(1L, std::lround(rule.window / time_step));
+}
+
+bool RestDetector::update(const Eigen::Vector3d& wrist_p_com, const Eigen::Quaterniond& wrist_R_object, const Eigen::VectorXd& q) {
+  if (!wrist_p_com.allFinite() || !wrist_R_object.coeffs().allFinite() || !q.allFinite()) {
+    count_ = -1;  // the next finite sample starts again
+    return false;
+  }
+  const bool within = count_ >= 0 && q.size() == q0_.size() && (wrist_p_com - p0_).norm() <= rule_.position_tolerance &&
+                      rotation_angle(wrist_R_object, r0_) * 180.0 / kPi <= rule_.rotation_tolerance_deg &&
+                      (q.size() == 0 || (q - q0_).cwiseAbs().maxCoeff() <= rule_.joint_tolerance);
+  if (within) {
+    ++count_;
+  } else {
+    p0_ = wrist_p_com;
+    r0_ = wrist_R_object;
+    q0_ = q;
+    count_ = 0;
+  }
+  return at_rest();
+}
+
 void TrialOptions::validate() const {
   world.validate();
+  rest.validate();
   check_duration(close_duration, "close_duration");
   check_duration(settle_duration, "settle_duration");
   check_duration(squeeze_duration, "squeeze_duration");
@@ -224,6 +273,13 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   double max_d = 0.0, max_r = 0.0;    // from the equilibrium: success_lift
   double hold_d = 0.0, hold_r = 0.0;  // from the hold's start: held
   bool lift_failed = false, held_failed = false;
+  const RestRule& rule = options.rest;
+  RestDetector rest(rule, h);
+  // Whether maxima (d, r) stay below the limits over `left` seconds at the rest thresholds.
+  auto stays_within = [&](double d, double r, double left) {
+    return RestDetector::stays_below(d, rule.drift_rate_m(), left, options.max_displacement) &&
+           RestDetector::stays_below(r, rule.drift_rate_deg(), left, options.max_rotation_deg);
+  };
   for (long k = 0; k < hold_steps; ++k) {
     if (!run.step()) return finish();
     double d = 0.0, r = 0.0;
@@ -238,6 +294,19 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     hold_r = std::max(hold_r, r);
     held_failed = exceeds(hold_d, hold_r);
     if (options.stop_on_failure && lift_failed && held_failed) break;
+    if (rule.enabled && run.at_rest(rest)) {
+      // The verdicts are settled: a failed criterion stays failed (its maximum only grows);
+      // a passing one cannot reach its limit in the time left; the rise is on one side of
+      // its half-height mark by more than the object can move.
+      const double left = static_cast<double>(hold_steps - k - 1) * h;
+      const double rise = sim.object_com().z() - com_z_equilibrium - 0.5 * options.lift_height;
+      const bool lift_settled = lift_failed || stays_within(max_d, max_r, left);
+      const bool held_settled = held_failed || (stays_within(hold_d, hold_r, left) && std::abs(rise) > rule.drift_rate_m() * left);
+      if (lift_settled && held_settled && k + 1 < hold_steps) {
+        ++result.ended_at_rest;
+        break;
+      }
+    }
   }
   if (hold_steps == 0) run.relative_motion(max_d, max_r);
   result.displacement_m = max_d;
@@ -264,6 +333,7 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     dr.direction[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
     sim.set_object_force(weight * dr.direction);
     double dmax = 0.0, rmax = 0.0;
+    rest.reset();  // the window starts with the force
     for (long s = 0; s < dist_steps; ++s) {
       if (!run.step()) {
         sim.set_object_force(Eigen::Vector3d::Zero());
@@ -273,7 +343,13 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
       run.relative_motion(d, r);
       dmax = std::max(dmax, d);
       rmax = std::max(rmax, r);
-      if (options.stop_on_failure && (dmax >= options.max_displacement || rmax >= options.max_rotation_deg)) break;
+      const bool failed = dmax >= options.max_displacement || rmax >= options.max_rotation_deg;
+      if (options.stop_on_failure && failed) break;
+      if (rule.enabled && run.at_rest(rest) && s + 1 < dist_steps &&
+          (failed || stays_within(dmax, rmax, static_cast<double>(dist_steps - s - 1) * h))) {
+        ++result.ended_at_rest;
+        break;
+      }
     }
     dr.displacement_m = dmax;
     dr.rotation_deg = rmax;
@@ -322,6 +398,7 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   j["reason"] = r.reason;
   j["stable"] = r.stable;
   j["last_phase"] = phase_name(r.last_phase_run);
+  j["ended_at_rest"] = r.ended_at_rest;
   json ds = json::array();
   for (const DisturbanceResult& d : r.disturbances)
     ds.push_back(json{{"direction", {d.direction.x(), d.direction.y(), d.direction.z()}},
@@ -354,7 +431,8 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   json pw = json::object();
   for (int p = 0; p < kNumTrialPhases; ++p)
     if (r.phase_steps[p] > 0)
-      pw[phase_name(static_cast<TrialPhase>(p))] = json{{"steps", r.phase_steps[p]}, {"wall_time_s", r.phase_wall_time_s[p]}};
+      pw[phase_name(static_cast<TrialPhase>(p))] =
+          json{{"steps", r.phase_steps[p]}, {"wall_time_s", r.phase_wall_time_s[p]}, {"contacts", r.phase_contacts[p]}};
   j["phases"] = pw;
   return j.dump(2) + "\n";
 }

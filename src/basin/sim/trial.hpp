@@ -50,6 +50,9 @@
 // 21 deg", ...). With stop_on_failure the trial ends at the first failed criterion (the
 // remaining phases are not run; disturbances not run are not listed).
 //
+// The rest rule (TrialOptions::rest, on by default) ends the hold and each disturbance
+// early once hand and object are at rest and no verdict can change any more (RestRule).
+//
 // A trial uses no randomness: the same hand, object, grasp and options give the same
 // result, bit for bit (apart from the wall times).
 #pragma once
@@ -73,8 +76,73 @@ inline constexpr int kNumTrialPhases = 6;
 /// "approach", "close", "settle", "lift", "hold", "disturb".
 const char* phase_name(TrialPhase phase);
 
+/// The rest rule: a shortcut that ends the hold and each disturbance before its duration
+/// once the outcome is settled. The protocol's durations stay what they are; a phase ends
+/// early only when (1) hand and object have been at rest relative to the palm for `window`
+/// seconds — over this phase's last window every step's object position (its centre of
+/// mass) and orientation in the wrist frame and every joint angle stayed within
+/// `position_tolerance`, `rotation_tolerance_deg` and `joint_tolerance` of the window's
+/// first step (a contact's step-to-step chatter passes, a drift does not) — AND (2) no
+/// criterion can change its verdict in the time left, were the object to keep drifting at
+/// the fastest rate the window allows (twice a tolerance per window: drift_rate_m(),
+/// drift_rate_deg()): each maximum measured so far (displacement, rotation; for `held`
+/// also those from the hold's start and the rise of the centre of mass) plus rate × time
+/// left stays on its side of the limit. During the hold and the disturbances the inputs
+/// (wrist, motor, force) are constant, so a state at rest stays at rest. The measures
+/// reported are the maxima over the steps run: they differ from the full phase's by at most
+/// rate × time left (6 mm and 6 degrees over a whole 2 s phase at the defaults), and only if
+/// the object creeps. docs/performance-trial.md gives the argument and the verdict-agreement
+/// figures.
+struct RestRule {
+  bool enabled = true;
+  double window = 0.2;                  ///< s
+  double position_tolerance = 3e-4;     ///< m, the object's centre of mass in the wrist frame
+  double rotation_tolerance_deg = 0.3;  ///< degrees, the object's orientation in the wrist frame
+  double joint_tolerance = 1e-2;        ///< rad, every joint angle
+  /// The fastest drift the window lets through: 2 × tolerance / window (m/s, deg/s).
+  double drift_rate_m() const { return 2.0 * position_tolerance / window; }
+  double drift_rate_deg() const { return 2.0 * rotation_tolerance_deg / window; }
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// The rest rule's detector: fed one sample per step (the object's centre of mass and
+/// orientation in the wrist frame, the configuration), it holds the window's first sample
+/// (the anchor) and counts the steps since; a sample outside the tolerances of the anchor
+/// becomes the new anchor. A pure function of the series it is fed.
+class RestDetector {
+ public:
+  RestDetector(const RestRule& rule, double time_step);
+  /// Starts a new phase (the next sample is the anchor).
+  void reset() { count_ = -1; }
+  /// Feeds one step's sample; returns at_rest(). A non-finite sample is never at rest.
+  bool update(const Eigen::Vector3d& wrist_p_com, const Eigen::Quaterniond& wrist_R_object, const Eigen::VectorXd& q);
+  /// The last `window` seconds of steps (at least one step) all lay within the tolerances
+  /// of the anchor.
+  bool at_rest() const { return count_ >= window_steps_; }
+  /// Steps since the anchor (-1 before the first sample).
+  long quiet_steps() const { return count_; }
+  long window_steps() const { return window_steps_; }
+  /// Whether a maximum now at `value`, growing at most `rate` per second over `remaining_s`,
+  /// stays below `limit` (the criteria fail at >= limit).
+  static bool stays_below(double value, double rate, double remaining_s, double limit) {
+    return value + rate * remaining_s < limit;
+  }
+
+ private:
+  RestRule rule_;
+  long window_steps_ = 1;
+  long count_ = -1;
+  Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond r0_ = Eigen::Quaterniond::Identity();
+  Eigen::VectorXd q0_;
+};
+
 struct TrialOptions {
   WorldOptions world;
+  /// The shortcut of the hold and the disturbances (RestRule); enabled = false runs every
+  /// phase for its full duration.
+  RestRule rest;
   double close_duration = 0.5;       ///< s
   double close_motor = 1.0;          ///< σ the close phase ramps to (1: fully closed)
   double squeeze_duration = 0.0;     ///< s, the squeeze's ramp at the close phase's end; 0: none
@@ -148,6 +216,12 @@ struct TrialResult {
   double wall_time_s = 0.0;
   double phase_wall_time_s[kNumTrialPhases] = {0, 0, 0, 0, 0, 0};
   long phase_steps[kNumTrialPhases] = {0, 0, 0, 0, 0, 0};
+  /// Contact joints created over each phase's steps (ContactSummary: hand–object, hand–table,
+  /// object–table, obstacles), for the profile of where a trial's time goes: the cost of a
+  /// step grows with its contacts (world.hpp).
+  long phase_contacts[kNumTrialPhases] = {0, 0, 0, 0, 0, 0};
+  /// Phases (the hold, each disturbance) the rest rule ended before their duration.
+  int ended_at_rest = 0;
 };
 
 /// Runs one trial (see the header comment). Throws std::invalid_argument for bad options or
