@@ -31,21 +31,24 @@ sim::Grasp teacher_grasp(int example) {
   return sim::reach_grasp(t, 0.07, 1.0);
 }
 
-void run(benchmark::State& state, const char* object_name, int example, bool disturbances, bool rest_rule = true) {
+void run(benchmark::State& state, const char* object_name, int example, bool disturbances, bool rest_rule = true,
+         int quickstep_iterations = 0) {
   const objects::Object object = objects::make_object(object_name);
   const sim::Grasp g = teacher_grasp(example);
   sim::TrialOptions options;
   options.disturbances = disturbances;
   options.rest.enabled = rest_rule;
+  options.world.quickstep_iterations = quickstep_iterations;
   options.stop_on_failure = false;
   options.record_interval = 0.01;
   long steps = 0;
-  bool ok = true;
+  bool ok = true, strict = true;
   sim::TrialResult last;
   for (auto _ : state) {
     sim::TrialResult r = sim::run_trial(softhand(), object, g, options);
     steps += r.steps;
     ok = ok && r.success_lift;
+    strict = strict && r.success_strict;
     benchmark::DoNotOptimize(r.displacement_m);
     last = std::move(r);
   }
@@ -63,6 +66,7 @@ void run(benchmark::State& state, const char* object_name, int example, bool dis
   state.counters["us_per_step"] =
       benchmark::Counter(static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["holds"] = ok ? 1 : 0;
+  if (disturbances) state.counters["strict"] = strict ? 1 : 0;
 }
 
 // The full protocol (17 s simulated) on the saucepan's handle grasp (teacher example handle 0).
@@ -72,6 +76,13 @@ BENCHMARK(BM_FullTrialSaucepanHandle)->Unit(benchmark::kMillisecond)->Iterations
 // The same with every phase run for its full duration (no rest rule): the long path.
 void BM_FullTrialSaucepanHandleFullPhases(benchmark::State& state) { run(state, "saucepan", 6, true, false); }
 BENCHMARK(BM_FullTrialSaucepanHandleFullPhases)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The same with ODE's iterative dWorldQuickStep (arg: iterations) instead of dWorldStep: a
+// rejected lever (docs/performance-trial.md); holds/strict say whether the grasp survived.
+void BM_FullTrialSaucepanHandleQuickStep(benchmark::State& state) {
+  run(state, "saucepan", 6, true, true, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_FullTrialSaucepanHandleQuickStep)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Lift test only (5 s simulated).
 void BM_LiftTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, false); }
