@@ -263,6 +263,41 @@ TEST(QueryDensity, FallbackIsASystematicResampleByWeight) {
   }
 }
 
+TEST(QueryDensity, VectorGradientEqualsTheJetGradient) {
+  // The vector code's value and gradient against automatic differentiation of the templated
+  // path: near kernels, on the cut-off sphere, far away (the fallback), and at κ = 2 where the
+  // antipodal halves matter.
+  Rng rng(10);
+  for (double kappa : {200.0, 2.0}) {
+    std::vector<Pose> kernels;
+    std::vector<double> weights;
+    for (int j = 0; j < 5000; ++j) {
+      const Eigen::Vector3d d = rng.unit_vector();
+      kernels.push_back(Pose(0.05 * d, random_rotation(rng)));
+      weights.push_back(rng.uniform(0.01, 1.0));
+    }
+    const QueryDensity q(kernels, weights, 0.005, kappa, 0, "l", QueryOptions{});
+    int compared = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Pose& c = kernels[rng.index(kernels.size())];
+      Pose s;
+      if (i % 3 == 0) s = Pose(c.position + 0.004 * rng.normal_vector<3>(), c.rotation);
+      else if (i % 3 == 1) s = Pose(c.position + 0.025 * rng.unit_vector(), random_rotation(rng));
+      else s = Pose(c.position * 3.0, random_rotation(rng));  // far: the fallback
+      Eigen::Matrix<double, 7, 1> g, g_ref;
+      const double v = q.log_pdf_gradient(s.position, s.rotation, g);
+      const double v_ref = q.log_pdf_gradient_reference(s.position, s.rotation, g_ref);
+      ASSERT_TRUE(std::isfinite(v_ref));
+      EXPECT_NEAR(v, v_ref, 1e-12 * std::max(1.0, std::abs(v_ref))) << "kappa " << kappa << ", point " << i;
+      EXPECT_NEAR(v, q.log_pdf(s), 1e-12 * std::max(1.0, std::abs(v))) << "kappa " << kappa << ", point " << i;
+      const double scale = std::max(1.0, g_ref.cwiseAbs().maxCoeff());
+      for (int k = 0; k < 7; ++k) EXPECT_NEAR(g[k], g_ref[k], 1e-10 * scale) << "kappa " << kappa << ", point " << i << ", component " << k;
+      ++compared;
+    }
+    EXPECT_EQ(compared, 300);
+  }
+}
+
 TEST(QueryDensity, JetPathAndGradientMatchValuesAndFiniteDifferences) {
   Rng rng(9);
   std::vector<Pose> kernels;

@@ -479,6 +479,17 @@ double PoseDensity::log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quatern
 
 double PoseDensity::log_pdf(const Pose& s) const { return log_pdf_value(s.position, s.rotation); }
 
+double PoseDensity::log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                                         Eigen::Matrix<double, 7, 1>& gradient) const {
+  gradient.setZero();
+  if (p.hasNaN() || q.coeffs().hasNaN()) return kNaN;
+  detail::EvalQuery e = query_of(p, q);
+  e.cutoff_sq = cutoff_sq_;
+  e.inv_two_sigma_sq = inv_two_sigma_sq_;
+  e.kappa = kappa_;
+  return detail::log_sum_kernels_gradient(arrays_, candidates(p), e, gradient.data()) + log_normaliser_;  // Eq. 18
+}
+
 Pose PoseDensity::sample(Rng& rng) const {
   return sample_kernel_pose(kernels_[pick(cumulative_, rng)], sigma_position_, kappa_, rng);
 }

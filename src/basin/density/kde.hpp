@@ -208,6 +208,13 @@ class PoseDensity {
   template <typename T>
   T log_pdf(const Eigen::Matrix<T, 3, 1>& p, const Eigen::Quaternion<T>& q) const;
 
+  /// log Q(p, q) and its gradient with respect to (p_x, p_y, p_z, q_x, q_y, q_z, q_w) (q in
+  /// R^4, as given), in the vector code (kde_eval.hpp): the same value as log_pdf and the
+  /// same derivative as log_pdf<T> with a dual number, to rounding. NaN queries give NaN and a
+  /// zero gradient; −∞ (beyond every kernel's cut-off) a zero gradient.
+  double log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                              Eigen::Matrix<double, 7, 1>& gradient) const;
+
   /// A sample s ~ Q: a kernel by weight, then its Gaussian position and Θ orientation.
   Pose sample(Rng& rng) const;
 

@@ -349,6 +349,143 @@ double running_sums_baseline(const double* log_w, const double* r0, const double
   return running_sums_body(log_w, r0, r1, n, x, y, inv, drop, a, max_out);
 }
 
+// Value and gradient (kde_eval.hpp, log_sum_kernels_gradient): pass 1 as fast_body (no
+// descriptor), keeping also each kept kernel's index; at each flush the kept terms'
+// exponentials (main and antipodal halves) in the vector code, then a scalar pass that adds
+// them and their position and orientation moments.
+struct GradientSums {
+  double m = -kInf;
+  double sum = 0.0;            // Σ (E_j + A_j)
+  double sp[3] = {0, 0, 0};    // Σ (E_j + A_j)(p − p_j)
+  double sq[4] = {0, 0, 0, 0}; // Σ (E_j − A_j) sign(d_j) q_j
+};
+
+BASIN_ALWAYS_INLINE void flush_gradient(const KernelArrays& k, const EvalQuery& x, double* t_buf, double* g_buf,
+                                        std::int32_t* j_buf, int& n, double lane_max, double g_min,
+                                        GradientSums& acc) {
+  if (n == 0) return;
+  if (lane_max > acc.m) {
+    if (acc.m != -kInf) {
+      const double scale = std::exp(acc.m - lane_max);
+      acc.sum *= scale;
+      for (double& v : acc.sp) v *= scale;
+      for (double& v : acc.sq) v *= scale;
+    }
+    acc.m = lane_max;
+  }
+  for (int l = 0; l < 4; ++l) {
+    t_buf[n + l] = -kInf;
+    g_buf[n + l] = kInf;
+  }
+  alignas(32) double e_buf[kBuffer + 8];
+  alignas(32) double a_buf[kBuffer + 8];
+  v4d shift;
+  splat(acc.m, shift);
+  const bool antipodal = g_min < kAntipodalBelow;
+  for (int i = 0; i < n; i += 4) {
+    v4d t, g, e, a;
+    load(&t_buf[i], t);
+    load(&g_buf[i], g);
+    exp_nonpositive(t - shift, e);
+    store(&e_buf[i], e);
+    if (antipodal) {
+      exp_nonpositive(t - g - shift, a);
+    } else {
+      a = v4d{0.0, 0.0, 0.0, 0.0};
+    }
+    store(&a_buf[i], a);
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::int32_t j = j_buf[i];
+    const double e = e_buf[i], a = a_buf[i], both = e + a;
+    acc.sum += both;
+    acc.sp[0] += both * (x.px - k.px[j]);
+    acc.sp[1] += both * (x.py - k.py[j]);
+    acc.sp[2] += both * (x.pz - k.pz[j]);
+    const double dot = x.qx * k.qx[j] + x.qy * k.qy[j] + x.qz * k.qz[j] + x.qw * k.qw[j];
+    const double signed_diff = dot < 0 ? a - e : e - a;
+    acc.sq[0] += signed_diff * k.qx[j];
+    acc.sq[1] += signed_diff * k.qy[j];
+    acc.sq[2] += signed_diff * k.qz[j];
+    acc.sq[3] += signed_diff * k.qw[j];
+  }
+  n = 0;
+}
+
+BASIN_ALWAYS_INLINE double gradient_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x,
+                                         double* gradient) {
+  alignas(32) double t_buf[kBuffer + 8];
+  alignas(32) double g_buf[kBuffer + 8];
+  alignas(32) std::int32_t j_buf[kBuffer + 8];
+  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, cutoff_sq, inv_s, kappa, minus_inf, plus_inf, drop;
+  splat(x.px, qpx);
+  splat(x.py, qpy);
+  splat(x.pz, qpz);
+  splat(x.qx, qqx);
+  splat(x.qy, qqy);
+  splat(x.qz, qqz);
+  splat(x.qw, qqw);
+  splat(x.cutoff_sq, cutoff_sq);
+  splat(x.inv_two_sigma_sq, inv_s);
+  splat(x.kappa, kappa);
+  splat(-kInf, minus_inf);
+  splat(kInf, plus_inf);
+  splat(kDropBelow, drop);
+  const v4i lane = {0, 1, 2, 3};
+  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+
+  GradientSums acc;
+  v4d lane_max = minus_inf, lane_gmin = plus_inf;
+  int n = 0;
+  for (int range = 0; range < ranges.count; ++range) {
+    const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
+    for (std::int64_t j = begin; j < end; j += 4) {
+      v4d px, py, pz, qx, qy, qz, qw, lw;
+      load(&k.px[j], px);
+      load(&k.py[j], py);
+      load(&k.pz[j], pz);
+      load(&k.qx[j], qx);
+      load(&k.qy[j], qy);
+      load(&k.qz[j], qz);
+      load(&k.qw[j], qw);
+      load(&k.log_w[j], lw);
+      const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
+      const v4d d2 = dx * dx + dy * dy + dz * dz;
+      const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
+      const v4d ad = (v4d)((v4i)dot & abs_mask);
+      const v4d t = (lw - d2 * inv_s) + kappa * ad;
+      const v4i in = (d2 <= cutoff_sq) & ((lane + (j - end)) < 0);
+      const v4i keep = in & (t > lane_max - drop);
+      const v4d g = (kappa + kappa) * ad;
+      lane_max = (in & (t > lane_max)) ? t : lane_max;
+      lane_gmin = (keep & (g < lane_gmin)) ? g : lane_gmin;
+      for (int l = 0; l < 4; ++l) {
+        t_buf[n] = t[l];
+        g_buf[n] = g[l];
+        j_buf[n] = static_cast<std::int32_t>(j + l);
+        n += static_cast<int>(keep[l] & 1);
+      }
+      if (n > kBuffer - 4)
+        flush_gradient(k, x, t_buf, g_buf, j_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+    }
+  }
+  flush_gradient(k, x, t_buf, g_buf, j_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+  if (acc.m == -kInf) {
+    for (int i = 0; i < 7; ++i) gradient[i] = 0.0;
+    return -kInf;
+  }
+  const double inv_sum = 1.0 / acc.sum;
+  // ∂/∂p (log w_j − |p − p_j|²/2σ²) = −(p − p_j)/σ² = −2·inv_two_sigma_sq·(p − p_j);
+  // ∂/∂q (±κ μ_jᵀq) = ±κ μ_j (Eq. 5), the sign that of the half.
+  for (int i = 0; i < 3; ++i) gradient[i] = -2.0 * x.inv_two_sigma_sq * acc.sp[i] * inv_sum;
+  for (int i = 0; i < 4; ++i) gradient[3 + i] = x.kappa * acc.sq[i] * inv_sum;
+  return acc.m + std::log(acc.sum);
+}
+
+double gradient_baseline(const KernelArrays& k, const CandidateRanges& r, const EvalQuery& x, double* gradient) {
+  return gradient_body(k, r, x, gradient);
+}
+
 #if BASIN_DENSITY_AVX2_BUILD
 __attribute__((target("avx2"))) double log_sum_avx2(const KernelArrays& k, const CandidateRanges& r,
                                                     const EvalQuery& x, bool descriptor) {
@@ -364,6 +501,11 @@ __attribute__((target("avx2"))) double running_sums_avx2(const double* log_w, co
                                                          std::size_t n, double x, double y, double inv, double drop,
                                                          double* a, double* max_out) {
   return running_sums_body(log_w, r0, r1, n, x, y, inv, drop, a, max_out);
+}
+
+__attribute__((target("avx2"))) double gradient_avx2(const KernelArrays& k, const CandidateRanges& r,
+                                                     const EvalQuery& x, double* gradient) {
+  return gradient_body(k, r, x, gradient);
 }
 
 bool cpu_has_avx2() {
@@ -393,6 +535,14 @@ double log_sum_kernels_reference(const KernelArrays& kernels, const CandidateRan
                                  bool with_descriptor) {
   const ScopedReferenceKernelSum reference;
   return log_sum_kernels(kernels, ranges, query, with_descriptor);
+}
+
+double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                                double* gradient) {
+#if BASIN_DENSITY_AVX2_BUILD
+  if (!force_baseline && cpu_has_avx2()) return gradient_avx2(kernels, ranges, query, gradient);
+#endif
+  return gradient_baseline(kernels, ranges, query, gradient);
 }
 
 double descriptor_running_sums(const double* log_w, const double* r0, const double* r1, std::size_t n, double x,

@@ -43,6 +43,13 @@ struct EvalQuery {
 double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                        bool with_descriptor);
 
+/// The same sum over pose kernels (no descriptor) and its gradient with respect to the query
+/// (p_x, p_y, p_z, q_x, q_y, q_z, q_w) (q in R^4, as given) into gradient[0..7): the kept
+/// terms' weighted moments, Σ_j e^{t_j}·(−(p − p_j)/σ², ±κ μ_j) / Σ_j e^{t_j} over both
+/// antipodal halves. Zero gradient where the sum is −∞. Bitwise identical in both builds.
+double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
+                                double* gradient);
+
 /// The weights of a conditional draw given a descriptor (infer/query_density.hpp's
 /// DescriptorConditional, Eq. 8 and 10) for kernels k < n: a_k = log_w_k − |(x, y) − (r0_k,
 /// r1_k)|²·inv_two_sigma_sq and their maximum m (*max_out; −∞ when every a_k is), then, in

@@ -75,6 +75,14 @@ QueryDensity::QueryDensity(std::vector<Pose> kernels, std::vector<double> weight
 
 double QueryDensity::log_pdf_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                                       Eigen::Matrix<double, 7, 1>& gradient) const {
+  double v = density_.log_pdf_and_gradient(p, q, gradient);
+  if (v == -std::numeric_limits<double>::infinity()) v = fallback_.log_pdf_and_gradient(p, q, gradient);
+  if (!std::isfinite(v) || !gradient.allFinite()) gradient.setZero();
+  return v;
+}
+
+double QueryDensity::log_pdf_gradient_reference(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                                                Eigen::Matrix<double, 7, 1>& gradient) const {
   using J = ceres::Jet<double, 7>;
   const Eigen::Matrix<J, 3, 1> pj(J(p.x(), 0), J(p.y(), 1), J(p.z(), 2));
   const Eigen::Quaternion<J> qj(J(q.w(), 6), J(q.x(), 3), J(q.y(), 4), J(q.z(), 5));

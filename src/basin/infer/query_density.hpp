@@ -125,9 +125,14 @@ class QueryDensity {
   template <typename T>
   T log_pdf(const Eigen::Matrix<T, 3, 1>& p, const Eigen::Quaternion<T>& q) const;
   /// log Q and its gradient with respect to (p_x, p_y, p_z, q_x, q_y, q_z, q_w) (q in R^4,
-  /// as given) by automatic differentiation of the templated path; 0 where not finite.
+  /// as given), in the density module's vector code (PoseDensity::log_pdf_and_gradient),
+  /// with the fallback; 0 where not finite.
   double log_pdf_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                           Eigen::Matrix<double, 7, 1>& gradient) const;
+  /// The same by automatic differentiation of the templated path (ceres::Jet<7>): the
+  /// oracle of tests and benchmarks.
+  double log_pdf_gradient_reference(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                                    Eigen::Matrix<double, 7, 1>& gradient) const;
 
  private:
   density::PoseDensity density_;
