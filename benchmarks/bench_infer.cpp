@@ -15,7 +15,8 @@
 //   BM_LikelihoodValueReference  the same with the previous kernel sum (the ratio in one run)
 //   BM_LikelihoodValueChains / LockStep  50-step chains per seed, chain by chain (as the
 //                            annealing runs a stage) and in lock step: the cache's effect
-//   BM_LikelihoodGradient    cost_and_gradient (ceres::Jet, 25 derivatives), same points
+//   BM_LikelihoodGradient    cost_and_gradient (the chain rule through the kinematics), same points
+//   BM_LikelihoodGradientReference  the same by ceres::Jet (25 derivatives): the ratio in one run
 //   BM_SelectionCost         normalised_cost (Eq. 24 with the collision expert over every
 //                            waypoint), at the seeds
 //   BM_TermConfig            −log C^g(h_c) alone (Eq. 17); arg 0 at seeds, 1 at optimised points
@@ -267,6 +268,21 @@ void BM_LikelihoodGradient(benchmark::State& state) {
   state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points"));
 }
 BENCHMARK(BM_LikelihoodGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The same by automatic differentiation (cost_and_gradient_reference), for the ratio in one run.
+void BM_LikelihoodGradientReference(benchmark::State& state) {
+  Population& p = population();
+  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
+  Eigen::VectorXd g;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.likelihoods[i].cost_and_gradient_reference(xs[i], g));
+    i = (i + 1) % xs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") + ", ceres::Jet");
+}
+BENCHMARK(BM_LikelihoodGradientReference)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_SelectionCost(benchmark::State& state) {
   Population& p = population();

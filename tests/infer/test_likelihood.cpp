@@ -429,6 +429,21 @@ TEST(GraspLikelihood, GradientMatchesCentralDifferencesOnTheSoftHand) {
     const GraspLikelihood L(context, tr, reference, o);
     EXPECT_EQ(L.dimension(), 25);
     expect_gradient_matches_differences(L, points, 1e-4);
+    // The chain rule through the kinematics against automatic differentiation (the oracle),
+    // at these points and at larger turns of the wrist (the exponential's Jacobian).
+    std::vector<Eigen::VectorXd> more = points;
+    for (int i = 0; i < 6; ++i) {
+      Eigen::VectorXd x = points[static_cast<std::size_t>(i % 4)];
+      x.segment<3>(3) = (i < 3 ? 0.4 : 1e-7) * rng.unit_vector();
+      more.push_back(x);
+    }
+    for (const Eigen::VectorXd& x : more) {
+      Eigen::VectorXd g, g_ref;
+      const double v = L.cost_and_gradient(x, g), v_ref = L.cost_and_gradient_reference(x, g_ref);
+      if (!std::isfinite(v_ref)) continue;
+      EXPECT_NEAR(v, v_ref, 1e-12 * std::max(1.0, std::abs(v_ref)));
+      for (int i = 0; i < 25; ++i) EXPECT_NEAR(g[i], g_ref[i], 1e-8 * std::max(1.0, g_ref.cwiseAbs().maxCoeff())) << "variable " << i;
+    }
   }
 }
 

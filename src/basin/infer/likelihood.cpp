@@ -64,6 +64,49 @@ ceres::Jet<double, N> query_log_pdf(const QueryDensity& q, const PoseT<ceres::Je
   return out;
 }
 
+/// [v]×, the cross-product matrix.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// The right Jacobian of SO(3)'s exponential: dExp(ω)[δ] = Exp(ω)·[J_r(ω) δ]×.
+Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& omega) {
+  const double theta_sq = omega.squaredNorm();
+  const Eigen::Matrix3d w = skew(omega);
+  if (theta_sq < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * w + (1.0 / 6.0) * w * w;
+  const double theta = std::sqrt(theta_sq);
+  return Eigen::Matrix3d::Identity() - ((1.0 - std::cos(theta)) / theta_sq) * w +
+         ((theta - std::sin(theta)) / (theta_sq * theta)) * w * w;
+}
+
+/// −log C(h) of Eq. 17 and its gradient, in double (C an isotropic Gaussian mixture).
+double config_and_gradient(const density::VectorDensity& c, const Eigen::Map<const Eigen::VectorXd>& h,
+                           Eigen::Ref<Eigen::VectorXd> gradient) {
+  const Eigen::VectorXd hv = h;
+  const double v = -c.log_pdf(hv);
+  const double inv_sigma_sq = 1.0 / (c.sigma() * c.sigma());
+  double m = -kInf;
+  std::vector<double> t(c.size());
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    t[j] = c.weights()[j] > 0 ? std::log(c.weights()[j]) - 0.5 * (hv - c.kernels()[j]).squaredNorm() * inv_sigma_sq
+                              : -kInf;
+    m = std::max(m, t[j]);
+  }
+  gradient.setZero();
+  if (m == -kInf) return v;
+  double sum = 0.0;
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    if (t[j] == -kInf) continue;
+    const double e = std::exp(t[j] - m);
+    sum += e;
+    gradient += e * (hv - c.kernels()[j]) * inv_sigma_sq;  // −∂/∂h log N = (h − h_j)/σ²
+  }
+  gradient /= sum;
+  return v;
+}
+
 }  // namespace
 
 const char* to_string(Objective objective) {
@@ -383,15 +426,88 @@ double GraspLikelihood::normalised_cost_given_eq21(const Eigen::VectorXd& x, dou
   }
 }
 
+double GraspLikelihood::eq21_and_gradient(const Eigen::VectorXd& x, double* config, Eigen::VectorXd& g_total,
+                                          Eigen::VectorXd& g_config) const {
+  // Forward kinematics in double, each query density's value and gradient with respect to its
+  // link's pose (p, q ∈ R^4), and the chain rule by rigid-body motion: a world rotation δφ
+  // about point c moves link i by δφ × (p_i − c) and turns it by δφ, so with the force
+  // F_i = ∂L/∂p_i and the moment τ_i = ½(w g_u − g_w u + u × g_u) of g = ∂L/∂q_i (q_i = (w, u)),
+  // ∂L/∂θ_j = a_j·(M_j − o_j × F_j) for a revolute joint (axis a_j through o_j, F_j and
+  // M_j = Σ p_i × F_i + τ_i summed over the links it moves), a_j·F_j for a prismatic one; the
+  // wrist's translation is R_ref·t and its rotation R_ref·Exp(ω), about the wrist's origin.
+  const hand::HandModel& hand = *context_.hand;
+  const int n = dimension();
+  g_total.setZero(n);
+  g_config.setZero(n);
+  const Eigen::Matrix<double, 6, 1> xi = x.head<6>();
+  const Pose world_T_wrist = pose_exp_about(world_T_reference_, xi);
+  thread_local std::vector<Pose> world_T_link;
+  hand::forward_kinematics_t(hand, world_T_wrist, x.data() + 6, world_T_link);
+  const Eigen::Map<const Eigen::VectorXd> hc(x.data() + 6, dofs_);
+  const double c = config_and_gradient(*context_.configuration_model, hc, g_config.tail(dofs_));  // Eq. 17
+  *config = c;
+  const std::size_t links = world_T_link.size();
+  thread_local std::vector<Eigen::Vector3d> force, moment;
+  force.assign(links, Eigen::Vector3d::Zero());
+  moment.assign(links, Eigen::Vector3d::Zero());
+  double query = 0.0;
+  for (const QueryDensity& density : *context_.queries) {
+    const Pose& s = world_T_link[static_cast<std::size_t>(density.link())];
+    Eigen::Matrix<double, 7, 1> g;
+    const double v = density.log_pdf_gradient(s.position, s.rotation, g);  // Eq. 18
+    if (!std::isfinite(v)) return kInf;
+    query -= v;
+    const Eigen::Vector3d f = -g.head<3>();  // of −log Q
+    const Eigen::Vector3d gu = -g.segment<3>(3), u = s.rotation.vec();
+    const double gw = -g[6], w = s.rotation.w();
+    const Eigen::Vector3d tau = 0.5 * (w * gu - gw * u + u.cross(gu));
+    force[static_cast<std::size_t>(density.link())] += f;
+    moment[static_cast<std::size_t>(density.link())] += s.position.cross(f) + tau;
+  }
+  // Joints in reverse topological order: each adds its child's subtree to its parent's.
+  const auto& joints = hand.joints();
+  for (std::size_t j = joints.size(); j-- > 0;) {
+    const hand::Joint& joint = joints[j];
+    const std::size_t child = j + 1, parent = static_cast<std::size_t>(joint.parent_link);
+    if (joint.dof >= 0) {
+      const Pose& frame = world_T_link[child];  // the joint's frame (the child's origin)
+      const Eigen::Vector3d axis = frame.rotation * joint.axis;
+      double d = 0.0;
+      if (joint.type == hand::JointType::kRevolute) d = axis.dot(moment[child] - frame.position.cross(force[child]));
+      if (joint.type == hand::JointType::kPrismatic) d = axis.dot(force[child]);
+      g_total[6 + joint.dof] += joint.multiplier * d;
+    }
+    force[parent] += force[child];
+    moment[parent] += moment[child];
+  }
+  const Eigen::Matrix3d reference_R = world_T_reference_.rotation.toRotationMatrix();
+  const Eigen::Matrix3d wrist_R = world_T_wrist.rotation.toRotationMatrix();
+  g_total.head<3>() = reference_R.transpose() * force[0];
+  g_total.segment<3>(3) = right_jacobian(x.segment<3>(3)).transpose() * wrist_R.transpose() *
+                          (moment[0] - world_T_wrist.position.cross(force[0]));
+  g_total += g_config;
+  return c + query;
+}
+
 double GraspLikelihood::cost_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const {
+  return objective_and_gradient(x, gradient, false);
+}
+
+double GraspLikelihood::cost_and_gradient_reference(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const {
+  return objective_and_gradient(x, gradient, true);
+}
+
+double GraspLikelihood::objective_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient,
+                                               bool reference) const {
   const int n = dimension();
   gradient.setZero(n);
   if (!inside(x)) return kInf;
   try {
     Eigen::VectorXd g_total(n), g_config(n);
     double config = 0.0;
-    const double v = n == 25 ? jet_gradient<25>(*this, x, &config, g_total, g_config)
-                             : jet_gradient<8>(*this, x, &config, g_total, g_config);
+    const double v = !reference ? eq21_and_gradient(x, &config, g_total, g_config)
+                     : n == 25  ? jet_gradient<25>(*this, x, &config, g_total, g_config)
+                                : jet_gradient<8>(*this, x, &config, g_total, g_config);
     if (!std::isfinite(v) || !g_total.allFinite() || !g_config.allFinite()) {
       gradient.setZero(n);
       return kInf;

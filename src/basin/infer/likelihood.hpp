@@ -66,17 +66,21 @@
 // so the configuration shifts smoothly from the recorded start h_c^traj(0) to the candidate's
 // h_c at the end (s(0) = 0, s(1) = 1, s' = 0 at both ends); clamp = the joint limits.
 //
-// Implementation. config and query are written once, templated on the scalar: double for
-// the hot path, ceres::Jet for the gradient (forward-mode automatic differentiation through
-// pose_exp_about, the templated forward kinematics and the templated densities; Ceres is a
-// private dependency, its headers stay in the .cpp). The Jet carries all 6 + D derivatives
-// at once when 6 + D = 25 (the SoftHand), else passes of 8. Each query density's kernel sum
-// is differentiated with respect to its link pose only (7 derivatives,
-// QueryDensity::log_pdf_gradient) and chained with the pose's derivatives: the same
-// derivative, 7× fewer dual-number operations in the costliest loop (1.3 ms → 0.15–0.18 ms
-// per gradient on the SoftHand, bench_infer). The collision term is double only; when
-// the objective includes it, its gradient is taken by central differences (step 1e-6 per
-// variable; W is piecewise smooth, the max over points switching between points).
+// Implementation. config and query are written once, templated on the scalar
+// (differentiable_cost): double for the hot path, ceres::Jet for automatic differentiation.
+// cost_and_gradient takes the gradient of config + query by the chain rule through the
+// kinematics instead: forward kinematics in double, each query density's value and gradient
+// with respect to its link's pose in the density module's vector code
+// (QueryDensity::log_pdf_gradient), then one reverse pass over the hand's joints (each
+// joint's derivative is its axis against the force and moment of the links it moves) and
+// the wrist's exponential map (likelihood.cpp); 2–2.5× faster than the Jet (bench_infer,
+// BM_LikelihoodGradient against BM_LikelihoodGradientReference). The Jet path
+// (cost_and_gradient_reference: all 6 + D derivatives at once when 6 + D = 25, the
+// SoftHand, else passes of 8; each density's kernel sum differentiated with respect to its
+// link pose only) is the oracle the tests compare it with, to 1e-8 of the gradient's size.
+// The collision term is double only; when the objective includes it, its gradient is taken
+// by central differences (step 1e-6 per variable; W is piecewise smooth, the max over
+// points switching between points).
 // Numerical trouble (NaN, an exception from below) gives +∞; nothing throws in the hot path.
 //
 // Threads: a GraspLikelihood is immutable; evaluate it from any number of threads.
@@ -210,6 +214,9 @@ class GraspLikelihood {
   /// The objective and its gradient (see the header comment); +∞ (gradient zero) where
   /// the value is not finite. `gradient` is resized to dimension().
   double cost_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const;
+  /// The same with the differentiable part by automatic differentiation (ceres::Jet through
+  /// differentiable_cost): the oracle of tests and benchmarks.
+  double cost_and_gradient_reference(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const;
 
   /// config + query (Eq. 21) for any scalar T (double, ceres::Jet); per_link (optional,
   /// one per query density) receives −log Q_i. Defined in likelihood.cpp and instantiated
@@ -219,6 +226,11 @@ class GraspLikelihood {
 
  private:
   bool inside(const Eigen::VectorXd& x) const;
+  /// config + query (Eq. 21) and its gradient (and the config term's) by the chain rule
+  /// through the kinematics (likelihood.cpp); +∞ where not finite.
+  double eq21_and_gradient(const Eigen::VectorXd& x, double* config, Eigen::VectorXd& g_total,
+                           Eigen::VectorXd& g_config) const;
+  double objective_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient, bool reference) const;
 
   LikelihoodContext context_;
   const learn::ReachTrajectory* trajectory_ = nullptr;
