@@ -9,6 +9,14 @@ foreach(module core density cloud objects hand sim learn infer optimizers)
   endif()
 endforeach()
 
+# The collision expert's query, basin's PointGrid against FCL side by side
+# (docs/collision-expert.md). FCL is linked to this benchmark only, privately.
+if(TARGET basin::infer)
+  add_executable(bench_collision bench_collision.cpp)
+  target_link_libraries(bench_collision PRIVATE basin::infer fcl benchmark::benchmark benchmark::benchmark_main)
+  set_target_properties(bench_collision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
 # A measurement program (not Google Benchmark): why the proxy's verdict differs from the
 # object's, on the plans a reproduce run kept (proxy_factorial.cpp's header; session 27).
 if(TARGET basin::eval)
