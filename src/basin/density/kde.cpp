@@ -479,6 +479,10 @@ double PoseDensity::log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quatern
 
 double PoseDensity::log_pdf(const Pose& s) const { return log_pdf_value(s.position, s.rotation); }
 
+void PoseDensity::prefetch(const Eigen::Vector3d& p) const {
+  if (grid_ && !p.hasNaN()) detail::prefetch_kernels(arrays_, grid_->candidates(p), false);
+}
+
 double PoseDensity::log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                                          Eigen::Matrix<double, 7, 1>& gradient) const {
   gradient.setZero();

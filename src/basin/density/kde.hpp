@@ -215,6 +215,10 @@ class PoseDensity {
   double log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                               Eigen::Matrix<double, 7, 1>& gradient) const;
 
+  /// Starts loading the kernels a query at p will read (a hint: no effect on any value), so
+  /// that the misses of several densities evaluated in a row overlap.
+  void prefetch(const Eigen::Vector3d& p) const;
+
   /// A sample s ~ Q: a kernel by weight, then its Gaussian position and Θ orientation.
   Pose sample(Rng& rng) const;
 

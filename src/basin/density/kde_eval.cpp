@@ -212,6 +212,32 @@ BASIN_ALWAYS_INLINE void flush(double* t_buf, double* g_buf, int& n, double lane
   n = 0;
 }
 
+/// Asks for every cache line of the candidate ranges before pass 1 reads them: the ranges are
+/// short and scattered over the kernel arrays (a few hundred bytes per array each), too
+/// short for the hardware's stream prefetcher, so their misses are overlapped instead of
+/// met one range at a time.
+template <bool kDescriptor>
+BASIN_ALWAYS_INLINE void prefetch_ranges(const KernelArrays& k, const CandidateRanges& ranges) {
+  constexpr std::int64_t kLine = 8;  // doubles per 64-byte line
+  for (int range = 0; range < ranges.count; ++range) {
+    const std::int64_t begin = ranges.bounds[2 * range] & ~(kLine - 1), end = ranges.bounds[2 * range + 1];
+    for (std::int64_t j = begin; j < end; j += kLine) {
+      __builtin_prefetch(&k.px[j]);
+      __builtin_prefetch(&k.py[j]);
+      __builtin_prefetch(&k.pz[j]);
+      __builtin_prefetch(&k.qx[j]);
+      __builtin_prefetch(&k.qy[j]);
+      __builtin_prefetch(&k.qz[j]);
+      __builtin_prefetch(&k.qw[j]);
+      __builtin_prefetch(&k.log_w[j]);
+      if constexpr (kDescriptor) {
+        __builtin_prefetch(&k.r0[j]);
+        __builtin_prefetch(&k.r1[j]);
+      }
+    }
+  }
+}
+
 template <bool kDescriptor>
 BASIN_ALWAYS_INLINE double fast_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
   alignas(32) double t_buf[kBuffer + 8];
@@ -239,6 +265,7 @@ BASIN_ALWAYS_INLINE double fast_body(const KernelArrays& k, const CandidateRange
   LaneSum acc;
   v4d lane_max = minus_inf, lane_gmin = plus_inf;
   int n = 0;  // kept terms in the buffer
+  prefetch_ranges<kDescriptor>(k, ranges);
   for (int range = 0; range < ranges.count; ++range) {
     const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
     for (std::int64_t j = begin; j < end; j += 4) {
@@ -535,6 +562,14 @@ double log_sum_kernels_reference(const KernelArrays& kernels, const CandidateRan
                                  bool with_descriptor) {
   const ScopedReferenceKernelSum reference;
   return log_sum_kernels(kernels, ranges, query, with_descriptor);
+}
+
+void prefetch_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, bool with_descriptor) {
+  if (with_descriptor) {
+    prefetch_ranges<true>(kernels, ranges);
+  } else {
+    prefetch_ranges<false>(kernels, ranges);
+  }
 }
 
 double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,

@@ -43,6 +43,11 @@ struct EvalQuery {
 double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                        bool with_descriptor);
 
+/// Asks the memory system for the candidate ranges' kernels (the prefetch log_sum_kernels
+/// does itself), so that a caller about to evaluate several densities can overlap their
+/// cache misses.
+void prefetch_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, bool with_descriptor);
+
 /// The same sum over pose kernels (no descriptor) and its gradient with respect to the query
 /// (p_x, p_y, p_z, q_x, q_y, q_z, q_w) (q in R^4, as given) into gradient[0..7): the kept
 /// terms' weighted moments, Σ_j e^{t_j}·(−(p − p_j)/σ², ±κ μ_j) / Σ_j e^{t_j} over both

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <ceres/jet.h>
 
@@ -321,6 +322,11 @@ T GraspLikelihood::differentiable_cost(const T* x, T* config, T* per_link) const
   thread_local std::vector<PoseT<T>> world_T_link;
   hand::forward_kinematics_t(*context_.hand, world_T_wrist, q, world_T_link);
   const std::vector<QueryDensity>& queries = *context_.queries;
+  if constexpr (std::is_same_v<T, double>) {
+    // Every link's kernels requested before the first is summed: their misses overlap.
+    for (const QueryDensity& density : queries)
+      density.density().prefetch(world_T_link[static_cast<std::size_t>(density.link())].position);
+  }
   T query(0.0);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const PoseT<T>& s = world_T_link[static_cast<std::size_t>(queries[i].link())];
