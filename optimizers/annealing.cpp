@@ -78,9 +78,23 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
       options.threads > 1 && options.max_evaluations <= 0 && counters.size() == problems.size()
           ? static_cast<std::size_t>(options.threads) : 1;
   constexpr std::size_t kChunk = 32;  // candidates per job
+  // The schedule order (a hint) applies while the population is the starts, in their order.
+  const std::vector<std::size_t>& order = options.schedule_order;
+  if (!order.empty()) {
+    std::vector<char> seen(starts.size(), 0);
+    if (order.size() != starts.size())
+      throw std::invalid_argument("annealing: schedule_order has " + std::to_string(order.size()) + " entries for " +
+                                  std::to_string(starts.size()) + " starts");
+    for (std::size_t i : order) {
+      if (i >= starts.size() || seen[i]) throw std::invalid_argument("annealing: schedule_order is not a permutation of the starts");
+      seen[i] = 1;
+    }
+  }
+  bool initial_population = true;
   auto for_chunks = [&](std::size_t count, const std::function<void(std::size_t)>& job) {
+    const bool reorder = initial_population && !order.empty() && count == order.size();
     parallel_for((count + kChunk - 1) / kChunk, threads, [&](std::size_t c) {
-      for (std::size_t i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) job(i);
+      for (std::size_t i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i) job(reorder ? order[i] : i);
     });
   };
   const std::int64_t budget = options.max_evaluations;
@@ -184,6 +198,7 @@ PopulationResult anneal(const std::vector<const Problem*>& problems, const std::
     }
     pop = std::move(kept);
     rngs = std::move(kept_rngs);
+    initial_population = false;
   };
   // Chain by chain: with one counter per candidate and no budget, the candidates' chains do
   // not interact between two selection steps, so each runs all the steps of a stage in a row

@@ -62,6 +62,10 @@ struct AnnealingOptions {
   /// proposal inside is accepted. Called concurrently on different candidates when
   /// `threads` > 1.
   Feasible feasible;
+  /// Optional: the order in which the candidates' work is scheduled until the first
+  /// selection (a permutation of the starts' indices; empty: index order), e.g. candidates
+  /// that read the same data next to each other. A hint: the result does not depend on it.
+  std::vector<std::size_t> schedule_order;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate(int dimension) const;

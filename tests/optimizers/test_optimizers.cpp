@@ -394,6 +394,28 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
   const PopulationResult l = run(1, std::int64_t{1} << 60, &lock_step_calls);
   EXPECT_EQ(lock_step_calls, l.summary.evaluations);
   expect_same(a, l, "chain by chain against lock step");
+  // A schedule order (a hint for the first stage's order of work) changes nothing either.
+  std::vector<std::size_t> reversed(starts.size());
+  for (std::size_t i = 0; i < reversed.size(); ++i) reversed[i] = reversed.size() - 1 - i;
+  for (int threads : {1, 4}) {
+    std::vector<std::unique_ptr<Wells>> own;
+    std::vector<const Problem*> problems;
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      own.push_back(std::make_unique<Wells>(2, 6));
+      problems.push_back(own.back().get());
+    }
+    AnnealingOptions o = sa_options(2);
+    o.threads = threads;
+    o.schedule_order = reversed;
+    const PopulationResult r = anneal(problems, starts, o, [](std::size_t origin, const Eigen::VectorXd&, double cost) {
+      return cost + (origin % 2 == 0 ? 0.0 : 1e6);
+    });
+    expect_same(a, r, "with a schedule order");
+    o.schedule_order = {0, 1};
+    EXPECT_THROW(anneal(problems, starts, o), std::invalid_argument);
+    o.schedule_order.assign(starts.size(), 0);
+    EXPECT_THROW(anneal(problems, starts, o), std::invalid_argument);
+  }
   // The selection cost decided: after step 50, 150 → 15 → 2 survivors, both of even origin.
   for (const Candidate& c : a.population) EXPECT_EQ(c.origin % 2, 0u);
   // With a budget the steps stay serial (the order decides where it runs out): still exact.

@@ -239,6 +239,46 @@ struct TypeOutcome {
 
 }  // namespace
 
+namespace {
+
+/// A schedule order for the annealing's first stage (AnnealingOptions::schedule_order):
+/// candidates grouped by grasp type and example, then by the seed link's position along a
+/// Z-order curve over 2 cm cells, so that consecutive candidates read the same query
+/// densities' kernels from the cache. Changes the order of work only, never the result.
+std::vector<std::size_t> locality_order(const std::vector<std::pair<int, const Seed*>>& seeds) {
+  auto spread = [](std::uint64_t v) {  // 21 bits → every third bit
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::uint64_t> key(seeds.size());
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const Eigen::Vector3d p = seeds[i].second->world_T_link.position;
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double cell = std::floor(p[a] / 0.02) + double(1 << 20);
+      code |= spread(static_cast<std::uint64_t>(std::clamp(cell, 0.0, double((1 << 21) - 1)))) << a;
+    }
+    key[i] = code;
+  }
+  std::vector<std::size_t> order(seeds.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const int ta = seeds[a].first, tb = seeds[b].first;
+    if (ta != tb) return ta < tb;
+    const int ea = seeds[a].second->example, eb = seeds[b].second->example;
+    if (ea != eb) return ea < eb;
+    return key[a] < key[b];
+  });
+  return order;
+}
+
+}  // namespace
+
 InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& cloud, const hand::HandModel& hand,
                   const InferOptions& options, Rng& rng, const Progress& progress) {
   const auto t0 = Clock::now();
@@ -469,6 +509,11 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
         return selection_cost(*setup, origin, x, cost);
       };
       opt::PopulationSearchOptions so = search_options(rng.split(2).split(static_cast<std::uint64_t>(t)).seed(), 1);
+      {
+        std::vector<std::pair<int, const Seed*>> seeds;
+        for (const Seed& seed : setup->seeds) seeds.emplace_back(0, &seed);
+        so.annealing.schedule_order = locality_order(seeds);
+      }
       if (reachable_during_search)
         so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) { return stays_reachable(*setup, origin, x); };
       const opt::PopulationResult pr = opt::search_population(pointers, setup->starts, so, selection);
@@ -500,6 +545,11 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
         type_ids.size() == 1 ? rng.split(2).split(static_cast<std::uint64_t>(type_ids[0])).seed() : rng.split(3).seed();
     opt::PopulationSearchOptions so = search_options(stream, search_threads);
     so.budget = options.budget * static_cast<std::int64_t>(setups.size());  // options.budget is per type
+    {
+      std::vector<std::pair<int, const Seed*>> seeds;
+      for (const auto& [k, i] : origin_of) seeds.emplace_back(static_cast<int>(k), &setups[k]->seeds[i]);
+      so.annealing.schedule_order = locality_order(seeds);
+    }
     if (reachable_during_search)
       so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) {
         const auto [k, i] = origin_of[origin];
