@@ -62,6 +62,11 @@ void run(benchmark::State& state, const char* object_name, int example, bool dis
     state.counters[name + "_us_step"] = 1e6 * last.phase_wall_time_s[p] / n;
     state.counters[name + "_contacts"] = static_cast<double>(last.phase_contacts[p]) / n;
   }
+  static const char* directions[6] = {"px", "mx", "py", "my", "pz", "mz"};
+  for (std::size_t k = 0; k < last.disturbances.size() && k < 6; ++k) {
+    state.counters[std::string("disturb_") + directions[k] + "_ms"] = 1e3 * last.disturbances[k].wall_time_s;
+    state.counters[std::string("disturb_") + directions[k] + "_steps"] = static_cast<double>(last.disturbances[k].steps);
+  }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["us_per_step"] =
       benchmark::Counter(static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -78,7 +83,7 @@ void BM_FullTrialSaucepanHandleFullPhases(benchmark::State& state) { run(state, 
 BENCHMARK(BM_FullTrialSaucepanHandleFullPhases)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The same with ODE's iterative dWorldQuickStep (arg: iterations) instead of dWorldStep: a
-// rejected lever (docs/performance-trial.md); holds/strict say whether the grasp survived.
+// lever weighed in docs/performance-trial.md; holds/strict say whether the grasp survived.
 void BM_FullTrialSaucepanHandleQuickStep(benchmark::State& state) {
   run(state, "saucepan", 6, true, true, static_cast<int>(state.range(0)));
 }

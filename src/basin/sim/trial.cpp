@@ -333,6 +333,8 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     dr.direction[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
     sim.set_object_force(weight * dr.direction);
     double dmax = 0.0, rmax = 0.0;
+    const auto disturbance_start = std::chrono::steady_clock::now();
+    const long steps_start = sim.steps();
     rest.reset();  // the window starts with the force
     for (long s = 0; s < dist_steps; ++s) {
       if (!run.step()) {
@@ -353,6 +355,8 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
     }
     dr.displacement_m = dmax;
     dr.rotation_deg = rmax;
+    dr.steps = sim.steps() - steps_start;
+    dr.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - disturbance_start).count();
     dr.success = dmax < options.max_displacement && rmax < options.max_rotation_deg;
     result.disturbances.push_back(dr);
     if (!dr.success && all_ok) {
@@ -404,7 +408,9 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
     ds.push_back(json{{"direction", {d.direction.x(), d.direction.y(), d.direction.z()}},
                       {"displacement_m", num(d.displacement_m)},
                       {"rotation_deg", num(d.rotation_deg)},
-                      {"success", d.success}});
+                      {"success", d.success},
+                      {"steps", d.steps},
+                      {"wall_time_s", d.wall_time_s}});
   j["disturbances"] = ds;
   if (r.equilibrium.valid) {
     const EquilibriumState& e = r.equilibrium;

@@ -190,6 +190,8 @@ struct DisturbanceResult {
   double displacement_m = 0.0;
   double rotation_deg = 0.0;
   bool success = false;
+  long steps = 0;            ///< steps run (fewer than its duration's when it ended early)
+  double wall_time_s = 0.0;
 };
 
 struct TrialResult {
