@@ -339,7 +339,17 @@ T GraspLikelihood::differentiable_cost(const T* x, T* config, T* per_link) const
 }
 
 double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>* depths) const {
+  return collision(x, depths, nullptr);
+}
+
+bool GraspLikelihood::sweeps_warped_trajectory() const {
+  return context_.object_points != nullptr && options_.collision_waypoints == 0 &&
+         (options_.reach_hand == ReachHand::kWarped || reach_end_ == 0);
+}
+
+double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>* depths, WaypointSweep* sweep) const {
   if (depths) depths->clear();
+  if (sweep) sweep->clear();
   if (!inside(x)) return kInf;
   if (!context_.object_points) return 0.0;
   try {
@@ -358,6 +368,15 @@ double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>*
                                reach && open_reach ? open_hand_ : q);
       const double d = hand::max_penetration(hand, data, *context_.object_points).depth;
       if (depths) depths->push_back(d);
+      if (sweep) {  // max_penetration has posed the shapes (data.aabb_min)
+        sweep->waypoint.push_back(k);
+        sweep->lowest_z.push_back(data.aabb_min.z());
+        sweep->wrist.push_back(data.world_T_wrist.position);
+        if (data.aabb_min.z() < sweep->stop_below_z) {
+          sweep->stopped = true;
+          return kInf;
+        }
+      }
       w += omega * std::expm1((reach ? reach_alpha : options_.collision_alpha) * d);  // Eq. 22's W, as −log W
     }
     return std::isfinite(w) ? w : kInf;
@@ -419,17 +438,23 @@ double GraspLikelihood::normalised_cost(const Eigen::VectorXd& x) const {
   }
 }
 
-double GraspLikelihood::normalised_cost_given_eq21(const Eigen::VectorXd& x, double eq21) const {
-  if (!inside(x) || !std::isfinite(eq21)) return kInf;
+double GraspLikelihood::normalised_cost_given_eq21_and_collision(const Eigen::VectorXd& x, double eq21,
+                                                                  double collision) const {
+  if (!inside(x) || !std::isfinite(eq21) || std::isnan(collision)) return kInf;
   try {
     const double config = -context_.configuration_model->log_pdf(configuration(x));  // Eq. 17
     if (!std::isfinite(config)) return kInf;
     const double w = context_.query_weight;
-    const double c = collision(x) + w * eq21 - (w - 1.0) * config;  // Eq. 24
+    const double c = collision + w * eq21 - (w - 1.0) * config;  // Eq. 24
     return std::isnan(c) ? kInf : c;
   } catch (...) {
     return kInf;
   }
+}
+
+double GraspLikelihood::normalised_cost_given_eq21(const Eigen::VectorXd& x, double eq21) const {
+  if (!inside(x) || !std::isfinite(eq21)) return kInf;
+  return normalised_cost_given_eq21_and_collision(x, eq21, collision(x));
 }
 
 double GraspLikelihood::eq21_and_gradient(const Eigen::VectorXd& x, double* config, Eigen::VectorXd& g_total,

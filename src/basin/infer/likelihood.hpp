@@ -86,6 +86,7 @@
 // Threads: a GraspLikelihood is immutable; evaluate it from any number of threads.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -146,6 +147,24 @@ struct LikelihoodTerms {
   double cost(Objective objective) const;
 };
 
+/// The hand as W's pass posed it at each of its waypoints (GraspLikelihood::collision).
+struct WaypointSweep {
+  /// Set by the caller: the pass stops, returning +∞, at the first waypoint where the posed
+  /// hand reaches below this height (world z, m; −∞: never), e.g. a plan that goes through
+  /// the table, which the caller would reject whatever W is.
+  double stop_below_z = -std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> waypoint;   ///< index into the trajectory
+  std::vector<double> lowest_z;        ///< the posed hand's lowest point (its shapes' bounds), world z (m)
+  std::vector<Eigen::Vector3d> wrist;  ///< the wrist's position in the world (m)
+  bool stopped = false;                ///< the pass stopped at stop_below_z
+  void clear() {
+    stopped = false;
+    waypoint.clear();
+    lowest_z.clear();
+    wrist.clear();
+  }
+};
+
 /// A reach-to-grasp trajectory warped onto a candidate (see the header comment).
 struct WarpedTrajectory {
   std::vector<double> t;                       ///< s, t_k = duration · k/(N−1)
@@ -204,6 +223,9 @@ class GraspLikelihood {
   /// Eq. 21 objective): W + w·eq21 − (w − 1)·config, so the query densities are not
   /// evaluated again (equal to normalised_cost up to rounding). Non-finite eq21 → +∞.
   double normalised_cost_given_eq21(const Eigen::VectorXd& x, double eq21) const;
+  /// The same given also W at x (−log W, as collision(x) returns it): no pass over the
+  /// trajectory.
+  double normalised_cost_given_eq21_and_collision(const Eigen::VectorXd& x, double eq21, double collision) const;
   /// The waypoints W scores and their weights ω (see the header comment), earliest first.
   const std::vector<std::pair<std::size_t, double>>& collision_waypoints() const { return collision_waypoints_; }
   /// Waypoints k < reach_end() are the reach: up to and including the wrist's arrival
@@ -211,6 +233,12 @@ class GraspLikelihood {
   std::size_t reach_end() const { return reach_end_; }
   /// −log W at x; `depths` (optional) receives d_k per collision waypoint.
   double collision(const Eigen::VectorXd& x, std::vector<double>* depths = nullptr) const;
+  /// The same, and what the pass posed at each of W's waypoints (`sweep`, earliest first).
+  double collision(const Eigen::VectorXd& x, std::vector<double>* depths, WaypointSweep* sweep) const;
+  /// Whether W's pass poses the hand at every waypoint exactly as warped(x) does (every
+  /// waypoint scored, the warped hand at the reach, an object cloud to score against), so
+  /// that its sweep can stand for a pass over the warped trajectory (the reachability test).
+  bool sweeps_warped_trajectory() const;
   /// The objective and its gradient (see the header comment); +∞ (gradient zero) where
   /// the value is not finite. `gradient` is resized to dimension().
   double cost_and_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const;

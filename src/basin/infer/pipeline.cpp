@@ -202,6 +202,38 @@ bool reachable(const hand::HandModel& hand, const WarpedTrajectory& trajectory, 
   return true;
 }
 
+namespace {
+
+/// reachable() for the warped trajectory of likelihood L at x, given the hand's lowest points
+/// and wrist positions that W's pass recorded at every waypoint (L.sweeps_warped_trajectory()):
+/// the same tests without posing the hand again, but the open hand at the first waypoint.
+/// reachable()'s first test alone: the open hand at the first waypoint holds no point of the
+/// cloud deeper than options.start_penetration.
+bool starts_clear(const hand::HandModel& hand, const GraspLikelihood& L, const Eigen::VectorXd& x,
+                  const ReachabilityOptions& options, const hand::PointGrid& cloud) {
+  if (!options.enabled || !std::isfinite(options.start_penetration) || L.trajectory().size() == 0) return true;
+  hand::HandData data(hand);
+  hand::forward_kinematics(hand, data, (L.world_T_wrist(x) * L.trajectory().final_T_wrist[0]).normalized(),
+                           hand::free_space_closing(hand, 0.0));
+  return !(hand::max_penetration(hand, data, cloud).depth > options.start_penetration);
+}
+
+/// reachable()'s other tests (the workspace, the table) for the warped trajectory of L at x,
+/// from the hand's lowest points and wrist positions that W's pass recorded at every
+/// waypoint (L.sweeps_warped_trajectory()), without posing the hand again.
+bool reachable_after_sweep(const WaypointSweep& sweep, const ReachabilityOptions& options,
+                           const Eigen::Vector3d& workspace_centre) {
+  if (!options.enabled) return true;
+  if (sweep.stopped) return false;
+  for (std::size_t k = 0; k < sweep.waypoint.size(); ++k) {
+    if (!((sweep.wrist[k] - workspace_centre).norm() <= options.workspace_radius)) return false;
+    if (sweep.lowest_z[k] < options.table_z - options.table_margin) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void check_models_match_hand(const learn::GraspModels& models, const hand::HandModel& hand) {
   const char* w = "models";
   if (static_cast<int>(models.joint_names.size()) != hand.num_dofs())
@@ -408,10 +440,20 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
   // The selection cost of candidate `i` of a type (Sec. VI.E): Eq. 24 with W, +∞ if unreachable.
   auto selection_cost = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x, double cost) {
     const GraspLikelihood& L = setup.problems[i].likelihood();
-    if (prune_at_selection && !stays_reachable(setup, i, x))
-      return std::numeric_limits<double>::infinity();
-    // Under Eq. 21 the candidate's cost already holds config + query.
-    double c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+    double c;
+    if (prune_at_selection && cost_is_eq21 && L.sweeps_warped_trajectory()) {
+      // One pass over the trajectory serves both W and the reachability test.
+      if (!starts_clear(hand, L, x, options.reachability, grid)) return std::numeric_limits<double>::infinity();
+      thread_local WaypointSweep sweep;
+      sweep.stop_below_z = options.reachability.table_z - options.reachability.table_margin;
+      const double w = L.collision(x, nullptr, &sweep);
+      if (!reachable_after_sweep(sweep, options.reachability, workspace_centre)) return std::numeric_limits<double>::infinity();
+      c = L.normalised_cost_given_eq21_and_collision(x, cost, w);
+    } else {
+      if (prune_at_selection && !stays_reachable(setup, i, x)) return std::numeric_limits<double>::infinity();
+      // Under Eq. 21 the candidate's cost already holds config + query.
+      c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+    }
     if (options.upright_weight > 0)
       c += options.upright_weight * upright_cost(*setup.type, L.world_T_wrist(x), options.upright_kappa);
     return c;
