@@ -13,3 +13,8 @@ if(TARGET proxy_factorial)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/proxy-factorial -P ${CMAKE_CURRENT_SOURCE_DIR}/proxy_factorial.cmake)
   set_tests_properties(eval.proxy_factorial PROPERTIES LABELS cli TIMEOUT 600 FIXTURES_REQUIRED reproduce_small_plans)
 endif()
+# The results do not depend on --jobs (placements in parallel; each inference's threads).
+add_test(NAME eval.cli_jobs_change_nothing
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-jobs
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_jobs.cmake)
+set_tests_properties(eval.cli_jobs_change_nothing PROPERTIES LABELS cli TIMEOUT 900)
