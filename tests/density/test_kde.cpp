@@ -635,6 +635,40 @@ TEST(VectorCode, FastSumEqualsTheReferenceSum) {
   std::printf("largest |fast - reference| in log: %.3g\n", worst);
 }
 
+TEST(PoseDensity, LogPdfEachEqualsOneByOne) {
+  Rng rng(39);
+  std::vector<PoseDensity> densities;
+  for (int d = 0; d < 5; ++d) {
+    const auto features = random_features(800, rng, 0.05, 10.0);
+    std::vector<Pose> poses;
+    for (const auto& f : features) poses.push_back(f.pose);
+    densities.emplace_back(poses, random_weights(800, rng), 0.005, 200.0, Truncation{d == 4 ? 0.0 : 5.0});
+  }
+  std::vector<Pose> queries;
+  for (int i = 0; i < 5; ++i)
+    queries.push_back(Pose(densities[static_cast<std::size_t>(i)].kernels()[7].position + 0.003 * rng.normal_vector<3>(),
+                           random_rotation(rng)));
+  queries[2].position.x() = std::numeric_limits<double>::quiet_NaN();
+  queries[3].position += Eigen::Vector3d(1.0, 0.0, 0.0);  // beyond every kernel's cut-off
+  std::vector<const PoseDensity*> pointers;
+  std::vector<const Pose*> poses;
+  for (int i = 0; i < 5; ++i) {
+    pointers.push_back(&densities[static_cast<std::size_t>(i)]);
+    poses.push_back(&queries[static_cast<std::size_t>(i)]);
+  }
+  std::vector<double> out(5);
+  PoseDensity::log_pdf_each(pointers.data(), poses.data(), 5, out.data());
+  for (int i = 0; i < 5; ++i) {
+    const double one = densities[static_cast<std::size_t>(i)].log_pdf(queries[static_cast<std::size_t>(i)]);
+    if (std::isnan(one)) {
+      EXPECT_TRUE(std::isnan(out[static_cast<std::size_t>(i)]));
+    } else {
+      EXPECT_EQ(out[static_cast<std::size_t>(i)], one) << i;
+    }
+  }
+  EXPECT_EQ(out[3], -kInf);
+}
+
 TEST(VectorCode, DescriptorRunningSumsMatchAScalarLoop) {
   // descriptor_running_sums against the loop it replaces (std::exp), and bitwise between
   // the builds; sizes that are and are not multiples of the 4 lanes.

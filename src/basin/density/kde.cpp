@@ -479,8 +479,30 @@ double PoseDensity::log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quatern
 
 double PoseDensity::log_pdf(const Pose& s) const { return log_pdf_value(s.position, s.rotation); }
 
-void PoseDensity::prefetch(const Eigen::Vector3d& p) const {
-  if (grid_ && !p.hasNaN()) detail::prefetch_kernels(arrays_, grid_->candidates(p), false);
+void PoseDensity::log_pdf_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n,
+                               double* out) {
+  thread_local std::vector<detail::CandidateRanges> ranges;
+  ranges.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PoseDensity& d = *densities[i];
+    const Pose& s = *poses[i];
+    if (s.position.hasNaN() || s.rotation.coeffs().hasNaN()) continue;
+    ranges[i] = d.candidates(s.position);
+    detail::prefetch_kernels(d.arrays_, ranges[i], false);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const PoseDensity& d = *densities[i];
+    const Pose& s = *poses[i];
+    if (s.position.hasNaN() || s.rotation.coeffs().hasNaN()) {
+      out[i] = kNaN;
+      continue;
+    }
+    detail::EvalQuery e = query_of(s.position, s.rotation);
+    e.cutoff_sq = d.cutoff_sq_;
+    e.inv_two_sigma_sq = d.inv_two_sigma_sq_;
+    e.kappa = d.kappa_;
+    out[i] = detail::log_sum_kernels(d.arrays_, ranges[i], e, false) + d.log_normaliser_;  // Eq. 18
+  }
 }
 
 double PoseDensity::log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,

@@ -215,9 +215,10 @@ class PoseDensity {
   double log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                               Eigen::Matrix<double, 7, 1>& gradient) const;
 
-  /// Starts loading the kernels a query at p will read (a hint: no effect on any value), so
-  /// that the misses of several densities evaluated in a row overlap.
-  void prefetch(const Eigen::Vector3d& p) const;
+  /// out[i] = densities[i]->log_pdf(*poses[i]) for i < n, the same values as one by one, but
+  /// every density's kernels are requested from memory before the first sum, so that their
+  /// cache misses overlap (one density per hand link, say).
+  static void log_pdf_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n, double* out);
 
   /// A sample s ~ Q: a kernel by weight, then its Gaussian position and Θ orientation.
   Pose sample(Rng& rng) const;

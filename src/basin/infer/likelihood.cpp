@@ -322,12 +322,22 @@ T GraspLikelihood::differentiable_cost(const T* x, T* config, T* per_link) const
   thread_local std::vector<PoseT<T>> world_T_link;
   hand::forward_kinematics_t(*context_.hand, world_T_wrist, q, world_T_link);
   const std::vector<QueryDensity>& queries = *context_.queries;
+  T query(0.0);
   if constexpr (std::is_same_v<T, double>) {
     // Every link's kernels requested before the first is summed: their misses overlap.
-    for (const QueryDensity& density : queries)
-      density.density().prefetch(world_T_link[static_cast<std::size_t>(density.link())].position);
+    thread_local std::vector<const Pose*> poses;
+    thread_local std::vector<double> values;
+    poses.resize(queries.size());
+    values.resize(queries.size());
+    for (std::size_t i = 0; i < queries.size(); ++i) poses[i] = &world_T_link[static_cast<std::size_t>(queries[i].link())];
+    QueryDensity::log_pdf_each(queries, poses.data(), values.data());  // Eq. 18, 21
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      if (per_link) per_link[i] = -values[i];
+      query -= values[i];
+    }
+    if (config) *config = c;
+    return c + query;
   }
-  T query(0.0);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const PoseT<T>& s = world_T_link[static_cast<std::size_t>(queries[i].link())];
     const T term = -query_log_pdf(queries[i], s);  // Eq. 18, 21

@@ -73,6 +73,15 @@ QueryDensity::QueryDensity(std::vector<Pose> kernels, std::vector<double> weight
   effective_sample_size_ = sum_sq > 0 ? 1.0 / sum_sq : 0.0;
 }
 
+void QueryDensity::log_pdf_each(const std::vector<QueryDensity>& queries, const Pose* const* poses, double* out) {
+  thread_local std::vector<const density::PoseDensity*> truncated;
+  truncated.resize(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) truncated[i] = &queries[i].density_;
+  density::PoseDensity::log_pdf_each(truncated.data(), poses, queries.size(), out);
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    if (out[i] == -std::numeric_limits<double>::infinity()) out[i] = queries[i].fallback_.log_pdf(*poses[i]);
+}
+
 double QueryDensity::log_pdf_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                                       Eigen::Matrix<double, 7, 1>& gradient) const {
   double v = density_.log_pdf_and_gradient(p, q, gradient);

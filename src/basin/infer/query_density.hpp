@@ -121,6 +121,9 @@ class QueryDensity {
 
   /// log Q(world_T_link), truncated, with the fallback (finite for finite queries; NaN for NaN).
   double log_pdf(const Pose& world_T_link) const { return log_pdf(world_T_link.position, world_T_link.rotation); }
+  /// out[i] = queries[i].log_pdf(*poses[i]) for every density of `queries`, the same values,
+  /// with every density's kernels requested from memory first (PoseDensity::log_pdf_each).
+  static void log_pdf_each(const std::vector<QueryDensity>& queries, const Pose* const* poses, double* out);
   /// The same for any scalar T (double, ceres::Jet): see PoseDensity::log_pdf<T>.
   template <typename T>
   T log_pdf(const Eigen::Matrix<T, 3, 1>& p, const Eigen::Quaternion<T>& q) const;
