@@ -392,10 +392,33 @@ void infer_full(benchmark::State& state, bool across_types) {
   options.select_across_types = across_types;
   options.threads = static_cast<int>(state.range(0));
   std::size_t grasps = 0;
+  infer::InferResult result;
   for (auto _ : state) {
     Rng rng(1);
-    grasps = infer::infer(d.models, d.cloud, d.hand, options, rng).grasps.size();
+    result = infer::infer(d.models, d.cloud, d.hand, options, rng);
+    grasps = result.grasps.size();
   }
+  // Where the time goes (wall seconds): the object model, the query densities, the search
+  // by stage from the first type's trace (with selection across types, the one search's),
+  // and what is left of the search (the seeds before it, the final ranking after it).
+  state.counters["object_s"] = result.object_s;
+  state.counters["query_s"] = result.query_s;
+  state.counters["search_s"] = result.anneal_s;
+  if (!result.types.empty()) {
+    double e0 = 0, e1 = 0, e50 = 0, last = 0;
+    for (const opt::TraceRow& row : result.types[0].annealing.trace) {
+      if (row.iteration == 0) e0 = row.elapsed_s;
+      if (row.iteration == 1) e1 = row.elapsed_s;
+      if (row.iteration == 50) e50 = row.elapsed_s;
+      last = row.elapsed_s;
+    }
+    state.counters["initial_s"] = e0;              // the seeds' first evaluation
+    state.counters["step1_select_s"] = e1 - e0;    // step 1 and its selection (W, reachability)
+    state.counters["steps2_50_select_s"] = e50 - e1;
+    state.counters["steps51_500_s"] = last - e50;
+    state.counters["outside_anneal_s"] = result.anneal_s - last;  // seeds, finishing the types
+  }
+  state.counters["total_s"] = result.total_s;
   state.SetLabel(d.source + ", mug_round, default workload, " + (across_types ? "selection across types, " : "") +
                  std::to_string(grasps) + " grasps");
 }
