@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <deque>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,25 @@ struct OdeLibrary {
   OdeLibrary(const OdeLibrary&) = delete;
   OdeLibrary& operator=(const OdeLibrary&) = delete;
 };
+
+// Debian's ODE is built without its OU extension (dGetConfiguration() lists no ODE_EXT_ou), so
+// dAllocateODEDataForThread gives no per-thread trimesh state: the trimesh collider's caches are
+// shared by every thread, and two worlds colliding trimeshes at once race (wrong contacts, or
+// an assertion in fetchMeshTriangle, or heap corruption). Every collision pass of a world that
+// holds a trimesh, and the creation and destruction of trimesh data, hold this lock. Worlds of
+// primitives only (the catalogue) never take it.
+bool trimesh_needs_lock() {
+  static const bool needs = std::string(dGetConfiguration()).find("ODE_EXT_ou") == std::string::npos;
+  return needs;
+}
+std::mutex& trimesh_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::unique_lock<std::mutex> trimesh_lock(bool has_trimesh) {
+  if (!has_trimesh || !trimesh_needs_lock()) return {};
+  return std::unique_lock<std::mutex>(trimesh_mutex());
+}
 
 void ensure_ode_for_this_thread() {
   static OdeLibrary library;
@@ -247,6 +267,7 @@ struct Simulation::Impl {
       dWorldDestroy(world);  // destroys bodies and joints
     }
     if (threading) dThreadingFreeImplementation(threading);
+    const std::unique_lock<std::mutex> lock = trimesh_lock(!trimesh_data.empty());
     if (hand_space) dSpaceDestroy(hand_space);  // destroys its geoms (cleanup on by default)
     if (object_space) dSpaceDestroy(object_space);
     if (obstacle_space) dSpaceDestroy(obstacle_space);
@@ -468,6 +489,7 @@ struct Simulation::Impl {
       }
       trimesh_vertices.push_back(std::move(v));
       trimesh_indices.push_back(std::move(idx));
+      const std::unique_lock<std::mutex> lock = trimesh_lock(true);
       dTriMeshDataID data = dGeomTriMeshDataCreate();
       trimesh_data.push_back(data);
       dGeomTriMeshDataBuildDouble(data, trimesh_vertices.back().data(), 3 * static_cast<int>(sizeof(double)), nv,
@@ -664,8 +686,9 @@ struct Simulation::Impl {
       dJointAddHingeTorque(hinges[b], tau / s.gain);
     }
     if (object_body) dBodyAddForce(object_body, object_force.x(), object_force.y(), object_force.z());
-    // Contacts.
+    // Contacts (trimesh collision serialised across threads, see trimesh_lock).
     reset_contacts();
+    std::unique_lock<std::mutex> collision_lock = trimesh_lock(!trimesh_data.empty());
     if (object_space) {
       dSpaceCollide2(reinterpret_cast<dGeomID>(hand_space), reinterpret_cast<dGeomID>(object_space), this, &Impl::near_callback);
       flush_hand_object_contacts();
@@ -678,6 +701,7 @@ struct Simulation::Impl {
       if (object_space)
         dSpaceCollide2(reinterpret_cast<dGeomID>(object_space), reinterpret_cast<dGeomID>(obstacle_space), this, &Impl::near_callback);
     }
+    if (collision_lock.owns_lock()) collision_lock.unlock();
     if (options.quickstep_iterations > 0) dWorldQuickStep(world, h);
     else dWorldStep(world, h);
     dJointGroupEmpty(contact_group);
