@@ -39,6 +39,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "../tests/infer/synthetic_models.hpp"
@@ -188,9 +189,13 @@ void BM_QueryDensityBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_QueryDensityBuild)->Unit(benchmark::kMillisecond);
 
-void BM_LikelihoodValue(benchmark::State& state) {
+/// GraspLikelihood::cost at the population's seeds (range 0 = 0) or optimised points, K_Q =
+/// range 1; with `reference`, through the previous kernel sum.
+void likelihood_values(benchmark::State& state, bool reference) {
   Population& p = population(static_cast<int>(state.range(1)));
   const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
+  std::optional<density::detail::ScopedReferenceKernelSum> previous;
+  if (reference) previous.emplace();
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(p.likelihoods[i].cost(xs[i]));
@@ -198,90 +203,68 @@ void BM_LikelihoodValue(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") +
-                 kernels_label(static_cast<int>(state.range(1))));
+                 kernels_label(static_cast<int>(state.range(1))) + (reference ? ", reference kernel sum" : ""));
 }
+
+void BM_LikelihoodValue(benchmark::State& state) { likelihood_values(state, false); }
 BENCHMARK(BM_LikelihoodValue)->ArgsProduct({{0, 1}, {2000, 10000}})->Unit(benchmark::kMicrosecond);
 
 // The same with the previous kernel sum (density::detail::log_sum_kernels_reference), for
 // the ratio in one run.
-void BM_LikelihoodValueReference(benchmark::State& state) {
-  Population& p = population(static_cast<int>(state.range(1)));
-  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
-  const density::detail::ScopedReferenceKernelSum reference;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(p.likelihoods[i].cost(xs[i]));
-    i = (i + 1) % xs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") +
-                 kernels_label(static_cast<int>(state.range(1))) + ", reference kernel sum");
-}
+void BM_LikelihoodValueReference(benchmark::State& state) { likelihood_values(state, true); }
 BENCHMARK(BM_LikelihoodValueReference)->ArgsProduct({{0, 1}, {10000}})->Unit(benchmark::kMicrosecond);
 
-// One candidate's chain of 50 steps (small moves) after another's, as the annealing runs its
-// stages (optimizers/annealing.hpp): the same evaluations as BM_LikelihoodValue at seeds,
-// but consecutive ones on the same candidate.
-void BM_LikelihoodValueChains(benchmark::State& state) {
+/// Each seed's 50-step chain (small moves), evaluated chain after chain as the annealing runs
+/// a stage (optimizers/annealing.hpp), or the same points in lock step (one step of every
+/// candidate in turn).
+void chain_values(benchmark::State& state, bool chain_by_chain) {
   Population& p = population();
   const std::vector<std::vector<Eigen::VectorXd>>& chains = p.chains();
   std::size_t i = 0, s = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(p.likelihoods[i].cost(chains[i][s]));
-    if (++s == chains[i].size()) {
-      s = 0;
-      i = (i + 1) % chains.size();
-    }
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(data().source + ", chains of 50 steps from the seeds");
-}
-BENCHMARK(BM_LikelihoodValueChains)->Unit(benchmark::kMicrosecond);
-
-// The same points, candidate after candidate (one step of each in turn: lock step).
-void BM_LikelihoodValueLockStep(benchmark::State& state) {
-  Population& p = population();
-  const std::vector<std::vector<Eigen::VectorXd>>& chains = p.chains();
-  std::size_t i = 0, s = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(p.likelihoods[i].cost(chains[i][s]));
-    if (++i == chains.size()) {
+    if (chain_by_chain) {
+      if (++s == chains[i].size()) {
+        s = 0;
+        i = (i + 1) % chains.size();
+      }
+    } else if (++i == chains.size()) {
       i = 0;
       s = (s + 1) % chains[0].size();
     }
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(data().source + ", the same points in lock step");
+  state.SetLabel(data().source + (chain_by_chain ? ", chains of 50 steps from the seeds" : ", the same points in lock step"));
 }
+
+void BM_LikelihoodValueChains(benchmark::State& state) { chain_values(state, true); }
+BENCHMARK(BM_LikelihoodValueChains)->Unit(benchmark::kMicrosecond);
+
+void BM_LikelihoodValueLockStep(benchmark::State& state) { chain_values(state, false); }
 BENCHMARK(BM_LikelihoodValueLockStep)->Unit(benchmark::kMicrosecond);
 
-void BM_LikelihoodGradient(benchmark::State& state) {
+/// cost_and_gradient (or, with `reference`, cost_and_gradient_reference: ceres::Jet) at the
+/// seeds (range 0 = 0) or optimised points.
+void likelihood_gradients(benchmark::State& state, bool reference) {
   Population& p = population();
   const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
   Eigen::VectorXd g;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(p.likelihoods[i].cost_and_gradient(xs[i], g));
+    benchmark::DoNotOptimize(reference ? p.likelihoods[i].cost_and_gradient_reference(xs[i], g)
+                                       : p.likelihoods[i].cost_and_gradient(xs[i], g));
     i = (i + 1) % xs.size();
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points"));
+  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") +
+                 (reference ? ", ceres::Jet" : ""));
 }
+
+void BM_LikelihoodGradient(benchmark::State& state) { likelihood_gradients(state, false); }
 BENCHMARK(BM_LikelihoodGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The same by automatic differentiation (cost_and_gradient_reference), for the ratio in one run.
-void BM_LikelihoodGradientReference(benchmark::State& state) {
-  Population& p = population();
-  const auto& xs = state.range(0) == 0 ? p.seeds_x : p.annealed_x;
-  Eigen::VectorXd g;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(p.likelihoods[i].cost_and_gradient_reference(xs[i], g));
-    i = (i + 1) % xs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(data().source + (state.range(0) == 0 ? ", at seeds" : ", at optimised points") + ", ceres::Jet");
-}
+void BM_LikelihoodGradientReference(benchmark::State& state) { likelihood_gradients(state, true); }
 BENCHMARK(BM_LikelihoodGradientReference)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_SelectionCost(benchmark::State& state) {

@@ -346,7 +346,7 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
   // One problem per candidate (as the grasp search has): the candidates' steps and the
   // selection costs run on threads, and the result must be the serial one, bit for bit.
   const auto starts = grid_starts(150, 2, 4);
-  auto run = [&](int threads, std::int64_t budget, std::int64_t* calls) {
+  auto run = [&](int threads, std::int64_t budget, std::int64_t* calls, std::vector<std::size_t> order = {}) {
     std::vector<std::unique_ptr<Wells>> own;
     std::vector<const Problem*> problems;
     for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -356,6 +356,7 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
     AnnealingOptions o = sa_options(2);
     o.threads = threads;
     o.max_evaluations = budget;
+    o.schedule_order = std::move(order);
     // The selection cost prefers even origins, so the ranking is not the objective's.
     const PopulationResult r = anneal(problems, starts, o, [](std::size_t origin, const Eigen::VectorXd&, double cost) {
       return cost + (origin % 2 == 0 ? 0.0 : 1e6);
@@ -394,28 +395,14 @@ TEST(Annealing, ThreadsChangeNothingWithOneProblemPerCandidate) {
   const PopulationResult l = run(1, std::int64_t{1} << 60, &lock_step_calls);
   EXPECT_EQ(lock_step_calls, l.summary.evaluations);
   expect_same(a, l, "chain by chain against lock step");
-  // A schedule order (a hint for the first stage's order of work) changes nothing either.
+  // A schedule order (a hint for the first stage's order of work) changes nothing either; a
+  // wrong one is refused.
   std::vector<std::size_t> reversed(starts.size());
   for (std::size_t i = 0; i < reversed.size(); ++i) reversed[i] = reversed.size() - 1 - i;
-  for (int threads : {1, 4}) {
-    std::vector<std::unique_ptr<Wells>> own;
-    std::vector<const Problem*> problems;
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      own.push_back(std::make_unique<Wells>(2, 6));
-      problems.push_back(own.back().get());
-    }
-    AnnealingOptions o = sa_options(2);
-    o.threads = threads;
-    o.schedule_order = reversed;
-    const PopulationResult r = anneal(problems, starts, o, [](std::size_t origin, const Eigen::VectorXd&, double cost) {
-      return cost + (origin % 2 == 0 ? 0.0 : 1e6);
-    });
-    expect_same(a, r, "with a schedule order");
-    o.schedule_order = {0, 1};
-    EXPECT_THROW(anneal(problems, starts, o), std::invalid_argument);
-    o.schedule_order.assign(starts.size(), 0);
-    EXPECT_THROW(anneal(problems, starts, o), std::invalid_argument);
-  }
+  std::int64_t ordered_calls = 0;
+  for (int threads : {1, 4}) expect_same(a, run(threads, 0, &ordered_calls, reversed), "with a schedule order");
+  EXPECT_THROW(run(1, 0, &ordered_calls, {0, 1}), std::invalid_argument);
+  EXPECT_THROW(run(1, 0, &ordered_calls, std::vector<std::size_t>(starts.size(), 0)), std::invalid_argument);
   // The selection cost decided: after step 50, 150 → 15 → 2 survivors, both of even origin.
   for (const Candidate& c : a.population) EXPECT_EQ(c.origin % 2, 0u);
   // With a budget the steps stay serial (the order decides where it runs out): still exact.

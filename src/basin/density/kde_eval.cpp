@@ -70,28 +70,64 @@ BASIN_ALWAYS_INLINE void exp_nonpositive(const v4d& x_in, v4d& out) {
   out = (v4d)(((v4i)p + (k << 52)) & keep);
 }
 
+/// The query's constants, one per lane.
+struct Lanes {
+  v4d px, py, pz, qx, qy, qz, qw, r0, r1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf;
+};
+
+BASIN_ALWAYS_INLINE void broadcast(const EvalQuery& x, Lanes& l) {
+  splat(x.px, l.px);
+  splat(x.py, l.py);
+  splat(x.pz, l.pz);
+  splat(x.qx, l.qx);
+  splat(x.qy, l.qy);
+  splat(x.qz, l.qz);
+  splat(x.qw, l.qw);
+  splat(x.r0, l.r0);
+  splat(x.r1, l.r1);
+  splat(x.cutoff_sq, l.cutoff_sq);
+  splat(x.inv_two_sigma_sq, l.inv_s);
+  splat(x.inv_two_sigma_r_sq, l.inv_sr);
+  splat(x.kappa, l.kappa);
+  splat(-kInf, l.minus_inf);
+  splat(kInf, l.plus_inf);
+}
+
+/// Kernels j .. j+3: a = log w − |p − p_j|²/2σ² [− |r − r_j|²/2σ_r²], the squared distance d2
+/// and ad = |μ_jᵀq| (the term is a + κ·ad).
+template <bool kDescriptor>
+BASIN_ALWAYS_INLINE void four_kernels(const KernelArrays& k, std::int64_t j, const Lanes& l, v4d& a, v4d& d2, v4d& ad) {
+  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  v4d px, py, pz, qx, qy, qz, qw, lw;
+  load(&k.px[j], px);
+  load(&k.py[j], py);
+  load(&k.pz[j], pz);
+  load(&k.qx[j], qx);
+  load(&k.qy[j], qy);
+  load(&k.qz[j], qz);
+  load(&k.qw[j], qw);
+  load(&k.log_w[j], lw);
+  const v4d dx = l.px - px, dy = l.py - py, dz = l.pz - pz;
+  d2 = dx * dx + dy * dy + dz * dz;
+  const v4d dot = l.qx * qx + l.qy * qy + l.qz * qz + l.qw * qw;
+  ad = (v4d)((v4i)dot & abs_mask);
+  a = lw - d2 * l.inv_s;
+  if constexpr (kDescriptor) {
+    v4d r0, r1;
+    load(&k.r0[j], r0);
+    load(&k.r1[j], r1);
+    const v4d e0 = l.r0 - r0, e1 = l.r1 - r1;
+    a = a - (e0 * e0 + e1 * e1) * l.inv_sr;
+  }
+}
+
 template <bool kDescriptor>
 BASIN_ALWAYS_INLINE double reference_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
   alignas(32) double t_buf[kChunk];
   alignas(32) double g_buf[kChunk];
-  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, qr0, qr1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf;
-  splat(x.px, qpx);
-  splat(x.py, qpy);
-  splat(x.pz, qpz);
-  splat(x.qx, qqx);
-  splat(x.qy, qqy);
-  splat(x.qz, qqz);
-  splat(x.qw, qqw);
-  splat(x.r0, qr0);
-  splat(x.r1, qr1);
-  splat(x.cutoff_sq, cutoff_sq);
-  splat(x.inv_two_sigma_sq, inv_s);
-  splat(x.inv_two_sigma_r_sq, inv_sr);
-  splat(x.kappa, kappa);
-  splat(-kInf, minus_inf);
-  splat(kInf, plus_inf);
+  Lanes l;
+  broadcast(x, l);
   const v4i lane = {0, 1, 2, 3};
-  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
 
   double m = -kInf;  // running log-sum-exp shift
   v4d sum = {0.0, 0.0, 0.0, 0.0};
@@ -100,33 +136,13 @@ BASIN_ALWAYS_INLINE double reference_body(const KernelArrays& k, const Candidate
     for (std::int64_t chunk = ranges.bounds[2 * range]; chunk < end; chunk += kChunk) {
       const std::int64_t n = std::min<std::int64_t>(kChunk, end - chunk);
       // Pass 1: exponents.
-      v4d chunk_max = minus_inf, chunk_gmin = plus_inf;
+      v4d chunk_max = l.minus_inf, chunk_gmin = l.plus_inf;
       for (std::int64_t i = 0; i < n; i += 4) {
-        const std::int64_t j = chunk + i;
-        v4d px, py, pz, qx, qy, qz, qw, lw;
-        load(&k.px[j], px);
-        load(&k.py[j], py);
-        load(&k.pz[j], pz);
-        load(&k.qx[j], qx);
-        load(&k.qy[j], qy);
-        load(&k.qz[j], qz);
-        load(&k.qw[j], qw);
-        load(&k.log_w[j], lw);
-        const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
-        const v4d d2 = dx * dx + dy * dy + dz * dz;
-        const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
-        const v4d ad = (v4d)((v4i)dot & abs_mask);
-        v4d a = lw - d2 * inv_s;
-        if constexpr (kDescriptor) {
-          v4d r0, r1;
-          load(&k.r0[j], r0);
-          load(&k.r1[j], r1);
-          const v4d e0 = qr0 - r0, e1 = qr1 - r1;
-          a = a - (e0 * e0 + e1 * e1) * inv_sr;
-        }
-        const v4i in = (d2 <= cutoff_sq) & ((lane + i) < n);
-        const v4d t = in ? a + kappa * ad : minus_inf;
-        const v4d g = in ? (kappa + kappa) * ad : plus_inf;
+        v4d a, d2, ad;
+        four_kernels<kDescriptor>(k, chunk + i, l, a, d2, ad);
+        const v4i in = (d2 <= l.cutoff_sq) & ((lane + i) < n);
+        const v4d t = in ? a + l.kappa * ad : l.minus_inf;
+        const v4d g = in ? (l.kappa + l.kappa) * ad : l.plus_inf;
         store(&t_buf[i], t);
         store(&g_buf[i], g);
         chunk_max = t > chunk_max ? t : chunk_max;
@@ -238,75 +254,59 @@ BASIN_ALWAYS_INLINE void prefetch_ranges(const KernelArrays& k, const CandidateR
   }
 }
 
-template <bool kDescriptor>
-BASIN_ALWAYS_INLINE double fast_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
-  alignas(32) double t_buf[kBuffer + 8];
-  alignas(32) double g_buf[kBuffer + 8];
-  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, qr0, qr1, cutoff_sq, inv_s, inv_sr, kappa, minus_inf, plus_inf, drop;
-  splat(x.px, qpx);
-  splat(x.py, qpy);
-  splat(x.pz, qpz);
-  splat(x.qx, qqx);
-  splat(x.qy, qqy);
-  splat(x.qz, qqz);
-  splat(x.qw, qqw);
-  splat(x.r0, qr0);
-  splat(x.r1, qr1);
-  splat(x.cutoff_sq, cutoff_sq);
-  splat(x.inv_two_sigma_sq, inv_s);
-  splat(x.inv_two_sigma_r_sq, inv_sr);
-  splat(x.kappa, kappa);
-  splat(-kInf, minus_inf);
-  splat(kInf, plus_inf);
-  splat(kDropBelow, drop);
+/// Pass 1 of the fast path over every candidate range: the kept terms t_j and 2κ|μ_jᵀq| (and,
+/// with kIndices, each kept kernel's index) compacted into the buffers, branch-free; `flush`
+/// (an always-inlined functor: (n, lanes' maximum, smallest kept 2κ|d|)) sums a full buffer
+/// and empties it, and is called once more at the end.
+template <bool kDescriptor, bool kIndices, typename Flush>
+BASIN_ALWAYS_INLINE void collect_kept(const KernelArrays& k, const CandidateRanges& ranges, const Lanes& l,
+                                      double* t_buf, double* g_buf, std::int32_t* j_buf, Flush& flush) {
   const v4i lane = {0, 1, 2, 3};
-  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
-
-  LaneSum acc;
-  v4d lane_max = minus_inf, lane_gmin = plus_inf;
+  v4d drop;
+  splat(kDropBelow, drop);
+  v4d lane_max = l.minus_inf, lane_gmin = l.plus_inf;
   int n = 0;  // kept terms in the buffer
   prefetch_ranges<kDescriptor>(k, ranges);
   for (int range = 0; range < ranges.count; ++range) {
     const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
     for (std::int64_t j = begin; j < end; j += 4) {
-      v4d px, py, pz, qx, qy, qz, qw, lw;
-      load(&k.px[j], px);
-      load(&k.py[j], py);
-      load(&k.pz[j], pz);
-      load(&k.qx[j], qx);
-      load(&k.qy[j], qy);
-      load(&k.qz[j], qz);
-      load(&k.qw[j], qw);
-      load(&k.log_w[j], lw);
-      const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
-      const v4d d2 = dx * dx + dy * dy + dz * dz;
-      const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
-      const v4d ad = (v4d)((v4i)dot & abs_mask);
-      v4d a = lw - d2 * inv_s;
-      if constexpr (kDescriptor) {
-        v4d r0, r1;
-        load(&k.r0[j], r0);
-        load(&k.r1[j], r1);
-        const v4d e0 = qr0 - r0, e1 = qr1 - r1;
-        a = a - (e0 * e0 + e1 * e1) * inv_sr;
-      }
-      const v4d t = a + kappa * ad;
-      const v4i in = (d2 <= cutoff_sq) & ((lane + (j - end)) < 0);
+      v4d a, d2, ad;
+      four_kernels<kDescriptor>(k, j, l, a, d2, ad);
+      const v4d t = a + l.kappa * ad;
+      const v4i in = (d2 <= l.cutoff_sq) & ((lane + (j - end)) < 0);
       const v4i keep = in & (t > lane_max - drop);
-      const v4d g = (kappa + kappa) * ad;
+      const v4d g = (l.kappa + l.kappa) * ad;
       lane_max = (in & (t > lane_max)) ? t : lane_max;
       lane_gmin = (keep & (g < lane_gmin)) ? g : lane_gmin;
-      for (int l = 0; l < 4; ++l) {  // branch-free compaction
-        t_buf[n] = t[l];
-        g_buf[n] = g[l];
-        n += static_cast<int>(keep[l] & 1);
+      for (int lane_index = 0; lane_index < 4; ++lane_index) {  // branch-free compaction
+        t_buf[n] = t[lane_index];
+        g_buf[n] = g[lane_index];
+        if constexpr (kIndices) j_buf[n] = static_cast<std::int32_t>(j + lane_index);
+        n += static_cast<int>(keep[lane_index] & 1);
       }
-      if (n > kBuffer - 4) flush(t_buf, g_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+      if (n > kBuffer - 4) flush(n, horizontal_max(lane_max), horizontal_min(lane_gmin));
     }
   }
-  flush(t_buf, g_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
-  if (acc.m == -kInf) return -kInf;
-  return acc.m + std::log((acc.sum[0] + acc.sum[1]) + (acc.sum[2] + acc.sum[3]));
+  flush(n, horizontal_max(lane_max), horizontal_min(lane_gmin));
+}
+
+struct SumFlush {
+  double* t_buf;
+  double* g_buf;
+  LaneSum acc;
+  BASIN_ALWAYS_INLINE void operator()(int& n, double lane_max, double g_min) { flush(t_buf, g_buf, n, lane_max, g_min, acc); }
+};
+
+template <bool kDescriptor>
+BASIN_ALWAYS_INLINE double fast_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x) {
+  alignas(32) double t_buf[kBuffer + 8];
+  alignas(32) double g_buf[kBuffer + 8];
+  Lanes l;
+  broadcast(x, l);
+  SumFlush f{t_buf, g_buf, {}};
+  collect_kept<kDescriptor, false>(k, ranges, l, t_buf, g_buf, nullptr, f);
+  if (f.acc.m == -kInf) return -kInf;
+  return f.acc.m + std::log((f.acc.sum[0] + f.acc.sum[1]) + (f.acc.sum[2] + f.acc.sum[3]));
 }
 
 double log_sum_baseline(const KernelArrays& k, const CandidateRanges& r, const EvalQuery& x, bool descriptor) {
@@ -439,64 +439,28 @@ BASIN_ALWAYS_INLINE void flush_gradient(const KernelArrays& k, const EvalQuery& 
   n = 0;
 }
 
+struct GradientFlush {
+  const KernelArrays& k;
+  const EvalQuery& x;
+  double* t_buf;
+  double* g_buf;
+  std::int32_t* j_buf;
+  GradientSums acc;
+  BASIN_ALWAYS_INLINE void operator()(int& n, double lane_max, double g_min) {
+    flush_gradient(k, x, t_buf, g_buf, j_buf, n, lane_max, g_min, acc);
+  }
+};
+
 BASIN_ALWAYS_INLINE double gradient_body(const KernelArrays& k, const CandidateRanges& ranges, const EvalQuery& x,
                                          double* gradient) {
   alignas(32) double t_buf[kBuffer + 8];
   alignas(32) double g_buf[kBuffer + 8];
   alignas(32) std::int32_t j_buf[kBuffer + 8];
-  v4d qpx, qpy, qpz, qqx, qqy, qqz, qqw, cutoff_sq, inv_s, kappa, minus_inf, plus_inf, drop;
-  splat(x.px, qpx);
-  splat(x.py, qpy);
-  splat(x.pz, qpz);
-  splat(x.qx, qqx);
-  splat(x.qy, qqy);
-  splat(x.qz, qqz);
-  splat(x.qw, qqw);
-  splat(x.cutoff_sq, cutoff_sq);
-  splat(x.inv_two_sigma_sq, inv_s);
-  splat(x.kappa, kappa);
-  splat(-kInf, minus_inf);
-  splat(kInf, plus_inf);
-  splat(kDropBelow, drop);
-  const v4i lane = {0, 1, 2, 3};
-  const v4i abs_mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
-
-  GradientSums acc;
-  v4d lane_max = minus_inf, lane_gmin = plus_inf;
-  int n = 0;
-  for (int range = 0; range < ranges.count; ++range) {
-    const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
-    for (std::int64_t j = begin; j < end; j += 4) {
-      v4d px, py, pz, qx, qy, qz, qw, lw;
-      load(&k.px[j], px);
-      load(&k.py[j], py);
-      load(&k.pz[j], pz);
-      load(&k.qx[j], qx);
-      load(&k.qy[j], qy);
-      load(&k.qz[j], qz);
-      load(&k.qw[j], qw);
-      load(&k.log_w[j], lw);
-      const v4d dx = qpx - px, dy = qpy - py, dz = qpz - pz;
-      const v4d d2 = dx * dx + dy * dy + dz * dz;
-      const v4d dot = qqx * qx + qqy * qy + qqz * qz + qqw * qw;
-      const v4d ad = (v4d)((v4i)dot & abs_mask);
-      const v4d t = (lw - d2 * inv_s) + kappa * ad;
-      const v4i in = (d2 <= cutoff_sq) & ((lane + (j - end)) < 0);
-      const v4i keep = in & (t > lane_max - drop);
-      const v4d g = (kappa + kappa) * ad;
-      lane_max = (in & (t > lane_max)) ? t : lane_max;
-      lane_gmin = (keep & (g < lane_gmin)) ? g : lane_gmin;
-      for (int l = 0; l < 4; ++l) {
-        t_buf[n] = t[l];
-        g_buf[n] = g[l];
-        j_buf[n] = static_cast<std::int32_t>(j + l);
-        n += static_cast<int>(keep[l] & 1);
-      }
-      if (n > kBuffer - 4)
-        flush_gradient(k, x, t_buf, g_buf, j_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
-    }
-  }
-  flush_gradient(k, x, t_buf, g_buf, j_buf, n, horizontal_max(lane_max), horizontal_min(lane_gmin), acc);
+  Lanes l;
+  broadcast(x, l);
+  GradientFlush f{k, x, t_buf, g_buf, j_buf, {}};
+  collect_kept<false, true>(k, ranges, l, t_buf, g_buf, j_buf, f);
+  const GradientSums& acc = f.acc;
   if (acc.m == -kInf) {
     for (int i = 0; i < 7; ++i) gradient[i] = 0.0;
     return -kInf;
