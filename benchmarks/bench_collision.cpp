@@ -56,7 +56,7 @@
 #include <string>
 #include <vector>
 
-#include "../tests/infer/synthetic_models.hpp"
+#include "bench_models.hpp"
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
 #include "basin/hand/geometry.hpp"
@@ -138,19 +138,7 @@ struct Data {
   long fcl_pairs = 0, fcl_contacts = 0;
 
   Data() {
-    learn::GraspModels models;
-    const char* env = std::getenv("BASIN_INFER_MODELS");
-    const std::string demos = data_path("demos/demos.json");
-    if (env && *env) {
-      models = learn::load_models(env);
-      source = std::string("models ") + env;
-    } else if (std::filesystem::exists(demos)) {
-      models = learn::learn_models(data_path("demos"), hand);
-      source = "learned from data/demos";
-    } else {
-      models = infer::testing::synthetic_models(hand);
-      source = "synthetic models";
-    }
+    const learn::GraspModels models = bench::benchmark_models(hand, source);
     const objects::Object mug = objects::make_object("mug_round");
     Rng rng(1);
     cloud = cloud::sense(objects::world_mesh(mug), objects::camera_looking_at(mug), rng).cloud;

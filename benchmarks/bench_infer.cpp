@@ -42,7 +42,7 @@
 #include <optional>
 #include <string>
 
-#include "../tests/infer/synthetic_models.hpp"
+#include "bench_models.hpp"
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
 #include "basin/density/kde_eval.hpp"
@@ -63,18 +63,7 @@ struct Data {
   cloud::PointCloud cloud;
   std::unique_ptr<cloud::ObjectModel> object;
   Data() {
-    const char* env = std::getenv("BASIN_INFER_MODELS");
-    const std::string demos = data_path("demos/demos.json");
-    if (env && *env) {
-      models = learn::load_models(env);
-      source = std::string("models ") + env;
-    } else if (std::filesystem::exists(demos)) {
-      models = learn::learn_models(data_path("demos"), hand);
-      source = "learned from data/demos";
-    } else {
-      models = infer::testing::synthetic_models(hand);
-      source = "synthetic models";
-    }
+    models = bench::benchmark_models(hand, source);
     const objects::Object mug = objects::make_object("mug_round");
     Rng rng(1);
     cloud = cloud::sense(objects::world_mesh(mug), objects::camera_looking_at(mug), rng).cloud;
