@@ -1,4 +1,5 @@
-// `basin execute` end to end: a good plan gives trial.json and the CSV; bad usage exits 2,
+// `basin execute` end to end: a good plan gives trial.json and the CSV (with and without the
+// rest rule, --full-phases); bad usage exits 2,
 // bad files exit 1, and nothing is left half-written.
 #include <cstdio>
 #include <cstdlib>
@@ -56,7 +57,20 @@ TEST(ExecuteCli, RunsAPlan) {
   EXPECT_NE(header.find("index_inner_joint"), std::string::npos);
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_GT(rows, 400);  // 5 s every 10 ms
+  // The rest rule ended the hold once the pan was still in the hand: fewer than 5 s every
+  // 10 ms, and at least the approach, close, settle, lift (3 s) and the rule's 0.2 s window.
+  EXPECT_EQ(j.at("ended_at_rest").get<int>(), 1);
+  EXPECT_LT(j.at("steps").get<long>(), 5000);
+  EXPECT_GE(rows, 320);
+  EXPECT_LT(rows, 500);
+  // --full-phases: the whole 2 s hold, the same verdict.
+  ASSERT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object saucepan --no-disturbances --full-phases --out " +
+                (dir / "full.json")),
+            0);
+  const nlohmann::json f = nlohmann::json::parse(basin::read_file(dir / "full.json"));
+  EXPECT_EQ(f.at("ended_at_rest").get<int>(), 0);
+  EXPECT_EQ(f.at("steps").get<long>(), 5000);
+  EXPECT_EQ(f.at("success_lift").get<bool>(), j.at("success_lift").get<bool>());
 }
 
 // --wrist-error: the verdict records the drawn error, of exactly the asked size, and the

@@ -91,6 +91,7 @@ TEST(Trial, HeldAllowsTheReSeatDuringTheLiftAndMatchesTheRecordedMotion) {
     options.world.max_tendon_tension = 2.0;
     options.max_rotation_deg = 10.0;
     options.stop_on_failure = stop;
+    options.rest.enabled = false;  // the whole hold (the rest rule: test_rest_rule.cpp)
     options.record_interval = options.world.time_step;
     const TrialResult r = run_trial(softhand(), pan, test::saucepan_handle_grasp(0.02), options);
     ASSERT_TRUE(r.stable) << r.reason;
