@@ -667,6 +667,19 @@ TEST(PoseDensity, LogPdfEachEqualsOneByOne) {
     }
   }
   EXPECT_EQ(out[3], -kInf);
+  std::vector<Eigen::Matrix<double, 7, 1>> gradients(5);
+  PoseDensity::log_pdf_and_gradient_each(pointers.data(), poses.data(), 5, out.data(), gradients.data());
+  for (int i = 0; i < 5; ++i) {
+    Eigen::Matrix<double, 7, 1> g;
+    const Pose& q = queries[static_cast<std::size_t>(i)];
+    const double one = densities[static_cast<std::size_t>(i)].log_pdf_and_gradient(q.position, q.rotation, g);
+    if (std::isnan(one)) {
+      EXPECT_TRUE(std::isnan(out[static_cast<std::size_t>(i)]));
+    } else {
+      EXPECT_EQ(out[static_cast<std::size_t>(i)], one) << i;
+    }
+    EXPECT_EQ(gradients[static_cast<std::size_t>(i)], g) << i;
+  }
 }
 
 TEST(VectorCode, DescriptorRunningSumsMatchAScalarLoop) {

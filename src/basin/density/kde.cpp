@@ -479,17 +479,30 @@ double PoseDensity::log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quatern
 
 double PoseDensity::log_pdf(const Pose& s) const { return log_pdf_value(s.position, s.rotation); }
 
-void PoseDensity::log_pdf_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n,
-                               double* out) {
+const std::vector<detail::CandidateRanges>& PoseDensity::request(const PoseDensity* const* densities,
+                                                                const Pose* const* poses, std::size_t n) {
   thread_local std::vector<detail::CandidateRanges> ranges;
   ranges.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const PoseDensity& d = *densities[i];
     const Pose& s = *poses[i];
     if (s.position.hasNaN() || s.rotation.coeffs().hasNaN()) continue;
-    ranges[i] = d.candidates(s.position);
-    detail::prefetch_kernels(d.arrays_, ranges[i], false);
+    ranges[i] = densities[i]->candidates(s.position);
+    detail::prefetch_kernels(densities[i]->arrays_, ranges[i], false);
   }
+  return ranges;
+}
+
+detail::EvalQuery PoseDensity::query(const Pose& s) const {
+  detail::EvalQuery e = query_of(s.position, s.rotation);
+  e.cutoff_sq = cutoff_sq_;
+  e.inv_two_sigma_sq = inv_two_sigma_sq_;
+  e.kappa = kappa_;
+  return e;
+}
+
+void PoseDensity::log_pdf_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n,
+                               double* out) {
+  const std::vector<detail::CandidateRanges>& ranges = request(densities, poses, n);
   for (std::size_t i = 0; i < n; ++i) {
     const PoseDensity& d = *densities[i];
     const Pose& s = *poses[i];
@@ -497,11 +510,23 @@ void PoseDensity::log_pdf_each(const PoseDensity* const* densities, const Pose* 
       out[i] = kNaN;
       continue;
     }
-    detail::EvalQuery e = query_of(s.position, s.rotation);
-    e.cutoff_sq = d.cutoff_sq_;
-    e.inv_two_sigma_sq = d.inv_two_sigma_sq_;
-    e.kappa = d.kappa_;
-    out[i] = detail::log_sum_kernels(d.arrays_, ranges[i], e, false) + d.log_normaliser_;  // Eq. 18
+    out[i] = detail::log_sum_kernels(d.arrays_, ranges[i], d.query(s), false) + d.log_normaliser_;  // Eq. 18
+  }
+}
+
+void PoseDensity::log_pdf_and_gradient_each(const PoseDensity* const* densities, const Pose* const* poses,
+                                            std::size_t n, double* out, Eigen::Matrix<double, 7, 1>* gradients) {
+  const std::vector<detail::CandidateRanges>& ranges = request(densities, poses, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PoseDensity& d = *densities[i];
+    const Pose& s = *poses[i];
+    gradients[i].setZero();
+    if (s.position.hasNaN() || s.rotation.coeffs().hasNaN()) {
+      out[i] = kNaN;
+      continue;
+    }
+    out[i] = detail::log_sum_kernels_gradient(d.arrays_, ranges[i], d.query(s), gradients[i].data()) +
+             d.log_normaliser_;  // Eq. 18
   }
 }
 
@@ -509,11 +534,8 @@ double PoseDensity::log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::
                                          Eigen::Matrix<double, 7, 1>& gradient) const {
   gradient.setZero();
   if (p.hasNaN() || q.coeffs().hasNaN()) return kNaN;
-  detail::EvalQuery e = query_of(p, q);
-  e.cutoff_sq = cutoff_sq_;
-  e.inv_two_sigma_sq = inv_two_sigma_sq_;
-  e.kappa = kappa_;
-  return detail::log_sum_kernels_gradient(arrays_, candidates(p), e, gradient.data()) + log_normaliser_;  // Eq. 18
+  return detail::log_sum_kernels_gradient(arrays_, candidates(p), query(Pose(p, q)), gradient.data()) +
+         log_normaliser_;  // Eq. 18
 }
 
 Pose PoseDensity::sample(Rng& rng) const {

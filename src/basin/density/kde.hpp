@@ -94,6 +94,9 @@ struct Truncation {
 };
 
 class PositionGrid;  // internal: uniform-grid index over kernel positions
+namespace detail {
+struct EvalQuery;  // kde_eval.hpp
+}  // namespace detail
 
 namespace detail {
 
@@ -219,6 +222,9 @@ class PoseDensity {
   /// every density's kernels are requested from memory before the first sum, so that their
   /// cache misses overlap (one density per hand link, say).
   static void log_pdf_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n, double* out);
+  /// The same for log_pdf_and_gradient: out[i] and gradients[i] (7 each) for every i < n.
+  static void log_pdf_and_gradient_each(const PoseDensity* const* densities, const Pose* const* poses, std::size_t n,
+                                        double* out, Eigen::Matrix<double, 7, 1>* gradients);
 
   /// A sample s ~ Q: a kernel by weight, then its Gaussian position and Θ orientation.
   Pose sample(Rng& rng) const;
@@ -229,6 +235,12 @@ class PoseDensity {
  private:
   detail::CandidateRanges candidates(const Eigen::Vector3d& p) const;
   double log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) const;
+  /// The evaluation constants of a query at s.
+  detail::EvalQuery query(const Pose& s) const;
+  /// Every density's candidate ranges for its pose, each requested from memory (for the
+  /// *_each evaluations); per-thread storage, valid until the next call on this thread.
+  static const std::vector<detail::CandidateRanges>& request(const PoseDensity* const* densities,
+                                                             const Pose* const* poses, std::size_t n);
 
   std::vector<Pose> kernels_;
   std::vector<double> weights_;

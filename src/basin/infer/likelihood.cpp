@@ -492,10 +492,20 @@ double GraspLikelihood::eq21_and_gradient(const Eigen::VectorXd& x, double* conf
   force.assign(links, Eigen::Vector3d::Zero());
   moment.assign(links, Eigen::Vector3d::Zero());
   double query = 0.0;
-  for (const QueryDensity& density : *context_.queries) {
-    const Pose& s = world_T_link[static_cast<std::size_t>(density.link())];
-    Eigen::Matrix<double, 7, 1> g;
-    const double v = density.log_pdf_gradient(s.position, s.rotation, g);  // Eq. 18
+  const std::vector<QueryDensity>& queries = *context_.queries;
+  thread_local std::vector<const Pose*> poses;
+  thread_local std::vector<double> values;
+  thread_local std::vector<Eigen::Matrix<double, 7, 1>> gradients;
+  poses.resize(queries.size());
+  values.resize(queries.size());
+  gradients.resize(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) poses[i] = &world_T_link[static_cast<std::size_t>(queries[i].link())];
+  QueryDensity::log_pdf_gradient_each(queries, poses.data(), values.data(), gradients.data());  // Eq. 18
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const QueryDensity& density = queries[i];
+    const Pose& s = *poses[i];
+    const Eigen::Matrix<double, 7, 1>& g = gradients[i];
+    const double v = values[i];
     if (!std::isfinite(v)) return kInf;
     query -= v;
     const Eigen::Vector3d f = -g.head<3>();  // of −log Q

@@ -82,6 +82,19 @@ void QueryDensity::log_pdf_each(const std::vector<QueryDensity>& queries, const 
     if (out[i] == -std::numeric_limits<double>::infinity()) out[i] = queries[i].fallback_.log_pdf(*poses[i]);
 }
 
+void QueryDensity::log_pdf_gradient_each(const std::vector<QueryDensity>& queries, const Pose* const* poses,
+                                         double* out, Eigen::Matrix<double, 7, 1>* gradients) {
+  thread_local std::vector<const density::PoseDensity*> truncated;
+  truncated.resize(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) truncated[i] = &queries[i].density_;
+  density::PoseDensity::log_pdf_and_gradient_each(truncated.data(), poses, queries.size(), out, gradients);
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    if (out[i] == -std::numeric_limits<double>::infinity())
+      out[i] = queries[i].fallback_.log_pdf_and_gradient(poses[i]->position, poses[i]->rotation, gradients[i]);
+    if (!std::isfinite(out[i]) || !gradients[i].allFinite()) gradients[i].setZero();
+  }
+}
+
 double QueryDensity::log_pdf_gradient(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                                       Eigen::Matrix<double, 7, 1>& gradient) const {
   double v = density_.log_pdf_and_gradient(p, q, gradient);

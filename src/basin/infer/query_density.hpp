@@ -124,6 +124,9 @@ class QueryDensity {
   /// out[i] = queries[i].log_pdf(*poses[i]) for every density of `queries`, the same values,
   /// with every density's kernels requested from memory first (PoseDensity::log_pdf_each).
   static void log_pdf_each(const std::vector<QueryDensity>& queries, const Pose* const* poses, double* out);
+  /// The same for log_pdf_gradient: out[i] and gradients[i] for every density of `queries`.
+  static void log_pdf_gradient_each(const std::vector<QueryDensity>& queries, const Pose* const* poses, double* out,
+                                    Eigen::Matrix<double, 7, 1>* gradients);
   /// The same for any scalar T (double, ceres::Jet): see PoseDensity::log_pdf<T>.
   template <typename T>
   T log_pdf(const Eigen::Matrix<T, 3, 1>& p, const Eigen::Quaternion<T>& q) const;
