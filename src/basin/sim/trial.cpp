@@ -275,7 +275,7 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   bool lift_failed = false, held_failed = false;
   const RestRule& rule = options.rest;
   RestDetector rest(rule, h);
-  // Whether maxima (d, r) stay below the limits over `left` seconds at the rest thresholds.
+  // Whether maxima (d, r) stay below the limits over `left` seconds at the rule's drift rates.
   auto stays_within = [&](double d, double r, double left) {
     return RestDetector::stays_below(d, rule.drift_rate_m(), left, options.max_displacement) &&
            RestDetector::stays_below(r, rule.drift_rate_deg(), left, options.max_rotation_deg);

@@ -42,8 +42,8 @@
 //                     start). Computing it never changes the verdicts or displacement_m /
 //                     rotation_deg: with stop_on_failure the hold goes on after success_lift
 //                     has failed only while the motion since the hold's start stays within
-//                     the limits (so an object left on the table now costs the whole 2 s
-//                     hold, 2 000 cheap steps of a free hand and a resting object), and
+//                     the limits (so an object left on the table costs the hold until the
+//                     rest rule ends it: the whole 2 s without the rule), and
 //                     those two maxima stay at their values when success_lift failed.
 // `reason` is empty when success_strict holds; else it names the first failure (an
 // instability from the simulator, "moved 7.2 cm during the hold", "disturbance -y: turned
