@@ -1,7 +1,7 @@
-// The rest rule (sim/trial.hpp, RestRule): the detector on synthetic speed series, the
-// bound it relies on, and the shortcut against the long path — the same trials run with
+// The rest rule (sim/trial.hpp, RestRule): the detector on synthetic series, the bound it
+// relies on, determinism, and the shortcut against the long path — the same trials run with
 // every phase at its full duration give the same verdicts, and measures within the rule's
-// bound (threshold × the time the shortcut skipped).
+// bound (drift rate × the time the shortcut skipped).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -140,6 +140,28 @@ void expect_same_verdicts(const objects::Object& object, const Grasp& grasp, Tri
 TEST(RestRule, SameVerdictsAsFullPhasesOnTheSaucepanHandle) {
   const objects::Object pan = objects::make_object("saucepan");
   expect_same_verdicts(pan, test::saucepan_handle_grasp(), TrialOptions{}, true);
+}
+
+// With the rule the trial stays deterministic: the same strict trial twice gives the same
+// steps, phases ended and measures, bit for bit.
+TEST(RestRule, Deterministic) {
+  const objects::Object pan = objects::make_object("saucepan");
+  TrialOptions options;
+  options.record_interval = 0.0;
+  const TrialResult a = run_trial(softhand(), pan, test::saucepan_handle_grasp(), options);
+  const TrialResult b = run_trial(softhand(), pan, test::saucepan_handle_grasp(), options);
+  EXPECT_GT(a.ended_at_rest, 0);
+  EXPECT_EQ(a.ended_at_rest, b.ended_at_rest);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.displacement_m, b.displacement_m);
+  EXPECT_EQ(a.rotation_deg, b.rotation_deg);
+  EXPECT_EQ(a.reason, b.reason);
+  ASSERT_EQ(a.disturbances.size(), b.disturbances.size());
+  for (std::size_t k = 0; k < a.disturbances.size(); ++k) {
+    EXPECT_EQ(a.disturbances[k].steps, b.disturbances[k].steps) << k;
+    EXPECT_EQ(a.disturbances[k].displacement_m, b.disturbances[k].displacement_m) << k;
+    EXPECT_EQ(a.disturbances[k].rotation_deg, b.disturbances[k].rotation_deg) << k;
+  }
 }
 
 // The open hand leaves the saucepan on the table: success_lift fails at the hold's first
