@@ -295,51 +295,39 @@ Data& data() {
   return d;
 }
 
-void BM_PoseOnly(benchmark::State& state) {
+/// Every pose in turn: forward kinematics, update_geometry, then `query(hand data)`.
+template <typename Query>
+void per_pose(benchmark::State& state, Query&& query) {
   Data& d = data();
   hand::HandData hd(d.hand);
   std::size_t i = 0;
   for (auto _ : state) {
     hand::forward_kinematics(d.hand, hd, d.world_T_wrist[i], d.configuration[i]);
     hand::update_geometry(d.hand, hd);
-    benchmark::DoNotOptimize(hd.aabb_min);
+    benchmark::DoNotOptimize(query(hd));
     i = (i + 1) % d.world_T_wrist.size();
   }
   state.SetItemsProcessed(state.iterations());
   d.label(state);
+}
+
+void BM_PoseOnly(benchmark::State& state) {
+  per_pose(state, [](const hand::HandData& hd) { return hd.aabb_min.x(); });
 }
 BENCHMARK(BM_PoseOnly)->Unit(benchmark::kMicrosecond);
 
 void BM_PenetrationPointGrid(benchmark::State& state) {
   Data& d = data();
-  hand::HandData hd(d.hand);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hand::forward_kinematics(d.hand, hd, d.world_T_wrist[i], d.configuration[i]);
-    hand::update_geometry(d.hand, hd);
-    benchmark::DoNotOptimize(hand::max_penetration(d.hand, hd, *d.grid).depth);
-    i = (i + 1) % d.world_T_wrist.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  d.label(state);
+  per_pose(state, [&](hand::HandData& hd) { return hand::max_penetration(d.hand, hd, *d.grid).depth; });
 }
 BENCHMARK(BM_PenetrationPointGrid)->Unit(benchmark::kMicrosecond);
 
 void BM_PenetrationFcl(benchmark::State& state) {
   Data& d = data();
-  hand::HandData hd(d.hand);
   FclQuery q;
   const int kind = static_cast<int>(state.range(0));
   const bool against_manager = state.range(1) == 1;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hand::forward_kinematics(d.hand, hd, d.world_T_wrist[i], d.configuration[i]);
-    hand::update_geometry(d.hand, hd);
-    benchmark::DoNotOptimize(d.fcl_depth(hd, kind, against_manager, q));
-    i = (i + 1) % d.world_T_wrist.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  d.label(state);
+  per_pose(state, [&](hand::HandData& hd) { return d.fcl_depth(hd, kind, against_manager, q); });
 }
 BENCHMARK(BM_PenetrationFcl)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
@@ -365,16 +353,7 @@ BENCHMARK(BM_FclBroadphaseOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_PenetrationLinearScan(benchmark::State& state) {
   Data& d = data();
-  hand::HandData hd(d.hand);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hand::forward_kinematics(d.hand, hd, d.world_T_wrist[i], d.configuration[i]);
-    hand::update_geometry(d.hand, hd);
-    benchmark::DoNotOptimize(hand::max_penetration(d.hand, hd, d.cloud.points).depth);
-    i = (i + 1) % d.world_T_wrist.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  d.label(state);
+  per_pose(state, [&](hand::HandData& hd) { return hand::max_penetration(d.hand, hd, d.cloud.points).depth; });
 }
 BENCHMARK(BM_PenetrationLinearScan)->Unit(benchmark::kMicrosecond);
 
