@@ -355,7 +355,9 @@ double FeatureDensity::log_pdf(const Feature& x) const {
   e.inv_two_sigma_sq = 0.5 / (p * p);
   e.kappa = bandwidth_.kappa;
   e.inv_two_sigma_r_sq = 0.5 / (sr * sr);
-  return detail::log_sum_kernels(arrays_, candidates(v.position), e, true) + log_normaliser_;  // Eq. 2 with Eq. 4
+  const detail::CandidateRanges ranges = candidates(v.position);
+  detail::prefetch_kernels(arrays_, ranges, true);
+  return detail::log_sum_kernels(arrays_, ranges, e, true) + log_normaliser_;  // Eq. 2 with Eq. 4
 }
 
 double FeatureDensity::log_marginal_descriptor(const Eigen::Vector2d& r) const {
@@ -474,7 +476,9 @@ double PoseDensity::log_pdf_value(const Eigen::Vector3d& p, const Eigen::Quatern
   e.cutoff_sq = cutoff_sq_;
   e.inv_two_sigma_sq = inv_two_sigma_sq_;
   e.kappa = kappa_;
-  return detail::log_sum_kernels(arrays_, candidates(p), e, false) + log_normaliser_;  // Eq. 18
+  const detail::CandidateRanges ranges = candidates(p);
+  detail::prefetch_kernels(arrays_, ranges, false);
+  return detail::log_sum_kernels(arrays_, ranges, e, false) + log_normaliser_;  // Eq. 18
 }
 
 double PoseDensity::log_pdf(const Pose& s) const { return log_pdf_value(s.position, s.rotation); }
@@ -534,8 +538,9 @@ double PoseDensity::log_pdf_and_gradient(const Eigen::Vector3d& p, const Eigen::
                                          Eigen::Matrix<double, 7, 1>& gradient) const {
   gradient.setZero();
   if (p.hasNaN() || q.coeffs().hasNaN()) return kNaN;
-  return detail::log_sum_kernels_gradient(arrays_, candidates(p), query(Pose(p, q)), gradient.data()) +
-         log_normaliser_;  // Eq. 18
+  const detail::CandidateRanges ranges = candidates(p);
+  detail::prefetch_kernels(arrays_, ranges, false);
+  return detail::log_sum_kernels_gradient(arrays_, ranges, query(Pose(p, q)), gradient.data()) + log_normaliser_;  // Eq. 18
 }
 
 Pose PoseDensity::sample(Rng& rng) const {

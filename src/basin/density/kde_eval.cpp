@@ -254,7 +254,8 @@ BASIN_ALWAYS_INLINE void prefetch_ranges(const KernelArrays& k, const CandidateR
   }
 }
 
-/// Pass 1 of the fast path over every candidate range: the kept terms t_j and 2κ|μ_jᵀq| (and,
+/// Pass 1 of the fast path over every candidate range (the caller has requested the ranges
+/// from memory, prefetch_kernels): the kept terms t_j and 2κ|μ_jᵀq| (and,
 /// with kIndices, each kept kernel's index) compacted into the buffers, branch-free; `flush`
 /// (an always-inlined functor: (n, lanes' maximum, smallest kept 2κ|d|)) sums a full buffer
 /// and empties it, and is called once more at the end.
@@ -266,7 +267,6 @@ BASIN_ALWAYS_INLINE void collect_kept(const KernelArrays& k, const CandidateRang
   splat(kDropBelow, drop);
   v4d lane_max = l.minus_inf, lane_gmin = l.plus_inf;
   int n = 0;  // kept terms in the buffer
-  prefetch_ranges<kDescriptor>(k, ranges);
   for (int range = 0; range < ranges.count; ++range) {
     const std::int64_t begin = ranges.bounds[2 * range], end = ranges.bounds[2 * range + 1];
     for (std::int64_t j = begin; j < end; j += 4) {

@@ -43,9 +43,9 @@ struct EvalQuery {
 double log_sum_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                        bool with_descriptor);
 
-/// Asks the memory system for the candidate ranges' kernels (the prefetch log_sum_kernels
-/// does itself), so that a caller about to evaluate several densities can overlap their
-/// cache misses.
+/// Asks the memory system for the candidate ranges' kernels before a sum reads them (the
+/// ranges are too short for the hardware's stream prefetcher); a caller about to evaluate
+/// several densities requests them all first, so that their cache misses overlap.
 void prefetch_kernels(const KernelArrays& kernels, const CandidateRanges& ranges, bool with_descriptor);
 
 /// The same sum over pose kernels (no descriptor) and its gradient with respect to the query
