@@ -565,7 +565,7 @@ ProxyChoice brute_force_choice(const std::vector<std::vector<ProxyTrial>>& table
 TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
   Rng rng(2025);
   const double margins[] = {0.1, 0.3, 0.5, 0.5, 0.7, 0.95};  // repeated values make ties
-  int stopped_by_margin = 0, moved_by_margin = 0, skipped = 0;
+  int stopped_by_margin = 0, moved_by_margin = 0, skipped = 0, skipped_plain = 0;
   for (int n = 0; n < 4000; ++n) {
     const std::size_t k = 1 + rng.index(5);
     const int per = 1 + static_cast<int>(rng.index(3));
@@ -590,8 +590,8 @@ TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
       } else {
         EXPECT_TRUE(std::isnan(got.margin));
       }
-      // in order, grasp by grasp from its trial 0, trial by trial; without a margin every trial
-      // of every grasp up to the stop, with one some last trials may be skipped (never a choice)
+      // in order, grasp by grasp from its trial 0, trial by trial; a grasp's last trials may be
+      // skipped once it can no longer be chosen (never the chosen one's)
       for (std::size_t c = 0; c < calls.size(); ++c) {
         const auto [i, j] = calls[c];
         if (c == 0 || i != calls[c - 1].first) {
@@ -603,12 +603,12 @@ TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
           EXPECT_EQ(j, calls[c - 1].second + 1);
         }
       }
-      if (m == 0) {
-        EXPECT_EQ(got.tried, want.tried);
-      } else {
-        EXPECT_LE(got.tried, want.tried);
+      EXPECT_LE(got.tried, want.tried);
+      if (got.index) {  // the chosen grasp ran every trial
+        EXPECT_EQ(std::count_if(calls.begin(), calls.end(), [&](const auto& c) { return c.first == *got.index; }), per);
       }
       skipped += got.tried < want.tried;
+      skipped_plain += m == 0 && got.tried < want.tried;
       if (m == 0.5) {
         const ProxyChoice plain = brute_force_choice(table, 0.0);
         stopped_by_margin += want.tried > plain.tried;
@@ -620,6 +620,7 @@ TEST(Verification, ChoiceRuleMatchesTheBruteForceOnRandomTables) {
   EXPECT_GT(stopped_by_margin, 100);
   EXPECT_GT(moved_by_margin, 100);
   EXPECT_GT(skipped, 100);
+  EXPECT_GT(skipped_plain, 100);
 }
 
 // The robust verification (ProxyCheck::errors > 0): the choice against a brute-force
@@ -680,7 +681,7 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   ASSERT_TRUE(c.index.has_value());
   EXPECT_EQ(*c.index, expected);
   EXPECT_EQ(c.score, best);
-  EXPECT_EQ(c.tried, expected_tried);
+  EXPECT_LE(c.tried, expected_tried);  // fewer when a grasp's last trials cannot change the choice
   // k caps the grasps tried: the air grasp alone scores 0 → none
   const ProxyChoice none = choose_on_proxy(hand, proxy, grasps, 1, lift, check, errors);
   EXPECT_FALSE(none.index.has_value());
@@ -732,7 +733,7 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
   const ProxyChoice want_light = brute_force_choice(with_light, 0.0);
   ASSERT_EQ(got_light.index, want_light.index);
   EXPECT_EQ(got_light.score, want_light.score);
-  EXPECT_EQ(got_light.tried, want_light.tried);
+  EXPECT_LE(got_light.tried, want_light.tried);
   for (double m : {-0.1, 1.5, std::nan("")}) {
     ProxyCheck bad;
     bad.margin = m;

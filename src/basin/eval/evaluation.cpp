@@ -160,15 +160,16 @@ ProxyChoice choose_by_trials(std::size_t k, int per_grasp, double margin,
   for (std::size_t i = 0; i < k && !done(); ++i) {
     int score = 0;
     double worst = 0.0;
-    bool out = false;  // with a margin: this grasp can no longer be chosen, its last trials are skipped
+    bool out = false;  // this grasp can no longer be chosen: its last trials are skipped
     for (int j = 0; j < per_grasp && !out; ++j) {
       const ProxyTrial t = run(i, j);
       ++choice.tried;
       if (t.lift) ++score;
       worst = std::max(worst, t.lift ? t.margin : std::numeric_limits<double>::infinity());
       const int most = score + per_grasp - 1 - j;  // its score if every trial left lifts
-      out = margin > 0 && j + 1 < per_grasp && choice.score > 0 &&
-            (most < choice.score || (most == choice.score && worst >= choice.margin));
+      // Ties go to the better rank (the best so far) unless a margin breaks them.
+      out = j + 1 < per_grasp && choice.score > 0 &&
+            (most < choice.score || (most == choice.score && (margin <= 0 || worst >= choice.margin)));
     }
     if (out) continue;
     if (score > choice.score || (margin > 0 && score > 0 && score == choice.score && worst < choice.margin)) {

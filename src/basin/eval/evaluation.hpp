@@ -301,11 +301,11 @@ struct ProxyTrial {
 double lift_margin(const sim::TrialResult& result, const sim::TrialOptions& trial);
 /// choose_on_proxy's rule on given outcomes: grasps 0..k-1 in order, each by `per_grasp`
 /// trials run(i, j), called in the order j = 0 (as planned), 1, ..., per_grasp - 1, with
-/// ProxyCheck::margin `margin`; it stops as documented above. With margin > 0 a grasp's last
-/// trials are also skipped once it can no longer be chosen (even if they all lifted it would
-/// not beat the best so far: a lower score, or the same with a margin no smaller): the same
-/// choice for fewer trials, `tried` counting those run. choose_on_proxy is this with run = a
-/// proxy trial.
+/// ProxyCheck::margin `margin`; it stops as documented above. A grasp's last trials are also
+/// skipped once it can no longer be chosen (even if they all lifted it would not beat the best
+/// so far: a lower score, or the same score, which goes to the better rank, or with margin > 0
+/// to a margin no larger): the same choice for fewer trials, `tried` counting those run.
+/// choose_on_proxy is this with run = a proxy trial.
 ProxyChoice choose_by_trials(std::size_t k, int per_grasp, double margin,
                              const std::function<ProxyTrial(std::size_t, int)>& run);
 ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
