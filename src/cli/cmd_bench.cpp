@@ -44,8 +44,8 @@
 //       never, or without an sa run); objective_best: the trace's final best; budget: per type;
 //       pad_*: the trials' soft-pad friction (sim::WorldOptions; summaries written before the
 //       pads existed lack the two columns and are not read by --resume); selection:
-//       per-type or across-types (summaries written before session 15 lack the column and are
-//       read as per-type, which they all were).
+//       per-type or across-types (older summaries without the column are read as per-type,
+//       which they all were).
 // --resume keeps the rows of an existing DIR/summary.csv and runs only the (optimizer, object,
 // seed) runs it lacks, so a long sweep can be stopped and continued (the streams depend only
 // on the seed and the object's index in the list, not on what ran before). The kept rows must
@@ -222,7 +222,7 @@ std::vector<Row> read_summary(const std::string& path) {
   std::istringstream in(text);
   std::string line;
   const std::string header = summary_csv({});
-  // Before session 15 the last column (selection) did not exist; those runs were per type.
+  // Older summaries lack the last column (selection); those runs were all per type.
   const std::string per_type_header = header.substr(0, header.size() - std::string(",selection\n").size()) + "\n";
   if (!std::getline(in, line) || (line + "\n" != header && line + "\n" != per_type_header))
     throw FileError(path, "not a basin bench summary (header '" + line.substr(0, 80) + "')");

@@ -1,6 +1,6 @@
 // basin reproduce — the paper's experiment end to end on the shipped data (the main job).
 //
-//   basin reproduce [--out paper/results] [--placements N] [--seed S] [--optimizer sa] [--budget N]
+//   basin reproduce [--out results/reproduce] [--placements N] [--seed S] [--optimizer sa] [--budget N]
 //                   [--objects NAMES|test] [--ablations] [--seeds-per-type N]
 //                   [--sigma-position M] [--cutoff N] [--plans-out DIR] [--replay DIR]
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
@@ -11,8 +11,8 @@
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
 //    paper's 15; `--objects test` for all of them) and placement: one view, inference with
-//    the paper's annealing, then (basin's verification step, since session 18; --verify 0 for
-//    the paper's "execute the best grasp") the first of the best 5 grasps that lifts a proxy
+//    the paper's annealing, then (basin's verification step; --verify 0 for the paper's
+//    "execute the best grasp") the first of the best 5 grasps that lifts a proxy
 //    body guessed from the view executed in simulation (eval/evaluation.hpp);
 // 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
 //    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
@@ -31,7 +31,7 @@
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 //    --verify-per-type N (an experiment): the verification (and the audit) try the best N
 //    grasps of each type, in rank order, instead of the best --verify overall.
-//    --refine M (on since session 22, M = 0.02 since session 24; 0: off): the plan about to be
+//    --refine M (M = 0.02 m by default; 0: off): the plan about to be
 //    executed and six copies moved by +-M along its final wrist frame's axes are tried on the
 //    proxy (also under --refine-errors wrist errors each) and the one that lifts it most often
 //    is executed; --refine-turn-deg and --refine-margin are experiments on it (off).
@@ -82,7 +82,7 @@ nlohmann::json rate_json(const eval::Rate& r) {
 
 void add_reproduce_command(CLI::App& app) {
   struct Options {
-    std::string out = "paper/results";
+    std::string out = "results/reproduce";
     std::string demos;
     std::string objects;
     int placements = 1;
@@ -111,7 +111,10 @@ void add_reproduce_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
-  sub->add_option("--out", opt->out, "folder for reproduce.csv, summary.json, ablations.csv")->capture_default_str();
+  sub->add_option("--out", opt->out,
+                  "folder for reproduce.csv, summary.json, ablations.csv (the shipped results are paper/results: "
+                  "regenerate them with --out paper/results)")
+      ->capture_default_str();
   sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
   sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all); "
                                              "default: the paper's 15, the first 15 test objects; validation: the "
@@ -286,7 +289,7 @@ void add_reproduce_command(CLI::App& app) {
                            // the grasp types searched (every type of the models unless --types)
                            {"types", opt->types.empty() ? nlohmann::json("all") : nlohmann::json(opt->types)},
                            {"motor", opt->motor},
-                           // the open-hand reach's collision alpha (0: the paper's W; every run before session 15)
+                           // the open-hand reach's collision alpha (0: the paper's W)
                            {"reach_alpha_per_m", opt->reach_alpha},
                            {"ablations", opt->ablations},
                            // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
@@ -296,39 +299,39 @@ void add_reproduce_command(CLI::App& app) {
                            {"tendon_max_nm", world.max_tendon_tension},
                            {"tendon_stiffness_nm_per_rad", world.tendon_stiffness},
                            {"joint_damping_nms_per_rad", world.joint_damping},
-                           // the squeeze's ramp after closing (0: none; every run before session 16)
+                           // the squeeze's ramp after closing (0: none)
                            {"squeeze_s", trial.squeeze_duration},
-                           // the walls' box width, objects' and proxy's (0.03 m in every run before session 28)
+                           // the walls' box width, objects' and proxy's (m)
                            {"wall_box_width_m", opt->pad.wall_box_width},
-                           // an error of execution (0 and 0: the plans as planned; every run before session 17)
+                           // an error of execution (0 and 0: the plans as planned)
                            {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
                                             {"seed", opt->wrist_error.seed}}},
-                           // the verification step's K (0: the paper's best grasp; every run before session 18)
+                           // the verification step's K (0: the paper's best grasp)
                            {"verify_top", opt->verify.top},
-                           // its wrist errors per grasp (0: once, as planned; every run before session 19)
+                           // its wrist errors per grasp (0: once, as planned)
                            {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
-                           // the proxy's mass prior (areal: one areal density; every run before session 22)
+                           // the proxy's mass prior (areal: one areal density)
                            {"proxy_mass", opt->verify.proxy_mass},
-                           // the light proxy's mass fraction (0: no light trial; every run before session 25)
+                           // the light proxy's mass fraction (0: no light trial)
                            {"proxy_light", opt->verify.light},
-                           // the proxy handle's hidden back, metres (0: the seen voxels only; every run before session 26)
+                           // the proxy handle's hidden back, metres (0: the seen voxels only)
                            {"proxy_handle_depth", opt->verify.handle_depth},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
                            // the verification's candidates: the best N of each type (0: the best --verify overall)
                            {"verify_per_type", opt->verify_per_type},
-                           // the local refinement on the proxy (0 m: none; every run before session 21)
+                           // the local refinement on the proxy (0 m: none)
                            {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
-                           // the refinement's turns, degrees (0: moves only; every run before session 23)
+                           // the refinement's turns, degrees (0: moves only)
                            {"refine_turn_deg", opt->refine.turn_deg},
-                           // the refinement's margin (0: a plan lifting the proxy every time ends it; every run before session 25)
+                           // the refinement's margin (0: a plan lifting the proxy every time ends it)
                            {"refine_margin", opt->refine.margin},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},
-                           // the contact models' position bandwidth (5 mm in every run before session 9)
+                           // the contact models' position bandwidth (m)
                            {"contact_sigma_position_m", models.options.contact.sigma_position},
-                           // the query densities' kernel cut-off, in σ_p (5 in every run before session 11)
+                           // the query densities' kernel cut-off, in σ_p
                            {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
                            // the plans executed were an earlier run's (--replay), not inferred here
                            {"replay", opt->replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->replay)},

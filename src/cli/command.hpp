@@ -69,16 +69,15 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget);
 /// alone (infer::InferOptions::select_across_types). selection_across_types throws
 /// UsageError naming an unknown value.
 inline constexpr const char* kDefaultSelection = "across-types";
-/// The verification step's K for evaluate and reproduce (basin's method since session 18,
-/// decided on the dev set: NOTES.md "Inference"); 0 is the paper's "execute the best grasp".
+/// The verification step's K for evaluate and reproduce (basin's method, decided on the dev
+/// set: docs/decisions.md); 0 is the paper's "execute the best grasp".
 /// The library's eval::EvaluationOptions::verify_top and `basin infer` default to 0.
 inline constexpr int kDefaultVerifyTop = 5;
 /// The verification's wrist errors per grasp for evaluate and reproduce (eval::ProxyCheck);
 /// the library's and `basin infer`'s default is 0.
 inline constexpr int kDefaultVerifyErrors = 0;
-/// The local refinement's offset for evaluate and reproduce (basin's method since session 22,
-/// decided on fresh dev seeds 5-8 at 1 cm; 2 cm since session 24, decided on fresh dev seeds
-/// 11-14 by PREREG-session23: NOTES.md "Inference"); 0 turns it off. The library's
+/// The local refinement's offset for evaluate and reproduce (basin's method, decided on fresh
+/// dev seeds by a rule written before the runs: docs/decisions.md); 0 turns it off. The library's
 /// eval::EvaluationOptions::refine_offset_m defaults to 0.
 inline constexpr double kDefaultRefineMetres = 0.02;
 void add_selection_option(CLI::App* sub, std::string* selection);
@@ -168,14 +167,14 @@ struct VerifyOptions {
   double metres = 0.003;
   double degrees = 2.0;
   /// The proxy's mass prior, --proxy-mass: "areal" (one areal density, the default) or "size"
-  /// (session 22, an experiment: objects::kDevMassCoefficient * area^kDevMassExponent; +3/-3
-  /// of 72 fresh dev trials, not adopted: NOTES.md, "Inference").
+  /// (an experiment: objects::kDevMassCoefficient * area^kDevMassExponent; +3/-3 of 72 fresh
+  /// dev trials, not adopted: docs/history.md).
   std::string proxy_mass = "areal";
-  /// --proxy-light F (session 25, an experiment; 0: off): each grasp also tried once on a copy
+  /// --proxy-light F (an experiment; 0: off): each grasp also tried once on a copy
   /// of the proxy of F times its mass (eval::ProxyCheck::light), in the verification and the
   /// refinement alike.
   double light = 0.0;
-  /// --proxy-handle-depth D (session 26, an experiment; 0: off): the proxy's handle boxes also
+  /// --proxy-handle-depth D (an experiment; 0: off): the proxy's handle boxes also
   /// fill D metres behind each seen handle point along the camera's ray
   /// (objects::ProxyOptions::handle_depth).
   double handle_depth = 0.0;
@@ -193,9 +192,8 @@ void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* 
 /// to be executed and six copies moved by +-M metres along its final wrist frame's axes on the
 /// proxy, each also under --refine-errors E wrist errors of the verification's size
 /// (--verify-error, --verify-error-deg), and executes the one that lifts it most often;
-/// --refine-turn-deg D > 0 (an experiment, session 23) adds six copies turned by +-D degrees
-/// about the same axes, tried after the moves; --refine-margin X > 0 (an experiment, session
-/// 25) goes on past a plan that lifts the proxy every time unless it held it within X of the
+/// --refine-turn-deg D > 0 (an experiment) adds six copies turned by +-D degrees about the
+/// same axes, tried after the moves; --refine-margin X > 0 (an experiment) goes on past a plan that lifts the proxy every time unless it held it within X of the
 /// lift test's limits, and prefers the variant that held it stillest (eval::ProxyCheck::margin).
 /// apply_refine_options throws UsageError naming a bad value, else copies them in.
 struct RefineOptions {

@@ -80,8 +80,7 @@ void check_optimizer_options(const std::string& optimizer, std::int64_t budget) 
 void add_selection_option(CLI::App* sub, std::string* selection) {
   sub->add_option("--selection", *selection,
                   "how the selection steps rank candidates: across-types (all grasp types ranked together by Eq. 24, "
-                  "as the paper's Sec. VI.E) or per-type (each type keeps its own best 10%; basin's default until "
-                  "session 14)")
+                  "as the paper's Sec. VI.E) or per-type (each type keeps its own best 10%)")
       ->capture_default_str();
 }
 

@@ -29,7 +29,7 @@ endforeach()
 if(NOT bodies STREQUAL "body;O;P;Pc;F;Fc;FOd;FhOd;FcOd;FchOd;Ox05;Oy05;Ox2;Oy2;Of25;Of50")
   message(FATAL_ERROR "bodies: ${bodies}")
 endif()
-file(STRINGS ${RUN}/reproduce.csv trials)
+file(STRINGS ${RUN}/results/reproduce/reproduce.csv trials)  # the run wrote to its default folder
 list(GET trials 1 trial)
 string(REPLACE "," ";" t "${trial}")
 list(GET t 11 want_lift)
