@@ -18,7 +18,7 @@ if(TARGET basin::infer)
 endif()
 
 # A measurement program (not Google Benchmark): why the proxy's verdict differs from the
-# object's, on the plans a reproduce run kept (proxy_factorial.cpp's header; session 27).
+# object's, on the plans a reproduce run kept (proxy_factorial.cpp's header).
 if(TARGET basin::eval)
   add_executable(proxy_factorial proxy_factorial.cpp)
   target_link_libraries(proxy_factorial PRIVATE basin::eval)

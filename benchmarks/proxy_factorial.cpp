@@ -1,4 +1,4 @@
-// proxy_factorial — why does the proxy's verdict differ from the object's? (session 27)
+// proxy_factorial — why does the proxy's verdict differ from the object's?
 //
 // A measurement, not a benchmark of speed: each plan a `basin reproduce --plans-out DIR` run
 // kept is executed again, lift test only (no disturbances, the hold run to its end), on the
@@ -28,7 +28,7 @@
 //                             [--wall-box-width W] --out factorial.csv
 // (--bodies: only these bodies, in the order above; default all. --wall-box-width: the object
 // built with its walls' rings of boxes about W metres wide (objects::CatalogueOptions; the
-// catalogue's default, 0.0075 since session 28, 0.03 before) and the proxies' walls too
+// catalogue's default, 0.0075) and the proxies' walls too
 // (ProxyOptions::wall_box_width): a run's plans executed on walls of another pitch.)
 // Writes one CSV row per plan and body: object,placement,seed,grasp_type,body,mass_kg,
 // success_lift,held,seat_displacement_m,seat_rotation_deg,displacement_m,rotation_deg,

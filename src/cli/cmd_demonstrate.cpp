@@ -124,7 +124,7 @@ void add_demonstrate_command(CLI::App& app) {
       "example's are kept. Writes DIR/demos.json and DIR/<object>_view<k>.pcd. Deterministic per seed.\n"
       "The contact model (--pad-rolling/--pad-spinning, default: the simulator's soft pads; --friction\n"
       "if given, default: the objects' own) is appended to the set's generator line. The shipped\n"
-      "data/demos was made with rigid contacts at mu 0.5: see its README and NOTES.md.\n"
+      "data/demos was made with rigid contacts at mu 0.5: see its README and docs/decisions.md.\n"
       "Example:\n"
       "  basin demonstrate --seed 1 --out demos");
   sub->add_option("--seed", opts->seed, "seed of the start-pose perturbations and the camera noise")->capture_default_str();

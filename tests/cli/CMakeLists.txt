@@ -93,7 +93,7 @@ basin_cli_test(infer_unknown_selection 2 "--selection: unknown value 'all'"
                infer --models none --cloud none.pcd --out g.json --selection all)
 basin_cli_test(evaluate_unknown_selection 2 "--selection: unknown value 'x'"
                evaluate --models none --objects jug --out r.csv --selection x)
-# The paper's selection is the default of every command that infers (session 14).
+# The paper's selection is the default of every command that infers.
 basin_cli_test(reproduce_default_selection 0 "--selection TEXT=across-types" reproduce --help)
 basin_cli_test(infer_default_selection 0 "--selection TEXT=across-types" infer --help)
 basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" evaluate --help)
@@ -101,7 +101,7 @@ basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" eval
 basin_cli_test(evaluate_default_verify 0 "--verify INT=5" evaluate --help)
 basin_cli_test(reproduce_default_verify 0 "--verify INT=5" reproduce --help)
 basin_cli_test(infer_default_verify 0 "--verify INT=0" infer --help)
-# Its wrist errors per grasp (--verify-errors, session 19) and their size (3 mm, 2 degrees).
+# Its wrist errors per grasp (--verify-errors) and their size (3 mm, 2 degrees).
 basin_cli_test(evaluate_default_verify_errors 0 "--verify-errors INT=0" evaluate --help)
 basin_cli_test(reproduce_default_verify_errors 0 "--verify-errors INT=0" reproduce --help)
 basin_cli_test(infer_default_verify_errors 0 "--verify-errors INT=0" infer --help)
@@ -132,15 +132,14 @@ basin_cli_test(reproduce_nan_verify_error 2 "--verify-error must be finite and >
                reproduce --out never --verify-error nan)
 basin_cli_test(infer_negative_verify_error_deg 2 "--verify-error-deg must be finite and >= 0, got -1"
                infer --models none --cloud none.pcd --out g.json --verify-error-deg -1)
-# The candidate audit's K (--audit, session 20): >= 0, not with --replay, checked before any file is read.
+# The candidate audit's K (--audit): >= 0, not with --replay, checked before any file is read.
 basin_cli_test(reproduce_default_audit 0 "--audit INT=0" reproduce --help)
 basin_cli_test(reproduce_negative_audit 2 "--audit must be >= 0, got -1" reproduce --out never --audit -1)
 basin_cli_test(reproduce_default_verify_per_type 0 "--verify-per-type INT=0" reproduce --help)
 basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >= 0, got -1"
                reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
-# The local refinement (--refine, session 21; on by default since session 22 with two errors,
-# 1 cm, 2 cm since session 24): its values are checked before the models are learned, on
+# The local refinement (--refine; on by default, 2 cm with two errors): its values are checked before the models are learned, on
 # reproduce and on evaluate.
 basin_cli_test(reproduce_default_refine 0 "--refine FLOAT=0[.]02 " reproduce --help)
 basin_cli_test(evaluate_default_refine 0 "--refine FLOAT=0[.]02 " evaluate --help)
@@ -149,7 +148,7 @@ basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out ne
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)
 basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0, got -1"
                reproduce --out never --refine 0.01 --refine-errors -1)
-# The refinement's turns (--refine-turn-deg, session 23; an experiment, off by default).
+# The refinement's turns (--refine-turn-deg; an experiment, off by default).
 basin_cli_test(reproduce_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " reproduce --help)
 basin_cli_test(evaluate_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " evaluate --help)
 basin_cli_test(reproduce_negative_refine_turn 2 "--refine-turn-deg must be finite and >= 0, got -1"
@@ -162,7 +161,7 @@ basin_cli_test(reproduce_refine_turn_without_refine 2 "--refine-turn-deg needs -
                reproduce --out never --refine 0 --refine-turn-deg 5)
 basin_cli_test(evaluate_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
                evaluate --models never --objects jug --out never.csv --refine 0 --refine-turn-deg 5)
-# The refinement's margin (--refine-margin, session 25; an experiment, off by default).
+# The refinement's margin (--refine-margin; an experiment, off by default).
 basin_cli_test(reproduce_default_refine_margin 0 "--refine-margin FLOAT=0 " reproduce --help)
 basin_cli_test(evaluate_default_refine_margin 0 "--refine-margin FLOAT=0 " evaluate --help)
 basin_cli_test(reproduce_negative_refine_margin 2 "--refine-margin must be finite and >= 0, got -0.5"
@@ -171,21 +170,21 @@ basin_cli_test(reproduce_large_refine_margin 2 "--refine-margin must be at most 
                reproduce --out never --refine-margin 1.5)
 basin_cli_test(evaluate_nan_refine_margin 2 "--refine-margin must be finite and >= 0, got nan"
                evaluate --models never --objects jug --out never.csv --refine-margin nan)
-# The light proxy (--proxy-light, session 25; an experiment, off by default).
+# The light proxy (--proxy-light; an experiment, off by default).
 basin_cli_test(reproduce_default_proxy_light 0 "--proxy-light FLOAT=0 " reproduce --help)
 basin_cli_test(infer_default_proxy_light 0 "--proxy-light FLOAT=0 " infer --help)
 basin_cli_test(reproduce_negative_proxy_light 2 "--proxy-light must be finite and >= 0, got -0.3"
                reproduce --out never --proxy-light -0.3)
 basin_cli_test(evaluate_large_proxy_light 2 "--proxy-light must be at most 1, got 2"
                evaluate --models never --objects jug --out never.csv --proxy-light 2)
-# The proxy handle's hidden back (--proxy-handle-depth, session 26; an experiment, off by default).
+# The proxy handle's hidden back (--proxy-handle-depth; an experiment, off by default).
 basin_cli_test(reproduce_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " reproduce --help)
 basin_cli_test(infer_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " infer --help)
 basin_cli_test(reproduce_negative_proxy_handle_depth 2 "--proxy-handle-depth must be finite and >= 0, got -0.01"
                reproduce --out never --proxy-handle-depth -0.01)
 basin_cli_test(evaluate_large_proxy_handle_depth 2 "--proxy-handle-depth must be at most 0.1, got 0.5"
                evaluate --models never --objects jug --out never.csv --proxy-handle-depth 0.5)
-# The proxy's mass prior (--proxy-mass, session 22; an experiment, areal by default), on the three
+# The proxy's mass prior (--proxy-mass; an experiment, areal by default), on the three
 # commands that build a proxy: an unknown prior is refused before any file is read.
 basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)
 basin_cli_test(reproduce_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'heavy'"

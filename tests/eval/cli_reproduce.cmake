@@ -171,7 +171,7 @@ endif()
 if(CMAKE_MATCH_1 EQUAL 1 AND CMAKE_MATCH_2 LESS 3)
   message(FATAL_ERROR "--verify-errors 1: rank 1 chosen after fewer than 3 proxy trials:\n${erow}")
 endif()
-# --refine M (on by default since session 22 with 2 errors, M = 0.02 since session 24; here with the turns of
+# --refine M (on by default, M = 0.02 with 2 errors; here with the turns of
 # --refine-turn-deg, an experiment): the last two columns are the variant executed (0-12) and
 # the proxy trials the refinement ran (1-13 without errors); the summary records both, and with
 # --refine 0 both columns are 0 (checked on the --verify 2 row above).

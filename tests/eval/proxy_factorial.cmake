@@ -59,7 +59,7 @@ foreach(bad "--plans;${RUN}/plans;--seed;2" "--plans;${OUT}/none;--seed;1" "--pl
   endif()
 endforeach()
 # --wall-box-width: the object's walls (and the proxies') rebuilt with rings of coarser boxes (3 cm,
-# every run before session 28): the object's row has fewer shapes and names the width; a width
+# the earlier default): the object's row has fewer shapes and names the width; a width
 # out of range is refused, no CSV.
 execute_process(COMMAND ${EXE} --plans ${RUN}/plans --seed 1 --bodies O --wall-box-width 0.03 --out ${OUT}/fine.csv
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

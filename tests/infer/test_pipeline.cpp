@@ -260,7 +260,7 @@ InferOptions small_options() {
 /// The workload of the flat-patch tests: 300 seeds, 200 steps, query densities cut off at
 /// 5 σ_p (the default, set here so that the tolerances below stay tied to it). The fixture is
 /// sparse (K_Q = 800 on 10 × 10 cm at σ_p = 5 mm); at a 3 σ_p cut-off (~50 kernels in the ball)
-/// the final tip's tilt is larger (median 10.6° against 7.9° over seeds 1–12, session 10).
+/// the final tip's tilt is larger (median 10.6° against 7.9° over seeds 1–12).
 InferOptions flat_patch_options() {
   InferOptions o = small_options();
   o.steps = 200;
@@ -270,7 +270,7 @@ InferOptions flat_patch_options() {
 }
 
 /// The inference seeds the flat-patch tests run. One search lands wherever the sparse query
-/// density's bumps put it: over seeds 1–24 (session 11, K_Q = 800) the final tip's height
+/// density's bumps put it: over seeds 1–24 (K_Q = 800) the final tip's height
 /// error has a median of 1.9 mm but reaches 12 mm, its tilt a median of 0.16 rad but reaches
 /// 0.33, and four of 24 touch the patch; 800 annealing steps instead of 200 do not narrow
 /// this. So the tests assert medians over nine seeds (a property of the search, not of one
@@ -350,7 +350,7 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
   }
   // W is soft (a cost, not a constraint): at the default α = 100 /m a 7 mm penetration costs
   // ~1 nat, less than the query density pays for the learned place, so on a smooth density
-  // (K_Q = 4000) the grasp found stays ~7.4 mm through the plane at every seed (session 11);
+  // (K_Q = 4000) the grasp found stays ~7.4 mm through the plane at every seed;
   // only the sparse fixture's bumps let some runs find a clear spot. The search-level claim is
   // therefore made with a stiff W, α = 3000 /m (7 mm: e^21 nats): the plain grasp is then still
   // through the plane, and the blocked one mostly clear (checked over seeds 1–54).

@@ -228,7 +228,7 @@ void expect_shapes_cover_the_surface(const Object& o) {
 
 TEST_P(EachObject, ShapesCoverTheSurfaceAndStayInItsBox) { expect_shapes_cover_the_surface(make_object(GetParam())); }
 
-// The walls of every width studied in session 28 (3 cm, every result before it; 1.5 and
+// The walls of every width studied (3 cm, the width of the earlier results; 1.5 and
 // 0.75 cm) cover the surface as the default ones do.
 TEST_P(EachObject, OtherWallBoxWidthsCoverTheSurfaceToo) {
   for (double w : {0.03, 0.015, 0.0075}) {
@@ -345,8 +345,8 @@ TEST(Catalogue, SetsNamesAndCounts) {
   }
 }
 
-// The dev set reaches both ends of the test set's masses (session 26: the light and the heavy
-// vessel were added so that a change decided on dev is tried where the proxy's one mass prior is
+// The dev set reaches both ends of the test set's masses (the light and the heavy
+// vessel are there so that a change decided on dev is tried where the proxy's one mass prior is
 // most wrong): its lightest within 10 % of the test set's lightest or lighter, its heaviest
 // within 25 % of the test set's heaviest or heavier.
 TEST(Catalogue, TheDevSetSpansTheTestSetsMasses) {

@@ -256,8 +256,8 @@ TEST(Proxy, TheWallEndsAtTheRimAndARaisedBailBecomesBoxes) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
-// The twelve dev objects the mass priors were fitted on (session 18 and 22); the dev set grew
-// by two in session 26 (catalogue.cpp), the priors did not.
+// The twelve dev objects the mass priors were fitted on; the dev set has two more (its ends of
+// mass, catalogue.cpp), which the priors were not fitted on.
 const std::vector<std::string>& prior_fit_names() {
   static const std::vector<std::string> names = {"tea_mug", "conical_mug", "tankard",     "milk_jug",
                                                  "sauce_pot", "wine_cooler", "pail",      "tumbler",

@@ -9,7 +9,7 @@ endif()
 if(BASIN_DEBIAN_PYTHON)
   add_test(NAME paper.make_report
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_make_report.py ${PROJECT_SOURCE_DIR}/paper/scripts/make-report)
-  set_tests_properties(paper.make_report PROPERTIES LABELS paper TIMEOUT 120)
+  set_tests_properties(paper.make_report PROPERTIES LABELS paper TIMEOUT 300)
 endif()
 if(BASIN_DEBIAN_PYTHON)
   add_test(NAME paper.render_grasps

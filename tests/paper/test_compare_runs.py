@@ -109,7 +109,7 @@ with tempfile.TemporaryDirectory() as root:
         f.write(b"\xff\xfe\x00object\n")
     refused([base, binary], "binary.csv")
 
-    # The held diagnostic (reproduce.csv from session 12 on): counted when every run has it,
+    # The held diagnostic (reproduce.csv in newer runs): counted when every run has it,
     # validated like the verdicts, and absent from older runs' output.
     def held_csv(name, helds):
         path = os.path.join(root, name + ".csv")

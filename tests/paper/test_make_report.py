@@ -138,7 +138,7 @@ with tempfile.TemporaryDirectory() as d:
     assert r.returncode == 0, r.stderr
     text = open(out).read()
     assert "5 placements per object (motor `after-arrival`, soft pads) | 2/5 |" in text, text
-    assert "- Contact models: position bandwidth σ_p = 5 mm" in text, text  # no key: before session 9
+    assert "- Contact models: position bandwidth σ_p = 5 mm" in text, text  # no key: an older run
     # the contact models' σ_p is stated, and a five-placement run made with another one says so
     summary["contact_sigma_position_m"] = 0.012
     text = report_with(summary, res, out)
@@ -166,7 +166,7 @@ with tempfile.TemporaryDirectory() as d:
     assert "rings of flat boxes about 30 mm wide, one ring per chord" in text, text
     text = report_with(dict(summary, wall_box_width_m=0.0075), res, out)
     assert "rings of flat boxes about 7.5 mm wide, one ring per chord" in text, text
-    # the selection steps: summaries before session 13 name none and ran per type
+    # the selection steps: older summaries name none and ran per type
     assert "each grasp type's candidates ranked alone, 10 % of each kept (`--selection per-type`" in text, text
     summary["selection"] = "across-types"
     assert "all grasp types' candidates ranked together by Eq. 24 with W, as the paper's Sec. VI.E" \
@@ -181,7 +181,7 @@ with tempfile.TemporaryDirectory() as d:
             "2 placement(s) at a time (`--jobs`).") in report_with(summary, res, out)
     # the bench rows (no pad columns: written before the pads) are flagged as another contact model
     assert "Its trials ran with rigid point contacts, not the success table's contact model" in text, text
-    # the held diagnostic (session 12 on): a row beside the verdicts, its explanation, and per
+    # the held diagnostic (newer runs): a row beside the verdicts, its explanation, and per
     # trial the held column and the re-seat; absent from older results (no row, no column)
     assert "held" not in text.split("## Ablations")[0].lower().replace("lift + hold", ""), text
     with open(os.path.join(res, "reproduce.csv"), "w") as f:
@@ -225,7 +225,7 @@ with tempfile.TemporaryDirectory() as d:
     assert ("| per_type | selection per-type, σ_p 12 mm | 2/3 (67 %) | 1/3 (33 %) | 3/3 (100 %) | 4/15 (27 %) | "
             "2/15 (13 %) | – |") in text, text
     assert "| older | selection per-type | 2/3 (67 %) | 1/3 (33 %) | – | – | – | – |" in text, text
-    # settings recorded only since sessions 16-17 (squeeze, types, error of execution): a run
+    # settings recorded only by newer runs (squeeze, types, error of execution): a run
     # that lacks them ran without them, and an error of size 0 is none whatever its draw
     os.makedirs(os.path.join(res, "experiments", "jitter", "placements5"))
     jitter = dict(five, wrist_error={"m": 0.002, "deg": 1.0, "seed": 2}, squeeze_s=0.25, types=["pinch"],

@@ -105,9 +105,9 @@ TEST(DemoSet, RoundTrip) {
 // Every example's grasp holds: its first (nominal) reach, replayed as a plan with the full
 // 2 s hold of the trial protocol, passes the lift test — under the contact model the set was
 // made with, which its generator line records (rigid point contacts at μ 0.5; the trials'
-// default since session 7 is the soft pads at μ 1.0, under which rim 0 and 2 turn > 15°), on
-// the walls it was made on (3 cm boxes: the catalogue's default until session 28; a generator
-// line without --wall-box-width is from before).
+// default is the soft pads at μ 1.0, under which rim 0 and 2 turn > 15°), on
+// the walls it was made on (3 cm boxes, wider than the catalogue's default; a generator line
+// without --wall-box-width means them).
 TEST(DemoSet, EveryExampleHolds) {
   const DemoSet& set = shipped();
   ASSERT_NE(set.generator.find("--pad-rolling 0 --pad-spinning 0 --friction 0.5"), std::string::npos) << set.generator;

@@ -46,7 +46,7 @@ BASIN_ALWAYS_INLINE double horizontal_min(const v4d& v) {
 /// e^x per lane for x ≤ 0; lanes below −700 (and −∞) give 0. x = k ln2 + r, |r| ≤ ln2/2
 /// (Cody–Waite, fdlibm's split of ln 2), e^r by its Taylor polynomial of degree 13 (error
 /// r^14/14! < 5e-18) in Estrin's form (a tree of depth 4, not a Horner chain of 13 dependent
-/// steps: inference ~13 % faster in one measurement, NOTES.md), 2^k put into the exponent bits (k ≥ −1010: always a normal number).
+/// steps: inference ~13 % faster in one measurement, docs/history.md), 2^k put into the exponent bits (k ≥ −1010: always a normal number).
 BASIN_ALWAYS_INLINE void exp_nonpositive(const v4d& x_in, v4d& out) {
   constexpr double kLog2e = 1.44269504088896338700, kShift = 0x1.8p52;
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;

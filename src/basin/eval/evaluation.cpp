@@ -978,7 +978,7 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
     r.planner = j.at("planner").get<std::string>();
     r.grasps = j.at("grasps").get<std::size_t>();
     r.reason = j.at("reason").get<std::string>();
-    if (j.contains("verification")) {  // (absent in plans kept before session 18: no verification)
+    if (j.contains("verification")) {  // (absent in older plans: no verification)
       const nlohmann::json& v = j.at("verification");
       r.rank = v.at("rank").get<int>();
       r.proxy_tried = v.at("proxy_tried").get<int>();
@@ -987,7 +987,7 @@ PlanRecord parse_plan_record(const std::string& text, const std::string& name) {
           (r.proxy_tried > 0 && r.rank >= r.proxy_tried))
         bad("verification " + v.dump() + " is not a rank within the grasps tried");
     }
-    if (j.contains("refinement")) {  // (absent in plans kept before session 21: no refinement)
+    if (j.contains("refinement")) {  // (absent in older plans: no refinement)
       const nlohmann::json& v = j.at("refinement");
       r.refined = v.at("refined").get<int>();
       r.refine_tried = v.at("refine_tried").get<int>();

@@ -63,20 +63,20 @@ enum class Planner { kInference, kRandom };
 /// How hard the verification step tries each grasp on the proxy (choose_on_proxy): besides
 /// the planned trial, `errors` trials with the whole wrist trajectory moved by exactly
 /// error_m and turned by error_rad (sim::WristError): a grasp that lifts the proxy only when
-/// executed exactly as planned is a coin (NOTES.md, session 17). Defaults: none; the size
-/// when errors > 0 is 3 mm and 2 degrees. Measured on the dev set in session 19 (2 errors:
-/// +5/−4 of 72 paired trials against none) and not adopted (NOTES.md, "Inference").
+/// executed exactly as planned is a coin (docs/history.md). Defaults: none; the size
+/// when errors > 0 is 3 mm and 2 degrees. Measured on the dev set (2 errors:
+/// +5/−4 of 72 paired trials against none) and not adopted (docs/decisions.md).
 ///
-/// `margin` (session 25, an experiment; 0, off, by default): a trial's margin is how close its
+/// `margin` (an experiment; 0, off, by default): a trial's margin is how close its
 /// hold came to the lift test's limits, max(displacement / max_displacement, rotation /
 /// max_rotation_deg) (in [0, 1) for a lift; a trial that does not lift has none), and a grasp's
 /// is the worst of its trials'. With margin m > 0 a grasp that lifts every time stops the
 /// search only if its margin is below m, and between grasps of one score the smaller margin
 /// wins (ties to the better rank): a plan whose proxy turned 12 degrees in the hand is kept
 /// only if no neighbour holds it stiller (on the dev audits, a proxy that re-seated in the hand
-/// foretold an object that re-seated past the limit: NOTES.md, "Inference").
+/// foretold an object that re-seated past the limit: docs/decisions.md).
 ///
-/// `light` (session 25, an experiment; 0, off, by default): one more trial per grasp, as
+/// `light` (an experiment; 0, off, by default): one more trial per grasp, as
 /// planned, on a copy of the proxy whose mass (and inertia) is `light` times the proxy's, in
 /// (0, 1]: a view gives no weight, and the prior's one mass cannot stand for both a heavy body
 /// (which a weak grasp drops) and a light one (which the closing fingers push away before they
@@ -128,7 +128,7 @@ struct EvaluationOptions {
   /// (seed, object, placement, wrist_error_seed) that no other draw uses — so sensing and
   /// inference are unchanged, and a replay with another wrist_error_seed is another draw of
   /// the same size. The plan kept by plans_out is the one planned, without the error. What
-  /// for: how sensitive a verdict is to the plan (NOTES.md, "The experiment", session 17).
+  /// for: how sensitive a verdict is to the plan (docs/history.md).
   double wrist_error_m = 0.0;
   double wrist_error_rad = 0.0;
   std::uint64_t wrist_error_seed = 1;
@@ -151,7 +151,7 @@ struct EvaluationOptions {
   /// grasp type, in rank order (rank 0 first, up to verify_per_type × types grasps; verify_top
   /// and audit_top still cap how many are tried), inference then keeping every ranked grasp
   /// (infer.top is raised, which changes no ranking). The idea: across types the best five are
-  /// usually one type (105 of 144 dev trials, session 20), so the verification cannot switch
+  /// usually one type (105 of 144 dev trials), so the verification cannot switch
   /// the type where the type is what fails. The record's rank stays the place in the full ranking.
   int verify_per_type = 0;
   /// The candidate audit (a diagnostic past the paper that changes no verdict; 0, off, by
@@ -170,17 +170,17 @@ struct EvaluationOptions {
   /// each as planned and under refine.errors wrist errors of refine.error_m / error_rad
   /// (choose_on_proxy), and the one that lifts the proxy most often is executed, ties to the
   /// plan itself (so the trials stop at once if it lifts the proxy every time). The idea: a
-  /// verdict often flips under millimetres (session 17), so prefer a plan whose neighbourhood
+  /// verdict often flips under millimetres, so prefer a plan whose neighbourhood
   /// lifts the guessed body. No proxy: no refinement. plans_out keeps the refined plan; a replay
   /// executes it and refines nothing. Not with the random planner.
   double refine_offset_m = 0.0;
-  /// The refinement's turns (session 23, an experiment; 0, off, by default): > 0 appends six
+  /// The refinement's turns (an experiment; 0, off, by default): > 0 appends six
   /// more variants, the plan turned by +-refine_turn_rad about the x, y, z axes of its final
   /// wrist frame about the final wrist position (refinement_variants), tried after the six
   /// moves (so a move that lifts the proxy every time still stops the search first). Needs
   /// refine_offset_m > 0; finite, in [0, pi).
   double refine_turn_rad = 0.0;
-  /// The refinement's trials (2 wrist errors each; with refine.margin > 0, session 25, an
+  /// The refinement's trials (2 wrist errors each; with refine.margin > 0, an
   /// experiment: a variant that lifts the proxy every time stops the search only if it held it
   /// within that margin, see ProxyCheck).
   ProxyCheck refine{2};

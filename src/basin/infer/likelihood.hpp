@@ -28,7 +28,7 @@
 // trajectory". That includes the closing phase: the recorded trajectories run on through
 // closing and settling with the wrist still (about the last 45 % of the shipped
 // trajectories' waypoints), and it is there that the fingers and the thumb sweep towards
-// the object. Session 2 measured, on the 15 test objects (seed 1, one run, top grasp, full
+// the object. Measured on the 15 test objects (seed 1, one run, top grasp, full
 // trial): 4/15 lifted with every waypoint scored, 2/15 with the earlier choice below; in
 // the failures the thumb was often blocked at zero abduction by the object while closing.
 // collision_waypoints = n > 0 keeps that earlier choice: the last n − 1 waypoints of the
@@ -43,11 +43,11 @@
 // (the default, the paper) poses the warped configuration there; kOpen poses the open hand
 // (free-space closing at σ = 0), which is what the after-arrival motor profile
 // (sim/grasp_plan.hpp) executes: the warped configuration closes during the reach, the
-// executed hand does not, and its open fingers are what met the objects in session 3's
-// failed trials. reach_alpha > 0 replaces α there (e.g. 1000 /m, so 5 mm costs ≈ 147 nats:
+// executed hand does not, and its open fingers are what met the objects in the
+// failed trials of docs/history.md. reach_alpha > 0 replaces α there (e.g. 1000 /m, so 5 mm costs ≈ 147 nats:
 // the penetration depth saturates at a link's smallest half-extent, 6.75 mm for a finger
 // box, so only a steep α makes a reach contact decisive). infer::matched_to_motor sets both
-// from the motor profile; off by default (NOTES.md, session 4, has what it measured).
+// from the motor profile; off by default (docs/history.md has what it measured).
 // Costs (−log of):
 //   Eq. 21  config + query                          (the paper's annealing objective)
 //   Eq. 22  collision + config + query              (the selection criterion of one type)

@@ -73,7 +73,7 @@
 //      first waypoint weighs 1/N, and a box's depth saturates at its half-width: ≈ 0.04 nats
 //      for 6 mm), but a trial cannot start there — the simulator has the object inside the
 //      hand at t = 0 ("deep interpenetration") or pushes it away, and a robot could not get
-//      there. Session 8 (NOTES.md): on the validation objects all 12 of 162 plans whose start
+//      there. Measured (docs/decisions.md): on the validation objects all 12 of 162 plans whose start
 //      held a cloud point (3–19 mm) failed, and every other start held none;
 //   6. the best `top` grasps, best first.
 //
@@ -121,7 +121,7 @@ struct ReachabilityOptions {
   /// Also at the selection steps: an unreachable candidate's selection cost is +∞, so the
   /// survivors are reachable ones (see step 4).
   bool at_selection = true;
-  /// Also at every annealing step (a deviation from the paper, off by default; session 14): a
+  /// Also at every annealing step (a deviation from the paper, off by default): a
   /// proposal whose plan would be unreachable is refused (opt::AnnealingOptions::feasible), so
   /// a candidate reachable at a selection step stays reachable to the end. Without it the
   /// annealing after step 50 can walk survivors below the table, which the cloud does not
@@ -177,11 +177,10 @@ struct InferOptions {
   /// The selection steps rank the candidates of EVERY type together (the paper, Sec. VI.E:
   /// "rank all the generated grasps across all the grasp types during selection steps"): one
   /// population of all types' seeds, so a type that scores badly early keeps fewer than 10 %
-  /// of its seeds, or none. The default since session 14, a fidelity decision taken before
+  /// of its seeds, or none. The default, a fidelity decision taken before
   /// the test set was run with it and kept: on the validation objects neither better nor
-  /// worse, on the test set's five placements 43 of 75 lifted against 54 per type (NOTES.md
-  /// "Inference"). false (basin's default until session
-  /// 13, and `basin bench`'s, whose tables were made so): one population per type, each
+  /// worse, on the test set's five placements 43 of 75 lifted against 54 per type
+  /// (docs/decisions.md). false (`basin bench`'s default, whose tables were made so): one population per type, each
   /// keeping its own best 10 %. When true the candidates' steps and selection costs
   /// run on `threads` threads (0: the hardware's), the streams are rng.split(3) (with one
   /// type its own, rng.split(2).split(t): then the two selections give the same result), `budget` is
@@ -324,7 +323,7 @@ sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& h
 /// with reach_alpha > 0 the hand is open until the wrist arrives, so W poses the open hand
 /// at the reach waypoints with α = reach_alpha (LikelihoodOptions::reach_hand,
 /// reach_alpha; 1000 /m makes 5 mm cost e⁵ − 1 ≈ 147 nats). Otherwise the paper's W (the
-/// warped configuration, α = collision_alpha). NOTES.md (session 4) has what it measured.
+/// warped configuration, α = collision_alpha). docs/history.md has what it measured.
 InferOptions matched_to_motor(InferOptions options, sim::MotorProfile motor, double reach_alpha);
 
 /// The annealing traces: header `type,step,temperature,evaluations,best,median`, one row

@@ -15,8 +15,8 @@
 // Choices (DESIGN.md's table; all settable and written into model files):
 //   * δ = 0.01 m; λ = 3/δ² by default (3·10⁴ /m²), so the weight is e⁻³ ≈ 0.05 at the
 //     cut-off and falls off smoothly before it;
-//   * σ_p = 5 mm (DESIGN.md), κ = 200 (`basin learn --sigma-position`, `--kappa`; the sweep of
-//     session 9 is in NOTES.md "Learning"); σ_r from the spread of the model's own curvatures
+//   * σ_p = 5 mm (DESIGN.md), κ = 200 (`basin learn --sigma-position`, `--kappa`; the bandwidth
+//     sweep is in docs/decisions.md); σ_r from the spread of the model's own curvatures
 //     (cloud::descriptor_bandwidth_from_spread: Silverman's rule, at least 1 /m);
 //   * a link with fewer than 30 features within δ gets no model (N_M ≤ N_L);
 //   * principal directions have no sign (cloud/features.hpp), so a feature's frame is known

@@ -111,7 +111,7 @@ Profile outer_curve(const ShellProfile& shell) {
 // thin wall — outer skin plus the inward-facing skin of the hollow inside — and the
 // surface mesh is the outer skin alone, a solid closed mesh.
 // Open walls get wall_shapes() of their midline simplified to chords within 1.5 mm (one
-// ring of boxes per chord, each about CatalogueOptions::wall_box_width wide: 7.5 mm by default, 3 cm before session 28); sealed walls get a stack of frusta on their outer curve
+// ring of boxes per chord, each about CatalogueOptions::wall_box_width wide: 7.5 mm by default); sealed walls get a stack of frusta on their outer curve
 // (their inside is unreachable); tubes get capsule chains along their path simplified to
 // within 1.5 mm.
 // The wall box width of the make_object call running on this thread (the recipes take no
@@ -873,7 +873,7 @@ Object bud_vase() {
                         "stoneware, 5 mm walls (2400 kg/m^3)", t));
 }
 
-// The dev set's two ends of mass (session 26): the first twelve span 0.20-0.83 kg, the test
+// The dev set's two ends of mass: the first twelve span 0.20-0.83 kg, the test
 // set 0.125-2.0 kg, so a change decided on the twelve was never tried where the proxy's one
 // areal density is most wrong. These two were chosen by the physical range the catalogue's
 // open vessels span (mass, size, wall), not by which test objects fail, and are left out of

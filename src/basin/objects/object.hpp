@@ -43,11 +43,11 @@
 // inside, 37–50 %), and the sealed bodies (teapot, kettle, paint tin, jerrycan, bottle,
 // can, box: a view sees the near half of their outer skin, 39–50 %). "dev": fourteen
 // further open vessels of the test set's kinds (mugs, a tankard, a jug, pots with side
-// handles, a pail, a glass, a jar, a planter, a bin, a vase, a tin; since session 26 a light tin
+// handles, a pail, a glass, a jar, a planter, a bin, a vase, a tin, a light tin
 // and a heavy pot at the two ends of the test set's masses), none of them a test object, each
 // of which the default view also sees less than 30 % of: the development set on which a change
-// is decided before the test set is measured (session 15; the older "validation" harness is
-// mostly shallow and sealed objects, unlike the test set). "user": a mesh loaded with
+// is decided before the test set is measured (the older "validation" harness is mostly
+// shallow and sealed objects, unlike the test set). "user": a mesh loaded with
 // object_from_mesh.
 //
 // Coverage counts the whole mesh surface: for an open vessel that includes its inner skin
@@ -130,7 +130,7 @@ struct Object {
   /// Coulomb friction μ of this surface against the SoftHand's silicone pads: the simulator's
   /// hand–object μ unless sim::WorldOptions::friction overrides it. 1.0 for every catalogue
   /// object and user mesh (silicone rubber on dry ceramic, glass, metal, plastic or wicker is
-  /// about 1; chosen on validation objects in session 7, NOTES.md "The experiment"). The
+  /// about 1; chosen on validation objects, docs/decisions.md). The
   /// demonstration set was made at 0.5 (its generator line says so).
   double friction = 1.0;
 
@@ -168,9 +168,9 @@ struct CatalogueOptions {
   /// About how wide (m) each flat box of an open wall's rings is (wall_shapes' box_width;
   /// each ring gets round(2 pi r / width) boxes, at least 12): the wall is a polygon of that
   /// pitch, the mesh (and so every cloud) stays round. In [kMinWallBoxWidth, kMaxWallBoxWidth].
-  /// 7.5 mm since session 28 (NOTES.md, "The experiment": with 3 cm boxes, every run before,
-  /// the polygon's phase decided as many lift verdicts as a 2 mm error of placement; the
-  /// demonstration set was made on 3 cm walls).
+  /// 7.5 mm by default (docs/decisions.md: with 3 cm boxes the polygon's phase decided as
+  /// many lift verdicts as a 2 mm error of placement; the demonstration set was made on 3 cm
+  /// walls).
   double wall_box_width = kDefaultWallBoxWidth;
 };
 inline constexpr double kMinWallBoxWidth = 0.005;

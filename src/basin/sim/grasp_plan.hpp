@@ -92,7 +92,7 @@ struct GraspPlan {
 ///    the last — and from there the motor ramps linearly to the recorded final value at the
 ///    plan's end (the trial then closes it fully). The demonstrations pre-shape the hand during
 ///    the reach, and on a new object that pre-shaped hand meets the object before the wrist
-///    arrives and pushes it (NOTES.md, "Where the gap is", session 3).
+///    arrives and pushes it (docs/decisions.md, the motor profile).
 enum class MotorProfile { kRecorded, kCloseAfterArrival };
 /// "recorded" | "after-arrival".
 const char* to_string(MotorProfile profile);
