@@ -4,8 +4,8 @@
 // reparametrised: for l < u, x = m + r sin(y) with m = (l + u)/2, r = (u − l)/2, so every
 // y maps into [l, u] and the chain rule gives ∂f/∂y = r cos(y) ∂f/∂x; for one finite bound,
 // x = l + (√(1 + y²) − 1) (or u − …); free variables pass through. The problem must supply
-// its gradient (value_and_gradient); basin's grasp likelihood does so by automatic
-// differentiation (ceres::Jet) of its templated terms.
+// its gradient (value_and_gradient); basin's grasp likelihood does so by the chain rule
+// through the hand's kinematics (infer/likelihood.hpp, cost_and_gradient).
 //
 // The budget counts value and value+gradient calls alike; a call past it is refused (the
 // solver sees a failed evaluation) and an iteration callback stops the solve, so the
@@ -23,7 +23,7 @@
 // (Plus on the quaternion, Ceres' convention: q ⊞ δ = (sin|δ| δ/|δ|, cos|δ|) ⊗ q, a turn by
 // 2|δ| about δ applied on the left, δ ∈ R³), the y's the bound reparametrisation above. The map back is ω = log(q/|q|), the shorter of ±q, so
 // |ω| ≤ π; its derivative ∂ω/∂z is taken by automatic differentiation (ceres::Jet<4>) and
-// chained with the problem's gradient ∂f/∂ω: the problem's own gradient (autodiff for the
+// chained with the problem's gradient ∂f/∂ω: the problem's own gradient (analytic for the
 // grasp likelihood), nothing numerical added. The rotation is not bounded by the map: the
 // problem's bounds on ω are only the start's clamp, and a problem that returns +∞ outside
 // its bounds (the grasp likelihood does) makes the line search back off there. Ceres

@@ -9,9 +9,10 @@
 //   MAXTIME_REACHED → kTimeLimit; ROUNDOFF_LIMITED → kNoProgress; FORCED_STOP → kBudgetExhausted
 //   when the budget was spent, else kFailure; FAILURE, INVALID_ARGS, OUT_OF_MEMORY → kFailure.
 //
-// Seeding: NLopt's stochastic methods draw from one process-wide generator, seeded here
-// with nlopt::srand(options.seed) before each run. Runs are reproducible but two NLopt runs
-// must not execute concurrently in one process.
+// Seeding: NLopt's stochastic methods draw from NLopt's generator, seeded here with
+// nlopt::srand(options.seed) before each run. Debian's libnlopt keeps that generator
+// thread-local, so runs in different threads are reproducible each (tested: the grasp types
+// optimised in parallel give the same plans as one after the other).
 #pragma once
 
 #include <cstdint>

@@ -51,7 +51,7 @@
 //          evaluation of every run (charged);
 //        ceres: LBFGS (ceres::GradientProblem) with the wrist rotation on the quaternion
 //          manifold (ceres_optimizer.hpp, rotation_offset 3), translation and joints bounded
-//          by reparametrisation, gradients by the likelihood's Jet autodiff; runs stop when
+//          by reparametrisation, gradients by the likelihood's chain rule (GraspLikelihood::cost_and_gradient); runs stop when
 //          converged, leaving budget unspent;
 //        sa+ceres: the annealing on a schedule compressed to (1 − refine_fraction) of the
 //          budget (the last stage shortened; 272 steps at the defaults), then Ceres from each
@@ -77,11 +77,12 @@
 //      held a cloud point (3–19 mm) failed, and every other start held none;
 //   6. the best `top` grasps, best first.
 //
-// Cost at the default workload: ≈ 345 000 likelihood evaluations (≈ 30–40 µs each on one
-// core with 10 query densities of 10 000 kernels; 60 % of it is the density module's
-// truncated kernel sums) and 70–80 query densities (≈ 1 s on 2 threads). Measured on the
-// catalogue mug with the models learned from data/demos: 7.9 s wall on 2 cores
-// (benchmarks/bench_infer.cpp, BM_InferFull). Smaller workloads: seeds, query.kernels, steps.
+// Cost at the default workload: ≈ 345 000 likelihood evaluations (≈ 20–35 µs each on one
+// core; most of it the query densities' truncated kernel sums) and one query density per
+// contact model (69 for the shipped models). Measured on the catalogue mug with the models
+// learned from data/demos: 5.6–6.1 s wall on 2 cores idle (benchmarks/bench_infer.cpp,
+// BM_InferFull*; the stages in docs/performance.md). Smaller workloads: seeds, query.kernels,
+// steps.
 //
 // Randomness: infer draws nothing from `rng` itself; it uses the streams rng.split(k) (pure
 // functions of rng's seed): query densities from split(0), seeds of type t from
