@@ -8,7 +8,14 @@
 // object is the catalogue's mug_round seen from the default single view (cloud::sense,
 // seed 1).
 //
-//   BM_QueryDensityBuild     one query density (Alg. 1), K_Q = 10 000 (the palm of rim 0)
+//   BM_QueryDensityBuild     one query density (Alg. 1), K_Q = 10 000 (the first contact model
+//                            of the first type, example 0; its label names the link)
+//   BM_QueryDensitiesAll     every query density of the object (make_query_densities at the
+//                            default options: K_Q = 10 000, 2 threads), wall time
+//   BM_ConditionalSelect / BM_ConditionalFullScan  the descriptor conditional's kernel choice
+//                            and marginal (DescriptorConditional::select against the full scan
+//                            it equals) for 10 000 descriptors drawn from the object; arg = the
+//                            contact model's place in make_query_densities' order
 //   BM_LikelihoodValue       GraspLikelihood::cost (Eq. 21) on one core, at 1 000 seeds of the
 //                            rim type (start of annealing) and at the same after a greedy walk
 //                            (optimised points); K_Q = 2 000 and 10 000
@@ -40,12 +47,14 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "bench_models.hpp"
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
 #include "basin/density/kde_eval.hpp"
+#include "basin/density/samplers.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/hand/kinematics.hpp"
@@ -177,6 +186,69 @@ void BM_QueryDensityBuild(benchmark::State& state) {
   state.SetLabel(d.source + ", link " + cm.link_name + ", " + std::to_string(cm.density.size()) + " model kernels");
 }
 BENCHMARK(BM_QueryDensityBuild)->Unit(benchmark::kMillisecond);
+
+void BM_QueryDensitiesAll(benchmark::State& state) {
+  Data& d = data();
+  const infer::QueryOptions qo;
+  std::uint64_t k = 0;
+  std::size_t count = 0;
+  for (auto _ : state) {
+    const infer::QueryDensitySet q = infer::make_query_densities(d.models, *d.object, qo, ++k);
+    count = 0;
+    for (const auto& t : q)
+      for (const auto& e : t) count += e.size();
+    benchmark::DoNotOptimize(q);
+  }
+  state.counters["densities"] = static_cast<double>(count);
+  state.SetLabel(d.source + ", " + std::to_string(qo.threads) + " threads");
+}
+BENCHMARK(BM_QueryDensitiesAll)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The contact model at place `i` of make_query_densities' order (type, example, model).
+const learn::ContactModel& contact_model_at(std::size_t i) {
+  for (const auto& t : data().models.types)
+    for (const auto& e : t.examples)
+      for (const auto& c : e.contact_models)
+        if (i-- == 0) return c;
+  throw std::out_of_range("contact_model_at: no such contact model");
+}
+
+void conditional_selects(benchmark::State& state, bool full_scan) {
+  Data& d = data();
+  const learn::ContactModel& cm = contact_model_at(static_cast<std::size_t>(state.range(0)));
+  const infer::DescriptorConditional conditional(cm.density);
+  const infer::ObjectSampler sampler(d.object->density);
+  Rng seed(7);
+  density::FastRng rng(seed);
+  std::vector<Eigen::Vector2d> r(10000);
+  std::vector<double> u(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    r[i] = sampler.sample(rng).r;
+    u[i] = rng.uniform();
+  }
+  std::size_t i = 0, evaluated = 0, total = 0, calls = 0;
+  for (auto _ : state) {
+    std::size_t j;
+    double v;
+    if (full_scan) {
+      v = conditional.select_full_scan(r[i], u[i], &j);
+    } else {
+      v = conditional.select(r[i], u[i], &j, &evaluated);
+      total += evaluated;
+    }
+    ++calls;
+    benchmark::DoNotOptimize(v);
+    benchmark::DoNotOptimize(j);
+    i = (i + 1) % r.size();
+  }
+  if (!full_scan) state.counters["evaluated"] = double(total) / double(std::max<std::size_t>(1, calls));
+  state.counters["slots"] = static_cast<double>(conditional.slots());
+  state.SetLabel("link " + cm.link_name + ", " + std::to_string(cm.density.size()) + " model kernels");
+}
+void BM_ConditionalSelect(benchmark::State& state) { conditional_selects(state, false); }
+void BM_ConditionalFullScan(benchmark::State& state) { conditional_selects(state, true); }
+BENCHMARK(BM_ConditionalSelect)->Arg(0)->Arg(6)->Arg(10)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_ConditionalFullScan)->Arg(0)->Arg(6)->Arg(10)->Unit(benchmark::kNanosecond);
 
 /// GraspLikelihood::cost at the population's seeds (range 0 = 0) or optimised points, K_Q =
 /// range 1; with `reference`, through the previous kernel sum.

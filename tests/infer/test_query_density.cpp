@@ -4,6 +4,7 @@
 // determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -66,40 +67,120 @@ learn::ContactModel two_kernel_contact_model() {
   return learn::ContactModel{1, "tip", 2, {1.0, 1.0}, density::FeatureDensity(k, {1.0, 1.0}, bw)};
 }
 
-TEST(DescriptorConditional, MatchesTheDensityModulesMarginalAndConditionalDraw) {
+/// A contact-model-like density: clusters of descriptors (σ 4 /m) far apart (100 /m), log
+/// weights spread over 3 nats, σ_r = 3: most kernels are far from any one descriptor.
+density::FeatureDensity clustered_feature_density(Rng& rng, int n) {
+  std::vector<density::Feature> k(n);
+  std::vector<double> w(n);
+  const Eigen::Vector2d centres[3] = {{0, 0}, {100, -10}, {40, 60}};
+  for (int j = 0; j < n; ++j) {
+    k[j].pose = Pose(0.02 * rng.normal_vector<3>(), random_rotation(rng));
+    k[j].r = centres[j % 3] + 4.0 * rng.normal_vector<2>();
+    w[j] = std::exp(rng.uniform(-3, 0));
+  }
+  density::Bandwidth bw;
+  bw.position = 0.004;
+  bw.kappa = 150;
+  bw.descriptor = 3.0;
+  return density::FeatureDensity(k, w, bw);
+}
+
+/// select against the full scan (the same kernel and value, bit for bit) and against the
+/// density module's marginal and conditional weights, at descriptor r and uniforms u.
+void check_conditional(const density::FeatureDensity& fd, const DescriptorConditional& conditional,
+                       const Eigen::Vector2d& r, const std::vector<double>& uniforms, std::size_t* evaluated_out) {
+  const std::vector<double> p = fd.conditional_weights(r);
+  std::vector<double> cumulative;  // in the conditional's order
+  double running = 0;
+  for (std::uint32_t k : conditional.order()) cumulative.push_back(running += p[k]);
+  for (double u : uniforms) {
+    std::size_t j = 0, j_full = 0, evaluated = 0;
+    const double v = conditional.select(r, u, &j, &evaluated);
+    const double v_full = conditional.select_full_scan(r, u, &j_full);
+    ASSERT_EQ(j, j_full) << "r = " << r.transpose() << ", u = " << u;
+    ASSERT_EQ(v, v_full) << "r = " << r.transpose();
+    EXPECT_NEAR(v, fd.log_marginal_descriptor(r), 1e-11 * std::max(1.0, std::abs(v))) << r.transpose();
+    // The chosen kernel's interval of the conditional's CDF holds u (up to rounding).
+    const std::size_t i = static_cast<std::size_t>(
+        std::find(conditional.order().begin(), conditional.order().end(), j) - conditional.order().begin());
+    ASSERT_LT(i, cumulative.size());
+    EXPECT_LE(i > 0 ? cumulative[i - 1] : 0.0, u + 1e-9) << r.transpose() << " u " << u;
+    EXPECT_GE(cumulative[i], u - 1e-9) << r.transpose() << " u " << u;
+    EXPECT_GT(p[j], 0.0);
+    *evaluated_out = evaluated;
+  }
+}
+
+TEST(DescriptorConditional, RestrictedEqualsTheFullScanAndTheModulesConditional) {
   Rng rng(11);
-  const density::FeatureDensity fd = random_feature_density(rng, 60);
+  for (int set = 0; set < 2; ++set) {
+    const density::FeatureDensity fd = set == 0 ? random_feature_density(rng, 60) : clustered_feature_density(rng, 600);
+    const DescriptorConditional conditional(fd);
+    ASSERT_EQ(conditional.order().size(), fd.size());
+    std::vector<double> uniforms = {0.0, 0.5, std::nextafter(1.0, 0.0)};
+    for (int i = 0; i < 5; ++i) uniforms.push_back(rng.uniform());
+    std::size_t fewer = 0, tested = 0, evaluated = 0;
+    for (int i = 0; i < 300; ++i) {
+      // Near the kernels, between clusters (empty cells), and far from everything.
+      const double scale = i < 200 ? 40.0 : i < 280 ? 150.0 : 3000.0;
+      const Eigen::Vector2d r(rng.uniform(-scale, scale) + 40, rng.uniform(-scale, scale) + 20);
+      check_conditional(fd, conditional, r, uniforms, &evaluated);
+      ++tested;
+      fewer += evaluated < conditional.slots();
+      // Every kernel within kNegligible (40) nats of the largest term is evaluated.
+      const std::vector<double> p = fd.conditional_weights(r);
+      const double top = *std::max_element(p.begin(), p.end());
+      std::size_t needed = 0;
+      for (double x : p) needed += x > std::exp(-40.0) * top;
+      EXPECT_GE(evaluated, needed);
+    }
+    if (set == 1) {
+      EXPECT_GT(fewer, tested / 2) << "the cells skip most of the far clusters";
+    }
+  }
+  EXPECT_THROW(DescriptorConditional(random_feature_density(rng, 5)).select(Eigen::Vector2d(NAN, 0), 0.5, nullptr),
+               std::invalid_argument);
+}
+
+TEST(DescriptorConditional, SampleIsTheSelectedKernelsPoseDraw) {
+  Rng rng(12);
+  const density::FeatureDensity fd = clustered_feature_density(rng, 90);
   const DescriptorConditional conditional(fd);
   for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector2d r(rng.uniform(-30, 30), rng.uniform(-30, 30));
-    Rng a(100 + i), b(100 + i);
+    const Eigen::Vector2d r(rng.uniform(-20, 120), rng.uniform(-20, 70));
+    Rng pa(100 + i), pb(100 + i);
+    density::FastRng a(pa), b(pb);
     Pose u;
     const double log_m = conditional.sample(r, a, &u);
-    EXPECT_NEAR(log_m, fd.log_marginal_descriptor(r), 1e-11 * std::max(1.0, std::abs(log_m)));
-    const Pose expected = fd.sample_pose_given_descriptor(r, b);
-    EXPECT_LT((u.position - expected.position).norm(), 1e-12) << i;
-    EXPECT_LT((u.rotation.coeffs() - expected.rotation.coeffs()).norm(), 1e-12) << i;
+    std::size_t j = 0;
+    EXPECT_EQ(log_m, conditional.select(r, b.uniform(), &j));
+    const Pose& c = fd.kernels()[j].pose;
+    const double n0 = density::sample_standard_normal(b), n1 = density::sample_standard_normal(b),
+                 n2 = density::sample_standard_normal(b);
+    EXPECT_EQ(u.position, c.position + fd.bandwidth().position * Eigen::Vector3d(n0, n1, n2));
+    EXPECT_EQ(u.rotation.coeffs(), density::ThetaSampler(fd.bandwidth().kappa).sample(c.rotation, b).coeffs());
     EXPECT_EQ(a.bits(), b.bits()) << "the same number of draws";
   }
-  EXPECT_THROW(conditional.sample(Eigen::Vector2d(NAN, 0), rng, nullptr), std::invalid_argument);
 }
 
 TEST(QueryDensity, OneSampleIsTheFeatureComposedWithTheConditionalDraw) {
   const cloud::ObjectModel object = flat_patch();
   const learn::ContactModel contact = two_kernel_contact_model();
   const DescriptorConditional conditional(contact.density);
+  const ObjectSampler sampler(object.density);
   for (int i = 0; i < 20; ++i) {
-    Rng a(7 + i), b(7 + i);
+    Rng pa(7 + i), pb(7 + i);
+    density::FastRng a(pa), b(pb);
     double log_w = 0;
-    const Pose s = sample_query_kernel(conditional, object, a, &log_w);
-    const density::Feature x = object.density.sample(b);                         // (v̂, r̂) ~ O
-    const Pose u = contact.density.sample_pose_given_descriptor(x.r, b);         // û ~ M(u | r̂)
-    const Pose expected = x.pose * u;                                             // ŝ = v̂ ∘ û
-    EXPECT_LT((s.position - expected.position).norm(), 1e-12);
-    EXPECT_LT(std::min((s.rotation.coeffs() - expected.rotation.coeffs()).norm(),
-                       (s.rotation.coeffs() + expected.rotation.coeffs()).norm()),
-              1e-9);
-    EXPECT_NEAR(log_w, contact.density.log_marginal_descriptor(x.r), 1e-10);     // w = M(r̂)
+    const Pose s = sample_query_kernel(conditional, sampler, a, &log_w);
+    const density::Feature x = sampler.sample(b);                   // (v̂, r̂) ~ O
+    Pose u;
+    const double log_m = conditional.sample(x.r, b, &u);            // û ~ M(u | r̂)
+    const Pose expected = (x.pose * u).normalized();                // ŝ = v̂ ∘ û
+    EXPECT_EQ(s.position, expected.position);
+    EXPECT_EQ(s.rotation.coeffs(), expected.rotation.coeffs());
+    EXPECT_EQ(log_w, log_m);
+    EXPECT_NEAR(log_w, contact.density.log_marginal_descriptor(x.r), 1e-10);  // w = M(r̂)
   }
 }
 
@@ -378,7 +459,14 @@ TEST(QueryDensities, OnePerContactModelIndependentOfThreadsAndOrder) {
         // Density (t, e, k) draws from Rng(seed).split(t).split(e).split(k).
         Rng r = Rng(42).split(t).split(e).split(k);
         const QueryDensity alone = make_query_density(models.types[t].examples[e].contact_models[k], object, o, r);
-        EXPECT_EQ(alone.density().kernels().front().position, a.front().position);
+        ASSERT_EQ(alone.size(), a.size());
+        for (std::size_t j = 0; j < a.size(); ++j) {
+          ASSERT_EQ(alone.density().kernels()[j].position, a[j].position);
+          ASSERT_EQ(alone.density().kernels()[j].rotation.coeffs(), a[j].rotation.coeffs());
+          ASSERT_EQ(alone.density().weights()[j], one[t][e][k].density().weights()[j]);
+          ASSERT_EQ(three[t][e][k].density().weights()[j], one[t][e][k].density().weights()[j]);
+        }
+        EXPECT_EQ(alone.log_mass(), one[t][e][k].log_mass());
         EXPECT_NE(other[t][e][k].density().kernels().front().position, a.front().position);
       }
     }

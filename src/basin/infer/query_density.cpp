@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -20,6 +21,114 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 // Terms this far (in nats) below the largest are not exponentiated (header comment).
 constexpr double kNegligible = 40.0;
+
+// --- the conditional's terms in vector code -------------------------------------------
+//
+// Four doubles / four 64-bit integers (GCC vector extensions); helpers take and return
+// vectors by reference and are always inlined. Built twice, for AVX2 and for the baseline
+// x86-64, from the same source without FMA: the two give the same bits.
+typedef double v4d __attribute__((vector_size(32)));
+typedef std::int64_t v4i __attribute__((vector_size(32)));
+#define BASIN_QD_INLINE [[gnu::always_inline]] inline
+
+BASIN_QD_INLINE void load4(const double* p, v4d& v) { std::memcpy(&v, p, sizeof v); }
+BASIN_QD_INLINE void store4(double* p, const v4d& v) { std::memcpy(p, &v, sizeof v); }
+
+/// e^x per lane for x ≤ 0; lanes below −700 (and −∞) give 0: x = k ln2 + r, |r| ≤ ln2/2
+/// (Cody–Waite), e^r by its Taylor polynomial of degree 13 (error r^14/14! < 5e-18) in
+/// Estrin's form, 2^k put into the exponent bits.
+BASIN_QD_INLINE void exp4(const v4d& x_in, v4d& out) {
+  constexpr double kLog2e = 1.44269504088896338700, kShift = 0x1.8p52;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  const v4i keep = x_in >= -700.0;
+  const v4d floor_value = {-700.0, -700.0, -700.0, -700.0};
+  const v4d x = keep ? x_in : floor_value;
+  const v4d kd = x * kLog2e + kShift;
+  const v4d kf = kd - kShift;
+  const v4d r = (x - kf * kLn2Hi) - kf * kLn2Lo;
+  const v4d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const v4d a0 = r + 1.0, a1 = r * (1.0 / 6.0) + 0.5, a2 = r * (1.0 / 120.0) + 1.0 / 24.0,
+            a3 = r * (1.0 / 5040.0) + 1.0 / 720.0, a4 = r * (1.0 / 362880.0) + 1.0 / 40320.0,
+            a5 = r * (1.0 / 39916800.0) + 1.0 / 3628800.0, a6 = r * (1.0 / 6227020800.0) + 1.0 / 479001600.0;
+  const v4d b0 = a1 * r2 + a0, b1 = a3 * r2 + a2, b2 = a5 * r2 + a4;
+  const v4d c0 = b1 * r4 + b0, c1 = a6 * r4 + b2;
+  const v4d p = c1 * r8 + c0;
+  const v4d shift = {kShift, kShift, kShift, kShift};
+  const v4i k = (v4i)kd - (v4i)shift;
+  out = (v4d)(((v4i)p + (k << 52)) & keep);
+}
+
+/// The terms of Eq. 8/10 over the ranges [begin, end) (multiples of 4) of the cell-ordered
+/// arrays: pass 1 a = log w − |r − r_k|²/2σ_r² and its maximum m; pass 2 e = e^{a − m}, 0
+/// where a ≤ m − drop, into `terms` (contiguous, the ranges one after the other), and after
+/// each block of four the running sums of its four lanes into `lanes` (4 per block; a block
+/// whose every a is at most m − drop is not exponentiated: its terms are 0). The running
+/// sum through block j is (L0 + L1) + (L2 + L3) of its lanes: never smaller than the
+/// previous block's. Returns that of the last block (0 when every a is −∞); *max_out = m.
+BASIN_QD_INLINE double terms_body(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                                  std::size_t range_count, double x, double y, double inv, double drop, double* terms,
+                                  double* blocks, double* max_out) {
+  const v4d qx = {x, x, x, x}, qy = {y, y, y, y}, vinv = {inv, inv, inv, inv};
+  v4d lane_max = {kNegInf, kNegInf, kNegInf, kNegInf};
+  std::size_t o = 0;
+  for (std::size_t c = 0; c < range_count; ++c)
+    for (std::uint32_t k = ranges[2 * c]; k < ranges[2 * c + 1]; k += 4, o += 4) {
+      v4d lw, c0, c1;
+      load4(&log_w[k], lw);
+      load4(&r0[k], c0);
+      load4(&r1[k], c1);
+      const v4d d0 = qx - c0, d1 = qy - c1;
+      const v4d t = lw - (d0 * d0 + d1 * d1) * vinv;
+      store4(&terms[o], t);
+      lane_max = t > lane_max ? t : lane_max;
+    }
+  double m = lane_max[0];
+  for (int l = 1; l < 4; ++l) m = lane_max[l] > m ? lane_max[l] : m;
+  *max_out = m;
+  if (m == kNegInf) return 0.0;
+  const v4d shift = {m, m, m, m}, floor_value = shift - drop, zero = {0.0, 0.0, 0.0, 0.0};
+  v4d running = zero;
+  for (std::size_t i = 0; i < o; i += 4) {
+    v4d t, e;
+    load4(&terms[i], t);
+    const v4i keep = t > floor_value;
+    if ((keep[0] | keep[1] | keep[2] | keep[3]) == 0) {
+      store4(&terms[i], zero);
+    } else {
+      exp4(t - shift, e);
+      e = (v4d)((v4i)e & keep);
+      store4(&terms[i], e);
+      running += e;
+    }
+    store4(&blocks[i], running);
+  }
+  return (running[0] + running[1]) + (running[2] + running[3]);
+}
+
+double terms_baseline(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                      std::size_t range_count, double x, double y, double inv, double drop, double* terms,
+                      double* blocks, double* max_out) {
+  return terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) double terms_avx2(const double* log_w, const double* r0, const double* r1,
+                                                  const std::uint32_t* ranges, std::size_t range_count, double x,
+                                                  double y, double inv, double drop, double* terms, double* blocks,
+                                                  double* max_out) {
+  return terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+}
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
+double conditional_terms(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                         std::size_t range_count, double x, double y, double inv, double drop, double* terms,
+                         double* blocks, double* max_out) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (kHasAvx2) return terms_avx2(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+#endif
+  return terms_baseline(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+}
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("QueryOptions: " + what); }
 
@@ -119,49 +228,181 @@ double QueryDensity::log_pdf_gradient_reference(const Eigen::Vector3d& p, const 
 
 // --- Alg. 1 ---------------------------------------------------------------------------------
 
-DescriptorConditional::DescriptorConditional(const density::FeatureDensity& contact) : contact_(contact) {
+DescriptorConditional::DescriptorConditional(const density::FeatureDensity& contact)
+    : contact_(contact), theta_(contact.bandwidth().kappa) {
   const auto& kernels = contact.kernels();
   const auto& weights = contact.weights();
-  log_w_.resize(kernels.size());
-  r0_.resize(kernels.size());
-  r1_.resize(kernels.size());
-  for (std::size_t k = 0; k < kernels.size(); ++k) {
-    log_w_[k] = weights[k] > 0 ? std::log(weights[k]) : kNegInf;
-    r0_[k] = kernels[k].r.x();
-    r1_[k] = kernels[k].r.y();
-  }
+  const std::size_t n = kernels.size();
+  if (n == 0) throw std::invalid_argument("DescriptorConditional: the contact model has no kernels");
   const double sigma_r = contact.bandwidth().descriptor;
   inv_two_sigma_r_sq_ = 0.5 / (sigma_r * sigma_r);
   log_normaliser_ = density::log_gaussian_normaliser(2, sigma_r);
-  scratch_.resize(kernels.size());
+  // The grid: square cells of side h ≥ 2σ_r over the descriptors' bounding box, at most
+  // about n/8 of them (so that the pass over the cells costs a fraction of the pass over
+  // the kernels it saves) and at most 1024 a side.
+  double lo0 = kernels[0].r.x(), hi0 = lo0, lo1 = kernels[0].r.y(), hi1 = lo1;
+  for (const density::Feature& k : kernels) {
+    lo0 = std::min(lo0, k.r.x());
+    hi0 = std::max(hi0, k.r.x());
+    lo1 = std::min(lo1, k.r.y());
+    hi1 = std::max(hi1, k.r.y());
+  }
+  const double area = std::max(hi0 - lo0, 1e-300) * std::max(hi1 - lo1, 1e-300);
+  double h = std::max(2.0 * sigma_r, std::sqrt(area * 8.0 / static_cast<double>(n)));
+  h = std::max({h, (hi0 - lo0) / 1024.0, (hi1 - lo1) / 1024.0});
+  const auto cell_of = [&](const Eigen::Vector2d& r) {
+    const auto c0 = static_cast<std::uint64_t>(std::min(1023.0, std::floor((r.x() - lo0) / h)));
+    const auto c1 = static_cast<std::uint64_t>(std::min(1023.0, std::floor((r.y() - lo1) / h)));
+    return c0 * 1024 + c1;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  for (std::size_t k = 0; k < n; ++k) keyed[k] = {cell_of(kernels[k].r), static_cast<std::uint32_t>(k)};
+  std::sort(keyed.begin(), keyed.end());  // by cell, then by index
+  // Each cell's range padded to a multiple of 4 with kernels of weight 0 (log w = −∞, index
+  // kPadding), which add exactly 0 to every sum.
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = keyed[i].second;
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+      const double r0 = kernels[k].r.x(), r1 = kernels[k].r.y();
+      cells_.push_back({static_cast<std::uint32_t>(log_w_.size()), 0, r0, r0, r1, r1, kNegInf});
+    }
+    Cell& c = cells_.back();
+    order_.push_back(k);
+    index_.push_back(k);
+    log_w_.push_back(weights[k] > 0 ? std::log(weights[k]) : kNegInf);
+    r0_.push_back(kernels[k].r.x());
+    r1_.push_back(kernels[k].r.y());
+    c.lo0 = std::min(c.lo0, r0_.back());
+    c.hi0 = std::max(c.hi0, r0_.back());
+    c.lo1 = std::min(c.lo1, r1_.back());
+    c.hi1 = std::max(c.hi1, r1_.back());
+    c.max_log_w = std::max(c.max_log_w, log_w_.back());
+    if (i + 1 == n || keyed[i + 1].first != keyed[i].first) {
+      while (log_w_.size() % 4 != 0) {
+        index_.push_back(kPadding);
+        log_w_.push_back(kNegInf);
+        r0_.push_back(0.0);
+        r1_.push_back(0.0);
+      }
+      c.end = static_cast<std::uint32_t>(log_w_.size());
+    }
+  }
+  terms_.resize(log_w_.size());
+  blocks_.resize(log_w_.size());  // four lane sums per block of four
+  ranges_.resize(2 * cells_.size());
+  bound_.resize(cells_.size());
 }
 
-double DescriptorConditional::sample(const Eigen::Vector2d& r, Rng& rng, Pose* u) const {
-  if (!r.allFinite()) throw std::invalid_argument("DescriptorConditional::sample: descriptor must be finite");
-  const std::size_t n = log_w_.size();
-  double* a = scratch_.data();
-  // a_k = log w_k − |r − r_k|² / 2σ_r², their maximum m, then running sums of e^{a_k − m}
-  // with negligible terms skipped (Eq. 8, 10), in the density module's vector code.
+double DescriptorConditional::choose(std::size_t range_count, const Eigen::Vector2d& r, double uniform,
+                                     std::size_t* kernel) const {
+  const std::uint32_t* ranges = ranges_.data();
   double m = kNegInf;
-  const double sum = density::detail::descriptor_running_sums(log_w_.data(), r0_.data(), r1_.data(), n, r.x(), r.y(),
-                                                              inv_two_sigma_r_sq_, kNegligible, a, &m);
-  // The kernel: the first whose running sum exceeds u·Σ (as FeatureDensity's pick).
-  const double target = rng.uniform() * sum;
-  std::size_t j = static_cast<std::size_t>(std::upper_bound(a, a + n, target) - a);
-  if (j >= n) {
-    j = n - 1;
-    while (j > 0 && a[j] == a[j - 1]) --j;
+  const double sum = conditional_terms(log_w_.data(), r0_.data(), r1_.data(), ranges, range_count, r.x(), r.y(),
+                                       inv_two_sigma_r_sq_, kNegligible, terms_.data(), blocks_.data(), &m);
+  if (!(sum > 0.0)) {  // every weight zero: not a density (the learner never makes one)
+    *kernel = order_.front();
+    return kNegInf;
   }
-  const Pose& c = contact_.kernels()[j].pose;
-  const density::Bandwidth& bw = contact_.bandwidth();
-  u->position = c.position + bw.position * rng.normal_vector<3>();
-  u->rotation = density::sample_theta(c.rotation, bw.kappa, rng);
+  // The kernel: the first whose running sum exceeds u·Σ, the running sum taken block by
+  // block of four, then within the block.
+  std::size_t blocks = 0;
+  for (std::size_t c = 0; c < range_count; ++c) blocks += (ranges[2 * c + 1] - ranges[2 * c]) / 4;
+  const double target = uniform * sum;
+  const double* lanes = blocks_.data();
+  const auto through = [lanes](std::size_t j) {  // the running sum through block j
+    const double* l = lanes + 4 * j;
+    return (l[0] + l[1]) + (l[2] + l[3]);
+  };
+  std::size_t lo = 0, hi = blocks;  // the first block whose running sum exceeds u·Σ
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (through(mid) > target) hi = mid; else lo = mid + 1;
+  }
+  std::size_t j = lo;
+  if (j >= blocks) {  // u·Σ rounded up to Σ: the last block that adds weight
+    j = blocks - 1;
+    while (j > 0 && through(j) == through(j - 1)) --j;
+  }
+  const double* e = &terms_[4 * j];
+  double running = j > 0 ? through(j - 1) : 0.0;
+  int lane = -1;
+  for (int l = 0; l < 4; ++l) {
+    if (e[l] > 0.0) lane = l;  // the block's last weighted kernel, if the sums' rounding says none
+    if (e[l] > 0.0 && (running += e[l]) > target) {
+      lane = l;
+      break;
+    }
+  }
+  // Position 4j + lane of the terms → its place in the cell-ordered arrays.
+  std::size_t position = 4 * j + static_cast<std::size_t>(lane);
+  for (std::size_t c = 0;; ++c) {
+    const std::size_t len = ranges[2 * c + 1] - ranges[2 * c];
+    if (position < len) {
+      *kernel = index_[ranges[2 * c] + position];
+      break;
+    }
+    position -= len;
+  }
   return m + std::log(sum) + log_normaliser_;  // Eq. 8
 }
 
-Pose sample_query_kernel(const DescriptorConditional& contact, const cloud::ObjectModel& object, Rng& rng,
+double DescriptorConditional::select_full_scan(const Eigen::Vector2d& r, double uniform, std::size_t* kernel) const {
+  if (!r.allFinite()) throw std::invalid_argument("DescriptorConditional::select_full_scan: descriptor must be finite");
+  ranges_[0] = 0;
+  ranges_[1] = static_cast<std::uint32_t>(log_w_.size());
+  return choose(1, r, uniform, kernel);
+}
+
+double DescriptorConditional::select(const Eigen::Vector2d& r, double uniform, std::size_t* kernel,
+                                     std::size_t* evaluated) const {
+  if (!r.allFinite()) throw std::invalid_argument("DescriptorConditional::select: descriptor must be finite");
+  const double x = r.x(), y = r.y();
+  // U_c = max_{k ∈ c} log w_k − dist(r, box_c)² / 2σ_r² ≥ a_k for every kernel k of cell c.
+  // With them a lower bound on m = max_k a_k: the largest a_k of the cells' first kernels.
+  double m_low = kNegInf;
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    const Cell& cell = cells_[c];
+    const double d0 = std::max({cell.lo0 - x, 0.0, x - cell.hi0});
+    const double d1 = std::max({cell.lo1 - y, 0.0, y - cell.hi1});
+    bound_[c] = cell.max_log_w - (d0 * d0 + d1 * d1) * inv_two_sigma_r_sq_;
+    const double e0 = x - r0_[cell.begin], e1 = y - r1_[cell.begin];
+    m_low = std::max(m_low, log_w_[cell.begin] - (e0 * e0 + e1 * e1) * inv_two_sigma_r_sq_);
+  }
+  // Cells whose bound is below m_low − kNegligible hold only terms the full scan counts 0;
+  // the margin covers the rounding of a_k and of the bound.
+  const double floor_value = m_low - kNegligible - 1e-9 * (1.0 + std::abs(m_low));
+  std::size_t count = 0, n = 0;
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    if (!(bound_[c] >= floor_value) && m_low != kNegInf) continue;
+    if (count > 0 && ranges_[2 * count - 1] == cells_[c].begin) {
+      ranges_[2 * count - 1] = cells_[c].end;  // adjacent: one range
+    } else {
+      ranges_[2 * count] = cells_[c].begin;
+      ranges_[2 * count + 1] = cells_[c].end;
+      ++count;
+    }
+    n += cells_[c].end - cells_[c].begin;
+  }
+  if (evaluated) *evaluated = n;
+  return choose(count, r, uniform, kernel);
+}
+
+double DescriptorConditional::sample(const Eigen::Vector2d& r, density::FastRng& rng, Pose* u) const {
+  if (!r.allFinite()) throw std::invalid_argument("DescriptorConditional::sample: descriptor must be finite");
+  std::size_t j = 0;
+  const double log_m = select(r, rng.uniform(), &j);
+  const Pose& c = contact_.kernels()[j].pose;
+  const double sigma = contact_.bandwidth().position;
+  const double n0 = density::sample_standard_normal(rng), n1 = density::sample_standard_normal(rng),
+               n2 = density::sample_standard_normal(rng);
+  u->position = c.position + sigma * Eigen::Vector3d(n0, n1, n2);
+  u->rotation = theta_.sample(c.rotation, rng);
+  return log_m;
+}
+
+Pose sample_query_kernel(const DescriptorConditional& contact, const ObjectSampler& object, density::FastRng& rng,
                          double* log_weight) {
-  const density::Feature x = object.density.sample(rng);  // (v̂, r̂) ~ O
+  const density::Feature x = object.sample(rng);  // (v̂, r̂) ~ O
   Pose feature_T_link;
   *log_weight = contact.sample(x.r, rng, &feature_T_link);  // û ~ M_i(u | r̂), w = M_i(r̂)
   return (x.pose * feature_T_link).normalized();            // ŝ = v̂ ∘ û
@@ -170,17 +411,27 @@ Pose sample_query_kernel(const DescriptorConditional& contact, const cloud::Obje
 QueryDensity make_query_density(const learn::ContactModel& contact, const cloud::ObjectModel& object,
                                 const QueryOptions& options, Rng& rng) {
   options.validate();
+  const ObjectSampler sampler(object.density);
+  return make_query_density(contact, sampler, options, rng);
+}
+
+QueryDensity make_query_density(const learn::ContactModel& contact, const ObjectSampler& object,
+                                const QueryOptions& options, Rng& rng) {
+  options.validate();
   const std::size_t k_q = static_cast<std::size_t>(options.kernels);
   const DescriptorConditional conditional(contact.density);
+  density::FastRng fast(rng);  // the draws below: one number from rng
   std::vector<Pose> kernels(k_q);
   std::vector<double> log_w(k_q);
   double max_log_w = kNegInf;
   for (std::size_t j = 0; j < k_q; ++j) {
-    kernels[j] = sample_query_kernel(conditional, object, rng, &log_w[j]);
+    kernels[j] = sample_query_kernel(conditional, object, fast, &log_w[j]);
     max_log_w = std::max(max_log_w, log_w[j]);
   }
   // Normalise in the log domain, then drop the lightest kernels carrying together at most δ
-  // of the weight (header comment); the others keep their order.
+  // of the weight (header comment); the others keep their order. Only kernels of weight
+  // ≤ δ·Σ can be dropped, so only those are sorted (lightest first, ties by index): the
+  // same set as sorting all.
   std::vector<double> w(k_q);
   double total = 0.0;
   for (std::size_t j = 0; j < k_q; ++j) total += (w[j] = std::exp(log_w[j] - max_log_w));
@@ -188,11 +439,13 @@ QueryDensity make_query_density(const learn::ContactModel& contact, const cloud:
                                                    : options.negligible_mass;
   std::vector<char> drop(k_q, 0);
   {
-    std::vector<std::size_t> order(k_q);
-    for (std::size_t j = 0; j < k_q; ++j) order[j] = j;
+    std::vector<std::size_t> order;
+    for (std::size_t j = 0; j < k_q; ++j)
+      if (w[j] <= delta * total) order.push_back(j);
     std::stable_sort(order.begin(), order.end(), [&w](std::size_t a, std::size_t b) { return w[a] < w[b]; });
     double dropped = 0.0;
-    for (std::size_t i = 0; i + 1 < k_q; ++i) {  // never drop the heaviest
+    const std::size_t last = std::min(order.size(), k_q - 1);  // never drop the heaviest
+    for (std::size_t i = 0; i < last; ++i) {
       const std::size_t j = order[i];
       if (w[j] > 0.0 && dropped + w[j] > delta * total) break;
       dropped += w[j];
@@ -227,10 +480,11 @@ QueryDensitySet make_query_densities(const learn::GraspModels& models, const clo
       for (std::size_t k = 0; k < models.types[t].examples[e].contact_models.size(); ++k) jobs.push_back({t, e, k});
   std::vector<std::optional<QueryDensity>> results(jobs.size());
   const Rng root(seed);
+  const ObjectSampler sampler(object.density);
   parallel_for(jobs.size(), static_cast<std::size_t>(options.threads), [&](std::size_t i) {
     const Job& job = jobs[i];
     Rng rng = root.split(job.t).split(job.e).split(job.k);
-    results[i].emplace(make_query_density(models.types[job.t].examples[job.e].contact_models[job.k], object, options, rng));
+    results[i].emplace(make_query_density(models.types[job.t].examples[job.e].contact_models[job.k], sampler, options, rng));
   });
 
   QueryDensitySet out(models.types.size());

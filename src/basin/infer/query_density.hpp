@@ -24,15 +24,36 @@
 // the catalogue mug and stock pot: 32 % and 35 %): the likelihood's evaluations got about
 // 20 % faster (bench_infer).
 //
-// Conditional sampling and the marginal share one pass over M_i's kernels (a kernel k has
-// a_k = log w_k − |r̂ − r_k|²/2σ_r²): the marginal is log N2-normaliser + log Σ_k e^{a_k}
-// and û is drawn from kernel k with probability e^{a_k}/Σ, then its Gaussian position and
-// Θ orientation. Terms with a_k below max − 40 are not exponentiated (each is < 4.3e-18 of
-// the largest: the sum's relative error is ≤ K_M · 4.3e-18, the selection probabilities'
-// absolute error likewise). This is the same draw as FeatureDensity::log_marginal_descriptor
-// followed by sample_pose_given_descriptor (tested against both), in one pass instead of
-// two, without exponentiating far kernels, and with the density module's vector exponential
-// (density/kde_eval.hpp; docs/performance.md has the timings).
+// Sampling. The K_Q draws of one density come from a density::FastRng (xoshiro256++)
+// seeded by one number of the caller's Rng, through the density module's exact samplers
+// (density/samplers.hpp: the ziggurat for normals, Wood's vMF step with Beta(3/2, 3/2) from
+// a point in the disc, Marsaglia's direction on S²); the object's features by
+// density::FeatureSampler (made once per object). Rng's own streams, which demonstrations,
+// learning, the annealing and the trials use, are not touched.
+//
+// The conditional and the marginal (DescriptorConditional). For a kernel k of M_i let
+// a_k = log w_k − |r̂ − r_k|²/2σ_r², m = max_k a_k. Then M_i(r̂) = N2-normaliser · e^m Σ_k
+// e^{a_k − m} (Eq. 8), and û is drawn from kernel k with probability e^{a_k − m}/Σ (Eq. 10),
+// then its Gaussian position and Θ orientation. Terms with a_k ≤ m − 40 (kNegligible) are
+// counted 0 (each is < 4.3e-18 of the largest: the sum's relative error is ≤ K_M · 4.3e-18,
+// the selection probabilities' absolute error likewise). The kernels are laid out cell by
+// cell of a grid over their descriptors (cells of side ≥ 2σ_r, each padded to a multiple
+// of 4 with weight-0 kernels), and a draw evaluates only the cells that can hold a kept
+// term:
+//   * every kernel k of cell c has a_k ≤ U_c = max_{k∈c} log w_k − dist(r̂, box_c)²/2σ_r²
+//     (box_c the bounding box of the cell's descriptors);
+//   * m ≥ m_low, the largest a_k over the cells' first kernels;
+//   * so a cell with U_c < m_low − 40 holds only terms ≤ m − 40, which the full scan counts
+//     0 (a margin of 1e-9 (1 + |m_low|) nats covers the rounding of a_k and U_c), and the
+//     kernel attaining m lies in a kept cell.
+// The kept cells' terms are then the full scan's non-zero terms, in the same order and in
+// the same lanes of the same blocks of four (cells are padded to whole blocks): the same
+// m, the same sums, bit for bit, and so the same kernel for the same uniform
+// (DescriptorConditional::select_full_scan is that full scan, tested against it on random,
+// far and empty-neighbourhood descriptors, and against FeatureDensity's marginal and
+// conditional weights). The sums are in this file's vector code (an AVX2 build and a
+// baseline build of the same source, without FMA: the same bits); the kernel is found by
+// a binary search over the blocks' running sums, then in its block.
 //
 // Evaluation. Q is evaluated truncated: kernels beyond n σ_p of the query are skipped
 // (n = cutoff_sigmas = 5 by default; density/kde.hpp: 0 ≤ Q − Q_n ≤ e^{−n²/2} sup K).
@@ -77,6 +98,7 @@
 #include "basin/core/pose.hpp"
 #include "basin/core/rng.hpp"
 #include "basin/density/kde.hpp"
+#include "basin/density/samplers.hpp"
 #include "basin/learn/contact_model.hpp"
 #include "basin/learn/grasp_model.hpp"
 
@@ -151,7 +173,8 @@ class QueryDensity {
 };
 
 /// Alg. 1: the query density of contact model `contact` on object model `object`,
-/// K_Q = options.kernels samples drawn from `rng`. Deterministic given the rng's state.
+/// K_Q = options.kernels samples drawn from a density::FastRng seeded by one number of `rng`
+/// (header comment). Deterministic given the rng's state.
 /// Throws std::invalid_argument for bad options.
 QueryDensity make_query_density(const learn::ContactModel& contact, const cloud::ObjectModel& object,
                                 const QueryOptions& options, Rng& rng);
@@ -164,28 +187,65 @@ using QueryDensitySet = std::vector<std::vector<std::vector<QueryDensity>>>;
 QueryDensitySet make_query_densities(const learn::GraspModels& models, const cloud::ObjectModel& object,
                                      const QueryOptions& options, std::uint64_t seed);
 
-/// A contact model's descriptor marginal and conditional draw in one pass (see the header
-/// comment), with the kernels' log weights and descriptors laid out once. Holds scratch:
-/// use one instance per thread. Refers to `contact`, which must outlive it.
+/// A contact model's descriptor marginal and conditional draw (see the header comment):
+/// the kernels' log weights and descriptors laid out once, cell by cell of a grid over the
+/// descriptors, so that a draw evaluates only the cells that can hold a non-negligible term.
+/// Holds scratch: use one instance per thread. Refers to `contact`, which must outlive it.
 class DescriptorConditional {
  public:
   explicit DescriptorConditional(const density::FeatureDensity& contact);
-  /// Returns log M_i(r) (Eq. 8) and draws û ~ M_i(u | r) (Eq. 10) into *u, using the same
-  /// draws from `rng` as FeatureDensity::sample_pose_given_descriptor. r must be finite.
-  double sample(const Eigen::Vector2d& r, Rng& rng, Pose* u) const;
+  /// Returns log M_i(r) (Eq. 8) and draws û ~ M_i(u | r) (Eq. 10) into *u: the kernel by
+  /// select() from one uniform, then its Gaussian position and Θ orientation by the density
+  /// module's samplers (density/samplers.hpp). r must be finite, else std::invalid_argument.
+  double sample(const Eigen::Vector2d& r, density::FastRng& rng, Pose* u) const;
+  /// The kernel of Eq. 10 for the uniform `uniform` in [0, 1): the first, in order(), whose
+  /// running conditional weight exceeds uniform · Σ; *kernel is its index in contact.kernels().
+  /// Returns log M_i(r). Evaluates only the cells that can hold a term within kNegligible
+  /// nats of the largest (header comment); *evaluated (if given) is how many kernel slots it
+  /// evaluated. The same kernel and the same value, bit for bit, as select_full_scan.
+  double select(const Eigen::Vector2d& r, double uniform, std::size_t* kernel, std::size_t* evaluated = nullptr) const;
+  /// The same over every kernel: the oracle of tests and benchmarks.
+  double select_full_scan(const Eigen::Vector2d& r, double uniform, std::size_t* kernel) const;
+  /// The order of the running sums: order()[i] is the index in contact.kernels() of the
+  /// i-th kernel summed.
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  std::size_t cells() const { return cells_.size(); }
+  std::size_t slots() const { return log_w_.size(); }  ///< kernels with the cells' padding
 
  private:
+  static constexpr std::uint32_t kPadding = 0xFFFFFFFFu;
+  struct Cell {
+    std::uint32_t begin, end;   // range in the arrays below, a multiple of 4 long
+    double lo0, hi0, lo1, hi1;  // bounding box of the cell's descriptors
+    double max_log_w;           // its largest log weight
+  };
+  double choose(std::size_t range_count, const Eigen::Vector2d& r, double uniform, std::size_t* kernel) const;
+
   const density::FeatureDensity& contact_;
-  std::vector<double> log_w_, r0_, r1_;
+  density::ThetaSampler theta_;
+  std::vector<double> log_w_, r0_, r1_;  // cell by cell, each cell padded to a multiple of 4
+  std::vector<std::uint32_t> index_;     // → contact.kernels() (kPadding for the padding)
+  std::vector<std::uint32_t> order_;     // index_ without the padding
+  std::vector<Cell> cells_;
   double inv_two_sigma_r_sq_ = 0.0;
   double log_normaliser_ = 0.0;
-  mutable std::vector<double> scratch_;
+  mutable std::vector<double> terms_, blocks_, bound_;
+  mutable std::vector<std::uint32_t> ranges_;
 };
+
+/// The object model's features drawn as Alg. 1 needs them (density::FeatureSampler), made
+/// once per object and shared by every query density of it.
+using ObjectSampler = density::FeatureSampler;
 
 /// One sample of Alg. 1's inner loop: (v̂, r̂) ~ O, û ~ M_i(u | r̂); returns ŝ = v̂ ∘ û
 /// (world_T_link) and sets *log_weight = log M_i(r̂).
-Pose sample_query_kernel(const DescriptorConditional& contact, const cloud::ObjectModel& object, Rng& rng,
+Pose sample_query_kernel(const DescriptorConditional& contact, const ObjectSampler& object, density::FastRng& rng,
                          double* log_weight);
+
+/// make_query_density with the object's sampler made by the caller (make_query_densities
+/// makes one for all densities).
+QueryDensity make_query_density(const learn::ContactModel& contact, const ObjectSampler& object,
+                                const QueryOptions& options, Rng& rng);
 
 // --- template bodies ---------------------------------------------------------------------
 
