@@ -1,12 +1,18 @@
 // Simulator benchmarks: the wall time of one full grasp trial (approach 1 s, close 0.5 s,
 // settle 0.5 s, lift 1 s, hold 2 s, six 2 s disturbances = 17 s simulated at 1 ms; the rest
 // rule of sim/trial.hpp ends the hold and the disturbances early, the *FullPhases variants
-// run them for their full durations), its lift-only variant, one trial on the colander (152 primitive shapes), one free-space step,
-// and one step of the colander resting on the table (with and without contact thinning).
+// run them for their full durations), its lift-only variant, the levers of
+// docs/performance-trial.md on it (ODE's QuickStep; other time steps, *Step/<µs>, with the
+// contacts' CFM/ERP as they are or rescaled to keep their spring, *StepSpring), one trial on
+// the colander (152 primitive shapes), one free-space step, and one step of the colander
+// resting on the table (with and without contact thinning).
 // Counters: steps_per_s (simulated steps per wall second) and us_per_step; for the trials also
 // per phase (the last iteration): <phase>_ms, _steps, _us_step and _contacts (contact joints
-// per step), the profile of docs/performance-trial.md.
+// per step), the profile of docs/performance-trial.md; and the verdict's measures:
+// hold_disp_um, hold_rot_deg (the hold's maxima), dist_disp_um, dist_rot_deg (the largest
+// over the disturbances), holds, strict.
 //   build/bin/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <algorithm>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -32,13 +38,25 @@ sim::Grasp teacher_grasp(int example) {
 }
 
 void run(benchmark::State& state, const char* object_name, int example, bool disturbances, bool rest_rule = true,
-         int quickstep_iterations = 0) {
+         int quickstep_iterations = 0, double time_step = 0.0, bool same_contact_spring = false) {
   const objects::Object object = objects::make_object(object_name);
   const sim::Grasp g = teacher_grasp(example);
   sim::TrialOptions options;
   options.disturbances = disturbances;
   options.rest.enabled = rest_rule;
   options.world.quickstep_iterations = quickstep_iterations;
+  if (time_step > 0.0) {
+    options.world.time_step = time_step;
+    options.world.allow_large_step = true;
+    if (same_contact_spring) {
+      // ODE's soft contact is a spring kp = erp / (h·cfm) and damper kd = (1 − erp) / cfm:
+      // keep the default's kp and kd at the new step.
+      const sim::WorldOptions d;
+      const double kp = d.contact_erp / (d.time_step * d.contact_cfm), kd = (1.0 - d.contact_erp) / d.contact_cfm;
+      options.world.contact_cfm = 1.0 / (time_step * kp + kd);
+      options.world.contact_erp = time_step * kp / (time_step * kp + kd);
+    }
+  }
   options.stop_on_failure = false;
   options.record_interval = 0.01;
   long steps = 0;
@@ -49,7 +67,10 @@ void run(benchmark::State& state, const char* object_name, int example, bool dis
     steps += r.steps;
     ok = ok && r.success_lift;
     strict = strict && r.success_strict;
-    benchmark::DoNotOptimize(r.displacement_m);
+    // Through a const copy: DoNotOptimize on a non-const double lvalue (its "+m,r" constraint)
+    // let GCC hand back a general register's bits, which overwrote the measure.
+    const double displacement = r.displacement_m;
+    benchmark::DoNotOptimize(displacement);
     last = std::move(r);
   }
   // Where the time goes (the last iteration): per phase, wall ms, µs per step, contact joints per step.
@@ -70,6 +91,18 @@ void run(benchmark::State& state, const char* object_name, int example, bool dis
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["us_per_step"] =
       benchmark::Counter(static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // The verdict's measures (the last iteration): the hold's, and the largest disturbance's.
+  state.counters["hold_disp_um"] = 1e6 * last.displacement_m;
+  state.counters["hold_rot_deg"] = last.rotation_deg;
+  double dist_mm = 0.0, dist_deg = 0.0;
+  for (const sim::DisturbanceResult& d : last.disturbances) {
+    dist_mm = std::max(dist_mm, 1e3 * d.displacement_m);
+    dist_deg = std::max(dist_deg, d.rotation_deg);
+  }
+  if (disturbances) {
+    state.counters["dist_disp_um"] = 1e3 * dist_mm;
+    state.counters["dist_rot_deg"] = dist_deg;
+  }
   state.counters["holds"] = ok ? 1 : 0;
   if (disturbances) state.counters["strict"] = strict ? 1 : 0;
 }
@@ -88,6 +121,24 @@ void BM_FullTrialSaucepanHandleQuickStep(benchmark::State& state) {
   run(state, "saucepan", 6, true, true, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_FullTrialSaucepanHandleQuickStep)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The same at another fixed time step (arg: µs; 1000 is the default): a lever weighed in
+// docs/performance-trial.md (the stability bound of world.hpp allows up to 2.36 ms).
+void BM_FullTrialSaucepanHandleStep(benchmark::State& state) {
+  run(state, "saucepan", 6, true, true, 0, 1e-6 * static_cast<double>(state.range(0)));
+}
+BENCHMARK(BM_FullTrialSaucepanHandleStep)->Arg(1000)->Arg(1250)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_LiftTrialSaucepanHandleStep(benchmark::State& state) {
+  run(state, "saucepan", 6, false, true, 0, 1e-6 * static_cast<double>(state.range(0)));
+}
+BENCHMARK(BM_LiftTrialSaucepanHandleStep)->Arg(1000)->Arg(1250)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The same, the contacts' ODE spring and damper kept at the 1 ms default's (contact CFM and ERP
+// rescaled for the step).
+void BM_FullTrialSaucepanHandleStepSpring(benchmark::State& state) {
+  run(state, "saucepan", 6, true, true, 0, 1e-6 * static_cast<double>(state.range(0)), true);
+}
+BENCHMARK(BM_FullTrialSaucepanHandleStepSpring)->Arg(1250)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Lift test only (5 s simulated).
 void BM_LiftTrialSaucepanHandle(benchmark::State& state) { run(state, "saucepan", 6, false); }

@@ -1,7 +1,7 @@
 // `basin execute` — simulate one grasp of a plan on an object → verdict (JSON).
 //
 //   basin execute --grasp PLAN.json [--index K] --object NAME | --mesh FILE [--scale S]
-//                 [--record FILE.csv] [--no-disturbances] [--full-phases] [--friction MU]
+//                 [--record FILE.csv] [--no-disturbances] [--full-phases] [--time-step S] [--friction MU]
 //                 [--wrist-error M --wrist-error-deg D --wrist-error-seed K] --out TRIAL.json
 //
 // Runs the grasp trial of sim/trial.hpp (approach, close, settle, lift 0.2 m, hold 2 s,
@@ -13,7 +13,9 @@
 // timings. --wrist-error moves the grasp's whole wrist trajectory rigidly by exactly M metres
 // and turns it by exactly D degrees about its final position, in directions drawn from
 // Rng(K) (sim::random_wrist_error; the error is written as "wrist_error"). --record writes
-// the recorded trajectory (every 10 ms) as CSV. The last line
+// the recorded trajectory (every 10 ms) as CSV. --time-step runs the simulator at another
+// fixed step than its 1 ms (below the joints' stability bound, sim/world.hpp), a lever
+// measured against the nominal trial in docs/performance-trial.md. The last line
 // printed is "success_lift: true|false  success_strict: true|false".
 #include <cmath>
 #include <cstdio>
@@ -48,6 +50,7 @@ struct ExecuteOptions {
   PadFriction pad;
   WristErrorOptions wrist_error;
   double record_interval = 0.01;
+  double time_step = 0.001;
 };
 
 void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
@@ -60,6 +63,15 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   options.disturbances = !o.no_disturbances;
   options.rest.enabled = !o.full_phases;
   apply_pad_options(o.pad, &options);
+  const hand::HandModel hand = hand::HandModel::softhand();
+  if (sub.count("--time-step") > 0) {
+    const double bound = sim::max_stable_time_step(hand, options.world);
+    if (!std::isfinite(o.time_step) || o.time_step <= 0.0 || o.time_step >= bound)
+      throw UsageError("--time-step must be > 0 and below the joints' stability bound " + std::to_string(bound) + " s, got " +
+                       std::to_string(o.time_step));
+    options.world.time_step = o.time_step;
+    options.world.allow_large_step = o.time_step > 0.001;
+  }
   options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
   options.validate();
   const sim::GraspPlan plan = sim::load_grasp_plan(o.grasp);
@@ -76,7 +88,6 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   const sim::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
   const sim::Grasp grasp = moved ? sim::with_wrist_error(planned, error) : planned;
   const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object, catalogue_options(o.pad));
-  const hand::HandModel hand = hand::HandModel::softhand();
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   if (moved)
     std::fprintf(stderr, "execute: the wrist trajectory moved by %.2f mm and turned by %.3f deg (--wrist-error-seed %llu)\n",
@@ -131,6 +142,10 @@ void add_execute_command(CLI::App& app) {
   sub->add_flag("--full-phases", opts->full_phases,
                 "run the hold and every disturbance for its full 2 s (no rest rule: by default a phase ends once hand and "
                 "object are at rest and no verdict can change, sim/trial.hpp)");
+  sub->add_option("--time-step", opts->time_step,
+                  "the simulator's fixed time step (s), below the joints' stability bound (sim/world.hpp; 2.36 ms for the "
+                  "SoftHand); a lever measured in docs/performance-trial.md, not the nominal trial")
+      ->capture_default_str();
   sub->add_option("--record", opts->record, "write the trajectory (every 10 ms) as CSV");
   sub->add_option("--record-interval", opts->record_interval, "seconds between recorded samples")->capture_default_str();
   sub->add_option("--out", opts->out, "output verdict (.json)")->required();

@@ -120,6 +120,9 @@ TEST(ExecuteCli, BadUsageAndBadFiles) {
   EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --index 3 --object saucepan --out " + out), 2);
   EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object nosuchthing --out " + out), 2);
   EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --out " + out), 2);  // no object
+  // --time-step: positive and below the joints' stability bound (2.36 ms for the SoftHand).
+  EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object saucepan --time-step 0.003 --out " + out), 2);
+  EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object saucepan --time-step 0 --out " + out), 2);
   EXPECT_EQ(run("execute --grasp " + (dir / "missing.json") + " --object saucepan --out " + out), 1);
   basin::write_file_atomic(dir / "v2.json", R"({"format_version": 2, "grasps": []})");
   EXPECT_EQ(run("execute --grasp " + (dir / "v2.json") + " --object saucepan --out " + out), 1);

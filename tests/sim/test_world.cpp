@@ -434,6 +434,27 @@ TEST(Simulation, PadSpinningFrictionTurnsABallAtTheAnalyticRate) {
   EXPECT_NEAR(full, omega * duration - omega * omega / (2 * alpha_full), 0.015);
 }
 
+// The joints' stability bound (world.hpp): 2·b / (max K + k_t·|R|²), the default 1 ms step
+// inside it, and the bound moving with the damper and the tendon.
+TEST(Simulation, StabilityBoundOfTheTimeStep) {
+  const hand::HandModel& hand = softhand();
+  const WorldOptions o;
+  const hand::Synergy& syn = hand.synergy();
+  double k = 0.0, r2 = 0.0;
+  for (int i = 0; i < syn.stiffness.size(); ++i) k = std::max(k, syn.stiffness[i]);
+  for (int i = 0; i < syn.transmission.size(); ++i) r2 += syn.transmission[i] * syn.transmission[i];
+  const double bound = max_stable_time_step(hand, o);
+  EXPECT_DOUBLE_EQ(bound, 2.0 * o.joint_damping / (k + o.tendon_stiffness * r2));
+  EXPECT_NEAR(bound, 2.0 * 0.02 / 16.93, 1e-9);  // the SoftHand: 2.36 ms
+  EXPECT_LT(o.time_step, bound);
+  WorldOptions stiffer = o;
+  stiffer.tendon_stiffness = 2.0 * o.tendon_stiffness;
+  EXPECT_LT(max_stable_time_step(hand, stiffer), bound);
+  WorldOptions damped = o;
+  damped.joint_damping = 2.0 * o.joint_damping;
+  EXPECT_DOUBLE_EQ(max_stable_time_step(hand, damped), 2.0 * bound);
+}
+
 TEST(Simulation, RejectsBadInput) {
   const hand::HandModel& hand = softhand();
   WorldOptions bad;

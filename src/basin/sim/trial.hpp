@@ -54,7 +54,11 @@
 // early once hand and object are at rest and no verdict can change any more (RestRule).
 //
 // A trial uses no randomness: the same hand, object, grasp and options give the same
-// result, bit for bit (apart from the wall times).
+// result, bit for bit (apart from the wall times). Deterministic is not robust: on about one
+// plan in eleven of the verdict-agreement set a 1 µm shift of the wrist trajectory, or the
+// same contact problem solved with other rounding, changes a verdict (knife-edge grasps: a
+// rotation near 15°, a drop or an instability a nudge brings or avoids); so any change to a
+// step's arithmetic changes verdicts at that rate (docs/performance-trial.md, (g)).
 #pragma once
 
 #include <limits>

@@ -388,6 +388,8 @@ struct Simulation::Impl {
       dJointSetAMotorNumAxes(am, 1);
       dJointSetAMotorAxis(am, 0, 1, axis.x(), axis.y(), axis.z());
       dJointSetAMotorParam(am, dParamVel, 0.0);
+      // FMax = ∞: an unbounded row (lo = −∞, hi = +∞), which ODE's LCP factorises with the
+      // hinges' rows instead of pivoting on it.
       dJointSetAMotorParam(am, dParamFMax, dInfinity);
       dJointSetAMotorParam(am, dParamCFM, 1.0 / options.joint_damping);
       dampers[static_cast<std::size_t>(b)] = am;
@@ -565,9 +567,8 @@ struct Simulation::Impl {
     c.surface.mu = mu;
     if (pad && (options.pad_rolling_friction > 0.0 || options.pad_spinning_friction > 0.0)) {
       // ODE reads rho2 and rhoN only with dContactAxisDep; without it rho bounds all three
-      // axes (so before session 11 the spinning value was ignored and spinning ran at the
-      // rolling one). dContactAxisDep is the same bit as dContactMu2, so mu2 must be set
-      // too: the second sliding direction keeps the same μ.
+      // axes. dContactAxisDep is the same bit as dContactMu2, so mu2 must be set too: the
+      // second sliding direction keeps the same μ.
       c.surface.mode |= dContactRolling | dContactAxisDep;
       c.surface.mu2 = mu;
       c.surface.rho = c.surface.rho2 = options.pad_rolling_friction;
@@ -850,6 +851,12 @@ void Simulation::teleport_object(const Pose& world_T_object) {
   set_body_pose(impl_->object_body, world_T_com.position, world_T_com.rotation);
   dBodySetLinearVel(impl_->object_body, 0, 0, 0);
   dBodySetAngularVel(impl_->object_body, 0, 0, 0);
+}
+
+double max_stable_time_step(const hand::HandModel& hand, const WorldOptions& options) {
+  const hand::Synergy& syn = hand.synergy();
+  const double k = syn.stiffness.maxCoeff() + options.tendon_stiffness * syn.transmission.squaredNorm();
+  return 2.0 * options.joint_damping / k;
 }
 
 std::vector<Pose> simulated_link_poses(const hand::HandModel& hand, const Pose& world_T_wrist, const Eigen::VectorXd& q) {

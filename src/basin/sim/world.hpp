@@ -23,8 +23,8 @@
 // Contacts. Every step the broad phase (ODE spaces) finds hand–object, hand–table,
 // object–table and obstacle pairs; dCollide reports at most `max_contacts_per_pair` points
 // per pair, and contact joints are created in one joint group that is emptied after the
-// step. Two kinds of redundant points are dropped before that (each costs three LCP rows,
-// and dWorldStep's cost grows with the cube of the rows of an island):
+// step. Two kinds of redundant points are dropped before that (each costs three bounded LCP
+// rows, six with the pads, and a step costs about (bounded rows) × (rows)² of its island):
 //   * object on the table: all its points share the table's normal, so beyond
 //     `max_object_table_contacts` (16) only the deepest and the extreme points along 15
 //     evenly spaced horizontal directions are kept — the support polygon keeps ≥ 0.978 of
@@ -43,7 +43,9 @@
 // `contact_erp`, no bounce; world ERP/CFM for the joints `joint_erp`/`joint_cfm`; ODE's
 // contact surface layer `surface_layer` and maximum correcting velocity
 // `max_correcting_velocity`. The solver is dWorldStep (the exact "big matrix" LCP; ODE's
-// iterative dWorldQuickStep dropped grasps in tests, see FACTS), step `time_step` ≤ 1 ms.
+// iterative dWorldQuickStep dropped grasps in tests, see FACTS), step `time_step` ≤ 1 ms
+// (larger steps inside the stability bound below change the trial's verdicts on 12–25 % of
+// plans: docs/performance-trial.md).
 //
 // The hand as rigid bodies. The wrist link and every link attached to it by fixed joints
 // form one KINEMATIC body (dBodySetKinematic): it follows the wrist pose set with
@@ -93,7 +95,11 @@
 // clamps what it reports into the limits. Viscous joint damping b (`joint_damping`,
 // N·m·s/rad) is applied IMPLICITLY, as an ODE angular motor row with target velocity 0 and
 // constraint-force mixing 1/b: the joints then relax as b·q̇ ≈ τ, stable at a 1 ms step
-// whatever the (tiny) link inertias, provided h·(max K + k_t·|R|²)/b < 2.
+// whatever the (tiny) link inertias, provided h·(max K + k_t·|R|²)/b < 2
+// (max_stable_time_step: 2.36 ms for the SoftHand). A damper row is unbounded (lo = −∞,
+// hi = +∞): ODE's Dantzig solver factorises it with the hinge rows once a step, and it costs
+// no pivot; the hand island's LCP is 114 such rows (19 hinges × 5, 19 dampers) plus the
+// contacts' and active limits' bounded rows.
 //
 // Instability is detected after every step and ends the simulation (ok() false, step()
 // returns false, failure_reason() says why, with the time): a non-finite body state;
@@ -131,9 +137,8 @@ struct WorldOptions {
   /// uniform-pressure patch twists at (2/3)·μ·a·N (3.3 mm at the pads' μ = 1.0) and its
   /// pressure centre can shift by about a/2 before it peels (rolling 3 mm, rounded up). 0 and
   /// 0: rigid point contacts, as the simulator had before. Measured effect: NOTES.md, "The
-  /// soft-pad contact". Spinning is 3 mm: until session 11 the simulator set rhoN without
-  /// ODE's dContactAxisDep, which makes ODE ignore it and bound spinning by rho, so every
-  /// trial since the pads came in (session 5) ran at 3 mm; it was documented as 2 mm.
+  /// soft-pad contact". Spinning is 3 mm (rhoN, read by ODE only with dContactAxisDep, which
+  /// the contacts set).
   double pad_rolling_friction = 0.003;
   double pad_spinning_friction = 0.003;
   double contact_cfm = 1e-5;           ///< soft contact constraint-force mixing
@@ -270,5 +275,11 @@ class Simulation {
 /// error of rolling joints described above. Throws std::invalid_argument like
 /// forward_kinematics for a bad q, or for an unsupported hand.
 std::vector<Pose> simulated_link_poses(const hand::HandModel& hand, const Pose& world_T_wrist, const Eigen::VectorXd& q);
+
+/// The stability bound of the header comment: the largest time step (s) at which the joints'
+/// springs, applied explicitly against the implicit damper, stay stable,
+/// 2·b / (max K + k_t·|R|²) (b = joint_damping, K, R the synergy's stiffness and transmission,
+/// k_t = tendon_stiffness). 2.36 ms for the SoftHand at the defaults. Does not validate.
+double max_stable_time_step(const hand::HandModel& hand, const WorldOptions& options);
 
 }  // namespace basin::sim
