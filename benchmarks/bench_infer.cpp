@@ -11,7 +11,8 @@
 //   BM_QueryDensityBuild     one query density (Alg. 1), K_Q = 10 000 (the first contact model
 //                            of the first type, example 0; its label names the link)
 //   BM_QueryDensitiesAll     every query density of the object (make_query_densities at the
-//                            default options: K_Q = 10 000, 2 threads), wall time
+//                            default options, K_Q = 10 000), wall time; arg = threads (2, the
+//                            default; 1: the CPU time of all of them)
 //   BM_ConditionalSelect / BM_ConditionalFullScan  the descriptor conditional's kernel choice
 //                            and marginal (DescriptorConditional::select against the full scan
 //                            it equals) for 10 000 descriptors drawn from the object; arg = the
@@ -189,7 +190,8 @@ BENCHMARK(BM_QueryDensityBuild)->Unit(benchmark::kMillisecond);
 
 void BM_QueryDensitiesAll(benchmark::State& state) {
   Data& d = data();
-  const infer::QueryOptions qo;
+  infer::QueryOptions qo;
+  qo.threads = static_cast<int>(state.range(0));
   std::uint64_t k = 0;
   std::size_t count = 0;
   for (auto _ : state) {
@@ -202,7 +204,7 @@ void BM_QueryDensitiesAll(benchmark::State& state) {
   state.counters["densities"] = static_cast<double>(count);
   state.SetLabel(d.source + ", " + std::to_string(qo.threads) + " threads");
 }
-BENCHMARK(BM_QueryDensitiesAll)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_QueryDensitiesAll)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The contact model at place `i` of make_query_densities' order (type, example, model).
 const learn::ContactModel& contact_model_at(std::size_t i) {

@@ -56,37 +56,19 @@ ThetaSampler::ThetaSampler(double kappa) : kappa_(kappa) {
 // --- FeatureSampler ----------------------------------------------------------------------
 
 FeatureSampler::FeatureSampler(const FeatureDensity& density)
-    : density_(density), theta_(density.bandwidth().kappa) {
-  // Vose's construction: slots scaled to mean 1, small ones topped up from large ones.
-  const std::vector<double>& w = density.weights();  // normalised
-  const std::size_t n = w.size();
-  keep_.assign(n, 1.0);
-  alias_.resize(n);
-  std::vector<double> scaled(n);
-  std::vector<std::uint32_t> small, large;
-  for (std::size_t i = 0; i < n; ++i) {
-    alias_[i] = static_cast<std::uint32_t>(i);
-    scaled[i] = w[i] * static_cast<double>(n);
-    (scaled[i] < 1.0 ? small : large).push_back(static_cast<std::uint32_t>(i));
+    : density_(density), cumulative_(density.weights().size()), theta_(density.bandwidth().kappa) {
+  std::partial_sum(density.weights().begin(), density.weights().end(), cumulative_.begin());
+}
+
+std::size_t FeatureSampler::pick(double u) const {
+  const double target = u * cumulative_.back();
+  std::size_t j = static_cast<std::size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), target) -
+                                           cumulative_.begin());
+  if (j >= cumulative_.size()) {  // rounded up to the total: the last kernel with weight
+    j = cumulative_.size() - 1;
+    while (j > 0 && cumulative_[j] == cumulative_[j - 1]) --j;
   }
-  while (!small.empty() && !large.empty()) {
-    const std::uint32_t s = small.back(), l = large.back();
-    small.pop_back();
-    keep_[s] = scaled[s];
-    alias_[s] = l;
-    scaled[l] = (scaled[l] + scaled[s]) - 1.0;
-    if (scaled[l] < 1.0) {
-      large.pop_back();
-      small.push_back(l);
-    }
-  }
-  // What is left is 1 up to rounding: kept always (a zero-weight slot left over, possible
-  // only through rounding, takes the heaviest kernel).
-  const auto heaviest = static_cast<std::uint32_t>(std::max_element(w.begin(), w.end()) - w.begin());
-  for (std::uint32_t i : small) {
-    keep_[i] = w[i] > 0 ? 1.0 : 0.0;
-    if (w[i] == 0) alias_[i] = heaviest;
-  }
+  return j;
 }
 
 }  // namespace basin::density

@@ -7,7 +7,7 @@
 // the trials use them and do not change.
 //
 //   sample_standard_normal   N(0, 1) by the ziggurat (Marsaglia & Tsang 2000, 256 layers):
-//                            one 64-bit draw in 99.3 % of calls (53 bits for the abscissa,
+//                            one 64-bit draw in 98.5 % of calls (53 bits for the abscissa,
 //                            8 for the layer, 1 for the sign); the wedge test costs one more
 //                            uniform and an exp, the tail beyond r = 3.654 two logs. The
 //                            layers are computed once from r (v = r f(r) + ∫_r^∞ f, f(x) =
@@ -22,7 +22,7 @@
 //                            with its κ constants computed once, Beta(3/2, 3/2) from the disc
 //                            and the tangent direction from sample_unit_vector.
 //   FeatureSampler           a sample of a FeatureDensity (as FeatureDensity::sample): a
-//                            kernel by weight (Walker's alias table, one uniform), then
+//                            kernel by weight (binary search in running sums held here), then
 //                            its Gaussian position (ziggurat), Θ orientation (ThetaSampler)
 //                            and Gaussian descriptor.
 //
@@ -181,15 +181,8 @@ class ThetaSampler {
 class FeatureSampler {
  public:
   explicit FeatureSampler(const FeatureDensity& density);
-  /// The kernel index for a uniform u in [0, 1) by Walker's alias method (Vose's table):
-  /// slot i = ⌊u n⌋ is kept if the fraction u n − i is below its probability, else its
-  /// alias; kernel k is chosen with probability w_k / Σ w up to the table's rounding (a
-  /// zero-weight kernel never).
-  std::size_t pick(double u) const {
-    const double x = u * static_cast<double>(keep_.size());
-    const std::size_t i = std::min(static_cast<std::size_t>(x), keep_.size() - 1);
-    return x - static_cast<double>(i) < keep_[i] ? i : alias_[i];
-  }
+  /// The kernel index for a uniform u in [0, 1): the first whose running weight exceeds u·Σ.
+  std::size_t pick(double u) const;
   template <class G>
   Feature sample(G& rng) const {
     const Feature& c = density_.kernels()[pick(rng.uniform())];
@@ -205,8 +198,7 @@ class FeatureSampler {
 
  private:
   const FeatureDensity& density_;
-  std::vector<double> keep_;          // per slot: the probability of keeping it
-  std::vector<std::uint32_t> alias_;  // per slot: the kernel taken otherwise
+  std::vector<double> cumulative_;  // running sums of the weights
   ThetaSampler theta_;
 };
 

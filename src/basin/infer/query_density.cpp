@@ -362,8 +362,8 @@ double DescriptorConditional::select(const Eigen::Vector2d& r, double uniform, s
   double m_low = kNegInf;
   for (std::size_t c = 0; c < cells_.size(); ++c) {
     const Cell& cell = cells_[c];
-    const double d0 = std::max({cell.lo0 - x, 0.0, x - cell.hi0});
-    const double d1 = std::max({cell.lo1 - y, 0.0, y - cell.hi1});
+    const double d0 = std::max(0.0, std::max(cell.lo0 - x, x - cell.hi0));
+    const double d1 = std::max(0.0, std::max(cell.lo1 - y, y - cell.hi1));
     bound_[c] = cell.max_log_w - (d0 * d0 + d1 * d1) * inv_two_sigma_r_sq_;
     const double e0 = x - r0_[cell.begin], e1 = y - r1_[cell.begin];
     m_low = std::max(m_low, log_w_[cell.begin] - (e0 * e0 + e1 * e1) * inv_two_sigma_r_sq_);
