@@ -136,10 +136,10 @@ namespace {
 // Issue check: a training grasp transferred back to its own training object scores near the
 // top and succeeds in simulation. The saucepan (handle grasps' training object), one default
 // view, 3 000 seeds per type: the best grasp must be a handle grasp and it must hold.
-// With the selection per type: with the paper's selection across types (the default since
-// session 14) the best grasp is a handle grasp too, but at 3 000 seeds it moved 20-37 cm at
-// seeds 1-3, and at 10 000 seeds it held at 3 of seeds 1-4 (per type: 6 of 6; NOTES.md
-// "Inference"), so a single trial of it is not a property to assert.
+// With the selection per type: with the paper's selection across types (the default) the
+// best grasp is a handle grasp too, but at 3 000 seeds it moved 20-37 cm at seeds 1-3, and
+// at 10 000 seeds it held at 3 of seeds 1-4 (per type: 6 of 6; docs/decisions.md), so a
+// single trial of it is not a property to assert.
 TEST(Transfer, TheSaucepanGetsAHandleGraspThatHolds) {
   const hand::HandModel hand = hand::HandModel::softhand();
   const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
