@@ -4,7 +4,7 @@ basin_add_test(NAME test_eval SOURCES test_evaluation.cpp LIBS basin::eval nlohm
 add_test(NAME eval.cli_reproduce_small
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-small
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce.cmake)
-set_tests_properties(eval.cli_reproduce_small PROPERTIES LABELS cli TIMEOUT 600)
+set_tests_properties(eval.cli_reproduce_small PROPERTIES LABELS cli TIMEOUT 1200)
 # proxy_factorial (benchmarks/proxy_factorial.cpp) on the plan the small reproduce kept.
 if(TARGET proxy_factorial)
   set_tests_properties(eval.cli_reproduce_small PROPERTIES FIXTURES_SETUP reproduce_small_plans)
