@@ -371,6 +371,60 @@ BASIN_ALWAYS_INLINE double running_sums_body(const double* log_w, const double* 
   return sum;
 }
 
+/// The terms of Eq. 8/10 over the ranges [begin, end) (multiples of 4) of the cell-ordered
+/// arrays: pass 1 a = log w − |r − r_k|²/2σ_r² and its maximum m; pass 2 e = e^{a − m}, 0
+/// where a ≤ m − drop, into `terms` (contiguous, the ranges one after the other), and after
+/// each block of four the running sums of its four lanes into `lanes` (4 per block; a block
+/// whose every a is at most m − drop is not exponentiated: its terms are 0). The running
+/// sum through block j is (L0 + L1) + (L2 + L3) of its lanes: never smaller than the
+/// previous block's. Returns that of the last block (0 when every a is −∞); *max_out = m.
+BASIN_ALWAYS_INLINE double descriptor_terms_body(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                                  std::size_t range_count, double x, double y, double inv, double drop, double* terms,
+                                  double* blocks, double* max_out) {
+  const v4d qx = {x, x, x, x}, qy = {y, y, y, y}, vinv = {inv, inv, inv, inv};
+  v4d lane_max = {-kInf, -kInf, -kInf, -kInf};
+  std::size_t o = 0;
+  for (std::size_t c = 0; c < range_count; ++c)
+    for (std::uint32_t k = ranges[2 * c]; k < ranges[2 * c + 1]; k += 4, o += 4) {
+      v4d lw, c0, c1;
+      load(&log_w[k], lw);
+      load(&r0[k], c0);
+      load(&r1[k], c1);
+      const v4d d0 = qx - c0, d1 = qy - c1;
+      const v4d t = lw - (d0 * d0 + d1 * d1) * vinv;
+      store(&terms[o], t);
+      lane_max = t > lane_max ? t : lane_max;
+    }
+  double m = lane_max[0];
+  for (int l = 1; l < 4; ++l) m = lane_max[l] > m ? lane_max[l] : m;
+  *max_out = m;
+  if (m == -kInf) return 0.0;
+  const v4d shift = {m, m, m, m}, floor_value = shift - drop, zero = {0.0, 0.0, 0.0, 0.0};
+  v4d running = zero;
+  for (std::size_t i = 0; i < o; i += 4) {
+    v4d t, e;
+    load(&terms[i], t);
+    const v4i keep = t > floor_value;
+    if ((keep[0] | keep[1] | keep[2] | keep[3]) == 0) {
+      store(&terms[i], zero);
+    } else {
+      exp_nonpositive(t - shift, e);
+      e = (v4d)((v4i)e & keep);
+      store(&terms[i], e);
+      running += e;
+    }
+    store(&blocks[i], running);
+  }
+  return (running[0] + running[1]) + (running[2] + running[3]);
+}
+
+
+double descriptor_terms_baseline(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                                 std::size_t range_count, double x, double y, double inv, double drop, double* terms,
+                                 double* blocks, double* max_out) {
+  return descriptor_terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+}
+
 double running_sums_baseline(const double* log_w, const double* r0, const double* r1, std::size_t n, double x, double y,
                              double inv, double drop, double* a, double* max_out) {
   return running_sums_body(log_w, r0, r1, n, x, y, inv, drop, a, max_out);
@@ -499,6 +553,13 @@ __attribute__((target("avx2"))) double gradient_avx2(const KernelArrays& k, cons
   return gradient_body(k, r, x, gradient);
 }
 
+__attribute__((target("avx2"))) double descriptor_terms_avx2(const double* log_w, const double* r0, const double* r1,
+                                                             const std::uint32_t* ranges, std::size_t range_count,
+                                                             double x, double y, double inv, double drop, double* terms,
+                                                             double* blocks, double* max_out) {
+  return descriptor_terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
+}
+
 bool cpu_has_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
   return yes;
@@ -550,6 +611,17 @@ double descriptor_running_sums(const double* log_w, const double* r0, const doub
   if (!force_baseline && cpu_has_avx2()) return running_sums_avx2(log_w, r0, r1, n, x, y, inv_two_sigma_sq, drop, a, max_out);
 #endif
   return running_sums_baseline(log_w, r0, r1, n, x, y, inv_two_sigma_sq, drop, a, max_out);
+}
+
+double descriptor_terms(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                        std::size_t range_count, double x, double y, double inv_two_sigma_sq, double drop, double* terms,
+                        double* blocks, double* max_out) {
+#if BASIN_DENSITY_AVX2_BUILD
+  if (!force_baseline && cpu_has_avx2())
+    return descriptor_terms_avx2(log_w, r0, r1, ranges, range_count, x, y, inv_two_sigma_sq, drop, terms, blocks, max_out);
+#endif
+  return descriptor_terms_baseline(log_w, r0, r1, ranges, range_count, x, y, inv_two_sigma_sq, drop, terms, blocks,
+                                   max_out);
 }
 
 ScopedBaselineVectorCode::ScopedBaselineVectorCode() : previous_(force_baseline) { force_baseline = true; }

@@ -63,6 +63,17 @@ double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRang
 double descriptor_running_sums(const double* log_w, const double* r0, const double* r1, std::size_t n, double x,
                                double y, double inv_two_sigma_sq, double drop, double* a, double* max_out);
 
+/// The descriptor conditional's terms over cell ranges (infer/query_density.cpp's
+/// DescriptorConditional): over the ranges [ranges[2c], ranges[2c+1]) (multiples of 4,
+/// c < range_count) of the arrays, a = log w − |(x, y) − (r0, r1)|²·inv_two_sigma_sq and
+/// their maximum m (*max_out), then e^{a − m} (0 where a ≤ m − drop) into `terms`, the ranges
+/// one after the other, and after each block of four the running sums of its four lanes into
+/// `blocks`. Returns the last block's (L0 + L1) + (L2 + L3) (0 when every a is −∞). Vector
+/// code as above, bitwise identical in both builds.
+double descriptor_terms(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
+                        std::size_t range_count, double x, double y, double inv_two_sigma_sq, double drop, double* terms,
+                        double* blocks, double* max_out);
+
 /// The previous evaluation (see the header comment), for tests and benchmarks.
 double log_sum_kernels_reference(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                                  bool with_descriptor);

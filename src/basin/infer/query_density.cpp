@@ -22,113 +22,6 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 // Terms this far (in nats) below the largest are not exponentiated (header comment).
 constexpr double kNegligible = 40.0;
 
-// --- the conditional's terms in vector code -------------------------------------------
-//
-// Four doubles / four 64-bit integers (GCC vector extensions); helpers take and return
-// vectors by reference and are always inlined. Built twice, for AVX2 and for the baseline
-// x86-64, from the same source without FMA: the two give the same bits.
-typedef double v4d __attribute__((vector_size(32)));
-typedef std::int64_t v4i __attribute__((vector_size(32)));
-#define BASIN_QD_INLINE [[gnu::always_inline]] inline
-
-BASIN_QD_INLINE void load4(const double* p, v4d& v) { std::memcpy(&v, p, sizeof v); }
-BASIN_QD_INLINE void store4(double* p, const v4d& v) { std::memcpy(p, &v, sizeof v); }
-
-/// e^x per lane for x ≤ 0; lanes below −700 (and −∞) give 0: x = k ln2 + r, |r| ≤ ln2/2
-/// (Cody–Waite), e^r by its Taylor polynomial of degree 13 (error r^14/14! < 5e-18) in
-/// Estrin's form, 2^k put into the exponent bits.
-BASIN_QD_INLINE void exp4(const v4d& x_in, v4d& out) {
-  constexpr double kLog2e = 1.44269504088896338700, kShift = 0x1.8p52;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-  const v4i keep = x_in >= -700.0;
-  const v4d floor_value = {-700.0, -700.0, -700.0, -700.0};
-  const v4d x = keep ? x_in : floor_value;
-  const v4d kd = x * kLog2e + kShift;
-  const v4d kf = kd - kShift;
-  const v4d r = (x - kf * kLn2Hi) - kf * kLn2Lo;
-  const v4d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const v4d a0 = r + 1.0, a1 = r * (1.0 / 6.0) + 0.5, a2 = r * (1.0 / 120.0) + 1.0 / 24.0,
-            a3 = r * (1.0 / 5040.0) + 1.0 / 720.0, a4 = r * (1.0 / 362880.0) + 1.0 / 40320.0,
-            a5 = r * (1.0 / 39916800.0) + 1.0 / 3628800.0, a6 = r * (1.0 / 6227020800.0) + 1.0 / 479001600.0;
-  const v4d b0 = a1 * r2 + a0, b1 = a3 * r2 + a2, b2 = a5 * r2 + a4;
-  const v4d c0 = b1 * r4 + b0, c1 = a6 * r4 + b2;
-  const v4d p = c1 * r8 + c0;
-  const v4d shift = {kShift, kShift, kShift, kShift};
-  const v4i k = (v4i)kd - (v4i)shift;
-  out = (v4d)(((v4i)p + (k << 52)) & keep);
-}
-
-/// The terms of Eq. 8/10 over the ranges [begin, end) (multiples of 4) of the cell-ordered
-/// arrays: pass 1 a = log w − |r − r_k|²/2σ_r² and its maximum m; pass 2 e = e^{a − m}, 0
-/// where a ≤ m − drop, into `terms` (contiguous, the ranges one after the other), and after
-/// each block of four the running sums of its four lanes into `lanes` (4 per block; a block
-/// whose every a is at most m − drop is not exponentiated: its terms are 0). The running
-/// sum through block j is (L0 + L1) + (L2 + L3) of its lanes: never smaller than the
-/// previous block's. Returns that of the last block (0 when every a is −∞); *max_out = m.
-BASIN_QD_INLINE double terms_body(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
-                                  std::size_t range_count, double x, double y, double inv, double drop, double* terms,
-                                  double* blocks, double* max_out) {
-  const v4d qx = {x, x, x, x}, qy = {y, y, y, y}, vinv = {inv, inv, inv, inv};
-  v4d lane_max = {kNegInf, kNegInf, kNegInf, kNegInf};
-  std::size_t o = 0;
-  for (std::size_t c = 0; c < range_count; ++c)
-    for (std::uint32_t k = ranges[2 * c]; k < ranges[2 * c + 1]; k += 4, o += 4) {
-      v4d lw, c0, c1;
-      load4(&log_w[k], lw);
-      load4(&r0[k], c0);
-      load4(&r1[k], c1);
-      const v4d d0 = qx - c0, d1 = qy - c1;
-      const v4d t = lw - (d0 * d0 + d1 * d1) * vinv;
-      store4(&terms[o], t);
-      lane_max = t > lane_max ? t : lane_max;
-    }
-  double m = lane_max[0];
-  for (int l = 1; l < 4; ++l) m = lane_max[l] > m ? lane_max[l] : m;
-  *max_out = m;
-  if (m == kNegInf) return 0.0;
-  const v4d shift = {m, m, m, m}, floor_value = shift - drop, zero = {0.0, 0.0, 0.0, 0.0};
-  v4d running = zero;
-  for (std::size_t i = 0; i < o; i += 4) {
-    v4d t, e;
-    load4(&terms[i], t);
-    const v4i keep = t > floor_value;
-    if ((keep[0] | keep[1] | keep[2] | keep[3]) == 0) {
-      store4(&terms[i], zero);
-    } else {
-      exp4(t - shift, e);
-      e = (v4d)((v4i)e & keep);
-      store4(&terms[i], e);
-      running += e;
-    }
-    store4(&blocks[i], running);
-  }
-  return (running[0] + running[1]) + (running[2] + running[3]);
-}
-
-double terms_baseline(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
-                      std::size_t range_count, double x, double y, double inv, double drop, double* terms,
-                      double* blocks, double* max_out) {
-  return terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
-}
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2"))) double terms_avx2(const double* log_w, const double* r0, const double* r1,
-                                                  const std::uint32_t* ranges, std::size_t range_count, double x,
-                                                  double y, double inv, double drop, double* terms, double* blocks,
-                                                  double* max_out) {
-  return terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
-}
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
-#endif
-
-double conditional_terms(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,
-                         std::size_t range_count, double x, double y, double inv, double drop, double* terms,
-                         double* blocks, double* max_out) {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  if (kHasAvx2) return terms_avx2(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
-#endif
-  return terms_baseline(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
-}
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("QueryOptions: " + what); }
 
@@ -297,7 +190,7 @@ double DescriptorConditional::choose(std::size_t range_count, const Eigen::Vecto
                                      std::size_t* kernel) const {
   const std::uint32_t* ranges = ranges_.data();
   double m = kNegInf;
-  const double sum = conditional_terms(log_w_.data(), r0_.data(), r1_.data(), ranges, range_count, r.x(), r.y(),
+  const double sum = density::detail::descriptor_terms(log_w_.data(), r0_.data(), r1_.data(), ranges, range_count, r.x(), r.y(),
                                        inv_two_sigma_r_sq_, kNegligible, terms_.data(), blocks_.data(), &m);
   if (!(sum > 0.0)) {  // every weight zero: not a density (the learner never makes one)
     *kernel = order_.front();
