@@ -3,6 +3,8 @@
 // sampler, and the closed-form large-κ expansion of log C4.
 #include <gtest/gtest.h>
 
+#include "theta_moments.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -188,36 +190,22 @@ TEST(SampleTheta, MeanResultantLength) {
   const int n = 200000;
   for (double kappa : {0.5, 5.0, 20.0, 200.0, 2000.0, 1e5}) {
     Rng rng(42);
-    double sum_abs = 0, sum_gap = 0;  // Σ|d|, Σ(1 − |d|)
-    int positive = 0;
-    Eigen::Vector3d second = Eigen::Vector3d::Zero();  // per-axis E ω² of μ⁻¹q
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Quaterniond q = sample_theta(mu, kappa, rng);
-      ASSERT_NEAR(q.norm(), 1.0, 1e-12);
-      const double d = mu.coeffs().dot(q.coeffs());
-      sum_abs += std::abs(d);
-      sum_gap += 1 - std::abs(d);
-      positive += d > 0;
-      Eigen::Quaterniond delta = mu.conjugate() * q;
-      if (delta.w() < 0) delta.coeffs() = -delta.coeffs();
-      const Eigen::AngleAxisd aa(delta);
-      const Eigen::Vector3d omega = aa.angle() * aa.axis();
-      second += omega.cwiseProduct(omega);
-    }
-    const double mean_abs = sum_abs / n;
+    const testing::ThetaMoments m = testing::theta_moments(mu, n, [&] { return sample_theta(mu, kappa, rng); });
+    ASSERT_LE(m.worst_norm_error, 1e-12);
+    const double mean_abs = m.mean_abs;
     const auto [expect_abs, expect_gap] = expected_abs_dot_and_gap(kappa);
     EXPECT_NEAR(mean_abs, expect_abs, 0.01 * expect_abs) << "kappa=" << kappa;
-    EXPECT_NEAR(sum_gap / n, expect_gap, 0.01 * expect_gap) << "kappa=" << kappa;
+    EXPECT_NEAR(m.mean_gap, expect_gap, 0.01 * expect_gap) << "kappa=" << kappa;
     if (kappa >= 20) {
       // Here E|d| = I2/I1 to 1e-8; test the gap to 1, which 1 % of A4 itself would not.
       const double a4 = mean_resultant_length(kappa);
       EXPECT_NEAR(mean_abs, a4, 0.01 * a4);
-      EXPECT_NEAR(sum_gap / n, 1 - a4, 0.01 * (1 - a4)) << "kappa=" << kappa;
+      EXPECT_NEAR(m.mean_gap, 1 - a4, 0.01 * (1 - a4)) << "kappa=" << kappa;
     }
-    EXPECT_NEAR(positive / double(n), 0.5, 0.005) << "both antipodes";
+    EXPECT_NEAR(m.positive, 0.5, 0.005) << "both antipodes";
     // Isotropic tangent spread: equal per-axis second moments of the rotation vector.
-    const double avg = second.mean();
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(second[a], avg, 0.02 * avg) << "kappa=" << kappa << " axis " << a;
+    const double avg = m.second.mean();
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.second[a], avg, 0.02 * avg) << "kappa=" << kappa << " axis " << a;
   }
 }
 

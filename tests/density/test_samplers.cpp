@@ -5,6 +5,8 @@
 // FastRng's seeding; the feature sampler's kernel choice against the weights.
 #include <gtest/gtest.h>
 
+#include "theta_moments.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -210,28 +212,14 @@ TEST(ThetaSampler, HeightCdfAndMeanAbsDot) {
     EXPECT_LT(ks_distance(gaps, gap_cdf(kappa)), ks_threshold(n)) << "kappa=" << kappa;
     // The same test fails for the height at another κ (the test can tell them apart).
     EXPECT_GT(ks_distance(gaps, gap_cdf(1.2 * kappa)), ks_threshold(n)) << "kappa=" << kappa;
-    double sum_abs = 0, sum_gap = 0;
-    int positive = 0;
-    Eigen::Vector3d second = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Quaterniond q = theta.sample(mu, rng);
-      ASSERT_NEAR(q.norm(), 1.0, 1e-12);
-      const double d = mu.coeffs().dot(q.coeffs());
-      sum_abs += std::abs(d);
-      sum_gap += 1 - std::abs(d);
-      positive += d > 0;
-      Eigen::Quaterniond delta = mu.conjugate() * q;
-      if (delta.w() < 0) delta.coeffs() = -delta.coeffs();
-      const Eigen::AngleAxisd aa(delta);
-      const Eigen::Vector3d omega = aa.angle() * aa.axis();
-      second += omega.cwiseProduct(omega);
-    }
+    const testing::ThetaMoments m = testing::theta_moments(mu, n, [&] { return theta.sample(mu, rng); });
+    ASSERT_LE(m.worst_norm_error, 1e-12);
     const double expect = expected_abs_dot(kappa);
-    EXPECT_NEAR(sum_abs / n, expect, 0.01 * expect) << "kappa=" << kappa;
-    EXPECT_NEAR(sum_gap / n, 1 - expect, 0.02 * (1 - expect)) << "kappa=" << kappa;
-    EXPECT_NEAR(positive / double(n), 0.5, 0.006) << "both antipodes";
-    const double avg = second.mean();
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(second[a], avg, 0.03 * avg) << "kappa=" << kappa << " axis " << a;
+    EXPECT_NEAR(m.mean_abs, expect, 0.01 * expect) << "kappa=" << kappa;
+    EXPECT_NEAR(m.mean_gap, 1 - expect, 0.02 * (1 - expect)) << "kappa=" << kappa;
+    EXPECT_NEAR(m.positive, 0.5, 0.006) << "both antipodes";
+    const double avg = m.second.mean();
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.second[a], avg, 0.03 * avg) << "kappa=" << kappa << " axis " << a;
   }
   EXPECT_THROW(ThetaSampler(0.0), std::invalid_argument);
   EXPECT_THROW(ThetaSampler(NAN), std::invalid_argument);
