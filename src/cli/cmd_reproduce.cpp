@@ -316,6 +316,8 @@ void add_reproduce_command(CLI::App& app) {
                            {"proxy_light", opt->verify.light},
                            // the proxy handle's hidden back, metres (0: the seen voxels only)
                            {"proxy_handle_depth", opt->verify.handle_depth},
+                           // the proxy wall's chord tolerance, metres (0: one ring per radius band)
+                           {"proxy_wall_chord_m", opt->verify.wall_chord},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
                            // the verification's candidates: the best N of each type (0: the best --verify overall)

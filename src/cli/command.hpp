@@ -178,6 +178,9 @@ struct VerifyOptions {
   /// fill D metres behind each seen handle point along the camera's ray
   /// (objects::ProxyOptions::handle_depth).
   double handle_depth = 0.0;
+  /// --proxy-wall-chord C (0: one ring of wall boxes per radius band): the proxy's wall boxes
+  /// on its midline simplified to chords within C metres (objects::ProxyOptions::wall_chord_tolerance).
+  double wall_chord = 0.0;
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);
 void check_verify_options(const VerifyOptions& verify);

@@ -276,6 +276,12 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
                               "point along the camera's ray (a handle's hidden back; one view sees its near side only); "
                               "0: off; at most ") + most)
       ->capture_default_str();
+  std::snprintf(most, sizeof most, "%g", objects::kMaxWallChordTolerance);
+  sub->add_option("--proxy-wall-chord", verify->wall_chord,
+                  std::string("the proxy's wall boxes on its midline simplified to chords within this many metres, as "
+                              "the catalogue builds its walls (the proxy's mesh and mass stay those of the full "
+                              "midline); 0: one ring per radius band; at most ") + most)
+      ->capture_default_str();
 }
 
 void check_verify_options(const VerifyOptions& verify) {
@@ -286,6 +292,7 @@ void check_verify_options(const VerifyOptions& verify) {
   require_finite_non_negative(verify.degrees, "--verify-error-deg");
   require_fraction(verify.light, "--proxy-light");
   require_at_most(verify.handle_depth, "--proxy-handle-depth", objects::kMaxHandleDepth);
+  require_at_most(verify.wall_chord, "--proxy-wall-chord", objects::kMaxWallChordTolerance);
 }
 
 eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
@@ -306,6 +313,7 @@ objects::ProxyOptions proxy_options(const VerifyOptions& verify) {
     throw UsageError("--proxy-mass must be areal or size, got '" + verify.proxy_mass + "'");
   }
   proxy.handle_depth = verify.handle_depth;
+  proxy.wall_chord_tolerance = verify.wall_chord;
   return proxy;
 }
 
