@@ -52,9 +52,11 @@
 #include <vector>
 
 #include "basin/cloud/sensor.hpp"
+#include "basin/core/csv.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
-#include "basin/eval/evaluation.hpp"
+#include "basin/eval/experiment.hpp"
+#include "basin/eval/records.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/objects/proxy.hpp"
@@ -258,13 +260,12 @@ int main(int argc, char** argv) {
     trial.record_interval = 0;
     trial.stop_on_failure = false;  // the hold runs to its end: its maxima are comparable
     opt.trial.last_phase = sim::TrialPhase::kSettle;  // run_placement senses and reads the plan; its own trial judges nothing here
-    opt.proxy.wall_box_width = catalogue.wall_box_width;
-    objects::ProxyOptions chords = opt.proxy;
+    opt.choice.proxy.wall_box_width = catalogue.wall_box_width;
+    objects::ProxyOptions chords = opt.choice.proxy;
     chords.wall_chord_tolerance = 0.0015;
 
-    std::ostringstream csv;
-    csv << "object,placement,seed,grasp_type,body,mass_kg,success_lift,held,seat_displacement_m,seat_rotation_deg,"
-           "displacement_m,rotation_deg,contacts,shapes,wall_box_width_m\n";
+    CsvWriter csv("object,placement,seed,grasp_type,body,mass_kg,success_lift,held,seat_displacement_m,seat_rotation_deg,"
+                  "displacement_m,rotation_deg,contacts,shapes,wall_box_width_m");
     std::size_t done = 0;
     for (const std::string& file : files) {
       const eval::PlanRecord kept = eval::parse_plan_record(read_file(file), file);
@@ -275,7 +276,7 @@ int main(int argc, char** argv) {
       const objects::Object object = objects::make_object(kept.object, catalogue);
       eval::TrialDetail detail;
       const eval::TrialRecord rec = eval::run_placement({}, hand, object, kept.placement, opt, {}, &detail);
-      Plan plan{detail.placed, detail.cloud, opt.proxy, chords, {}, {}, {}};
+      Plan plan{detail.placed, detail.cloud, opt.choice.proxy, chords, {}, {}, {}};
       for (const Body& b : bodies()) {
         if (!bodies_wanted.empty() && !bodies_wanted.count(b.name)) continue;
         const std::string tag = b.name;
@@ -283,11 +284,10 @@ int main(int argc, char** argv) {
         const sim::TrialResult r = sim::run_trial(hand, body, detail.grasp, trial);
         int contacts = 0;
         for (int n : r.equilibrium.contacts_per_link) contacts += n;
-        csv << csv_field(kept.object) << ',' << kept.placement << ',' << seed << ',' << rec.grasp_type << ',' << tag << ','
-            << csv_number(body.mass_kg) << ',' << (r.success_lift ? 1 : 0) << ',' << (r.held ? 1 : 0) << ','
-            << csv_number(r.seat_displacement_m) << ',' << csv_number(r.seat_rotation_deg) << ','
-            << csv_number(r.displacement_m) << ',' << csv_number(r.rotation_deg) << ',' << contacts << ','
-            << body.shapes.size() << ',' << csv_number(catalogue.wall_box_width) << '\n';
+        csv.text(kept.object).integer(kept.placement).integer(seed).text(rec.grasp_type).text(tag).number(body.mass_kg);
+        csv.flag(r.success_lift).flag(r.held).number(r.seat_displacement_m).number(r.seat_rotation_deg);
+        csv.number(r.displacement_m).number(r.rotation_deg).integer(contacts).integer(body.shapes.size());
+        csv.number(catalogue.wall_box_width).end_row();
       }
       std::fprintf(stderr, "proxy_factorial: %s p%d (%zu)\n", kept.object.c_str(), kept.placement, ++done);
     }

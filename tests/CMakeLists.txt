@@ -1,5 +1,5 @@
 # Tests mirror src/ and optimizers/. Each folder is added once it has a CMakeLists.txt.
-foreach(dir core density cloud objects hand sim learn infer eval optimizers cli paper)
+foreach(dir core density cloud objects hand sim learn infer choice eval optimizers cli paper)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

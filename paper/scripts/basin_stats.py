@@ -13,7 +13,7 @@ def sign_test_p(gained, lost):
 
 def wilson(successes, trials, z=1.959963984540054):
     """95 % Wilson score interval (low, high) of successes/trials; (0, 1) for no trials.
-    The same formula as eval::wilson in src/basin/eval/evaluation.cpp."""
+    The same formula as eval::wilson in src/basin/eval/statistics.cpp."""
     if trials <= 0:
         return (0.0, 1.0)
     p = successes / trials

@@ -69,9 +69,10 @@
 
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/error.hpp"
+#include "basin/core/csv.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
-#include "basin/eval/evaluation.hpp"
+#include "basin/eval/experiment.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
@@ -170,23 +171,20 @@ std::vector<opt::TraceRow> merged_trace(const infer::InferResult& r) {
 }
 
 std::string summary_csv(const std::vector<Row>& rows) {
-  std::ostringstream s;
-  s << "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
-       "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,"
-       "pad_spinning_m,selection\n";
+  CsvWriter csv(
+      "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
+      "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,"
+      "pad_spinning_m,selection");
   for (const Row& r : rows) {
     const bool trial = r.executed;
-    s << r.optimizer << ',' << csv_field(r.object) << ',' << r.seed << ',' << r.evaluations << ','
-      << csv_number(r.wall_s, "%.4f") << ',' << (r.has_grasp ? csv_number(r.best_nll, "%.9g") : "") << ','
-      << (trial ? (r.success_lift ? "1" : "0") : "") << ',' << (trial ? (r.success_strict ? "1" : "0") : "") << ','
-      << (r.evals_to_sa_final >= 0 ? std::to_string(r.evals_to_sa_final) : "") << ','
-      << csv_number(r.objective_best, "%.9g") << ',' << r.gradient_evaluations << ',' << r.budget << ','
-      << csv_number(r.infer_s, "%.4f") << ',' << (trial ? csv_number(r.trial_s, "%.3f") : "") << ',' << r.grasp_type
-      << ',' << (trial ? csv_number(r.displacement_m) : "") << ',' << (trial ? csv_number(r.rotation_deg) : "") << ','
-      << csv_field(r.reason) << ',' << csv_number(r.pad_rolling_m, "%.6g") << ','
-      << csv_number(r.pad_spinning_m, "%.6g") << ',' << r.selection << '\n';
+    csv.text(r.optimizer).text(r.object).integer(r.seed).integer(r.evaluations).number(r.wall_s, "%.4f");
+    csv.number_if(r.has_grasp, r.best_nll, "%.9g").flag_if(trial, r.success_lift).flag_if(trial, r.success_strict);
+    csv.integer_if(r.evals_to_sa_final >= 0, r.evals_to_sa_final).number(r.objective_best, "%.9g");
+    csv.integer(r.gradient_evaluations).integer(r.budget).number(r.infer_s, "%.4f").number_if(trial, r.trial_s, "%.3f");
+    csv.text(r.grasp_type).number_if(trial, r.displacement_m).number_if(trial, r.rotation_deg).text(r.reason);
+    csv.number(r.pad_rolling_m, "%.6g").number(r.pad_spinning_m, "%.6g").text(r.selection).end_row();
   }
-  return s.str();
+  return csv.str();
 }
 
 /// One line of a CSV file split into fields (RFC 4180 quoting; no newlines inside fields).

@@ -5,7 +5,7 @@
 //                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--verify K]
 //                  [--refine M --refine-errors E] [--scenes DIR] --out results.csv
 //
-// For each object and placement p = 0..N−1 the experiment of eval/evaluation.hpp: the object
+// For each object and placement p = 0..N−1 the experiment of eval/experiment.hpp: the object
 // placed on the table (p = 0 at its rest pose, p ≥ 1 turned by a random azimuth and shifted by
 // up to ±2 cm), seen once by the default camera, grasps inferred from that one cloud, and
 // (basin's verification step, --verify 5 by default; 0: the paper's best grasp) the first of
@@ -33,7 +33,10 @@
 #include <vector>
 
 #include "basin/cloud/sensor.hpp"
-#include "basin/eval/evaluation.hpp"
+#include "basin/eval/experiment.hpp"
+#include "basin/eval/records.hpp"
+#include "basin/eval/scene.hpp"
+#include "basin/eval/statistics.hpp"
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
@@ -106,9 +109,9 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.motor_profile = motor_profile_option(o.motor);
   eo.reach_alpha = o.reach_alpha;
   apply_wrist_error_options(o.wrist_error, &eo);
-  apply_verify_options(o.verify, &eo);
-  eo.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
-  apply_refine_options(o.refine, o.verify, &eo);
+  apply_verify_options(o.verify, &eo.choice);
+  eo.choice.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
+  apply_refine_options(o.refine, o.verify, &eo.choice);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));

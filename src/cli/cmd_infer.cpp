@@ -27,11 +27,12 @@
 #include <string>
 #include <vector>
 
+#include "basin/choice/options.hpp"
+#include "basin/choice/proxy_choice.hpp"
 #include "basin/cloud/mesh.hpp"
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
-#include "basin/eval/evaluation.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
@@ -88,7 +89,9 @@ void run_infer(const InferCliOptions& o) {
   options.upright_kappa = o.upright_kappa;
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
-  check_verify_options(o.verify);
+  choice::ChoiceOptions choosing;  // the verification only (--verify)
+  apply_verify_options(o.verify, &choosing);
+  choosing.validate();
   options.validate();  // std::invalid_argument → exit 2
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -105,11 +108,11 @@ void run_infer(const InferCliOptions& o) {
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
   sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
-  eval::ProxyChoice verified;  // the verification's choice (empty without --verify)
-  if (o.verify.top > 0 && !plan.grasps.empty()) {
+  choice::ProxyChoice verified;  // the verification's choice (empty without --verify)
+  if (choosing.verifies() && !plan.grasps.empty()) {
     objects::Object proxy;
     try {
-      proxy = objects::proxy_from_cloud(cloud, proxy_options(o.verify));
+      proxy = objects::proxy_from_cloud(cloud, choosing.proxy);
     } catch (const std::invalid_argument& e) {
       throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
     }
@@ -119,8 +122,8 @@ void run_infer(const InferCliOptions& o) {
     // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
     const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
     // the wrist errors (--verify-errors) from their own stream of the seed
-    verified = eval::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(o.verify.top), sim::TrialOptions{},
-                                     proxy_check(o.verify), Rng(o.seed).split(3));
+    verified = choice::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(choosing.verify_top),
+                                       sim::TrialOptions{}, choosing.verify, Rng(o.seed).split(3));
     if (verified.index && *verified.index > 0) {  // the verified grasp first, the others in their order
       const auto first = plan.grasps.begin();
       const auto chosen = first + static_cast<std::ptrdiff_t>(*verified.index);
@@ -142,8 +145,8 @@ void run_infer(const InferCliOptions& o) {
     std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
                 g.terms.config, g.terms.query, g.terms.collision);
   }
-  if (o.verify.top > 0 && !plan.grasps.empty()) {
-    const int per_grasp = proxy_check(o.verify).trials();
+  if (choosing.verifies() && !plan.grasps.empty()) {
+    const int per_grasp = choosing.verify.trials();
     if (verified.index && per_grasp == 1)
       std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
                   verified.tried);

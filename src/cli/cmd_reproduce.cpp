@@ -13,7 +13,7 @@
 //    paper's 15; `--objects test` for all of them) and placement: one view, inference with
 //    the paper's annealing, then (basin's verification step; --verify 0 for the paper's
 //    "execute the best grasp") the first of the best 5 grasps that lifts a proxy
-//    body guessed from the view executed in simulation (eval/evaluation.hpp);
+//    body guessed from the view executed in simulation (eval/experiment.hpp, choice/choice.hpp);
 // 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
 //    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
 //    OUT/summary.json; with --ablations also the ablations (single trajectory per example,
@@ -48,8 +48,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "basin/choice/options.hpp"
 #include "basin/core/io.hpp"
-#include "basin/eval/evaluation.hpp"
+#include "basin/eval/baselines.hpp"
+#include "basin/eval/experiment.hpp"
+#include "basin/eval/records.hpp"
+#include "basin/eval/scene.hpp"
+#include "basin/eval/statistics.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
@@ -175,7 +180,7 @@ void add_reproduce_command(CLI::App& app) {
     check_wrist_error_options(opt->wrist_error);  // before the models are learned
     check_verify_options(opt->verify);
     {
-      eval::EvaluationOptions check;  // --refine's values, before the models are learned
+      choice::ChoiceOptions check;  // --refine's values, before the models are learned
       apply_refine_options(opt->refine, opt->verify, &check);
     }
     try {
@@ -245,11 +250,11 @@ void add_reproduce_command(CLI::App& app) {
     eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
-    apply_verify_options(opt->verify, &eo);
-    eo.proxy.wall_box_width = opt->pad.wall_box_width;  // the proxy's walls are the objects'
-    apply_refine_options(opt->refine, opt->verify, &eo);
-    eo.audit_top = opt->audit;
-    eo.verify_per_type = opt->verify_per_type;
+    apply_verify_options(opt->verify, &eo.choice);
+    eo.choice.proxy.wall_box_width = opt->pad.wall_box_width;  // the proxy's walls are the objects'
+    apply_refine_options(opt->refine, opt->verify, &eo.choice);
+    eo.choice.audit_top = opt->audit;
+    eo.choice.verify_per_type = opt->verify_per_type;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -351,7 +356,7 @@ void add_reproduce_command(CLI::App& app) {
         eval::EvaluationOptions options;
       };
       std::vector<Variant> variants;
-      eo.audit_top = 0;  // the audit is the main run's
+      eo.choice.audit_top = 0;  // the audit is the main run's
       variants.push_back({"single_trajectory", eval::single_trajectory(models), eo});
       variants.push_back({"single_example", eval::single_example(models), eo});
       eval::EvaluationOptions no_collision = eo;
@@ -359,7 +364,7 @@ void add_reproduce_command(CLI::App& app) {
       variants.push_back({"no_collision_expert", models, no_collision});
       eval::EvaluationOptions random = eo;
       random.planner = eval::Planner::kRandom;
-      random.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
+      random.choice.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
       variants.push_back({"random_grasp", models, random});
       std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
       char row[256];

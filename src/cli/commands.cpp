@@ -10,9 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "basin/choice/options.hpp"
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
-#include "basin/eval/evaluation.hpp"
+#include "basin/eval/experiment.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/optimizers/population_search.hpp"
 
@@ -295,8 +296,8 @@ void check_verify_options(const VerifyOptions& verify) {
   require_at_most(verify.wall_chord, "--proxy-wall-chord", objects::kMaxWallChordTolerance);
 }
 
-eval::ProxyCheck proxy_check(const VerifyOptions& verify) {
-  eval::ProxyCheck check;
+choice::ProxyCheck proxy_check(const VerifyOptions& verify) {
+  choice::ProxyCheck check;
   check.errors = verify.errors;
   check.error_m = verify.metres;
   check.error_rad = verify.degrees * M_PI / 180.0;
@@ -317,11 +318,11 @@ objects::ProxyOptions proxy_options(const VerifyOptions& verify) {
   return proxy;
 }
 
-void apply_verify_options(const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
+void apply_verify_options(const VerifyOptions& verify, choice::ChoiceOptions* options) {
   check_verify_options(verify);
-  evaluation->verify_top = verify.top;
-  evaluation->verify = proxy_check(verify);
-  evaluation->proxy = proxy_options(verify);
+  options->verify_top = verify.top;
+  options->verify = proxy_check(verify);
+  options->proxy = proxy_options(verify);
 }
 
 void add_refine_options(CLI::App* sub, RefineOptions* refine) {
@@ -343,7 +344,7 @@ void add_refine_options(CLI::App* sub, RefineOptions* refine) {
       ->capture_default_str();
 }
 
-void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, eval::EvaluationOptions* evaluation) {
+void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, choice::ChoiceOptions* options) {
   require_finite_non_negative(refine.metres, "--refine");
   if (refine.errors < 0) throw UsageError("--refine-errors must be >= 0, got " + std::to_string(refine.errors));
   require_finite_non_negative(refine.turn_deg, "--refine-turn-deg");
@@ -351,11 +352,11 @@ void apply_refine_options(const RefineOptions& refine, const VerifyOptions& veri
   if (refine.turn_deg > 0 && !(refine.metres > 0)) throw UsageError("--refine-turn-deg needs --refine > 0 (the turns extend its moves)");
   require_fraction(refine.margin, "--refine-margin");
   check_verify_options(verify);
-  evaluation->refine_offset_m = refine.metres;
-  evaluation->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
-  evaluation->refine = proxy_check(verify);
-  evaluation->refine.errors = refine.errors;
-  evaluation->refine.margin = refine.margin;
+  options->refine_offset_m = refine.metres;
+  options->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
+  options->refine = proxy_check(verify);
+  options->refine.errors = refine.errors;
+  options->refine.margin = refine.margin;
 }
 
 void check_wrist_error_options(const WristErrorOptions& error) {

@@ -1,4 +1,6 @@
-basin_add_test(NAME test_eval SOURCES test_evaluation.cpp LIBS basin::eval nlohmann_json::nlohmann_json)
+basin_add_test(NAME test_eval
+  SOURCES test_statistics.cpp test_records.cpp test_scene.cpp test_experiment.cpp test_experiment_choice.cpp
+  LIBS basin::eval nlohmann_json::nlohmann_json)
 # basin reproduce end to end on one object with a small workload: the files, the table and the
 # last line `success: N/M (P%) ... (paper: 12/15 (80%))`, and the trial's scene file.
 add_test(NAME eval.cli_reproduce_small

@@ -1,6 +1,6 @@
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/src/basin/core/version.hpp @ONLY)
 basin_add_module(NAME core
-  SOURCES pose.cpp rng.cpp io.cpp parallel.cpp
+  SOURCES pose.cpp rng.cpp io.cpp csv.cpp parallel.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS Threads::Threads)
 install(FILES ${PROJECT_BINARY_DIR}/src/basin/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/basin/core)

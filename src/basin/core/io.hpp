@@ -23,12 +23,6 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 /// Lower-case extension with the dot (".pcd"), or "" if none.
 std::string file_extension(const std::string& path);
 
-/// CSV cells as basin's result files write them: a number in printf `format` ("%.6g" by
-/// default), empty when it is not finite; a text as is, or quoted (quotes doubled) when it
-/// holds a comma, a quote or a newline.
-std::string csv_number(double x, const char* format = "%.6g");
-std::string csv_field(const std::string& text);
-
 }  // namespace basin
 
 namespace basin {

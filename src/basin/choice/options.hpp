@@ -1,0 +1,112 @@
+// basin/choice/options.hpp — what the choice after inference does, and how its trials run.
+//
+// Three steps may follow inference before a plan is executed (all past the paper, all off by
+// default, so that the defaults are the paper's "execute the best grasp"; the `basin`
+// command's defaults turn on the first two: cli::kDefaultVerifyTop, cli::kDefaultRefineMetres;
+// why: docs/decisions.md):
+//   * the verification: the first ranked grasps, each tried (lift test only) on a proxy body
+//     guessed from the trial's cloud; the one that lifts it most often is executed;
+//   * the candidate audit (a diagnostic that changes no choice): each of the first ranked
+//     grasps also tried once on the proxy and on the object itself, so that choice rules can
+//     be scored offline;
+//   * the local refinement: the plan about to be executed and copies of it moved (and turned)
+//     about its final wrist pose, tried on the proxy; the one that lifts it most often is
+//     executed.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "basin/choice/proxy_choice.hpp"
+#include "basin/core/rng.hpp"
+#include "basin/infer/pipeline.hpp"
+#include "basin/objects/proxy.hpp"
+#include "basin/sim/trial.hpp"
+
+namespace basin::choice {
+
+/// The choice after inference's settings, one struct for the three steps. validate() throws
+/// std::invalid_argument naming the field and the value.
+struct ChoiceOptions {
+  /// The verification (0, off: the best grasp is executed): the first verify_top candidates
+  /// (candidate_ranks) are each tried, lift test only, on a proxy body guessed from the trial's
+  /// cloud (objects::proxy_from_cloud with `proxy`), in rank order, under `verify`
+  /// (choose_on_proxy), and the one that lifts the proxy most often is executed, ties to the
+  /// better rank (with verify.errors = 0: the first that lifts it); if none does, the best is.
+  /// The proxy trials use the trial options without their disturbances; the execution's error
+  /// (if any) is not applied to them. Capped by the ranked list's length.
+  int verify_top = 0;
+  /// The verification's robustness (ProxyCheck): 0 errors, the default, is the plain check.
+  ProxyCheck verify;
+  /// Which ranked grasps the verification and the audit try (0, the best overall, by
+  /// default): > 0 makes them the best verify_per_type grasps of each grasp type, in rank order
+  /// (rank 0 first, up to verify_per_type × types grasps; verify_top and audit_top still cap
+  /// how many are tried), inference then keeping every ranked grasp (inference_for). The idea:
+  /// across types the best five are usually one type (105 of 144 dev trials), so the
+  /// verification cannot switch the type where the type is what fails.
+  int verify_per_type = 0;
+  /// The proxy body guessed from the cloud, for the verification, the audit and the refinement.
+  objects::ProxyOptions proxy;
+  /// The candidate audit (a diagnostic that changes no choice; 0, off, by default): the first
+  /// audit_top candidates, each as it would be executed, are also tried once, lift test only,
+  /// on the proxy (as the verification builds it) and on the placed object itself
+  /// (audit_candidates). Capped by the ranked list's length.
+  int audit_top = 0;
+  /// The local refinement (an experiment in the library, 0 = off by default): the plan about to
+  /// be executed (the verification's choice, else the best grasp) and six copies of it with
+  /// the whole wrist trajectory moved by +-refine_offset_m along each axis of its final wrist
+  /// frame (refinement_variants) are tried on the proxy, each as planned and under
+  /// refine.errors wrist errors of refine.error_m / error_rad (choose_on_proxy), and the one
+  /// that lifts the proxy most often is executed, ties to the plan itself (so the trials stop
+  /// at once if it lifts the proxy every time). The idea: a verdict often flips under
+  /// millimetres, so prefer a plan whose neighbourhood lifts the guessed body. No proxy: no
+  /// refinement. Finite and >= 0.
+  double refine_offset_m = 0.0;
+  /// The refinement's turns (an experiment; 0, off, by default): > 0 appends six more
+  /// variants, the plan turned by +-refine_turn_rad about the x, y, z axes of its final wrist
+  /// frame about the final wrist position, tried after the six moves (so a move that lifts the
+  /// proxy every time still stops the search first). Needs refine_offset_m > 0; finite, in
+  /// [0, pi).
+  double refine_turn_rad = 0.0;
+  /// The refinement's trials (2 wrist errors each; with refine.margin > 0, an experiment: a
+  /// variant that lifts the proxy every time stops the search only if it held it within that
+  /// margin, see ProxyCheck).
+  ProxyCheck refine{2};
+
+  bool verifies() const { return verify_top > 0; }
+  bool audits() const { return audit_top > 0; }
+  bool refines() const { return refine_offset_m > 0; }
+  /// Whether any step runs (else the best grasp is executed as it is).
+  bool any() const { return verifies() || audits() || refines(); }
+  void validate() const;
+};
+
+/// `infer` as the choice needs inference to run: with verify_per_type > 0 every ranked grasp
+/// is kept (infer.top raised; the ranking is the same, only not truncated).
+infer::InferOptions inference_for(infer::InferOptions infer, const ChoiceOptions& options);
+
+/// How the trial's plan will be executed, which the choice's proxy trials imitate, and where
+/// their wrist errors come from.
+struct Execution {
+  /// The trial's options; the proxy trials run its lift test (lift_test).
+  sim::TrialOptions trial;
+  /// How a plan's motor signal is executed (the plans the choice is given and returns hold
+  /// the recorded signal).
+  sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
+  /// How a plan is kept before it is executed (e.g. written to its file and read back); empty:
+  /// as it is. The candidates pass through it before they are tried, the executed plan before
+  /// it is returned (the refinement's variants are tried as moved from the kept plan).
+  std::function<sim::Grasp(sim::Grasp)> keep;
+  /// The verification's wrist errors (candidate i's from verify_errors.split(i)) and the
+  /// refinement's (variant i's from refine_errors.split(i)).
+  Rng verify_errors{0};
+  Rng refine_errors{0};
+
+  /// `plan` through `keep`.
+  sim::Grasp kept(sim::Grasp plan) const { return keep ? keep(std::move(plan)) : plan; }
+  /// `plan` (recorded motor signal) as it would be executed: kept, then the motor profile applied.
+  sim::Grasp executed(const sim::Grasp& plan) const { return sim::with_motor_profile(kept(plan), motor_profile); }
+};
+
+}  // namespace basin::choice
