@@ -53,10 +53,10 @@ struct ChoiceOptions {
   /// on the proxy (as the verification builds it) and on the placed object itself
   /// (audit_candidates). Capped by the ranked list's length.
   int audit_top = 0;
-  /// The local refinement (an experiment in the library, 0 = off by default): the plan about to
-  /// be executed (the verification's choice, else the best grasp) and six copies of it with
-  /// the whole wrist trajectory moved by +-refine_offset_m along each axis of its final wrist
-  /// frame (refinement_variants) are tried on the proxy, each as planned and under
+  /// The local refinement (0, off, by default; the CLI's is cli::kDefaultRefineMetres): the
+  /// plan about to be executed (the verification's choice, else the best grasp) and six copies
+  /// of it with the whole wrist trajectory moved by +-refine_offset_m along each axis of its
+  /// final wrist frame (refinement_variants) are tried on the proxy, each as planned and under
   /// refine.errors wrist errors of refine.error_m / error_rad (choose_on_proxy), and the one
   /// that lifts the proxy most often is executed, ties to the plan itself (so the trials stop
   /// at once if it lifts the proxy every time). The idea: a verdict often flips under
