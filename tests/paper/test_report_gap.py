@@ -112,7 +112,7 @@ with tempfile.TemporaryDirectory() as d:
     # Oracle 3/3; rank 1 lifts 0/3; first-lift 1/3 (A), +1/-0; with a proxy lift 2 trials, the
     # executed lifts 1/2; none lifts the proxy in 1 (B): the best lifts 0/1, one would have in 1.
     # Proxy lifts -> object: pinch 1/2 (C), rim 1/1 (A's rank 1); refused: pinch none, rim 1/3.
-    audits = os.path.join(res, "dev_audit")
+    audits = os.path.join(res, "dev", "audit")
     write_audit(os.path.join(audits, "seed1"), [("A", 0, 0, "rim", 0, 0), ("A", 0, 1, "rim", 1, 1),
                                                 ("B", 0, 0, "rim", 0, 0), ("B", 0, 1, "rim", 0, 1)])
     write_audit(os.path.join(audits, "seed2"), [("C", 0, 0, "pinch", 1, 0), ("C", 0, 1, "pinch", 1, 1)])
