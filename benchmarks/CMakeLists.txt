@@ -8,12 +8,18 @@ foreach(module core density cloud objects hand sim learn infer optimizers)
     set_target_properties(bench_${module} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   endif()
 endforeach()
+# bench_infer and bench_collision learn their models from the teacher's targets
+# (bench_models.hpp, tests/infer/synthetic_models.hpp), which is basin::sim; inference
+# itself does not link the simulator.
+if(TARGET bench_infer)
+  target_link_libraries(bench_infer PRIVATE basin::sim)
+endif()
 
 # The collision expert's query, basin's PointGrid against FCL side by side
 # (docs/collision-expert.md). FCL is linked to this benchmark only, privately.
 if(TARGET basin::infer)
   add_executable(bench_collision bench_collision.cpp)
-  target_link_libraries(bench_collision PRIVATE basin::infer fcl benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(bench_collision PRIVATE basin::infer basin::sim fcl benchmark::benchmark benchmark::benchmark_main)
   set_target_properties(bench_collision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
 

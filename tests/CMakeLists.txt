@@ -1,12 +1,12 @@
 # Tests mirror src/ and optimizers/. Each folder is added once it has a CMakeLists.txt.
-foreach(dir core density cloud objects hand sim learn infer choice eval optimizers cli paper)
+foreach(dir core formats density cloud objects hand sim learn infer choice eval optimizers cli paper)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
 
 # Install basin into a scratch prefix, then configure, build and run a tiny consumer
-# project that does find_package(basin) and links basin::core and basin::density.
+# project that does find_package(basin) and links basin::core, basin::density and basin::formats.
 add_test(NAME install.consumer_find_package
   COMMAND ${CMAKE_COMMAND}
     -DBINARY_DIR=${PROJECT_BINARY_DIR}

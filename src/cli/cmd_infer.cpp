@@ -33,10 +33,10 @@
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
 #include "basin/core/rng.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
-#include "basin/sim/grasp_plan.hpp"
 #include "command.hpp"
 #include "commands.hpp"
 

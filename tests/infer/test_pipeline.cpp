@@ -14,6 +14,7 @@
 
 #include "basin/cloud/sensor.hpp"
 #include "basin/core/io.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/hand/synergy.hpp"
@@ -21,7 +22,6 @@
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/optimizers/annealing.hpp"
-#include "basin/sim/grasp_plan.hpp"
 #include "synthetic_models.hpp"
 #include "tiny_hand.hpp"
 #include "tip_models.hpp"

@@ -15,12 +15,12 @@
 #include <sstream>
 #include <vector>
 
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/hand/synergy.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/optimizers/ceres_optimizer.hpp"
 #include "basin/optimizers/population_search.hpp"
-#include "basin/sim/grasp_plan.hpp"
 #include "tiny_hand.hpp"
 #include "tip_models.hpp"
 

@@ -8,9 +8,9 @@
 
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/formats/demo_set.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/learn/learner.hpp"
-#include "basin/sim/demo_set.hpp"
 
 namespace basin::learn {
 namespace {

@@ -1,7 +1,7 @@
-# tests/sim: the ODE world and the adaptive synergy, grasp trials, grasp plans, the
-# shipped demonstration set. Trials are short where they can be (see each test).
+# tests/sim: the ODE world and the adaptive synergy, grasp trials, the teacher and the
+# shipped demonstration set's grasps. Trials are short where they can be (see each test).
 basin_add_test(NAME test_sim
-  SOURCES test_world.cpp test_trial.cpp test_rest_rule.cpp test_grasp_plan.cpp test_demos.cpp test_parallel_meshes.cpp
+  SOURCES test_world.cpp test_trial.cpp test_rest_rule.cpp test_demos.cpp test_parallel_meshes.cpp
   LIBS basin::sim
   LABELS sim)
 

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "basin/core/pose.hpp"
-#include "basin/sim/grasp_plan.hpp"
+#include "basin/formats/grasp_plan.hpp"
 
 namespace basin::sim::test {
 

@@ -1,9 +1,8 @@
-// The shipped demonstration set (data/demos): its format, its contents, and that every
-// example's grasp holds when re-run with the full lift protocol.
+// The shipped demonstration set (data/demos): its contents, and that every example's grasp
+// holds when re-run with the full lift protocol (its file format: tests/formats).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -11,11 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "basin/cloud/mesh.hpp"
-#include "basin/core/error.hpp"
-#include "basin/core/io.hpp"
+#include "basin/formats/demo_set.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/sim/demo_set.hpp"
 #include "basin/sim/teacher.hpp"
 #include "basin/sim/trial.hpp"
 
@@ -82,24 +79,6 @@ TEST(DemoSet, CloudsLoad) {
       }
     }
   }
-}
-
-TEST(DemoSet, RefusesAnotherVersion) {
-  const std::string path = (std::filesystem::temp_directory_path() / "basin_demo_v2.json").string();
-  write_file_atomic(path, R"({"format_version": 2, "hand": "x", "joint_names": ["a"], "examples": []})");
-  try {
-    load_demo_set(path);
-    FAIL() << "version 2 was accepted";
-  } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("format_version 2"), std::string::npos) << e.what();
-  }
-  std::filesystem::remove(path);
-}
-
-TEST(DemoSet, RoundTrip) {
-  const DemoSet& set = shipped();
-  const DemoSet back = load_demo_set(kDemoDir + "/demos.json");
-  EXPECT_EQ(demo_set_to_json(back), demo_set_to_json(set));
 }
 
 // Every example's grasp holds: its first (nominal) reach, replayed as a plan with the full

@@ -12,8 +12,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "basin/formats/demo_set.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/sim/demo_set.hpp"
 #include "basin/sim/trial.hpp"
 #include "sim_test_util.hpp"
 

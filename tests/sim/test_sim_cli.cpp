@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/core/io.hpp"
-#include "basin/sim/grasp_plan.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "sim_test_util.hpp"
 
 namespace {

@@ -42,7 +42,7 @@
 // the final one — are the REACH, where the hand should touch nothing. reach_hand = kWarped
 // (the default, the paper) poses the warped configuration there; kOpen poses the open hand
 // (free-space closing at σ = 0), which is what the after-arrival motor profile
-// (sim/grasp_plan.hpp) executes: the warped configuration closes during the reach, the
+// (formats/grasp_plan.hpp) executes: the warped configuration closes during the reach, the
 // executed hand does not, and its open fingers are what met the objects in the
 // failed trials of docs/history.md. reach_alpha > 0 replaces α there (e.g. 1000 /m, so 5 mm costs ≈ 147 nats:
 // the penetration depth saturates at a link's smallest half-extent, 6.75 mm for a finger

@@ -108,12 +108,12 @@
 #include "basin/cloud/object_model.hpp"
 #include "basin/core/pose.hpp"
 #include "basin/core/rng.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/infer/likelihood.hpp"
 #include "basin/infer/query_density.hpp"
 #include "basin/learn/grasp_model.hpp"
 #include "basin/optimizers/result.hpp"
-#include "basin/sim/grasp_plan.hpp"
 
 namespace basin::infer {
 
@@ -310,7 +310,7 @@ void check_models_match_hand(const learn::GraspModels& models, const hand::HandM
 InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& cloud, const hand::HandModel& hand,
                   const InferOptions& options, Rng& rng, const Progress& progress = {});
 
-/// The result as a grasp plan (sim/grasp_plan.hpp), best first: per grasp the warped wrist
+/// The result as a grasp plan (formats/grasp_plan.hpp), best first: per grasp the warped wrist
 /// trajectory and motor (σ clamped to [0, 1]), type, score = likelihood (−cost, Eq. 24),
 /// configuration, joint_names, and extra fields: "example", "trajectory"
 /// ({"example", "index"}), "likelihood", "terms" ({"config", "query", "collision",

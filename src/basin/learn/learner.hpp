@@ -13,9 +13,9 @@
 
 #include <string>
 
+#include "basin/formats/demo_set.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/learn/grasp_model.hpp"
-#include "basin/sim/demo_set.hpp"
 
 namespace basin::learn {
 

@@ -10,6 +10,7 @@
 
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/formats/json_io.h"
 #include "basin/learn/grasp_model.hpp"
 
 namespace basin::learn {
@@ -76,65 +77,8 @@ ReachTrajectory resample_trajectory(const std::vector<double>& t, const std::vec
   return out;
 }
 
-namespace {
-
-json pose_json(const Pose& p) {
-  return json::array({p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(), p.rotation.y(),
-                      p.rotation.z()});
-}
-
-json vec_json(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
-
-/// Reading with errors that name the file and the field.
-struct Reader {
-  const std::string& path;
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw FileError(path, where + ": " + what); }
-  const json& at(const json& j, const char* key, const std::string& where) const {
-    if (!j.is_object() || !j.contains(key)) fail(where, std::string("missing field '") + key + "'");
-    return j.at(key);
-  }
-  double number(const json& j, const std::string& where) const {
-    if (!j.is_number()) fail(where, "expected a number, got " + j.dump());
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(where, "non-finite value");
-    return v;
-  }
-  double number(const json& j, const char* key, const std::string& where) const {
-    return number(at(j, key, where), where + "." + key);
-  }
-  bool boolean(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_boolean()) fail(where + "." + key, "expected true or false, got " + v.dump());
-    return v.get<bool>();
-  }
-  std::string text(const json& j, const char* key, const std::string& where) const {
-    const json& v = at(j, key, where);
-    if (!v.is_string()) fail(where + "." + key, "expected a string");
-    return v.get<std::string>();
-  }
-  const json& array(const json& j, const char* key, const std::string& where, std::size_t size = 0) const {
-    const json& v = at(j, key, where);
-    if (!v.is_array()) fail(where + "." + key, "expected an array");
-    if (size && v.size() != size)
-      fail(where + "." + key, "expected " + std::to_string(size) + " values, got " + std::to_string(v.size()));
-    return v;
-  }
-  Eigen::VectorXd vector(const json& j, const std::string& where, std::size_t size) const {
-    if (!j.is_array() || j.size() != size)
-      fail(where, "expected " + std::to_string(size) + " numbers, got " + (j.is_array() ? std::to_string(j.size()) : j.dump()));
-    Eigen::VectorXd v(static_cast<Eigen::Index>(size));
-    for (std::size_t i = 0; i < size; ++i) v[static_cast<Eigen::Index>(i)] = number(j[i], where + "[" + std::to_string(i) + "]");
-    return v;
-  }
-  Pose pose(const json& j, const std::string& where) const {
-    const Eigen::VectorXd v = vector(j, where, 7);
-    Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-    if (std::abs(q.norm() - 1.0) > 1e-6) fail(where, "quaternion of norm " + std::to_string(q.norm()));
-    return Pose(v.head<3>(), q);
-  }
-};
-
-}  // namespace
+using formats::pose_json;
+using formats::vector_json;
 
 void save_models(const std::string& path, const GraspModels& models) {
   const LearnOptions& o = models.options;
@@ -159,7 +103,7 @@ void save_models(const std::string& path, const GraspModels& models) {
     json examples = json::array();
     for (const ExampleModel& e : t.examples) {
       json je{{"index", e.index}, {"object", e.object}, {"object_T_wrist", pose_json(e.object_T_wrist)},
-              {"configuration", vec_json(e.configuration)}, {"motor", e.motor}};
+              {"configuration", vector_json(e.configuration)}, {"motor", e.motor}};
       json cms = json::array();
       for (const ContactModel& c : e.contact_models) {
         const density::Bandwidth& bw = c.density.bandwidth();
@@ -178,7 +122,7 @@ void save_models(const std::string& path, const GraspModels& models) {
       for (const ReachTrajectory& r : e.trajectories) {
         json poses = json::array(), configs = json::array();
         for (const Pose& p : r.final_T_wrist) poses.push_back(pose_json(p));
-        for (const Eigen::VectorXd& q : r.configuration) configs.push_back(vec_json(q));
+        for (const Eigen::VectorXd& q : r.configuration) configs.push_back(vector_json(q));
         trajs.push_back({{"duration", r.duration}, {"final_T_wrist", poses}, {"configuration", configs}, {"motor", r.motor}});
       }
       je["trajectories"] = trajs;
@@ -191,27 +135,24 @@ void save_models(const std::string& path, const GraspModels& models) {
   write_file_atomic(path, root.dump() + "\n");
 }
 
+namespace {
+
+// The file holds every number at full precision: its quaternions are unit to rounding.
+constexpr double kQuaternionTolerance = 1e-6;
+
+}  // namespace
+
 GraspModels load_models(const std::string& path) {
-  const std::string text = read_file(path);
-  if (text.empty()) throw FileError(path, "empty file");
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw FileError(path, std::string("not valid JSON (truncated?): ") + e.what());
-  }
-  Reader rd{path};
-  const double version = rd.number(root, "format_version", "root");
-  if (version != kModelFormatVersion)
-    throw FileError(path, "model format_version " + rd.at(root, "format_version", "root").dump() +
-                              " is not supported (this basin reads version " + std::to_string(kModelFormatVersion) + ")");
+  const formats::JsonReader rd(path);
+  const json root = rd.parse(read_file(path));
+  rd.check_format_version(root, kModelFormatVersion, "model file");
   GraspModels m;
-  m.generator = root.value("generator", "");
-  m.hand = rd.text(root, "hand", "root");
-  for (const json& n : rd.array(root, "joint_names", "root")) m.joint_names.push_back(n.get<std::string>());
-  for (const json& n : rd.array(root, "link_names", "root")) m.link_names.push_back(n.get<std::string>());
+  if (root.contains("generator")) m.generator = rd.text(root, "generator", "");
+  m.hand = rd.text(root, "hand", "");
+  for (const json& n : rd.array(root, "joint_names", "")) m.joint_names.push_back(rd.text(n, "joint_names"));
+  for (const json& n : rd.array(root, "link_names", "")) m.link_names.push_back(rd.text(n, "link_names"));
   const std::size_t dofs = m.joint_names.size();
-  const json& jo = rd.at(root, "options", "root");
+  const json& jo = rd.at(root, "options", "");
   const json& jc = rd.at(jo, "contact", "options");
   LearnOptions& o = m.options;
   o.contact.cutoff_m = rd.number(jc, "cutoff_m", "options.contact");
@@ -234,7 +175,7 @@ GraspModels load_models(const std::string& path) {
     throw FileError(path, std::string("options: ") + e.what());
   }
 
-  const json& jtypes = rd.array(root, "types", "root");
+  const json& jtypes = rd.array(root, "types", "");
   for (std::size_t ti = 0; ti < jtypes.size(); ++ti) {
     const std::string wt = "types[" + std::to_string(ti) + "]";
     const json& jt = jtypes[ti];
@@ -249,7 +190,7 @@ GraspModels load_models(const std::string& path) {
       ExampleModel e;
       e.index = static_cast<int>(rd.number(je, "index", we));
       e.object = rd.text(je, "object", we);
-      e.object_T_wrist = rd.pose(rd.at(je, "object_T_wrist", we), we + ".object_T_wrist");
+      e.object_T_wrist = rd.pose(rd.at(je, "object_T_wrist", we), we + ".object_T_wrist", kQuaternionTolerance);
       e.configuration = rd.vector(rd.at(je, "configuration", we), we + ".configuration", dofs);
       e.motor = rd.number(je, "motor", we);
       const json& jcm = rd.array(je, "contact_models", we);
@@ -294,7 +235,7 @@ GraspModels load_models(const std::string& path) {
         const json& jq = rd.array(jtr[ri], "configuration", wr, jp.size());
         const json& jm = rd.array(jtr[ri], "motor", wr, jp.size());
         for (std::size_t k = 0; k < jp.size(); ++k) {
-          r.final_T_wrist.push_back(rd.pose(jp[k], wr + ".final_T_wrist[" + std::to_string(k) + "]"));
+          r.final_T_wrist.push_back(rd.pose(jp[k], wr + ".final_T_wrist[" + std::to_string(k) + "]", kQuaternionTolerance));
           r.configuration.push_back(rd.vector(jq[k], wr + ".configuration[" + std::to_string(k) + "]", dofs));
           r.motor.push_back(rd.number(jm[k], wr + ".motor[" + std::to_string(k) + "]"));
         }

@@ -1,7 +1,8 @@
-# basin::sim — the ODE world (table, object, adaptive-synergy hand), grasp trials, grasp
-# plans, the scripted teacher and the demonstration set. ODE and nlohmann stay private:
-# the public headers speak Eigen and basin's own types.
+# basin::sim — the ODE world (table, object, adaptive-synergy hand), grasp trials and the
+# scripted teacher; what they read and write (grasp plans, the demonstration set) is
+# basin::formats. ODE and nlohmann stay private: the public headers speak Eigen and
+# basin's own types.
 basin_add_module(NAME sim
-  SOURCES hand_layout.cpp world.cpp grasp_plan.cpp trial.cpp demo_set.cpp teacher.cpp
-  PUBLIC_DEPS basin::core basin::hand basin::objects basin::cloud
+  SOURCES hand_layout.cpp world.cpp trial.cpp teacher.cpp
+  PUBLIC_DEPS basin::core basin::hand basin::objects basin::cloud basin::formats
   PRIVATE_DEPS PkgConfig::ODE nlohmann_json::nlohmann_json)

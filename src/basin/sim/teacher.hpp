@@ -66,10 +66,10 @@
 #include "basin/cloud/mesh.hpp"
 #include "basin/core/pose.hpp"
 #include "basin/core/rng.hpp"
+#include "basin/formats/demo_set.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/sim/demo_set.hpp"
-#include "basin/sim/grasp_plan.hpp"
 #include "basin/sim/trial.hpp"
 
 namespace basin::sim {

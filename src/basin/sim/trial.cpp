@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/core/io.hpp"
+#include "basin/formats/json_io.h"
 
 namespace basin::sim {
 namespace {
@@ -375,14 +376,8 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
 // --- output --------------------------------------------------------------------------------
 
 namespace {
+using formats::number_or_null;
 using nlohmann::json;
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json pose_json(const Pose& p) {
-  return json{{"position", {p.position.x(), p.position.y(), p.position.z()}},
-              {"quaternion", {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}}};
-}
 }  // namespace
 
 std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, const std::string& object_name,
@@ -394,11 +389,11 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   j["grasp_index"] = grasp_index;
   j["success_lift"] = r.success_lift;
   j["success_strict"] = r.success_strict;
-  j["displacement_m"] = num(r.displacement_m);
-  j["rotation_deg"] = num(r.rotation_deg);
+  j["displacement_m"] = number_or_null(r.displacement_m);
+  j["rotation_deg"] = number_or_null(r.rotation_deg);
   j["held"] = r.held;
-  j["seat_displacement_m"] = num(r.seat_displacement_m);
-  j["seat_rotation_deg"] = num(r.seat_rotation_deg);
+  j["seat_displacement_m"] = number_or_null(r.seat_displacement_m);
+  j["seat_rotation_deg"] = number_or_null(r.seat_rotation_deg);
   j["reason"] = r.reason;
   j["stable"] = r.stable;
   j["last_phase"] = phase_name(r.last_phase_run);
@@ -406,8 +401,8 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   json ds = json::array();
   for (const DisturbanceResult& d : r.disturbances)
     ds.push_back(json{{"direction", {d.direction.x(), d.direction.y(), d.direction.z()}},
-                      {"displacement_m", num(d.displacement_m)},
-                      {"rotation_deg", num(d.rotation_deg)},
+                      {"displacement_m", number_or_null(d.displacement_m)},
+                      {"rotation_deg", number_or_null(d.rotation_deg)},
                       {"success", d.success},
                       {"steps", d.steps},
                       {"wall_time_s", d.wall_time_s}});
@@ -416,7 +411,7 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
     const EquilibriumState& e = r.equilibrium;
     json eq;
     eq["t"] = e.t;
-    eq["wrist"] = pose_json(e.world_T_wrist);
+    eq["wrist"] = formats::position_quaternion_json(e.world_T_wrist);
     json q = json::object();
     for (int k = 0; k < hand.num_dofs(); ++k) q[hand.dof_name(k)] = e.configuration[k];
     eq["configuration"] = q;
@@ -425,8 +420,8 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
     for (int l = 0; l < hand.num_links(); ++l)
       if (e.contacts_per_link[static_cast<std::size_t>(l)] > 0) c[hand.link(l).name] = e.contacts_per_link[static_cast<std::size_t>(l)];
     eq["contacts"] = c;
-    eq["object"] = pose_json(e.world_T_object);
-    eq["wrist_T_object"] = pose_json(e.wrist_T_object);
+    eq["object"] = formats::position_quaternion_json(e.world_T_object);
+    eq["wrist_T_object"] = formats::position_quaternion_json(e.wrist_T_object);
     j["equilibrium"] = eq;
   } else {
     j["equilibrium"] = nullptr;

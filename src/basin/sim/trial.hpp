@@ -68,9 +68,9 @@
 #include <Eigen/Core>
 
 #include "basin/core/pose.hpp"
+#include "basin/formats/grasp_plan.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/sim/grasp_plan.hpp"
 #include "basin/sim/world.hpp"
 
 namespace basin::sim {

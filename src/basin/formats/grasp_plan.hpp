@@ -1,8 +1,11 @@
-// basin/sim/grasp_plan.hpp — the grasp plan: what a trial executes.
+// basin/formats/grasp_plan.hpp — the grasp plan: what a trial executes.
 //
 // A grasp is the command sequence of Sec. VI.F of the paper: a wrist-pose trajectory and a
 // motor-signal trajectory (the hand is underactuated: the configuration is not commanded).
-// The inference stage writes plans; `basin execute` and run_trial (trial.hpp) play them.
+// The inference stage writes plans; `basin execute` and run_trial (sim/trial.hpp) play them.
+// The format needs no simulator, so inference links basin::formats and not basin::sim; the
+// types are in namespace basin::sim because the trial, the teacher and the experiment,
+// which execute them, name them so (sim::Grasp).
 //
 // File format (JSON, format_version 1). World frame, metres, seconds; the object is at its
 // rest pose (Object::table_T_object) when the plan starts; quaternions are [w, x, y, z]:

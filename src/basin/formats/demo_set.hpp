@@ -1,12 +1,14 @@
-// basin/sim/demo_set.hpp — the demonstration set: what the learner learns from.
+// basin/formats/demo_set.hpp — the demonstration set: what the learner learns from.
 //
 // The paper's training data (Sec. IV.B–C, V): for each grasp type (rim, pinch, handle)
 // three example grasps, each an equilibrium state — the wrist pose, the hand configuration
 // h_c^e (D = 19 values) and the motor — reached in simulation, with the contacts per link
 // there, and a bundle of reach-to-grasp trajectories (h_w^{0:e}, h_c^{0:e}, h_m^{0:e}) that
 // all end in (nearly) that state: the attractor basin of Fig. 4. basin's set is made by a
-// scripted teacher (teacher.hpp) and shipped in data/demos/, so the learner never runs the
-// simulator. The training objects' point clouds, as a depth camera sees them, ship beside it.
+// scripted teacher (sim/teacher.hpp) and shipped in data/demos/, so the learner never runs
+// the simulator, and the format needs none: learn links basin::formats, not basin::sim (the
+// types are in namespace basin::sim, beside the teacher that makes them). The training
+// objects' point clouds, as a depth camera sees them, ship beside it.
 //
 // File: data/demos/demos.json (JSON, format_version 1). World frame = table frame, metres,
 // seconds, radians; poses are 7 numbers [x, y, z, qw, qx, qy, qz] (unit quaternion, stored

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "basin/core/error.hpp"
-#include "basin/sim/grasp_plan.hpp"
-#include "sim_test_util.hpp"
+#include "basin/core/io.hpp"
+#include "basin/formats/grasp_plan.hpp"
+#include "../sim/sim_test_util.hpp"
+#include "hostile.hpp"
 
 namespace basin::sim {
 namespace {
@@ -134,6 +136,53 @@ TEST(GraspPlan, RefusesBadFiles) {
   EXPECT_NE(e.find("increase"), std::string::npos) << e;
   EXPECT_NE(error_of(R"({"format_version":1,"grasps":[{"type":"rim","motor":[]}]})").find("wrist_trajectory"), std::string::npos);
   EXPECT_THROW(load_grasp_plan("/nonexistent/plan.json"), FileError);
+}
+
+// Hostile files: each refused with one line that begins with the file and names the field.
+TEST(GraspPlan, RefusesHostileFiles) {
+  const std::string dir = formats::test::scratch("plan_hostile");
+  const std::string path = dir + "/plan.json";
+  const auto load = [](const std::string& p) { load_grasp_plan(p); };
+  const std::string grasp =
+      R"({"type":"rim","wrist_trajectory":[{"t":0,"position":[0,0,0],"quaternion":[1,0,0,0]}],"motor":[{"t":0,"sigma":0}]})";
+  const std::string good = R"({"format_version":1,"grasps":[)" + grasp + "]}";
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  write_file_atomic(path, good);
+  EXPECT_EQ(load_grasp_plan(path).grasps.size(), 1u);
+  formats::test::expect_refused(load, dir + "/missing.json", "no such file");
+  formats::test::expect_refused(load, dir, "directory");
+  formats::test::expect_text_refused(load, path, "", "empty file");
+  formats::test::expect_text_refused(load, path, good.substr(0, good.size() - 3), "not valid JSON");
+  formats::test::expect_text_refused(load, path, "[" + good + "]", "must be a JSON object");
+  formats::test::expect_text_refused(load, path, with("\"format_version\":1", "\"format_version\":\"1\""), "format_version");
+  formats::test::expect_text_refused(load, path, with("\"format_version\":1", "\"format_version\":1.5"), "format_version");
+  formats::test::expect_text_refused(load, path, with("\"format_version\":1", "\"format_version\":0"),
+                                     "format_version 0 is not supported");
+  formats::test::expect_text_refused(load, path, R"({"format_version":1,"grasps":{}})", "grasps");
+  formats::test::expect_text_refused(load, path, R"({"format_version":1,"grasps":[3]})", "grasps[0]");
+  // NaN is not JSON, and an overflow is refused by the parser.
+  formats::test::expect_text_refused(load, path, with("\"sigma\":0", "\"sigma\":NaN"), "not valid JSON");
+  formats::test::expect_text_refused(load, path, with("\"position\":[0,0,0]", "\"position\":[0,0,1e999]"), "not valid JSON");
+  // Wrong types and sizes.
+  formats::test::expect_text_refused(load, path, with("\"position\":[0,0,0]", "\"position\":[0,0]"),
+                                     "grasps[0].wrist_trajectory[0].position");
+  formats::test::expect_text_refused(load, path, with("\"quaternion\":[1,0,0,0]", "\"quaternion\":[1,0,0]"),
+                                     "grasps[0].wrist_trajectory[0].quaternion");
+  formats::test::expect_text_refused(load, path, with("{\"t\":0,\"position\"", "{\"t\":\"0\",\"position\""),
+                                     "grasps[0].wrist_trajectory[0].t");
+  formats::test::expect_text_refused(load, path, with("\"sigma\":0", "\"sigma\":[0]"), "grasps[0].motor[0].sigma");
+  formats::test::expect_text_refused(load, path, with("\"type\":\"rim\"", "\"type\":2"), "grasps[0].type");
+  formats::test::expect_text_refused(load, path, with("\"type\":\"rim\",", "\"configuration\":[0.1,\"x\"],\"type\":\"rim\","),
+                                     "grasps[0].configuration[1]");
+  formats::test::expect_text_refused(
+      load, path, with("\"type\":\"rim\",", "\"configuration\":[0.1],\"joint_names\":[\"a\",\"b\"],\"type\":\"rim\","),
+      "joint_names has 2 names for 1 configuration values");
+  formats::test::expect_text_refused(load, path, with("\"motor\":[{\"t\":0,\"sigma\":0}]", "\"motor\":[]"),
+                                     "the motor trajectory is empty");
 }
 
 // The error of execution: the final wrist pose moves by exactly the error, every waypoint

@@ -1,5 +1,5 @@
 // Grasp plans: JSON I/O and trajectory interpolation. See grasp_plan.hpp.
-#include "basin/sim/grasp_plan.hpp"
+#include "basin/formats/grasp_plan.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,12 @@
 
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/formats/json_io.h"
 
 namespace basin::sim {
 namespace {
 
+using formats::JsonReader;
 using nlohmann::json;
 
 template <typename W>
@@ -22,52 +24,23 @@ std::size_t segment(const std::vector<W>& w, double t) {
   return static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - w.begin()) - 1));
 }
 
-std::vector<double> number_array(const json& j, std::size_t n, const std::string& what) {
-  if (!j.is_array() || (n > 0 && j.size() != n))
-    throw std::invalid_argument(what + " must be an array of " + std::to_string(n) + " numbers");
-  std::vector<double> out;
-  for (const json& v : j) {
-    if (!v.is_number()) throw std::invalid_argument(what + " must hold numbers");
-    out.push_back(v.get<double>());
-  }
-  return out;
-}
-
-double number(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number())
-    throw std::invalid_argument(where + ": '" + key + "' must be a number");
-  return j.at(key).get<double>();
-}
-
-Grasp parse_grasp(const json& g, const std::string& where) {
-  if (!g.is_object()) throw std::invalid_argument(where + " must be an object");
+Grasp parse_grasp(const JsonReader& r, const json& g, const std::string& where) {
+  if (!g.is_object()) r.fail(where, "expected an object");
   Grasp out;
-  if (!g.contains("type") || !g.at("type").is_string()) throw std::invalid_argument(where + ": 'type' must be a string");
-  out.type = g.at("type").get<std::string>();
-  if (!g.contains("wrist_trajectory") || !g.at("wrist_trajectory").is_array())
-    throw std::invalid_argument(where + ": 'wrist_trajectory' must be an array");
-  const json& wt = g.at("wrist_trajectory");
+  out.type = r.text(g, "type", where);
+  const json& wt = r.array(g, "wrist_trajectory", where);
   for (std::size_t i = 0; i < wt.size(); ++i) {
     const std::string w = where + ".wrist_trajectory[" + std::to_string(i) + "]";
     WristWaypoint p;
-    p.t = number(wt[i], "t", w);
-    if (!wt[i].contains("position") || !wt[i].contains("quaternion"))
-      throw std::invalid_argument(w + ": 'position' and 'quaternion' are required");
-    const auto pos = number_array(wt[i].at("position"), 3, w + ".position");
-    const auto q = number_array(wt[i].at("quaternion"), 4, w + ".quaternion");
-    p.world_T_wrist.position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
-    Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
-    const double norm = quat.norm();
-    if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-3)
-      throw std::invalid_argument(w + ".quaternion has norm " + std::to_string(norm) + ", not 1");
-    p.world_T_wrist.rotation = quat.normalized();
+    p.t = r.number(wt[i], "t", w);
+    p.world_T_wrist.position = r.vector(r.at(wt[i], "position", w), w + ".position", 3);
+    p.world_T_wrist.rotation = r.quaternion(r.at(wt[i], "quaternion", w), w + ".quaternion", 1e-3).normalized();
     out.wrist_trajectory.push_back(p);
   }
-  if (!g.contains("motor") || !g.at("motor").is_array()) throw std::invalid_argument(where + ": 'motor' must be an array");
-  const json& mt = g.at("motor");
+  const json& mt = r.array(g, "motor", where);
   for (std::size_t i = 0; i < mt.size(); ++i) {
     const std::string w = where + ".motor[" + std::to_string(i) + "]";
-    out.motor.push_back(MotorWaypoint{number(mt[i], "t", w), number(mt[i], "sigma", w)});
+    out.motor.push_back(MotorWaypoint{r.number(mt[i], "t", w), r.number(mt[i], "sigma", w)});
   }
   for (auto it = g.begin(); it != g.end(); ++it) {
     const std::string& key = it.key();
@@ -78,27 +51,27 @@ Grasp parse_grasp(const json& g, const std::string& where) {
       out.has_score = true;
       out.score = it->get<double>();
     } else if (key == "configuration") {
-      const auto v = number_array(*it, 0, where + ".configuration");
-      out.configuration = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+      out.configuration = r.numbers(*it, where + ".configuration");
     } else if (key == "joint_names" && it->is_array()) {
-      for (const json& n : *it) {
-        if (!n.is_string()) throw std::invalid_argument(where + ".joint_names must hold strings");
-        out.joint_names.push_back(n.get<std::string>());
-      }
+      for (const json& n : *it) out.joint_names.push_back(r.text(n, where + ".joint_names"));
     } else if (key == "comment" && it->is_string()) {
       out.comment = it->get<std::string>();
     } else {
       out.extra.emplace_back(key, it->dump());
     }
   }
-  out.validate();
+  try {
+    out.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(where, e.what());
+  }
   return out;
 }
 
-json pose_json(double t, const Pose& p) {
-  return json{{"t", t},
-              {"position", {p.position.x(), p.position.y(), p.position.z()}},
-              {"quaternion", {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}}};
+json waypoint_json(double t, const Pose& p) {
+  json w = formats::position_quaternion_json(p);
+  w["t"] = t;
+  return w;
 }
 
 }  // namespace
@@ -229,31 +202,18 @@ void Grasp::validate() const {
 }
 
 GraspPlan parse_grasp_plan(const std::string& json_text, const std::string& name) {
-  json j;
-  try {
-    j = json::parse(json_text);
-  } catch (const json::exception& e) {
-    throw FileError(name, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw FileError(name, "a grasp plan must be a JSON object");
-  if (!j.contains("format_version") || !j.at("format_version").is_number_integer())
-    throw FileError(name, "'format_version' (integer) is missing");
-  const int version = j.at("format_version").get<int>();
-  if (version != kGraspPlanFormatVersion)
-    throw FileError(name, "grasp plan format_version " + std::to_string(version) + " is not supported (this basin reads " +
-                              std::to_string(kGraspPlanFormatVersion) + ")");
-  if (!j.contains("grasps") || !j.at("grasps").is_array()) throw FileError(name, "'grasps' must be an array");
+  const JsonReader r(name);
+  const json j = r.parse(json_text);
+  r.check_format_version(j, kGraspPlanFormatVersion, "grasp plan");
+  const json& gs = r.array(j, "grasps", "");
   GraspPlan plan;
-  plan.format_version = version;
-  const json& gs = j.at("grasps");
+  plan.format_version = kGraspPlanFormatVersion;
   for (std::size_t i = 0; i < gs.size(); ++i) {
+    const std::string where = "grasps[" + std::to_string(i) + "]";
     try {
-      plan.grasps.push_back(parse_grasp(gs[i], "grasps[" + std::to_string(i) + "]"));
-    } catch (const std::invalid_argument& e) {
-      const std::string what = e.what();
-      throw FileError(name, what.rfind("grasps[", 0) == 0 ? what : "grasps[" + std::to_string(i) + "]: " + what);
+      plan.grasps.push_back(parse_grasp(r, gs[i], where));
     } catch (const json::exception& e) {
-      throw FileError(name, "grasps[" + std::to_string(i) + "]: " + e.what());
+      r.fail(where, e.what());
     }
   }
   return plan;
@@ -268,14 +228,14 @@ std::string grasp_plan_to_json(const GraspPlan& plan) {
     json o;
     o["type"] = g.type;
     json wt = json::array();
-    for (const WristWaypoint& w : g.wrist_trajectory) wt.push_back(pose_json(w.t, w.world_T_wrist));
+    for (const WristWaypoint& w : g.wrist_trajectory) wt.push_back(waypoint_json(w.t, w.world_T_wrist));
     o["wrist_trajectory"] = wt;
     json mt = json::array();
     for (const MotorWaypoint& m : g.motor) mt.push_back(json{{"t", m.t}, {"sigma", m.sigma}});
     o["motor"] = mt;
     if (!g.object.empty()) o["object"] = g.object;
     if (g.has_score) o["score"] = g.score;
-    if (g.configuration.size() > 0) o["configuration"] = std::vector<double>(g.configuration.data(), g.configuration.data() + g.configuration.size());
+    if (g.configuration.size() > 0) o["configuration"] = formats::vector_json(g.configuration);
     if (!g.joint_names.empty()) o["joint_names"] = g.joint_names;
     if (!g.comment.empty()) o["comment"] = g.comment;
     for (const auto& [key, text] : g.extra) o[key] = json::parse(text);
