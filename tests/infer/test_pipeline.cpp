@@ -18,6 +18,7 @@
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/hand/synergy.hpp"
+#include "basin/infer/candidates.hpp"
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
@@ -556,6 +557,65 @@ TEST(Infer, SelectionAcrossTypesKeepsTheBestOfEveryTypeTogether) {
   write_trace_csv(trace, kept);
   const std::string text = trace.str();
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 2);
+}
+
+TEST(Candidates, TheSetIsWhatInferSearchesAndDecodesItsGrasps) {
+  // Oracle: infer() itself. The CandidateSet of the same options and seed holds the problems
+  // infer() searched: decoding each survivor's x on its candidate gives infer()'s grasp bit for
+  // bit; at the seeds the problem's value is config + query (Eq. 21) of the decoded terms and
+  // the selection cost is their Eq. 24 with W, or +∞ where the plan is unreachable.
+  const SoftHandData& d = softhand_data();
+  InferOptions o = small_options();
+  o.steps = 1;
+  o.selection_steps = {1};
+  o.top = 100000;
+  o.selection_keep = 1.0;
+  Rng a(5);
+  const InferResult all = infer(d.models, d.cloud, d.hand, o, a);
+  const CandidateSet set(d.models, d.cloud, d.hand, o, Rng(5));
+  ASSERT_EQ(set.types(), 3u);
+  ASSERT_EQ(set.size(), 600u);
+  EXPECT_EQ(set.n_q_max(), all.n_q_max);
+  EXPECT_EQ(set.object().features.size(), all.object_features);
+  for (std::size_t k = 0; k < set.types(); ++k) {
+    EXPECT_EQ(set.first(k), 200 * k);
+    EXPECT_EQ(set.count(k), 200u);
+    EXPECT_EQ(set.report(k).seeds, 200);
+    EXPECT_EQ(set.report(k).type, d.models.types[static_cast<std::size_t>(set.type_index(k))].name);
+    EXPECT_EQ(set.slot_of(set.first(k) + 199), k);
+  }
+  ASSERT_FALSE(all.grasps.empty());
+  for (const RankedGrasp& g : all.grasps) {
+    std::size_t k = 0;
+    while (set.type_index(k) != g.type_index) ++k;
+    bool ok = false;
+    const RankedGrasp decoded = set.grasp(set.first(k) + static_cast<std::size_t>(g.seed), g.x, &ok);
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(decoded.cost, g.cost);
+    EXPECT_EQ(decoded.type, g.type);
+    EXPECT_EQ(decoded.example, g.example);
+    EXPECT_EQ(decoded.world_T_wrist.position, g.world_T_wrist.position);
+    EXPECT_EQ(decoded.configuration, g.configuration);
+  }
+  int unreachable = 0;
+  for (std::size_t i = 0; i < set.size(); i += 7) {
+    const Eigen::VectorXd& x = set.start(i);
+    const double value = set.problem(i).value(x);
+    bool ok = false;
+    const RankedGrasp g = set.grasp(i, x, &ok);
+    EXPECT_NEAR(value, g.terms.config + g.terms.query, 1e-9 * (1 + std::abs(value))) << i;
+    EXPECT_LT((g.world_T_wrist.position - set.seed(i).world_T_wrist.position).norm(), 1e-12) << i;
+    EXPECT_EQ(ok, set.reachable(i, x)) << i;
+    const double selection = set.selection_cost(i, x, value);
+    if (ok) {
+      EXPECT_NEAR(selection, g.cost, 1e-9 * (1 + std::abs(g.cost))) << i;
+    } else {
+      ++unreachable;
+      EXPECT_EQ(selection, std::numeric_limits<double>::infinity()) << i;
+    }
+  }
+  EXPECT_GT(unreachable, 0) << "the fixture should leave some seeds unreachable";
+  EXPECT_THROW(CandidateSet(d.models, cloud::PointCloud{}, d.hand, o, Rng(5)), std::invalid_argument);
 }
 
 TEST(Infer, ReachableDuringSearchKeepsEverySurvivorReachable) {

@@ -3,6 +3,6 @@
 # Its result as a grasp plan is basin::formats: inference needs no simulator. Ceres
 # (automatic differentiation) and nlohmann (grasp-plan extras) stay private.
 basin_add_module(NAME infer
-  SOURCES query_density.cpp likelihood.cpp pipeline.cpp
+  SOURCES query_density.cpp likelihood.cpp candidates.cpp pipeline.cpp
   PUBLIC_DEPS basin::core basin::density basin::cloud basin::hand basin::learn basin::optimizers basin::formats
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json)

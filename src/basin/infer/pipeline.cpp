@@ -1,5 +1,7 @@
 #include "basin/infer/pipeline.hpp"
 
+#include "basin/infer/candidates.hpp"
+
 #include "basin/core/parallel.hpp"
 
 #include <algorithm>
@@ -202,37 +204,6 @@ bool reachable(const hand::HandModel& hand, const WarpedTrajectory& trajectory, 
   return true;
 }
 
-namespace {
-
-/// reachable() for the warped trajectory of likelihood L at x, given the hand's lowest points
-/// and wrist positions that W's pass recorded at every waypoint (L.sweeps_warped_trajectory()):
-/// the same tests without posing the hand again, but the open hand at the first waypoint.
-/// reachable()'s first test alone: the open hand at the first waypoint holds no point of the
-/// cloud deeper than options.start_penetration.
-bool starts_clear(const hand::HandModel& hand, const GraspLikelihood& L, const Eigen::VectorXd& x,
-                  const ReachabilityOptions& options, const hand::PointGrid& cloud) {
-  if (!options.enabled || !std::isfinite(options.start_penetration) || L.trajectory().size() == 0) return true;
-  hand::HandData data(hand);
-  hand::forward_kinematics(hand, data, (L.world_T_wrist(x) * L.trajectory().final_T_wrist[0]).normalized(),
-                           hand::free_space_closing(hand, 0.0));
-  return !(hand::max_penetration(hand, data, cloud).depth > options.start_penetration);
-}
-
-/// reachable()'s other tests (the workspace, the table) for the warped trajectory of L at x,
-/// from the hand's lowest points and wrist positions that W's pass recorded at every
-/// waypoint (L.sweeps_warped_trajectory()), without posing the hand again.
-bool reachable_after_sweep(const WaypointSweep& sweep, const ReachabilityOptions& options,
-                           const Eigen::Vector3d& workspace_centre) {
-  if (!options.enabled) return true;
-  if (sweep.stopped) return false;
-  for (std::size_t k = 0; k < sweep.waypoint.size(); ++k) {
-    if (!((sweep.wrist[k] - workspace_centre).norm() <= options.workspace_radius)) return false;
-    if (sweep.lowest_z[k] < options.table_z - options.table_margin) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 void check_models_match_hand(const learn::GraspModels& models, const hand::HandModel& hand) {
   const char* w = "models";
@@ -260,16 +231,6 @@ void check_models_match_hand(const learn::GraspModels& models, const hand::HandM
 }
 
 // --- the pipeline ----------------------------------------------------------------------------
-
-namespace {
-
-struct TypeOutcome {
-  TypeReport report;
-  std::vector<RankedGrasp> grasps;  // every survivor, reachable or not
-  std::vector<bool> reachable;
-};
-
-}  // namespace
 
 namespace {
 
@@ -309,318 +270,151 @@ std::vector<std::size_t> locality_order(const std::vector<std::pair<int, const S
   return order;
 }
 
-}  // namespace
+/// One searched type's survivors as ranked grasps (every survivor, reachable or not).
+struct TypeOutcome {
+  TypeReport report;
+  std::vector<RankedGrasp> grasps;
+  std::vector<bool> reachable;
+};
 
-InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& cloud, const hand::HandModel& hand,
-                  const InferOptions& options, Rng& rng, const Progress& progress) {
-  const auto t0 = Clock::now();
-  options.validate();
-  check_models_match_hand(models, hand);
-  if (cloud.points.size() < options.min_cloud_points)
-    bad("infer", "the cloud has " + std::to_string(cloud.points.size()) + " points; inference needs at least " +
-                     std::to_string(options.min_cloud_points));
-  for (const std::string& name : options.types)
-    if (!models.type(name)) bad("infer", "the models have no grasp type '" + name + "'");
-  std::mutex progress_mutex;
-  auto say = [&](const std::string& s) {
-    if (!progress) return;
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    progress(s);
-  };
-  InferResult result;
-  result.cloud_points = cloud.points.size();
+/// Candidates [begin, begin + n) of the set searched as one population: the problems, their
+/// starts, and the order of the first stage (by type slot, example and place).
+struct Population {
+  std::size_t begin = 0;
+  std::vector<const opt::Problem*> problems;
+  std::vector<Eigen::VectorXd> starts;
+  std::vector<std::size_t> order;
+};
 
-  // 1. Object model O (Eq. 12).
-  cloud::ObjectModelOptions object_options = options.object;
-  if (options.features_from_models) {
-    object_options.features.radius = models.options.feature_radius;
-    object_options.features.voxel = models.options.feature_voxel;
+Population population_of(const CandidateSet& set, std::size_t begin, std::size_t n) {
+  Population p;
+  p.begin = begin;
+  std::vector<std::pair<int, const Seed*>> seeds;
+  for (std::size_t i = begin; i < begin + n; ++i) {
+    p.problems.push_back(&set.problem(i));
+    p.starts.push_back(set.start(i));
+    seeds.emplace_back(static_cast<int>(set.slot_of(i)), &set.seed(i));
   }
-  const cloud::ObjectModel object = cloud::make_object_model(cloud, object_options);
-  result.object_features = object.features.size();
-  result.object_s = seconds_since(t0);
-  say("infer: object model: " + std::to_string(cloud.points.size()) + " points, " +
-      std::to_string(object.features.size()) + " features" + fmt(" (%.2f s)", result.object_s));
+  p.order = locality_order(seeds);
+  return p;
+}
 
-  // 2. Query densities (Alg. 1).
-  const auto t1 = Clock::now();
-  const QueryDensitySet queries = make_query_densities(models, object, options.query, rng.split(0).seed());
-  result.query_s = seconds_since(t1);
-  int total_queries = 0;
-  for (const auto& t : queries)
-    for (const auto& e : t) {
-      result.n_q_max = std::max(result.n_q_max, static_cast<int>(e.size()));
-      total_queries += static_cast<int>(e.size());
-    }
-  if (result.n_q_max == 0) bad("infer", "no example of any grasp type has a contact model");
-  say("infer: " + std::to_string(total_queries) + " query densities of " + std::to_string(options.query.kernels) +
-      " kernels, N_Q^max = " + std::to_string(result.n_q_max) + fmt(" (%.2f s)", result.query_s));
+/// The population search's options for the inference's options (step 4).
+opt::PopulationSearchOptions search_options(const InferOptions& options, int dofs, std::uint64_t seed, int threads) {
+  opt::AnnealingOptions ao;
+  ao.seed = seed;
+  ao.steps = options.steps;
+  ao.temperature_start = options.temperature_start;
+  ao.temperature_end = options.temperature_end;
+  ao.step_scale.resize(6 + dofs);
+  ao.step_scale.head<3>().setConstant(options.step_translation);
+  ao.step_scale.segment<3>(3).setConstant(options.step_rotation);
+  ao.step_scale.tail(dofs).setConstant(options.step_joint);
+  ao.selection_steps = options.selection_steps;
+  ao.selection_keep = options.selection_keep;
+  ao.threads = threads;
+  opt::PopulationSearchOptions so;
+  so.method = opt::search_method_from_name(options.optimizer);
+  so.annealing = ao;
+  so.budget = options.budget;  // "sa" with 0: opt::anneal exactly as before
+  so.box_half_width.resize(6 + dofs);
+  so.box_half_width.head<3>().setConstant(options.search.box_translation);
+  so.box_half_width.segment<3>(3).setConstant(options.search.box_rotation);
+  so.box_half_width.tail(dofs).setConstant(options.search.box_joint);
+  so.nlopt_population = options.search.nlopt_population;
+  so.rotation_offset = 3;  // the wrist's rotation vector (likelihood.hpp)
+  so.ceres_max_iterations = options.search.ceres_max_iterations;
+  so.refine_fraction = options.search.refine_fraction;
+  return so;
+}
 
-  if (options.collision_cloud != nullptr) {
-    if (options.collision_cloud->points.empty()) bad("infer", "the collision cloud has no points");
-    for (const Eigen::Vector3d& p : options.collision_cloud->points)
-      if (!p.allFinite()) bad("infer", "the collision cloud has a non-finite point");
+/// Searches one population of the set (candidate numbers relative to p.begin).
+opt::PopulationResult search(const CandidateSet& set, const Population& p, const InferOptions& options,
+                             opt::PopulationSearchOptions so) {
+  so.annealing.schedule_order = p.order;
+  if (options.reachability.enabled && options.reachability.during_search)
+    so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) { return set.reachable(p.begin + origin, x); };
+  const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
+    return set.selection_cost(p.begin + origin, x, cost);
+  };
+  return opt::search_population(p.problems, p.starts, so, selection);
+}
+
+/// The survivors of type slot k (candidates numbered over the whole set) as ranked grasps.
+TypeOutcome finish_type(const CandidateSet& set, std::size_t k, const std::vector<opt::Candidate>& survivors,
+                        const opt::Result& summary, const InferOptions& options, Clock::time_point started,
+                        const Progress& say) {
+  TypeOutcome out;
+  out.report = set.report(k);
+  out.report.annealing = summary;
+  out.report.survivors = static_cast<int>(survivors.size());
+  for (const opt::Candidate& c : survivors) {
+    bool ok = false;
+    out.grasps.push_back(set.grasp(c.origin, c.x, &ok));
+    if (!ok) ++out.report.unreachable;
+    out.reachable.push_back(ok);
   }
-  const hand::PointGrid grid(options.collision_cloud != nullptr ? options.collision_cloud->points : cloud.points, 0.01);
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const Eigen::Vector3d& p : cloud.points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Eigen::Vector3d workspace_centre = 0.5 * (lo + hi);
-
-  // 3–4. Seeds and annealing, one population per grasp type.
-  std::vector<int> type_ids;
-  for (std::size_t t = 0; t < models.types.size(); ++t) {
-    const learn::TypeModel& type = models.types[t];
-    const bool wanted = options.types.empty() ||
-                        std::find(options.types.begin(), options.types.end(), type.name) != options.types.end();
-    bool usable = false;
-    for (const auto& e : queries[t]) usable = usable || !e.empty();
-    if (!usable) say("infer: type " + type.name + ": no example has a contact model; skipped");
-    if (wanted && usable && !type_trajectories(type).empty()) type_ids.push_back(static_cast<int>(t));
-  }
-  if (type_ids.empty()) bad("infer", "no grasp type to search (none with contact models and trajectories)");
-
-  const int dofs = hand.num_dofs();
-  // One type's candidates: its likelihood contexts, seeds, one problem per seed, the starts.
-  // Held by pointer: the problems point into the contexts and the configuration model.
-  struct TypeSetup {
-    int t = 0;
-    const learn::TypeModel* type = nullptr;
-    const std::vector<std::vector<QueryDensity>>* queries = nullptr;
-    density::VectorDensity configuration_model;
-    std::vector<LikelihoodContext> contexts;
-    std::vector<Seed> seeds;
-    std::vector<GraspProblem> problems;
-    std::vector<Eigen::VectorXd> starts;
-    TypeReport report;
-    Clock::time_point started;
-  };
-  auto setup_type = [&](int t) {
-    const learn::TypeModel& type = models.types[static_cast<std::size_t>(t)];
-    auto setup = std::unique_ptr<TypeSetup>(new TypeSetup{t, &type, &queries[static_cast<std::size_t>(t)],
-                                                          type.configuration_model(), {}, {}, {}, {}, {}, Clock::now()});
-    const std::vector<std::vector<QueryDensity>>& type_queries = *setup->queries;
-    setup->report.type = type.name;
-    setup->contexts.resize(type.examples.size());
-    for (std::size_t e = 0; e < type.examples.size(); ++e) {
-      LikelihoodContext& c = setup->contexts[e];
-      c.hand = &hand;
-      c.configuration_model = &setup->configuration_model;
-      c.queries = &type_queries[e];
-      c.object_points = options.use_collision_expert ? &grid : nullptr;  // null: W = 1
-      c.query_weight = type_queries[e].empty() ? 1.0 : double(result.n_q_max) / double(type_queries[e].size());
-      if (!type_queries[e].empty()) {
-        ++setup->report.examples;
-        setup->report.query_densities += static_cast<int>(type_queries[e].size());
-      }
-    }
-    setup->seeds = make_seeds(hand, type, type_queries, setup->configuration_model, options.seeds, options.trajectory_sigma,
-                              rng.split(1).split(static_cast<std::uint64_t>(t)));
-    setup->problems.reserve(setup->seeds.size());
-    setup->starts.reserve(setup->seeds.size());
-    for (const Seed& s : setup->seeds) {
-      const learn::ReachTrajectory& tr = type.examples[static_cast<std::size_t>(s.trajectory.example)]
-                                             .trajectories[static_cast<std::size_t>(s.trajectory.trajectory)];
-      setup->problems.emplace_back(GraspLikelihood(setup->contexts[static_cast<std::size_t>(s.example)], tr, s.world_T_wrist,
-                                                   options.likelihood));
-      setup->starts.push_back(setup->problems.back().likelihood().start(s.configuration));
-    }
-    setup->report.seeds = static_cast<int>(setup->seeds.size());
-    return setup;
-  };
-  const bool prune_at_selection = options.reachability.enabled && options.reachability.at_selection;
-  const bool reachable_during_search = options.reachability.enabled && options.reachability.during_search;
-  // Whether candidate `i` of a type would be reachable at x (step 5's test).
-  auto stays_reachable = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x) {
-    return reachable(hand, setup.problems[i].likelihood().warped(x), options.reachability, workspace_centre, nullptr, &grid);
-  };
-  const bool cost_is_eq21 = options.likelihood.objective == Objective::kEq21;
-  // The selection cost of candidate `i` of a type (Sec. VI.E): Eq. 24 with W, +∞ if unreachable.
-  auto selection_cost = [&](const TypeSetup& setup, std::size_t i, const Eigen::VectorXd& x, double cost) {
-    const GraspLikelihood& L = setup.problems[i].likelihood();
-    double c;
-    if (prune_at_selection && cost_is_eq21 && L.sweeps_warped_trajectory()) {
-      // One pass over the trajectory serves both W and the reachability test.
-      if (!starts_clear(hand, L, x, options.reachability, grid)) return std::numeric_limits<double>::infinity();
-      thread_local WaypointSweep sweep;
-      sweep.stop_below_z = options.reachability.table_z - options.reachability.table_margin;
-      const double w = L.collision(x, nullptr, &sweep);
-      if (!reachable_after_sweep(sweep, options.reachability, workspace_centre)) return std::numeric_limits<double>::infinity();
-      c = L.normalised_cost_given_eq21_and_collision(x, cost, w);
-    } else {
-      if (prune_at_selection && !stays_reachable(setup, i, x)) return std::numeric_limits<double>::infinity();
-      // Under Eq. 21 the candidate's cost already holds config + query.
-      c = cost_is_eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
-    }
-    if (options.upright_weight > 0)
-      c += options.upright_weight * upright_cost(*setup.type, L.world_T_wrist(x), options.upright_kappa);
-    return c;
-  };
-  auto search_options = [&](std::uint64_t seed, int threads) {
-    opt::AnnealingOptions ao;
-    ao.seed = seed;
-    ao.steps = options.steps;
-    ao.temperature_start = options.temperature_start;
-    ao.temperature_end = options.temperature_end;
-    ao.step_scale.resize(6 + dofs);
-    ao.step_scale.head<3>().setConstant(options.step_translation);
-    ao.step_scale.segment<3>(3).setConstant(options.step_rotation);
-    ao.step_scale.tail(dofs).setConstant(options.step_joint);
-    ao.selection_steps = options.selection_steps;
-    ao.selection_keep = options.selection_keep;
-    ao.threads = threads;
-    opt::PopulationSearchOptions so;
-    so.method = opt::search_method_from_name(options.optimizer);
-    so.annealing = ao;
-    so.budget = options.budget;  // "sa" with 0: opt::anneal exactly as before
-    so.box_half_width.resize(6 + dofs);
-    so.box_half_width.head<3>().setConstant(options.search.box_translation);
-    so.box_half_width.segment<3>(3).setConstant(options.search.box_rotation);
-    so.box_half_width.tail(dofs).setConstant(options.search.box_joint);
-    so.nlopt_population = options.search.nlopt_population;
-    so.rotation_offset = 3;  // the wrist's rotation vector (likelihood.hpp)
-    so.ceres_max_iterations = options.search.ceres_max_iterations;
-    so.refine_fraction = options.search.refine_fraction;
-    return so;
-  };
-  // The survivors of one type (candidates with their origin among its seeds) as ranked grasps.
-  auto finish_type = [&](TypeSetup& setup, const std::vector<opt::Candidate>& population) {
-    const learn::TypeModel& type = *setup.type;
-    const std::vector<std::vector<QueryDensity>>& type_queries = *setup.queries;
-    TypeOutcome out;
-    out.report = setup.report;
-    out.report.survivors = static_cast<int>(population.size());
-    for (const opt::Candidate& c : population) {
-      const Seed& s = setup.seeds[c.origin];
-      const GraspLikelihood& L = setup.problems[c.origin].likelihood();
-      RankedGrasp g;
-      g.type = type.name;
-      g.type_index = setup.t;
-      g.example = s.example;
-      g.example_id = type.examples[static_cast<std::size_t>(s.example)].index;
-      g.seed = static_cast<int>(c.origin);
-      g.seed_link = type_queries[static_cast<std::size_t>(s.example)][static_cast<std::size_t>(s.contact)].link();
-      g.trajectory = s.trajectory;
-      g.x = c.x;
-      g.world_T_reference = L.reference();
-      g.world_T_wrist = L.world_T_wrist(c.x);
-      g.configuration = L.configuration(c.x);
-      g.terms = L.terms(c.x);
-      for (const QueryDensity& q : type_queries[static_cast<std::size_t>(s.example)]) g.query_links.push_back(q.link_name());
-      g.cost = g.terms.normalised();
-      if (options.surface_match_weight > 0) {
-        double mismatch = 0.0;
-        for (const QueryDensity& q : type_queries[static_cast<std::size_t>(s.example)]) mismatch -= q.log_mass();
-        g.cost += options.surface_match_weight * g.terms.query_weight * mismatch;
-      }
-      if (options.upright_weight > 0)
-        g.cost += options.upright_weight * upright_cost(type, g.world_T_wrist, options.upright_kappa);
-      if (std::isnan(g.cost)) g.cost = std::numeric_limits<double>::infinity();
-      g.warped = L.warped(c.x);
-      const bool ok = reachable(hand, g.warped, options.reachability, workspace_centre, nullptr, &grid);
-      if (!ok) ++out.report.unreachable;
-      out.reachable.push_back(ok);
-      out.grasps.push_back(std::move(g));
-    }
-    out.report.wall_s = seconds_since(setup.started);
-    double best = std::numeric_limits<double>::infinity();
-    for (const RankedGrasp& g : out.grasps) best = std::min(best, g.cost);
-    say("infer: type " + type.name + ": " + std::to_string(setup.seeds.size()) + " seeds, " +
+  out.report.wall_s = seconds_since(started);
+  double best = std::numeric_limits<double>::infinity();
+  for (const RankedGrasp& g : out.grasps) best = std::min(best, g.cost);
+  if (say)
+    say("infer: type " + out.report.type + ": " + std::to_string(set.count(k)) + " seeds, " +
         (options.optimizer == "sa" ? std::string() : options.optimizer + ", ") +
         (options.select_across_types ? std::string("selected with every type, ")
                                      : std::to_string(out.report.annealing.evaluations) + " evaluations, ") +
         std::to_string(out.report.survivors) + " survivors (" + std::to_string(out.report.unreachable) +
         " unreachable), best -log L " + fmt("%.3f (%.2f s)", best, out.report.wall_s));
-    return out;
-  };
+  return out;
+}
 
-  const auto t2 = Clock::now();
-  std::vector<std::optional<TypeOutcome>> outcomes(type_ids.size());
-  const std::size_t type_threads = options.threads == 0 ? type_ids.size() : static_cast<std::size_t>(options.threads);
-  if (!options.select_across_types) {
-    // One population per grasp type, the types in parallel.
-    parallel_for(type_ids.size(), type_threads, [&](std::size_t k) {
-      const int t = type_ids[k];
-      std::unique_ptr<TypeSetup> setup = setup_type(t);
-      std::vector<const opt::Problem*> pointers;
-      pointers.reserve(setup->problems.size());
-      for (const GraspProblem& p : setup->problems) pointers.push_back(&p);
-      const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
-        return selection_cost(*setup, origin, x, cost);
-      };
-      opt::PopulationSearchOptions so = search_options(rng.split(2).split(static_cast<std::uint64_t>(t)).seed(), 1);
-      {
-        std::vector<std::pair<int, const Seed*>> seeds;
-        for (const Seed& seed : setup->seeds) seeds.emplace_back(0, &seed);
-        so.annealing.schedule_order = locality_order(seeds);
-      }
-      if (reachable_during_search)
-        so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) { return stays_reachable(*setup, origin, x); };
-      const opt::PopulationResult pr = opt::search_population(pointers, setup->starts, so, selection);
-      setup->report.annealing = pr.summary;
-      outcomes[k] = finish_type(*setup, pr.population);
-    });
-  } else {
-    // The paper's selection (Sec. VI.E): one population of every type's candidates, ranked
-    // together by Eq. 24 at the selection steps; the candidates' steps run on the threads.
-    std::vector<std::unique_ptr<TypeSetup>> setups(type_ids.size());
-    parallel_for(type_ids.size(), type_threads, [&](std::size_t k) { setups[k] = setup_type(type_ids[k]); });
-    std::vector<const opt::Problem*> pointers;
-    std::vector<Eigen::VectorXd> starts;
-    std::vector<std::pair<std::size_t, std::size_t>> origin_of;  // merged index → (type k, its seed)
-    for (std::size_t k = 0; k < setups.size(); ++k)
-      for (std::size_t i = 0; i < setups[k]->problems.size(); ++i) {
-        pointers.push_back(&setups[k]->problems[i]);
-        starts.push_back(setups[k]->starts[i]);
-        origin_of.emplace_back(k, i);
-      }
-    const opt::SelectionCost selection = [&](std::size_t origin, const Eigen::VectorXd& x, double cost) {
-      const auto [k, i] = origin_of[origin];
-      return selection_cost(*setups[k], i, x, cost);
-    };
-    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-    const int search_threads = static_cast<int>(options.threads == 0 ? hw : static_cast<std::size_t>(options.threads));
-    // With one type both selections are the same search: the same stream, the same result.
-    const std::uint64_t stream =
-        type_ids.size() == 1 ? rng.split(2).split(static_cast<std::uint64_t>(type_ids[0])).seed() : rng.split(3).seed();
-    opt::PopulationSearchOptions so = search_options(stream, search_threads);
-    so.budget = options.budget * static_cast<std::int64_t>(setups.size());  // options.budget is per type
-    {
-      std::vector<std::pair<int, const Seed*>> seeds;
-      for (const auto& [k, i] : origin_of) seeds.emplace_back(static_cast<int>(k), &setups[k]->seeds[i]);
-      so.annealing.schedule_order = locality_order(seeds);
-    }
-    if (reachable_during_search)
-      so.annealing.feasible = [&](std::size_t origin, const Eigen::VectorXd& x) {
-        const auto [k, i] = origin_of[origin];
-        return stays_reachable(*setups[k], i, x);
-      };
-    const opt::PopulationResult pr = opt::search_population(pointers, starts, so, selection);
-    std::vector<std::vector<opt::Candidate>> populations(setups.size());
-    for (const opt::Candidate& c : pr.population) {
-      const auto [k, i] = origin_of[c.origin];
-      opt::Candidate local = c;
-      local.origin = i;
-      populations[k].push_back(std::move(local));
-    }
-    for (std::size_t k = 0; k < setups.size(); ++k) {
-      // The one search's summary (evaluations, trace) is reported on the first type only.
-      if (k == 0) setups[k]->report.annealing = pr.summary;
-      outcomes[k] = finish_type(*setups[k], populations[k]);
-    }
-  }
-  result.anneal_s = seconds_since(t2);
+/// One population per grasp type, the types in parallel; each keeps its own best 10 %.
+std::vector<TypeOutcome> search_per_type(const CandidateSet& set, const InferOptions& options, const Rng& rng,
+                                         int dofs, const Progress& say) {
+  std::vector<TypeOutcome> outcomes(set.types());
+  const std::size_t threads = options.threads == 0 ? set.types() : static_cast<std::size_t>(options.threads);
+  parallel_for(set.types(), threads, [&](std::size_t k) {
+    const auto started = Clock::now();
+    const Population p = population_of(set, set.first(k), set.count(k));
+    const std::uint64_t stream = rng.split(2).split(static_cast<std::uint64_t>(set.type_index(k))).seed();
+    const opt::PopulationResult pr = search(set, p, options, search_options(options, dofs, stream, 1));
+    std::vector<opt::Candidate> survivors = pr.population;
+    for (opt::Candidate& c : survivors) c.origin += p.begin;
+    outcomes[k] = finish_type(set, k, survivors, pr.summary, options, started, say);
+  });
+  return outcomes;
+}
 
-  // 5–6. Rank every survivor of every type by Eq. 24, prune the unreachable, keep the top.
+/// The paper's selection (Sec. VI.E): one population of every type's candidates, ranked
+/// together by Eq. 24 at the selection steps; the candidates' steps run on the threads.
+std::vector<TypeOutcome> search_across_types(const CandidateSet& set, const InferOptions& options, const Rng& rng,
+                                             int dofs, const Progress& say) {
+  const auto started = Clock::now();
+  const Population p = population_of(set, 0, set.size());
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = static_cast<int>(options.threads == 0 ? hw : static_cast<std::size_t>(options.threads));
+  // With one type both selections are the same search: the same stream, the same result.
+  const std::uint64_t stream =
+      set.types() == 1 ? rng.split(2).split(static_cast<std::uint64_t>(set.type_index(0))).seed() : rng.split(3).seed();
+  opt::PopulationSearchOptions so = search_options(options, dofs, stream, threads);
+  so.budget = options.budget * static_cast<std::int64_t>(set.types());  // options.budget is per type
+  const opt::PopulationResult pr = search(set, p, options, so);
+  std::vector<std::vector<opt::Candidate>> survivors(set.types());
+  for (const opt::Candidate& c : pr.population) survivors[set.slot_of(c.origin)].push_back(c);
+  std::vector<TypeOutcome> outcomes;
+  for (std::size_t k = 0; k < set.types(); ++k)  // the one search's summary (evaluations, trace) on the first type only
+    outcomes.push_back(finish_type(set, k, survivors[k], k == 0 ? pr.summary : opt::Result{}, options, started, say));
+  return outcomes;
+}
+
+/// Steps 5–6: every survivor of every type ranked by Eq. 24, the unreachable pruned, the top kept.
+void rank(std::vector<TypeOutcome>& outcomes, int top, InferResult& result) {
   std::vector<RankedGrasp> all;
-  for (std::optional<TypeOutcome>& o : outcomes) {
-    result.types.push_back(o->report);
-    result.ranked += static_cast<int>(o->grasps.size());
-    for (std::size_t i = 0; i < o->grasps.size(); ++i) {
-      if (o->reachable[i]) {
-        all.push_back(std::move(o->grasps[i]));
+  for (TypeOutcome& o : outcomes) {
+    result.types.push_back(o.report);
+    result.ranked += static_cast<int>(o.grasps.size());
+    for (std::size_t i = 0; i < o.grasps.size(); ++i) {
+      if (o.reachable[i]) {
+        all.push_back(std::move(o.grasps[i]));
       } else {
         ++result.unreachable;
       }
@@ -631,8 +425,35 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
     if (a.type_index != b.type_index) return a.type_index < b.type_index;
     return a.seed < b.seed;
   });
-  if (all.size() > static_cast<std::size_t>(options.top)) all.resize(static_cast<std::size_t>(options.top));
+  if (all.size() > static_cast<std::size_t>(top)) all.resize(static_cast<std::size_t>(top));
   result.grasps = std::move(all);
+}
+
+}  // namespace
+
+InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& cloud, const hand::HandModel& hand,
+                  const InferOptions& options, Rng& rng, const Progress& progress) {
+  const auto t0 = Clock::now();
+  std::mutex progress_mutex;
+  const Progress say = [&](const std::string& s) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress(s);
+  };
+  const CandidateSet set(models, cloud, hand, options, rng, say);
+  InferResult result;
+  result.cloud_points = cloud.points.size();
+  result.object_features = set.object().features.size();
+  result.n_q_max = set.n_q_max();
+  result.object_s = set.object_seconds();
+  result.query_s = set.query_seconds();
+
+  const auto t2 = Clock::now();
+  std::vector<TypeOutcome> outcomes = options.select_across_types
+                                          ? search_across_types(set, options, rng, hand.num_dofs(), say)
+                                          : search_per_type(set, options, rng, hand.num_dofs(), say);
+  result.anneal_s = seconds_since(t2);
+  rank(outcomes, options.top, result);
   result.total_s = seconds_since(t0);
   say("infer: " + std::to_string(result.ranked) + " grasps ranked, " + std::to_string(result.unreachable) +
       " unreachable pruned, " + std::to_string(result.grasps.size()) + " kept" + fmt(" (%.2f s in total)", result.total_s));
