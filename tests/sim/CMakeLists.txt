@@ -11,3 +11,6 @@ if(TARGET basin)
   target_compile_definitions(test_sim_cli PRIVATE BASIN_EXE="$<TARGET_FILE:basin>")
   add_dependencies(test_sim_cli basin)
 endif()
+
+# The randomised judge's draw (no simulation).
+basin_add_test(NAME test_judge SOURCES test_judge.cpp LIBS basin::sim LABELS sim)
