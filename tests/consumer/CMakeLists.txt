@@ -11,3 +11,8 @@ if(TARGET basin::formats)
   target_link_libraries(consumer PRIVATE basin::formats)
   target_compile_definitions(consumer PRIVATE HAVE_BASIN_FORMATS)
 endif()
+# The README's C++ example: the likelihood for a cloud, one candidate evaluated and optimised.
+if(TARGET basin::infer AND TARGET basin::optimizers)
+  add_executable(likelihood_example likelihood_example.cpp)
+  target_link_libraries(likelihood_example PRIVATE basin::infer basin::optimizers basin::cloud)
+endif()
