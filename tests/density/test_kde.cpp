@@ -682,40 +682,71 @@ TEST(PoseDensity, LogPdfEachEqualsOneByOne) {
   }
 }
 
-TEST(VectorCode, DescriptorRunningSumsMatchAScalarLoop) {
-  // descriptor_running_sums against the loop it replaces (std::exp), and bitwise between
-  // the builds; sizes that are and are not multiples of the 4 lanes.
+TEST(VectorCode, DescriptorTermsMatchAScalarLoop) {
+  // descriptor_terms against the scalar loop it stands for (std::exp), and bitwise between
+  // the builds: over one to three ranges of whole blocks of 4 (kernels padded with −∞
+  // weights), each term e^{a − m} or 0 below the drop, each block's running lane sums.
   Rng rng(38);
-  for (std::size_t n : {1u, 3u, 4u, 7u, 64u, 1001u}) {
-    std::vector<double> log_w(n), r0(n), r1(n), a(n), b(n);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t n = 4 * (1 + static_cast<std::size_t>(rng.uniform() * 60));
+    std::vector<double> log_w(n), r0(n), r1(n);
     for (std::size_t k = 0; k < n; ++k) {
       log_w[k] = k % 5 == 4 ? -kInf : std::log(rng.uniform(1e-6, 1.0));
       r0[k] = rng.uniform(-80, 80);
       r1[k] = rng.uniform(-80, 80);
     }
-    for (int i = 0; i < 20; ++i) {
-      const double x = rng.uniform(-100, 100), y = rng.uniform(-100, 100), inv = 0.5 / (4.0 * 4.0), drop = 40.0;
-      double m = 0.0, m_base = 0.0;
-      const double sum = detail::descriptor_running_sums(log_w.data(), r0.data(), r1.data(), n, x, y, inv, drop, a.data(), &m);
-      double expect_m = -kInf;
-      std::vector<double> t(n);
-      for (std::size_t k = 0; k < n; ++k) {
-        t[k] = log_w[k] - ((x - r0[k]) * (x - r0[k]) + (y - r1[k]) * (y - r1[k])) * inv;
-        expect_m = std::max(expect_m, t[k]);
-      }
-      EXPECT_EQ(m, expect_m);
-      double running = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (t[k] > expect_m - drop) running += std::exp(t[k] - expect_m);
-        EXPECT_NEAR(a[k], running, 1e-14 * running) << "n " << n << ", k " << k;
-      }
-      EXPECT_NEAR(sum, running, 1e-14 * running);
-      EXPECT_GE(sum, 1.0);  // the largest term is e^0
-      const detail::ScopedBaselineVectorCode baseline;
-      EXPECT_EQ(detail::descriptor_running_sums(log_w.data(), r0.data(), r1.data(), n, x, y, inv, drop, b.data(), &m_base), sum);
-      EXPECT_EQ(a, b);
-      EXPECT_EQ(m_base, m);
+    std::vector<std::uint32_t> ranges;  // ascending, disjoint, multiples of 4
+    std::uint32_t at = 0;
+    const int count = 1 + trial % 3;
+    for (int c = 0; c < count && at < n; ++c) {
+      const std::uint32_t begin = at + 4 * static_cast<std::uint32_t>(rng.uniform() * 3);
+      const std::uint32_t end = std::min<std::uint32_t>(static_cast<std::uint32_t>(n), begin + 4 * (1 + static_cast<std::uint32_t>(rng.uniform() * 20)));
+      if (begin >= end) break;
+      ranges.push_back(begin);
+      ranges.push_back(end);
+      at = end;
     }
+    if (ranges.empty()) continue;
+    const std::size_t range_count = ranges.size() / 2;
+    std::vector<std::uint32_t> order;  // the kernels in the order the ranges list them
+    for (std::size_t c = 0; c < range_count; ++c)
+      for (std::uint32_t k = ranges[2 * c]; k < ranges[2 * c + 1]; ++k) order.push_back(k);
+    const double x = rng.uniform(-100, 100), y = rng.uniform(-100, 100), inv = 0.5 / (4.0 * 4.0), drop = 40.0;
+    std::vector<double> terms(order.size()), blocks(order.size()), terms_b(order.size()), blocks_b(order.size());
+    double m = 0.0, m_base = 0.0;
+    const double total = detail::descriptor_terms(log_w.data(), r0.data(), r1.data(), ranges.data(), range_count, x, y,
+                                                  inv, drop, terms.data(), blocks.data(), &m);
+    std::vector<double> t(order.size());
+    double expect_m = -kInf;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const std::uint32_t k = order[i];
+      t[i] = log_w[k] - ((x - r0[k]) * (x - r0[k]) + (y - r1[k]) * (y - r1[k])) * inv;
+      expect_m = std::max(expect_m, t[i]);
+    }
+    EXPECT_EQ(m, expect_m);
+    double lane[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const double e = t[i] > expect_m - drop ? std::exp(t[i] - expect_m) : 0.0;
+      EXPECT_NEAR(terms[i], e, 1e-14 * e) << i;
+      lane[i % 4] += e;
+      if (i % 4 == 3) {
+        for (int l = 0; l < 4; ++l) EXPECT_NEAR(blocks[i - 3 + l], lane[l], 1e-14 * lane[l]) << i;
+      }
+    }
+    const double expect_total = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+    if (expect_m == -kInf) {
+      EXPECT_EQ(total, 0.0);
+    } else {
+      EXPECT_NEAR(total, expect_total, 1e-14 * expect_total);
+      EXPECT_GE(total, 1.0);  // the largest term is e^0
+    }
+    const detail::ScopedBaselineVectorCode baseline;
+    EXPECT_EQ(detail::descriptor_terms(log_w.data(), r0.data(), r1.data(), ranges.data(), range_count, x, y, inv, drop,
+                                       terms_b.data(), blocks_b.data(), &m_base),
+              total);
+    EXPECT_EQ(terms_b, terms);
+    EXPECT_EQ(blocks_b, blocks);
+    EXPECT_EQ(m_base, m);
   }
 }
 

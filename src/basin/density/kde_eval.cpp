@@ -317,60 +317,6 @@ double reference_baseline(const KernelArrays& k, const CandidateRanges& r, const
   return descriptor ? reference_body<true>(k, r, x) : reference_body<false>(k, r, x);
 }
 
-// The conditional draw's weights (kde_eval.hpp, descriptor_running_sums).
-BASIN_ALWAYS_INLINE double running_sums_body(const double* log_w, const double* r0, const double* r1, std::size_t n,
-                                             double x, double y, double inv_two_sigma_sq, double drop, double* a,
-                                             double* max_out) {
-  v4d qx, qy, inv, minus_inf;
-  splat(x, qx);
-  splat(y, qy);
-  splat(inv_two_sigma_sq, inv);
-  splat(-kInf, minus_inf);
-  v4d lane_max = minus_inf;
-  const std::size_t whole = n & ~std::size_t{3};
-  for (std::size_t k = 0; k < whole; k += 4) {
-    v4d lw, c0, c1;
-    load(&log_w[k], lw);
-    load(&r0[k], c0);
-    load(&r1[k], c1);
-    const v4d d0 = qx - c0, d1 = qy - c1;
-    const v4d t = lw - (d0 * d0 + d1 * d1) * inv;
-    store(&a[k], t);
-    lane_max = t > lane_max ? t : lane_max;
-  }
-  double m = horizontal_max(lane_max);
-  for (std::size_t k = whole; k < n; ++k) {
-    const double d0 = x - r0[k], d1 = y - r1[k];
-    a[k] = log_w[k] - (d0 * d0 + d1 * d1) * inv_two_sigma_sq;
-    m = a[k] > m ? a[k] : m;
-  }
-  *max_out = m;
-  if (m == -kInf) {
-    for (std::size_t k = 0; k < n; ++k) a[k] = 0.0;
-    return 0.0;
-  }
-  v4d shift, floor_value;
-  splat(m, shift);
-  splat(m - drop, floor_value);
-  for (std::size_t k = 0; k < whole; k += 4) {
-    v4d t, e;
-    load(&a[k], t);
-    exp_nonpositive(t - shift, e);
-    const v4i keep = t > floor_value;
-    e = (v4d)((v4i)e & keep);
-    store(&a[k], e);
-  }
-  for (std::size_t k = whole; k < n; ++k) {
-    v4d t, e;
-    splat(a[k], t);
-    exp_nonpositive(t - shift, e);
-    a[k] = a[k] > m - drop ? e[0] : 0.0;
-  }
-  double sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k) a[k] = (sum += a[k]);
-  return sum;
-}
-
 /// The terms of Eq. 8/10 over the ranges [begin, end) (multiples of 4) of the cell-ordered
 /// arrays: pass 1 a = log w − |r − r_k|²/2σ_r² and its maximum m; pass 2 e = e^{a − m}, 0
 /// where a ≤ m − drop, into `terms` (contiguous, the ranges one after the other), and after
@@ -423,11 +369,6 @@ double descriptor_terms_baseline(const double* log_w, const double* r0, const do
                                  std::size_t range_count, double x, double y, double inv, double drop, double* terms,
                                  double* blocks, double* max_out) {
   return descriptor_terms_body(log_w, r0, r1, ranges, range_count, x, y, inv, drop, terms, blocks, max_out);
-}
-
-double running_sums_baseline(const double* log_w, const double* r0, const double* r1, std::size_t n, double x, double y,
-                             double inv, double drop, double* a, double* max_out) {
-  return running_sums_body(log_w, r0, r1, n, x, y, inv, drop, a, max_out);
 }
 
 // Value and gradient (kde_eval.hpp, log_sum_kernels_gradient): pass 1 as fast_body (no
@@ -542,12 +483,6 @@ __attribute__((target("avx2"))) double reference_avx2(const KernelArrays& k, con
   return descriptor ? reference_body<true>(k, r, x) : reference_body<false>(k, r, x);
 }
 
-__attribute__((target("avx2"))) double running_sums_avx2(const double* log_w, const double* r0, const double* r1,
-                                                         std::size_t n, double x, double y, double inv, double drop,
-                                                         double* a, double* max_out) {
-  return running_sums_body(log_w, r0, r1, n, x, y, inv, drop, a, max_out);
-}
-
 __attribute__((target("avx2"))) double gradient_avx2(const KernelArrays& k, const CandidateRanges& r,
                                                      const EvalQuery& x, double* gradient) {
   return gradient_body(k, r, x, gradient);
@@ -603,14 +538,6 @@ double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRang
   if (!force_baseline && cpu_has_avx2()) return gradient_avx2(kernels, ranges, query, gradient);
 #endif
   return gradient_baseline(kernels, ranges, query, gradient);
-}
-
-double descriptor_running_sums(const double* log_w, const double* r0, const double* r1, std::size_t n, double x,
-                               double y, double inv_two_sigma_sq, double drop, double* a, double* max_out) {
-#if BASIN_DENSITY_AVX2_BUILD
-  if (!force_baseline && cpu_has_avx2()) return running_sums_avx2(log_w, r0, r1, n, x, y, inv_two_sigma_sq, drop, a, max_out);
-#endif
-  return running_sums_baseline(log_w, r0, r1, n, x, y, inv_two_sigma_sq, drop, a, max_out);
 }
 
 double descriptor_terms(const double* log_w, const double* r0, const double* r1, const std::uint32_t* ranges,

@@ -55,14 +55,6 @@ void prefetch_kernels(const KernelArrays& kernels, const CandidateRanges& ranges
 double log_sum_kernels_gradient(const KernelArrays& kernels, const CandidateRanges& ranges, const EvalQuery& query,
                                 double* gradient);
 
-/// The weights of a conditional draw given a descriptor (infer/query_density.hpp's
-/// DescriptorConditional, Eq. 8 and 10) for kernels k < n: a_k = log_w_k − |(x, y) − (r0_k,
-/// r1_k)|²·inv_two_sigma_sq and their maximum m (*max_out; −∞ when every a_k is), then, in
-/// `a`, the running sums of e^{a_k − m} over the terms with a_k > m − drop (the others count
-/// 0). Returns the total. Vector code as above, bitwise identical in both builds.
-double descriptor_running_sums(const double* log_w, const double* r0, const double* r1, std::size_t n, double x,
-                               double y, double inv_two_sigma_sq, double drop, double* a, double* max_out);
-
 /// The descriptor conditional's terms over cell ranges (infer/query_density.cpp's
 /// DescriptorConditional): over the ranges [ranges[2c], ranges[2c+1]) (multiples of 4,
 /// c < range_count) of the arrays, a = log w − |(x, y) − (r0, r1)|²·inv_two_sigma_sq and
