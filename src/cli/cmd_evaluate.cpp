@@ -63,7 +63,6 @@ struct EvaluateOptions {
   int query_kernels = 10000;
   int steps = 500;
   double collision_alpha = 100.0;
-  double reach_alpha = 0.0;
   infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
   int threads = 0;
   int jobs = 2;
@@ -107,11 +106,10 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
   eo.jobs = o.jobs;
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
-  eo.reach_alpha = o.reach_alpha;
   apply_wrist_error_options(o.wrist_error, &eo);
   apply_verify_options(o.verify, &eo.choice);
   eo.choice.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
-  apply_refine_options(o.refine, o.verify, &eo.choice);
+  apply_refine_options(o.refine, &eo.choice);
   eo.validate();
 
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -174,9 +172,6 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
-      ->capture_default_str();
-  sub->add_option("--reach-alpha", opts->reach_alpha,
-                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
       ->capture_default_str();
   add_reachability_options(sub, &opts->reachability);
   add_selection_option(sub, &opts->selection);

@@ -61,14 +61,11 @@ struct InferCliOptions {
   std::string objective = "eq21";
   bool quiet = false;
   std::string motor = "after-arrival";
-  double reach_alpha = 0.0;
   infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
   std::string optimizer = "sa";
   std::int64_t budget = 0;
   std::string selection = kDefaultSelection;
-  double upright_weight = 0.0;
-  double upright_kappa = infer::InferOptions{}.upright_kappa;
-  VerifyOptions verify{0, 0};  // infer writes the planner's ranking unless asked
+  VerifyOptions verify{0};  // infer writes the planner's ranking unless asked
 };
 
 void run_infer(const InferCliOptions& o) {
@@ -80,13 +77,10 @@ void run_infer(const InferCliOptions& o) {
   options.query.cutoff_sigmas = o.cutoff;
   options.types = o.types;
   options.likelihood.objective = infer::objective_from_string(o.objective);
-  options = infer::matched_to_motor(options, motor, o.reach_alpha);
   check_optimizer_options(o.optimizer, o.budget);
   options.optimizer = o.optimizer;
   options.budget = o.budget;
   options.select_across_types = selection_across_types(o.selection);
-  options.upright_weight = o.upright_weight;
-  options.upright_kappa = o.upright_kappa;
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
   choice::ChoiceOptions choosing;  // the verification only (--verify)
@@ -121,9 +115,8 @@ void run_infer(const InferCliOptions& o) {
                    proxy.mass_kg, proxy.bounds_max.z());
     // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
     const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
-    // the wrist errors (--verify-errors) from their own stream of the seed
     verified = choice::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(choosing.verify_top),
-                                       sim::TrialOptions{}, choosing.verify, Rng(o.seed).split(3));
+                                       sim::TrialOptions{});
     if (verified.index && *verified.index > 0) {  // the verified grasp first, the others in their order
       const auto first = plan.grasps.begin();
       const auto chosen = first + static_cast<std::ptrdiff_t>(*verified.index);
@@ -146,13 +139,9 @@ void run_infer(const InferCliOptions& o) {
                 g.terms.config, g.terms.query, g.terms.collision);
   }
   if (choosing.verifies() && !plan.grasps.empty()) {
-    const int per_grasp = choosing.verify.trials();
-    if (verified.index && per_grasp == 1)
+    if (verified.index)
       std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
                   verified.tried);
-    else if (verified.index)
-      std::printf("verified: rank %zu lifted the proxy body in %d of its %d trials (%d tried); it is the plan's first grasp\n",
-                  *verified.index, verified.score, per_grasp, verified.tried);
     else
       std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
                   std::min(o.verify.top, static_cast<int>(plan.grasps.size())), verified.tried);
@@ -190,18 +179,9 @@ void add_infer_command(CLI::App& app) {
                   "score the collision expert against this cloud (.pcd or .ply, same frame) instead of --cloud");
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
       ->capture_default_str();
-  sub->add_option("--reach-alpha", opts->reach_alpha,
-                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before the wrist arrives, with this alpha (1/m); 0: the paper's expert")
-      ->capture_default_str();
   add_reachability_options(sub, &opts->reachability);
   add_optimizer_options(sub, &opts->optimizer, &opts->budget);
   add_selection_option(sub, &opts->selection);
-  sub->add_option("--upright-weight", opts->upright_weight,
-                  "an experiment: > 0 adds this many times the upright expert (the wrist's relation to gravity "
-                  "against the type's examples) to the selection and ranking costs; 0: the paper")
-      ->capture_default_str();
-  sub->add_option("--upright-kappa", opts->upright_kappa, "the upright expert's von Mises-Fisher concentration")
-      ->capture_default_str();
   sub->add_option("--threads", opts->threads, "threads, 0: one per grasp type (the result does not depend on it)")
       ->capture_default_str();
   sub->add_option("--cutoff", opts->cutoff, "query-density kernel cut-off, in sigma_p")->capture_default_str();

@@ -6,7 +6,7 @@
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
 //                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
-//                   [--audit K] [--verify-per-type N] [--refine M --refine-errors E]
+//                   [--audit K] [--refine M --refine-errors E]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -29,12 +29,10 @@
 // 6. --audit K (a diagnostic that changes no verdict): each trial's first K ranked grasps are
 //    also tried once, lift test only, on the proxy and on the object itself, one row each in
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
-//    --verify-per-type N (an experiment): the verification (and the audit) try the best N
-//    grasps of each type, in rank order, instead of the best --verify overall.
 //    --refine M (M = 0.02 m by default; 0: off): the plan about to be
 //    executed and six copies moved by +-M along its final wrist frame's axes are tried on the
 //    proxy (also under --refine-errors wrist errors each) and the one that lifts it most often
-//    is executed; --refine-turn-deg and --refine-margin are experiments on it (off).
+//    is executed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,7 +98,6 @@ void add_reproduce_command(CLI::App& app) {
     std::int64_t budget = 0;
     bool no_scenes = false;
     std::string motor = "after-arrival";
-    double reach_alpha = 0.0;
     PadFriction pad;
     WristErrorOptions wrist_error;
     VerifyOptions verify{kDefaultVerifyTop};
@@ -110,7 +107,6 @@ void add_reproduce_command(CLI::App& app) {
     std::string plans_out;
     std::string replay;
     int audit = 0;
-    int verify_per_type = 0;
     std::string selection = kDefaultSelection;
     std::vector<std::string> types;  // empty: every type of the models
   };
@@ -140,10 +136,6 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--motor", opt->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
-  sub->add_option("--reach-alpha", opt->reach_alpha,
-                  "an experiment: > 0 with --motor after-arrival makes the collision expert pose the open hand before "
-                  "the wrist arrives, with this alpha (1/m); 0: the paper's expert")
-      ->capture_default_str();
   add_pad_options(sub, &opt->pad);
   add_wrist_error_options(sub, &opt->wrist_error);
   add_verify_options(sub, &opt->verify);
@@ -157,14 +149,9 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--replay", opt->replay,
                   "execute the plans an earlier run kept (--plans-out) instead of inferring: same objects, "
                   "placements and seed; other trial options allowed");
-  sub->add_option("--verify-per-type", opt->verify_per_type,
-                  "experiment: the verification tries the best N grasps of each type (rank order) instead of the "
-                  "best --verify overall (0: off)")
-      ->capture_default_str();
   sub->add_option("--audit", opt->audit,
-                  "diagnostic (changes no verdict): also try each trial's first K candidates (the best ranked, or "
-                  "with --verify-per-type the best of each type), lift test only, on the proxy and on the object "
-                  "itself; OUT/audit.csv")
+                  "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
+                  "the proxy and on the object itself; OUT/audit.csv")
       ->capture_default_str();
   sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
   sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
@@ -172,16 +159,14 @@ void add_reproduce_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
     if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
-    if (!(opt->reach_alpha >= 0.0) || !std::isfinite(opt->reach_alpha))  // before the models are learned
-      throw UsageError("--reach-alpha must be finite and >= 0, got " + std::to_string(opt->reach_alpha));
     check_optimizer_options(opt->optimizer, opt->budget);
     const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
     check_reachability_options(opt->reachability);  // before the models are learned
     check_wrist_error_options(opt->wrist_error);  // before the models are learned
-    check_verify_options(opt->verify);
     {
-      choice::ChoiceOptions check;  // --refine's values, before the models are learned
-      apply_refine_options(opt->refine, opt->verify, &check);
+      choice::ChoiceOptions check;  // --verify's and --refine's values, before the models are learned
+      apply_verify_options(opt->verify, &check);
+      apply_refine_options(opt->refine, &check);
     }
     try {
       opt->learn.contact.validate();
@@ -201,8 +186,6 @@ void add_reproduce_command(CLI::App& app) {
       throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
     if (!opt->replay.empty() && !opt->plans_out.empty())
       throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + opt->replay + ")");
-    if (opt->verify_per_type < 0)
-      throw UsageError("--verify-per-type must be >= 0, got " + std::to_string(opt->verify_per_type));
     if (opt->audit < 0) throw UsageError("--audit must be >= 0, got " + std::to_string(opt->audit));
     if (opt->audit > 0 && !opt->replay.empty())
       throw UsageError("--audit with --replay: a replay keeps only the executed plan, not the ranked grasps to audit");
@@ -247,14 +230,12 @@ void add_reproduce_command(CLI::App& app) {
     eo.plans_out = opt->plans_out;
     eo.replay_plans = opt->replay;
     eo.motor_profile = motor;
-    eo.reach_alpha = opt->reach_alpha;
     eo.trial = trial;
     apply_wrist_error_options(opt->wrist_error, &eo);
     apply_verify_options(opt->verify, &eo.choice);
     eo.choice.proxy.wall_box_width = opt->pad.wall_box_width;  // the proxy's walls are the objects'
-    apply_refine_options(opt->refine, opt->verify, &eo.choice);
+    apply_refine_options(opt->refine, &eo.choice);
     eo.choice.audit_top = opt->audit;
-    eo.choice.verify_per_type = opt->verify_per_type;
     eo.validate();
     std::filesystem::create_directories(opt->out);
     if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
@@ -294,8 +275,6 @@ void add_reproduce_command(CLI::App& app) {
                            // the grasp types searched (every type of the models unless --types)
                            {"types", opt->types.empty() ? nlohmann::json("all") : nlohmann::json(opt->types)},
                            {"motor", opt->motor},
-                           // the open-hand reach's collision alpha (0: the paper's W)
-                           {"reach_alpha_per_m", opt->reach_alpha},
                            {"ablations", opt->ablations},
                            // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
                            {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},
@@ -313,26 +292,12 @@ void add_reproduce_command(CLI::App& app) {
                                             {"seed", opt->wrist_error.seed}}},
                            // the verification step's K (0: the paper's best grasp)
                            {"verify_top", opt->verify.top},
-                           // its wrist errors per grasp (0: once, as planned)
-                           {"verify_errors", {{"n", opt->verify.errors}, {"m", opt->verify.metres}, {"deg", opt->verify.degrees}}},
-                           // the proxy's mass prior (areal: one areal density)
-                           {"proxy_mass", opt->verify.proxy_mass},
-                           // the light proxy's mass fraction (0: no light trial)
-                           {"proxy_light", opt->verify.light},
-                           // the proxy handle's hidden back, metres (0: the seen voxels only)
-                           {"proxy_handle_depth", opt->verify.handle_depth},
-                           // the proxy wall's chord tolerance, metres (0: one ring per radius band)
-                           {"proxy_wall_chord_m", opt->verify.wall_chord},
                            // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
                            {"audit_top", opt->audit},
-                           // the verification's candidates: the best N of each type (0: the best --verify overall)
-                           {"verify_per_type", opt->verify_per_type},
                            // the local refinement on the proxy (0 m: none)
                            {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
-                           // the refinement's turns, degrees (0: moves only)
-                           {"refine_turn_deg", opt->refine.turn_deg},
-                           // the refinement's margin (0: a plan lifting the proxy every time ends it)
-                           {"refine_margin", opt->refine.margin},
+                           // the size of its wrist errors (--verify-error, --verify-error-deg)
+                           {"refine_error", {{"m", opt->refine.error_metres}, {"deg", opt->refine.error_degrees}}},
                            // plans whose open hand at the first waypoint holds the cloud deeper are pruned
                            {"start_penetration_m", eo.infer.reachability.start_penetration},
                            {"reachable_search", eo.infer.reachability.during_search},

@@ -15,13 +15,11 @@
 
 #include "basin/infer/pipeline.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/objects/proxy.hpp"
 #include "basin/sim/trial.hpp"
 #include "basin/sim/world.hpp"
 
 namespace basin::choice {
 struct ChoiceOptions;
-struct ProxyCheck;
 }
 namespace basin::eval {
 struct EvaluationOptions;
@@ -76,9 +74,6 @@ inline constexpr const char* kDefaultSelection = "across-types";
 /// set: docs/decisions.md); 0 is the paper's "execute the best grasp".
 /// The library's choice::ChoiceOptions::verify_top and `basin infer` default to 0.
 inline constexpr int kDefaultVerifyTop = 5;
-/// The verification's wrist errors per grasp for evaluate and reproduce (choice::ProxyCheck);
-/// the library's and `basin infer`'s default is 0.
-inline constexpr int kDefaultVerifyErrors = 0;
 /// The local refinement's offset for evaluate and reproduce (basin's method, decided on fresh
 /// dev seeds by a rule written before the runs: docs/decisions.md); 0 turns it off. The library's
 /// choice::ChoiceOptions::refine_offset_m defaults to 0.
@@ -155,61 +150,30 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
 
-/// The verification step (choice::ChoiceOptions::verify_top and verify) for evaluate,
-/// reproduce and infer: --verify K tries the first K ranked grasps on a proxy body guessed
-/// from the cloud and executes (infer: writes first) the one that lifts it most often (0: the
-/// paper's best grasp); --verify-errors E tries each also under E wrist errors of
-/// --verify-error metres and --verify-error-deg degrees (choice::ProxyCheck; 0: once, as
-/// planned, and the first that lifts it is chosen). The defaults are the fields' values as
-/// given. check_verify_options throws UsageError naming a bad value; apply_verify_options
-/// checks them and copies them into `options`; proxy_check is the choice::ProxyCheck they give.
-/// --proxy-mass chooses the proxy's mass prior (proxy_options).
+/// The verification step (choice::ChoiceOptions::verify_top) for evaluate, reproduce and
+/// infer: --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and
+/// executes (infer: writes first) the first that lifts it (0: the paper's best grasp).
+/// apply_verify_options throws UsageError naming a bad value, else copies it into `options`.
 struct VerifyOptions {
   int top = 0;
-  int errors = kDefaultVerifyErrors;
-  double metres = 0.003;
-  double degrees = 2.0;
-  /// The proxy's mass prior, --proxy-mass: "areal" (one areal density, the default) or "size"
-  /// (an experiment: objects::kDevMassCoefficient * area^kDevMassExponent; +3/-3 of 72 fresh
-  /// dev trials, not adopted: docs/history.md).
-  std::string proxy_mass = "areal";
-  /// --proxy-light F (an experiment; 0: off): each grasp also tried once on a copy
-  /// of the proxy of F times its mass (choice::ProxyCheck::light), in the verification and the
-  /// refinement alike.
-  double light = 0.0;
-  /// --proxy-handle-depth D (an experiment; 0: off): the proxy's handle boxes also
-  /// fill D metres behind each seen handle point along the camera's ray
-  /// (objects::ProxyOptions::handle_depth).
-  double handle_depth = 0.0;
-  /// --proxy-wall-chord C (0: one ring of wall boxes per radius band): the proxy's wall boxes
-  /// on its midline simplified to chords within C metres (objects::ProxyOptions::wall_chord_tolerance).
-  double wall_chord = 0.0;
 };
 void add_verify_options(CLI::App* sub, VerifyOptions* verify);
-void check_verify_options(const VerifyOptions& verify);
-choice::ProxyCheck proxy_check(const VerifyOptions& verify);
-/// The proxy body's options --proxy-mass and --proxy-handle-depth give (objects::ProxyOptions;
-/// throws UsageError naming an unknown prior).
-objects::ProxyOptions proxy_options(const VerifyOptions& verify);
 void apply_verify_options(const VerifyOptions& verify, choice::ChoiceOptions* options);
 
 /// The local refinement on the proxy (choice::ChoiceOptions::refine_offset_m and refine;
 /// on by default, kDefaultRefineMetres) for evaluate and reproduce: --refine M tries the plan about
 /// to be executed and six copies moved by +-M metres along its final wrist frame's axes on the
-/// proxy, each also under --refine-errors E wrist errors of the verification's size
-/// (--verify-error, --verify-error-deg), and executes the one that lifts it most often;
-/// --refine-turn-deg D > 0 (an experiment) adds six copies turned by +-D degrees about the
-/// same axes, tried after the moves; --refine-margin X > 0 (an experiment) goes on past a plan that lifts the proxy every time unless it held it within X of the
-/// lift test's limits, and prefers the variant that held it stillest (choice::ProxyCheck::margin).
-/// apply_refine_options throws UsageError naming a bad value, else copies them in.
+/// proxy, each also under --refine-errors E wrist errors of --verify-error metres and
+/// --verify-error-deg degrees (choice::ProxyCheck), and executes the one that lifts it most
+/// often. apply_refine_options throws UsageError naming a bad value, else copies them in.
 struct RefineOptions {
   double metres = kDefaultRefineMetres;
   int errors = 2;
-  double turn_deg = 0.0;  ///< --refine-turn-deg (choice::ChoiceOptions::refine_turn_rad; an experiment, 0: off)
-  double margin = 0.0;    ///< --refine-margin (choice::ProxyCheck::margin of the refinement; an experiment, 0: off)
+  double error_metres = 0.003;
+  double error_degrees = 2.0;
 };
 void add_refine_options(CLI::App* sub, RefineOptions* refine);
-void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, choice::ChoiceOptions* options);
+void apply_refine_options(const RefineOptions& refine, choice::ChoiceOptions* options);
 
 /// A mesh's own import settings: the file FILE.json beside the mesh FILE (scans/mug.stl →
 /// scans/mug.stl.json), a JSON object with any of "scale", "up", "density", "mass_kg"

@@ -124,17 +124,6 @@ namespace {
 void require_finite_non_negative(double v, const char* flag) {
   if (!std::isfinite(v) || v < 0.0) throw UsageError(std::string(flag) + " must be finite and >= 0, got " + std::to_string(v));
 }
-// A flag's value that must be in [0, most] (the same messages as above, then "at most <most>").
-void require_at_most(double v, const char* flag, double most) {
-  require_finite_non_negative(v, flag);
-  if (v > most) {
-    char bound[32];
-    std::snprintf(bound, sizeof bound, "%g", most);
-    throw UsageError(std::string(flag) + " must be at most " + bound + ", got " + std::to_string(v));
-  }
-}
-// A flag's value that must be a fraction in [0, 1].
-void require_fraction(double v, const char* flag) { require_at_most(v, flag, 1.0); }
 }  // namespace
 
 void apply_pad_options(const PadFriction& pad, sim::TrialOptions* trial) {
@@ -248,81 +237,14 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
 void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   sub->add_option("--verify", verify->top,
                   "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
-                  "cloud (a body of revolution, objects/proxy.hpp) and execute the one that lifts it most often, ties "
-                  "to the better rank (infer: write it first); 0: the best grasp, as the paper does")
+                  "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it (infer: write "
+                  "it first); 0: the best grasp, as the paper does")
       ->capture_default_str();
-  sub->add_option("--verify-errors", verify->errors,
-                  "with --verify: try each grasp on the proxy also with E wrist errors of --verify-error and "
-                  "--verify-error-deg (directions drawn from the seed); 0: once, as planned")
-      ->capture_default_str();
-  sub->add_option("--verify-error", verify->metres, "the verification's wrist error, metres")->capture_default_str();
-  sub->add_option("--verify-error-deg", verify->degrees, "the verification's wrist error's turn, degrees")
-      ->capture_default_str();
-  char prior[96];  // the size prior's numbers from its constants, so the help cannot drift from them
-  std::snprintf(prior, sizeof prior, "mass = %.2f kg/m^%.2f * area^%.2f", objects::kDevMassCoefficient,
-                2.0 * objects::kDevMassExponent, objects::kDevMassExponent);
-  sub->add_option("--proxy-mass", verify->proxy_mass,
-                  std::string("experiment: the proxy body's mass prior: areal (one areal density for every size) or size (") +
-                      prior + ", fitted on the dev objects: large vessels are thin; measured on dev, not adopted)")
-      ->capture_default_str();
-  sub->add_option("--proxy-light", verify->light,
-                  "experiment: with --verify (and --refine), each grasp is also tried once, as planned, on a copy "
-                  "of the proxy of this fraction of its mass (a light body the closing fingers can push away); "
-                  "0: off; at most 1")
-      ->capture_default_str();
-  char most[32];
-  std::snprintf(most, sizeof most, "%g", objects::kMaxHandleDepth);
-  sub->add_option("--proxy-handle-depth", verify->handle_depth,
-                  std::string("experiment: the proxy's handle boxes also fill this far (metres) behind each seen handle "
-                              "point along the camera's ray (a handle's hidden back; one view sees its near side only); "
-                              "0: off; at most ") + most)
-      ->capture_default_str();
-  std::snprintf(most, sizeof most, "%g", objects::kMaxWallChordTolerance);
-  sub->add_option("--proxy-wall-chord", verify->wall_chord,
-                  std::string("the proxy's wall boxes on its midline simplified to chords within this many metres, as "
-                              "the catalogue builds its walls (the proxy's mesh and mass stay those of the full "
-                              "midline); 0: one ring per radius band; at most ") + most)
-      ->capture_default_str();
-}
-
-void check_verify_options(const VerifyOptions& verify) {
-  proxy_options(verify);  // names an unknown --proxy-mass
-  if (verify.top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify.top));
-  if (verify.errors < 0) throw UsageError("--verify-errors must be >= 0, got " + std::to_string(verify.errors));
-  require_finite_non_negative(verify.metres, "--verify-error");
-  require_finite_non_negative(verify.degrees, "--verify-error-deg");
-  require_fraction(verify.light, "--proxy-light");
-  require_at_most(verify.handle_depth, "--proxy-handle-depth", objects::kMaxHandleDepth);
-  require_at_most(verify.wall_chord, "--proxy-wall-chord", objects::kMaxWallChordTolerance);
-}
-
-choice::ProxyCheck proxy_check(const VerifyOptions& verify) {
-  choice::ProxyCheck check;
-  check.errors = verify.errors;
-  check.error_m = verify.metres;
-  check.error_rad = verify.degrees * M_PI / 180.0;
-  check.light = verify.light;
-  return check;
-}
-
-objects::ProxyOptions proxy_options(const VerifyOptions& verify) {
-  objects::ProxyOptions proxy;
-  if (verify.proxy_mass == "size") {
-    proxy.areal_density = objects::kDevMassCoefficient;
-    proxy.mass_exponent = objects::kDevMassExponent;
-  } else if (verify.proxy_mass != "areal") {
-    throw UsageError("--proxy-mass must be areal or size, got '" + verify.proxy_mass + "'");
-  }
-  proxy.handle_depth = verify.handle_depth;
-  proxy.wall_chord_tolerance = verify.wall_chord;
-  return proxy;
 }
 
 void apply_verify_options(const VerifyOptions& verify, choice::ChoiceOptions* options) {
-  check_verify_options(verify);
+  if (verify.top < 0) throw UsageError("--verify must be >= 0, got " + std::to_string(verify.top));
   options->verify_top = verify.top;
-  options->verify = proxy_check(verify);
-  options->proxy = proxy_options(verify);
 }
 
 void add_refine_options(CLI::App* sub, RefineOptions* refine) {
@@ -332,31 +254,21 @@ void add_refine_options(CLI::App* sub, RefineOptions* refine) {
                   "--verify-error, --verify-error-deg) and execute the one that lifts it most often; 0: off")
       ->capture_default_str();
   sub->add_option("--refine-errors", refine->errors, "with --refine: wrist errors per plan tried")->capture_default_str();
-  sub->add_option("--refine-turn-deg", refine->turn_deg,
-                  "experiment: with --refine, also try six copies turned by this many degrees about the final "
-                  "wrist frame's axes (about the final wrist position), after the moves; 0: moves only")
+  sub->add_option("--verify-error", refine->error_metres, "the size of the refinement's wrist errors, metres")
       ->capture_default_str();
-  sub->add_option("--refine-margin", refine->margin,
-                  "experiment: with --refine, a plan that lifts the proxy every time ends the search only if "
-                  "its hold stayed below this fraction of the lift test's limits (max of displacement/5 cm, "
-                  "rotation/15 deg over its trials); else the variant that held the proxy stillest is executed. "
-                  "0: off; at most 1")
+  sub->add_option("--verify-error-deg", refine->error_degrees, "the turn of the refinement's wrist errors, degrees")
       ->capture_default_str();
 }
 
-void apply_refine_options(const RefineOptions& refine, const VerifyOptions& verify, choice::ChoiceOptions* options) {
+void apply_refine_options(const RefineOptions& refine, choice::ChoiceOptions* options) {
   require_finite_non_negative(refine.metres, "--refine");
   if (refine.errors < 0) throw UsageError("--refine-errors must be >= 0, got " + std::to_string(refine.errors));
-  require_finite_non_negative(refine.turn_deg, "--refine-turn-deg");
-  if (!(refine.turn_deg < 180.0)) throw UsageError("--refine-turn-deg must be below 180, got " + std::to_string(refine.turn_deg));
-  if (refine.turn_deg > 0 && !(refine.metres > 0)) throw UsageError("--refine-turn-deg needs --refine > 0 (the turns extend its moves)");
-  require_fraction(refine.margin, "--refine-margin");
-  check_verify_options(verify);
+  require_finite_non_negative(refine.error_metres, "--verify-error");
+  require_finite_non_negative(refine.error_degrees, "--verify-error-deg");
   options->refine_offset_m = refine.metres;
-  options->refine_turn_rad = refine.turn_deg * M_PI / 180.0;
-  options->refine = proxy_check(verify);
   options->refine.errors = refine.errors;
-  options->refine.margin = refine.margin;
+  options->refine.error_m = refine.error_metres;
+  options->refine.error_rad = refine.error_degrees * M_PI / 180.0;
 }
 
 void check_wrist_error_options(const WristErrorOptions& error) {

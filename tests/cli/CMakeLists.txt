@@ -11,17 +11,10 @@ basin_cli_test(help 0 "Subcommands:" --help)
 basin_cli_test(no_subcommand 2 "subcommand is required")
 basin_cli_test(unknown_subcommand 2 "nosuch" nosuch)
 basin_cli_test(unknown_option 2 "--bogus" --bogus)
-# The open-reach collision expert's alpha (after-arrival motor): checked before any file is read.
-basin_cli_test(infer_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
-               infer --models none --cloud none.pcd --out g.json --reach-alpha -1)
-basin_cli_test(evaluate_bad_reach_alpha 2 "reach_alpha must be finite and >= 0"
-               evaluate --models none --objects jug --out r.csv --reach-alpha nan)
 basin_cli_test(execute_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                execute --grasp none.json --object jug --out t.json --pad-rolling -0.001)
 basin_cli_test(evaluate_bad_pad_spinning 2 "--pad-spinning must be finite and >= 0"
                evaluate --models none --objects jug --out r.csv --pad-spinning nan)
-basin_cli_test(reproduce_bad_reach_alpha 2 "--reach-alpha must be finite and >= 0, got -5"
-               reproduce --out never --reach-alpha -5)
 basin_cli_test(reproduce_bad_pad_rolling 2 "--pad-rolling must be finite and >= 0"
                reproduce --out never --pad-rolling inf)
 # --start-penetration: how deep the cloud may be inside the open hand where a plan starts, >= 0 (inf: unchecked).
@@ -101,10 +94,7 @@ basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" eval
 basin_cli_test(evaluate_default_verify 0 "--verify INT=5" evaluate --help)
 basin_cli_test(reproduce_default_verify 0 "--verify INT=5" reproduce --help)
 basin_cli_test(infer_default_verify 0 "--verify INT=0" infer --help)
-# Its wrist errors per grasp (--verify-errors) and their size (3 mm, 2 degrees).
-basin_cli_test(evaluate_default_verify_errors 0 "--verify-errors INT=0" evaluate --help)
-basin_cli_test(reproduce_default_verify_errors 0 "--verify-errors INT=0" reproduce --help)
-basin_cli_test(infer_default_verify_errors 0 "--verify-errors INT=0" infer --help)
+# The size of the refinement's wrist errors (3 mm, 2 degrees).
 basin_cli_test(reproduce_default_verify_error 0 "--verify-error FLOAT=0.003" reproduce --help)
 basin_cli_test(reproduce_default_verify_error_deg 0 "--verify-error-deg FLOAT=2" reproduce --help)
 # --reachable-search (a flag, off by default) on every command that infers.
@@ -126,18 +116,13 @@ basin_cli_test(execute_negative_wrist_error 2 "--wrist-error must be finite and 
 # The verification step's K (--verify): >= 0, checked before any file is read.
 basin_cli_test(evaluate_negative_verify 2 "--verify must be >= 0, got -2"
                evaluate --models none --objects jug --out r.csv --verify -2)
-basin_cli_test(evaluate_negative_verify_errors 2 "--verify-errors must be >= 0, got -1"
-               evaluate --models none --objects jug --out r.csv --verify-errors -1)
 basin_cli_test(reproduce_nan_verify_error 2 "--verify-error must be finite and >= 0, got nan"
                reproduce --out never --verify-error nan)
-basin_cli_test(infer_negative_verify_error_deg 2 "--verify-error-deg must be finite and >= 0, got -1"
-               infer --models none --cloud none.pcd --out g.json --verify-error-deg -1)
+basin_cli_test(evaluate_negative_verify_error_deg 2 "--verify-error-deg must be finite and >= 0, got -1"
+               evaluate --models none --objects jug --out r.csv --verify-error-deg -1)
 # The candidate audit's K (--audit): >= 0, not with --replay, checked before any file is read.
 basin_cli_test(reproduce_default_audit 0 "--audit INT=0" reproduce --help)
 basin_cli_test(reproduce_negative_audit 2 "--audit must be >= 0, got -1" reproduce --out never --audit -1)
-basin_cli_test(reproduce_default_verify_per_type 0 "--verify-per-type INT=0" reproduce --help)
-basin_cli_test(reproduce_negative_verify_per_type 2 "--verify-per-type must be >= 0, got -1"
-               reproduce --out never --verify-per-type -1)
 basin_cli_test(reproduce_audit_with_replay 2 "--audit with --replay" reproduce --out never --audit 2 --replay never)
 # The local refinement (--refine; on by default, 2 cm with two errors): its values are checked before the models are learned, on
 # reproduce and on evaluate.
@@ -148,51 +133,6 @@ basin_cli_test(reproduce_negative_refine 2 "--refine must be" reproduce --out ne
 basin_cli_test(reproduce_nan_refine 2 "--refine must be" reproduce --out never --refine nan)
 basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0, got -1"
                reproduce --out never --refine 0.01 --refine-errors -1)
-# The refinement's turns (--refine-turn-deg; an experiment, off by default).
-basin_cli_test(reproduce_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " reproduce --help)
-basin_cli_test(evaluate_default_refine_turn 0 "--refine-turn-deg FLOAT=0 " evaluate --help)
-basin_cli_test(reproduce_negative_refine_turn 2 "--refine-turn-deg must be finite and >= 0, got -1"
-               reproduce --out never --refine-turn-deg -1)
-basin_cli_test(reproduce_nan_refine_turn 2 "--refine-turn-deg must be finite and >= 0, got nan"
-               reproduce --out never --refine-turn-deg nan)
-basin_cli_test(reproduce_half_turn_refine_turn 2 "--refine-turn-deg must be below 180, got 180"
-               reproduce --out never --refine-turn-deg 180)
-basin_cli_test(reproduce_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
-               reproduce --out never --refine 0 --refine-turn-deg 5)
-basin_cli_test(evaluate_refine_turn_without_refine 2 "--refine-turn-deg needs --refine > 0"
-               evaluate --models never --objects jug --out never.csv --refine 0 --refine-turn-deg 5)
-# The refinement's margin (--refine-margin; an experiment, off by default).
-basin_cli_test(reproduce_default_refine_margin 0 "--refine-margin FLOAT=0 " reproduce --help)
-basin_cli_test(evaluate_default_refine_margin 0 "--refine-margin FLOAT=0 " evaluate --help)
-basin_cli_test(reproduce_negative_refine_margin 2 "--refine-margin must be finite and >= 0, got -0.5"
-               reproduce --out never --refine-margin -0.5)
-basin_cli_test(reproduce_large_refine_margin 2 "--refine-margin must be at most 1, got 1.5"
-               reproduce --out never --refine-margin 1.5)
-basin_cli_test(evaluate_nan_refine_margin 2 "--refine-margin must be finite and >= 0, got nan"
-               evaluate --models never --objects jug --out never.csv --refine-margin nan)
-# The light proxy (--proxy-light; an experiment, off by default).
-basin_cli_test(reproduce_default_proxy_light 0 "--proxy-light FLOAT=0 " reproduce --help)
-basin_cli_test(infer_default_proxy_light 0 "--proxy-light FLOAT=0 " infer --help)
-basin_cli_test(reproduce_negative_proxy_light 2 "--proxy-light must be finite and >= 0, got -0.3"
-               reproduce --out never --proxy-light -0.3)
-basin_cli_test(evaluate_large_proxy_light 2 "--proxy-light must be at most 1, got 2"
-               evaluate --models never --objects jug --out never.csv --proxy-light 2)
-# The proxy handle's hidden back (--proxy-handle-depth; an experiment, off by default).
-basin_cli_test(reproduce_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " reproduce --help)
-basin_cli_test(infer_default_proxy_handle_depth 0 "--proxy-handle-depth FLOAT=0 " infer --help)
-basin_cli_test(reproduce_negative_proxy_handle_depth 2 "--proxy-handle-depth must be finite and >= 0, got -0.01"
-               reproduce --out never --proxy-handle-depth -0.01)
-basin_cli_test(evaluate_large_proxy_handle_depth 2 "--proxy-handle-depth must be at most 0.1, got 0.5"
-               evaluate --models never --objects jug --out never.csv --proxy-handle-depth 0.5)
-# The proxy's mass prior (--proxy-mass; an experiment, areal by default), on the three
-# commands that build a proxy: an unknown prior is refused before any file is read.
-basin_cli_test(reproduce_default_proxy_mass 0 "--proxy-mass TEXT=areal " reproduce --help)
-basin_cli_test(reproduce_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'heavy'"
-               reproduce --out never --proxy-mass heavy)
-basin_cli_test(evaluate_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'heavy'"
-               evaluate --models never --objects jug --out never.csv --proxy-mass heavy)
-basin_cli_test(infer_bad_proxy_mass 2 "--proxy-mass must be areal or size, got 'light'"
-               infer --models never --cloud never.pcd --out never.json --verify 1 --proxy-mass light)
 basin_cli_test(evaluate_negative_refine 2 "--refine must be" evaluate --models never --objects jug --out never.csv --refine -1)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)

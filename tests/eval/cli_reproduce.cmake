@@ -158,43 +158,30 @@ string(REPEAT "[^,]*," 21 lead)
 if(NOT row MATCHES "^${lead}(0,1,[01]|0,2,[01]|1,2,1),[0-9.e+-]+,0,0$")
   message(FATAL_ERROR "--verify 2: the rank, proxy_tried and proxy_lifted columns are not a verification's:\n${row}")
 endif()
-# --verify-errors E: each grasp also under E wrist errors; proxy_tried counts trials (at most
-# K(1 + E)), proxy_lifted is the executed grasp's score (0 to 1 + E); the summary records it.
-reproduce_ok("--verify-errors 1" --objects jug --seeds-per-type 100 --verify 2 --verify-errors 1 --refine 0 --no-scenes
-             --out ${OUT}/verify_errors)
-expect_summary(${OUT}/verify_errors "\"verify_errors\": {[^}]*\"n\": 1" "--verify-errors")
-file(STRINGS ${OUT}/verify_errors/reproduce.csv erows)
-list(GET erows 1 erow)
-if(NOT erow MATCHES "^${lead}([01]),([1-4]),([0-2]),[0-9.e+-]+,0,0$")
-  message(FATAL_ERROR "--verify-errors 1: the rank, proxy_tried and proxy_lifted columns are not a robust verification's:\n${erow}")
-endif()
-if(CMAKE_MATCH_1 EQUAL 1 AND CMAKE_MATCH_2 LESS 3)
-  message(FATAL_ERROR "--verify-errors 1: rank 1 chosen after fewer than 3 proxy trials:\n${erow}")
-endif()
-# --refine M (on by default, M = 0.02 with 2 errors; here with the turns of
-# --refine-turn-deg, an experiment): the last two columns are the variant executed (0-12) and
-# the proxy trials the refinement ran (1-13 without errors); the summary records both, and with
-# --refine 0 both columns are 0 (checked on the --verify 2 row above).
-reproduce_ok("--refine" --objects jug --seeds-per-type 100 --verify 2 --refine 0.01 --refine-errors 0 --refine-turn-deg 5
-             --proxy-mass size --refine-margin 0.5 --proxy-light 0.3 --proxy-handle-depth 0.01 --no-scenes --out ${OUT}/refine)
+# --refine M (on by default, M = 0.02 with 2 errors): the last two columns are the variant
+# executed (0-6) and the proxy trials the refinement ran (1-7 without errors); the summary
+# records both and the errors' size, and with --refine 0 both columns are 0 (checked on the
+# --verify 2 row above).
+reproduce_ok("--refine" --objects jug --seeds-per-type 100 --verify 2 --refine 0.01 --refine-errors 0 --verify-error 0.004
+             --no-scenes --out ${OUT}/refine)
 expect_summary(${OUT}/refine "\"refine\": {\n *\"errors\": 0,\n *\"m\": 0.01\n *}" "--refine")
-expect_summary(${OUT}/refine "\"refine_turn_deg\": 5.0" "--refine-turn-deg 5")
-expect_summary(${OUT}/refine "\"refine_margin\": 0.5" "--refine-margin 0.5")
-expect_summary(${OUT}/refine "\"proxy_light\": 0.3" "--proxy-light 0.3")
-expect_summary(${OUT}/refine "\"proxy_handle_depth\": 0.01" "--proxy-handle-depth 0.01")
-expect_summary(${RUN} "\"proxy_handle_depth\": 0.0" "the default proxy handles (as seen)")
-expect_summary(${RUN} "\"proxy_light\": 0.0" "the default proxy (no light copy)")
-expect_summary(${RUN} "\"refine_margin\": 0.0" "the default refinement margin (off)")
-expect_summary(${RUN} "\"refine_turn_deg\": 0.0" "the default refinement (moves only)")
+expect_summary(${OUT}/refine "\"refine_error\": {\n *\"deg\": 2.0,\n *\"m\": 0.004\n *}" "--verify-error 0.004")
+expect_summary(${RUN} "\"refine_error\": {\n *\"deg\": 2.0,\n *\"m\": 0.003\n *}" "the default refinement errors' size")
 expect_summary(${OUT}/verify "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.0\n *}" "--refine 0 (off)")
 expect_summary(${RUN} "\"refine\": {\n *\"errors\": 2,\n *\"m\": 0.02\n *}" "the default refinement")
-expect_summary(${RUN} "\"proxy_mass\": \"areal\"" "the default proxy mass prior")
-expect_summary(${OUT}/refine "\"proxy_mass\": \"size\"" "--proxy-mass size")
 file(STRINGS ${OUT}/refine/reproduce.csv rrows)
 list(GET rrows 1 rrow)
-if(NOT rrow MATCHES ",([0-9]|1[0-2]),([1-9]|1[0-3])$" OR CMAKE_MATCH_1 GREATER_EQUAL CMAKE_MATCH_2)
+if(NOT rrow MATCHES ",([0-6]),([1-7])$" OR CMAKE_MATCH_1 GREATER_EQUAL CMAKE_MATCH_2)
   message(FATAL_ERROR "--refine: the refined and refine_tried columns are not a refinement's:\n${rrow}")
 endif()
+# The experiments measured and not adopted (docs/history.md) are not in the summary.
+file(READ ${RUN}/summary.json run_summary)
+foreach(key reach_alpha_per_m verify_errors proxy_mass proxy_light proxy_handle_depth proxy_wall_chord_m verify_per_type
+            refine_turn_deg refine_margin)
+  if(run_summary MATCHES "\"${key}\"")
+    message(FATAL_ERROR "${RUN}/summary.json still records the removed experiment ${key}")
+  endif()
+endforeach()
 # --audit K: OUT/audit.csv holds the first K ranked grasps, one row each, the executed one
 # marked (the verification's choice), and the summary records K; the verdict columns are the
 # --verify 2 run's (the audit changes no verdict).

@@ -1,11 +1,10 @@
-// The choice after inference inside the experiment: the verification, the audit, the
-// refinement and the per-type candidates, each against the same trials without it.
+// The choice after inference inside the experiment: the verification, the audit and the
+// refinement, each against the same trials without it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -27,7 +26,7 @@ namespace {
 // same trials without it (inference is the same, so the ranking is) and against the proxy
 // rebuilt here from the trial's own cloud: the executed grasp lifts it when the record says
 // so, and the unverified best does not when a lower-ranked grasp was chosen. The proxy is
-// made with the size-aware mass prior (choice::ChoiceOptions::proxy, --proxy-mass size), so the
+// made with another areal density than the default (choice::ChoiceOptions::proxy), so the
 // bit-for-bit agreement of the audit's proxy column with the body rebuilt here also shows that
 // the verification and the audit build their proxy with the options given.
 TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
@@ -40,8 +39,7 @@ TEST(Evaluate, VerificationExecutesTheFirstGraspThatLiftsTheProxy) {
   const std::vector<TrialRecord> plain =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { plain_detail.push_back(d); });
   o.choice.verify_top = 3;
-  o.choice.proxy.areal_density = objects::kDevMassCoefficient;
-  o.choice.proxy.mass_exponent = objects::kDevMassExponent;
+  o.choice.proxy.areal_density = 0.8 * objects::kDevArealDensity;
   o.choice.audit_top = 3;  // the candidate audit rides along: it must change nothing and agree with the choice
   const std::vector<TrialRecord> verified =
       evaluate(models, hand, objs, o, {}, [&](const TrialRecord&, const TrialDetail& d) { verified_detail.push_back(d); });
@@ -219,59 +217,6 @@ TEST(Evaluate, RefinementExecutesTheFirstVariantThatLiftsTheProxy) {
   bad.planner = Planner::kRandom;
   bad.plans_out.clear();
   EXPECT_THROW(bad.validate(), std::invalid_argument);
-}
-
-// choice.verify_per_type: the verification's (and the audit's) candidates are the best N of each
-// grasp type in rank order. Against the same trials without it (inference unchanged, so the
-// ranking's head is the same): the first candidate is the best grasp, the ranks rise, no type
-// comes more than N times, each candidate is the best of its type that the plain top 10 shows
-// (where it shows one), and the executed grasp is the first candidate that lifts the proxy.
-TEST(Evaluate, VerificationPerTypeTriesTheBestOfEachType) {
-  const hand::HandModel hand = hand::HandModel::softhand();
-  EvaluationOptions o = small_inference_options(1);
-  o.infer.top = 10;
-  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
-  const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
-  o.choice.audit_top = 10;
-  const std::vector<TrialRecord> plain = evaluate(models, hand, objs, o);
-  o.choice.verify_top = 6;
-  o.choice.audit_top = 6;
-  o.choice.verify_per_type = 1;
-  const std::vector<TrialRecord> per_type = evaluate(models, hand, objs, o);
-  ASSERT_EQ(per_type.size(), plain.size());
-  for (std::size_t i = 0; i < per_type.size(); ++i) {
-    const TrialRecord &p = plain[i], &v = per_type[i];
-    SCOPED_TRACE(v.object + " placement " + std::to_string(v.placement));
-    ASSERT_FALSE(v.candidates.empty());
-    EXPECT_GE(v.grasps, p.grasps);  // every ranked grasp kept
-    EXPECT_EQ(v.candidates.front().rank, 0);
-    EXPECT_EQ(v.candidates.front().likelihood, p.candidates.front().likelihood);
-    std::map<std::string, int> seen;
-    int first_lift = -1;
-    for (std::size_t r = 0; r < v.candidates.size(); ++r) {
-      const choice::CandidateRecord& c = v.candidates[r];
-      if (r > 0) {
-        EXPECT_GT(c.rank, v.candidates[r - 1].rank);
-      }
-      EXPECT_EQ(++seen[c.grasp_type], 1) << c.grasp_type << " twice";
-      // the plain run's top 10: the first of this type there is this one, if it is there at all
-      for (const choice::CandidateRecord& q : p.candidates)
-        if (q.grasp_type == c.grasp_type) {
-          EXPECT_EQ(q.rank, c.rank);
-          EXPECT_EQ(q.likelihood, c.likelihood);
-          break;
-        }
-      if (c.proxy.lift && first_lift < 0) first_lift = c.rank;
-    }
-    EXPECT_EQ(seen.size(), models.types.size()) << "not one candidate of every type";
-    EXPECT_EQ(v.rank, first_lift < 0 ? 0 : first_lift);
-    const auto executed = std::find_if(v.candidates.begin(), v.candidates.end(),
-                                       [&](const choice::CandidateRecord& c) { return c.rank == v.rank; });
-    ASSERT_NE(executed, v.candidates.end());
-    EXPECT_EQ(executed->object.lift, v.success_lift);
-  }
-  o.choice.verify_per_type = -1;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -76,9 +76,9 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
     nlohmann::json j = nlohmann::json::parse(plan_record_json(refined));
     j.erase("refinement");
     EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 0);
-    j["refinement"] = {{"refined", 12}, {"refine_tried", 30}};  // the last turn (refine_turn_rad)
-    EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 12);
-    j["refinement"] = {{"refined", 13}, {"refine_tried", 39}};
+    j["refinement"] = {{"refined", 6}, {"refine_tried", 21}};  // the last move (-z)
+    EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 6);
+    j["refinement"] = {{"refined", 7}, {"refine_tried", 21}};
     EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
     j["refinement"] = {{"refined", -1}, {"refine_tried", 3}};
     EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);

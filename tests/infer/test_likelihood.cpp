@@ -209,71 +209,37 @@ TEST(GraspLikelihood, DefaultCollisionWaypointsAreTheWholeTrajectory) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
-// ReachHand::kOpen (what the after-arrival motor profile executes): W poses the open hand
-// (free-space closing at σ = 0) at the reach waypoints — up to and including the wrist's
-// arrival — and the warped configuration after it, with α = reach_alpha before arrival and
-// collision_alpha after. Oracle: the hand posed by hand at every waypoint, the brute-force
-// penetration over the point list, the weights (k + 1)/N.
-TEST(GraspLikelihood, OpenReachPosesTheOpenHandBeforeArrivalWithItsOwnAlpha) {
+// W poses the warped configuration at every waypoint, the reach included, with one α.
+// Oracle: the hand posed by hand at every waypoint, the brute-force penetration over the
+// point list, the weights (k + 1)/N.
+TEST(GraspLikelihood, CollisionPosesTheWarpedHandAtEveryWaypoint) {
   TinyScene s;
   const learn::ReachTrajectory tr = arrive_then_close();  // arrives at waypoint 5 of 10
   const Eigen::VectorXd x = (Eigen::VectorXd(7) << 0.002, -0.001, 0.003, 0.02, -0.03, 0.01, 0.35).finished();
   const Pose wrist = wrist_by_hand(s.reference, x);
-  const double q_open = hand::free_space_closing(s.hand, 0.0)[0];
   auto warped_q = [&](int k) {
     const double f = k / 9.0, ramp = f * f * (3 - 2 * f);
     return tr.configuration[static_cast<std::size_t>(k)][0] + ramp * (x[6] - tr.configuration.back()[0]);
   };
   auto tip = [&](int k, double q) { return wrist * tr.final_T_wrist[static_cast<std::size_t>(k)] * tiny_wrist_T_tip(q); };
-  // Off-centre points inside the tip: at waypoint 2 with the open hand, at waypoint 4 with
-  // the warped one, and at the final waypoint with the warped one.
-  std::vector<Eigen::Vector3d> pts = {tip(2, q_open) * Eigen::Vector3d(0.004, 0.006, -0.012),
-                                      tip(4, warped_q(4)) * Eigen::Vector3d(0.003, -0.006, 0.011),
+  // Off-centre points inside the warped tip at waypoints 4 and 9 (the final).
+  std::vector<Eigen::Vector3d> pts = {tip(4, warped_q(4)) * Eigen::Vector3d(0.003, -0.006, 0.011),
                                       tip(9, warped_q(9)) * Eigen::Vector3d(0.0, 0.005, -0.013)};
   s.set_points(pts);
-  auto brute = [&](bool open, double reach_alpha) {
-    double w = 0.0;
-    hand::HandData data(s.hand);
-    for (int k = 0; k < 10; ++k) {
-      const bool reach = k <= 5;
-      Eigen::VectorXd q(1);
-      q[0] = reach && open ? q_open : warped_q(k);
-      hand::forward_kinematics(s.hand, data, wrist * tr.final_T_wrist[static_cast<std::size_t>(k)], q);
-      const double d = hand::max_penetration(s.hand, data, pts).depth;
-      w += (k + 1) / 10.0 * std::expm1((reach ? reach_alpha : 100.0) * d);
-    }
-    return w;
-  };
-  LikelihoodOptions o;
-  o.reach_hand = ReachHand::kOpen;
-  o.reach_alpha = 1000;
-  const GraspLikelihood open(s.context(), tr, s.reference, o);
-  EXPECT_EQ(open.reach_end(), 6u);
+  double brute = 0.0;
+  hand::HandData data(s.hand);
+  for (int k = 0; k < 10; ++k) {
+    Eigen::VectorXd q(1);
+    q[0] = warped_q(k);
+    hand::forward_kinematics(s.hand, data, wrist * tr.final_T_wrist[static_cast<std::size_t>(k)], q);
+    brute += (k + 1) / 10.0 * std::expm1(100.0 * hand::max_penetration(s.hand, data, pts).depth);
+  }
   std::vector<double> depths;
-  const double w_open = open.collision(x, &depths);
+  const double w = GraspLikelihood(s.context(), tr, s.reference, LikelihoodOptions{}).collision(x, &depths);
   ASSERT_EQ(depths.size(), 10u);
-  EXPECT_NEAR(depths[2], 0.002, 1e-9);  // 8 − 6 mm from the +y face, the open hand's tip
   EXPECT_NEAR(depths[9], 0.002, 1e-9);  // 15 − 13 mm from the −z face, the warped final tip
-  EXPECT_NEAR(w_open, brute(true, 1000), 1e-9 * std::max(1.0, w_open));
-  // reach_alpha 0: collision_alpha everywhere; kWarped: the paper's W.
-  o.reach_alpha = 0;
-  EXPECT_NEAR(GraspLikelihood(s.context(), tr, s.reference, o).collision(x), brute(true, 100), 1e-9);
-  o.reach_hand = ReachHand::kWarped;
-  const double w_warped = GraspLikelihood(s.context(), tr, s.reference, o).collision(x);
-  EXPECT_NEAR(w_warped, brute(false, 100), 1e-9);
-  EXPECT_GT(std::abs(w_warped - brute(true, 100)), 1e-3);  // the two hands differ here
-  // The wrist still moving at the end: the reach is every waypoint but the final.
-  learn::ReachTrajectory moving = s.trajectory;  // four waypoints, the wrist moves to the end
-  EXPECT_EQ(GraspLikelihood(s.context(), moving, s.reference, o).reach_end(), 3u);
-  // Names and validation.
-  EXPECT_EQ(reach_hand_from_string("open"), ReachHand::kOpen);
-  EXPECT_STREQ(to_string(ReachHand::kWarped), "warped");
-  EXPECT_THROW(reach_hand_from_string("closed"), std::invalid_argument);
-  LikelihoodOptions bad;
-  bad.reach_alpha = -1;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
-  bad.reach_alpha = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_NEAR(w, brute, 1e-9 * std::max(1.0, w));
+  EXPECT_GT(w, 0.0);
 }
 
 TEST(WarpTrajectory, RebasesTheWristAndRampsTheConfigurationToTheCandidate) {

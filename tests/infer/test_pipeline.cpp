@@ -162,48 +162,6 @@ TEST(Reachability, APlanThatStartsWithTheCloudInsideTheOpenHandIsUnreachable) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
-TEST(Upright, VonMisesFisherCostOfTheWristsUpDirectionAgainstTheExamples) {
-  // Example 0 grasps with the world's up along the wrist's −x; example 1 along +y.
-  learn::TypeModel type;
-  type.name = "t";
-  type.examples.resize(1);
-  const Eigen::Quaterniond r0(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));  // wrist x → world −z
-  type.examples[0].object_T_wrist = Pose(Eigen::Vector3d(0.1, 0, 0), r0);
-  ASSERT_TRUE((r0.conjugate() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-12));
-  const double kappa = 8.0;
-  // The example's own orientation, anywhere and turned about the vertical: cost 0.
-  for (double yaw : {0.0, 0.7, -2.5}) {
-    const Eigen::Quaterniond r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * r0;
-    EXPECT_NEAR(upright_cost(type, Pose(Eigen::Vector3d(1, 2, 3), r), kappa), 0.0, 1e-12) << yaw;
-  }
-  // Tilted by θ about a horizontal axis: κ(1 − cos θ), one example.
-  for (double theta : {0.3, 1.0, M_PI / 2, M_PI}) {
-    const Eigen::Quaterniond r = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX()) * r0;
-    EXPECT_NEAR(upright_cost(type, Pose(Eigen::Vector3d::Zero(), r), kappa), kappa * (1 - std::cos(theta)), 1e-9)
-        << theta;
-  }
-  // Two examples 90° apart: at the first, −log((1 + e^{−κ})/2).
-  type.examples.resize(2);
-  const Eigen::Quaterniond r1(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));  // up along wrist +y
-  ASSERT_TRUE((r1.conjugate() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
-  type.examples[1].object_T_wrist = Pose(Eigen::Vector3d::Zero(), r1);
-  const double at_kernel = -std::log((1 + std::exp(-kappa)) / 2);
-  EXPECT_NEAR(upright_cost(type, Pose(Eigen::Vector3d::Zero(), r0), kappa), at_kernel, 1e-12);
-  EXPECT_NEAR(upright_cost(type, Pose(Eigen::Vector3d::Zero(), r1), kappa), at_kernel, 1e-12);
-  // A huge κ stays finite (log-sum-exp): far from both, κ(1 − cos) of the nearer + log 2.
-  const double big = 1e4;
-  const Eigen::Quaterniond down = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) * r0;  // up along wrist +x
-  EXPECT_NEAR(upright_cost(type, Pose(Eigen::Vector3d::Zero(), down), big), big * 1.0 + std::log(2.0), 1e-6);
-  EXPECT_THROW(upright_cost(type, Pose(), 0.0), std::invalid_argument);
-  EXPECT_THROW(upright_cost(learn::TypeModel{}, Pose(), kappa), std::invalid_argument);
-  InferOptions o;
-  o.upright_weight = -1;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
-  o.upright_weight = 1;
-  o.upright_kappa = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(o.validate(), std::invalid_argument);
-}
-
 TEST(Annealing, FindsTheKnownOptimumOfASingleKernelModel) {
   // Q: one kernel at s*; C: one kernel at q* = 0.3. The optimum of Eq. 21 puts the tip at s*
   // with q = q*: wrist* = s* · wrist_T_tip(q*)⁻¹.
@@ -413,27 +371,6 @@ TEST(Infer, PlansThatStartInsideTheCloudArePruned) {
   double deepest = 0.0;
   for (const RankedGrasp& g : unchecked.grasps) deepest = std::max(deepest, start_depth(g));
   EXPECT_GT(deepest, 0.005);
-}
-
-TEST(Infer, MatchedToMotorSetsTheReachHandOfTheCollisionExpert) {
-  // After-arrival executes the reach with the open hand: with α > 0, W poses the open hand
-  // there with that α; α = 0 or the recorded profile keep the paper's W. Nothing else changes.
-  InferOptions o = flat_patch_options();
-  o.likelihood.collision_alpha = 250;
-  const InferOptions open = matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, 1000);
-  EXPECT_EQ(open.likelihood.reach_hand, ReachHand::kOpen);
-  EXPECT_EQ(open.likelihood.reach_alpha, 1000);
-  EXPECT_EQ(open.likelihood.collision_alpha, 250);
-  EXPECT_EQ(open.seeds, o.seeds);
-  EXPECT_EQ(matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, 300).likelihood.reach_alpha, 300);
-  const InferOptions off = matched_to_motor(open, sim::MotorProfile::kCloseAfterArrival, 0);
-  EXPECT_EQ(off.likelihood.reach_hand, ReachHand::kWarped);
-  EXPECT_EQ(off.likelihood.reach_alpha, 0.0);
-  const InferOptions paper = matched_to_motor(open, sim::MotorProfile::kRecorded, 1000);
-  EXPECT_EQ(paper.likelihood.reach_hand, ReachHand::kWarped);
-  EXPECT_EQ(paper.likelihood.reach_alpha, 0.0);
-  EXPECT_THROW(matched_to_motor(o, sim::MotorProfile::kCloseAfterArrival, -1), std::invalid_argument);
-  EXPECT_THROW(matched_to_motor(o, sim::MotorProfile::kRecorded, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
 
 struct SoftHandData {
@@ -659,22 +596,6 @@ TEST(Infer, WithOneTypeBothSelectionsAreTheSameSearch) {
             sim::grasp_plan_to_json(to_grasp_plan(across, d.hand, "mug_round")));
 }
 
-TEST(Infer, UprightExpertAddsItsWeightedCostToTheRanking) {
-  const SoftHandData& d = softhand_data();
-  InferOptions o = small_options();
-  o.upright_weight = 2.0;
-  Rng rng(11);
-  const InferResult r = infer(d.models, d.cloud, d.hand, o, rng);
-  ASSERT_FALSE(r.grasps.empty());
-  bool some_nonzero = false;
-  for (const RankedGrasp& g : r.grasps) {
-    const double u = upright_cost(*d.models.type(g.type), g.world_T_wrist, o.upright_kappa);
-    EXPECT_NEAR(g.cost, g.terms.normalised() + 2.0 * u, 1e-9) << g.type;
-    some_nonzero = some_nonzero || u > 1e-6;
-  }
-  EXPECT_TRUE(some_nonzero);
-}
-
 TEST(Infer, BadInputsGiveClearErrors) {
   const SoftHandData& d = softhand_data();
   InferOptions o = small_options();
@@ -709,11 +630,6 @@ TEST(Infer, BadInputsGiveClearErrors) {
   EXPECT_THROW(infer(d.models, d.cloud, d.hand, o, rng), std::invalid_argument);
   o = small_options();
   o.seeds = 0;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
-  o = small_options();
-  o.surface_match_weight = -1;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
-  o.surface_match_weight = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 

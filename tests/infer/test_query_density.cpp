@@ -221,25 +221,6 @@ TEST(QueryDensity, FlatPatchPutsTheLinkAtTheModelsOffsetAboveThePlane) {
   EXPECT_GT(q.effective_sample_size(), 0.8 * 4000);
 }
 
-// log_mass is Alg. 1's mean weight before normalisation, E_O[M(r̂)]. On the flat patch the
-// object model draws r̂ ~ N2(0, s² I) (s its descriptor bandwidth) and M's curvature marginal
-// is ½ N2(0, 2² I) + ½ N2((60, 0), 2² I), so analytically
-// E[M(r̂)] = ½ / (2π (2² + s²)) (the second component contributes < 1e-190).
-TEST(QueryDensity, LogMassIsTheMeanUnnormalisedWeight) {
-  const cloud::ObjectModel object = flat_patch();
-  const learn::ContactModel contact = two_kernel_contact_model();
-  QueryOptions o;
-  o.kernels = 20000;
-  Rng rng(11);
-  const QueryDensity q = make_query_density(contact, object, o, rng);
-  const double s = object.density.bandwidth().descriptor;
-  const double expected = std::log(0.5 / (2 * M_PI * (4.0 + s * s)));
-  EXPECT_NEAR(q.log_mass(), expected, 0.02) << "s = " << s;
-  // A query density not made by Alg. 1 has no mass.
-  const QueryDensity plain({Pose()}, {1.0}, 0.01, 100.0, 0, "l");
-  EXPECT_TRUE(std::isnan(plain.log_mass()));
-}
-
 TEST(QueryDensity, NegligibleKernelsAreDroppedWithinTheCutOffsBound) {
   // A contact model whose curvature (3, 0) /m with σ_r = 0.3 sits in the tail of the flat
   // patch's r̂ ~ N(0, 1): Alg. 1's weights span many orders of magnitude.
@@ -466,7 +447,6 @@ TEST(QueryDensities, OnePerContactModelIndependentOfThreadsAndOrder) {
           ASSERT_EQ(alone.density().weights()[j], one[t][e][k].density().weights()[j]);
           ASSERT_EQ(three[t][e][k].density().weights()[j], one[t][e][k].density().weights()[j]);
         }
-        EXPECT_EQ(alone.log_mass(), one[t][e][k].log_mass());
         EXPECT_NE(other[t][e][k].density().kernels().front().position, a.front().position);
       }
     }

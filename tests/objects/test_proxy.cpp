@@ -4,8 +4,6 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
-#include <set>
-#include <tuple>
 #include <string>
 #include <vector>
 #include <stdexcept>
@@ -93,171 +91,8 @@ TEST(Proxy, PointsOutsideTheWallBecomeHandleBoxes) {
   EXPECT_NEAR((handled.table_T_object.position - plain.table_T_object.position).norm(), 0.0, 1e-9);
 }
 
-// The handle's hidden back (handle_depth): the seen voxels are kept, and exactly the voxels on
-// the segments from each handle point to handle_depth behind it along the ray from the
-// viewpoint are added (against a brute force over the voxels near each segment); the wall and
-// its mass are untouched, the mass grows by the added boxes'.
-TEST(Proxy, AHandlesHiddenBackFillsTheVoxelsBehindItAlongTheViewRay) {
-  const double cx = 0.1, cy = -0.2, r = 0.05, h = 0.12, t = 0.004;
-  cloud::PointCloud view = cylinder_view(cx, cy, r, h, t, true);
-  view.viewpoint = Eigen::Vector3d(cx + 0.5, cy + 0.2, 0.4);
-  const Object plain = proxy_from_cloud(view);
-  ProxyOptions zero;
-  zero.handle_depth = 0.0;
-  EXPECT_EQ(proxy_from_cloud(view, zero).mesh.vertices, plain.mesh.vertices);
-  ProxyOptions deep;
-  deep.handle_depth = 0.01;
-  const Object p = proxy_from_cloud(view, deep);
-  ASSERT_EQ((p.table_T_object.position - plain.table_T_object.position).norm(), 0.0);
-  const Eigen::Vector3d axis = plain.table_T_object.position;
-  const double v = deep.handle_voxel;
-  // the boxes' voxels (object frame: the axis at the origin), each proxy's
-  auto boxes = [&](const Object& o) {
-    std::set<std::tuple<int, int, int>> out;
-    for (const Shape& sh : o.shapes)
-      if (sh.kind == Shape::Kind::Box && std::abs(sh.size.x() - v) < 1e-12) {
-        const Eigen::Vector3d q = sh.object_T_shape.position / v;
-        out.insert({static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z()))});
-      }
-    return out;
-  };
-  auto voxel = [&](const Eigen::Vector3d& world) {
-    const Eigen::Vector3d q = (world - axis) / v;
-    return std::tuple<int, int, int>{static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-                                     static_cast<int>(std::floor(q.z()))};
-  };
-  // The brute force: every voxel near each of the fixture's 30 handle points' segments, kept if
-  // the segment meets it (the slab test: the parameter intervals inside the three slabs overlap).
-  std::set<std::tuple<int, int, int>> expected;
-  for (std::size_t n = view.points.size() - 30; n < view.points.size(); ++n) {
-    const Eigen::Vector3d a = (view.points[n] - axis) / v;
-    const Eigen::Vector3d b = a + (deep.handle_depth / v) * (view.points[n] - view.viewpoint).normalized();
-    const auto [i0, j0, k0] = voxel(view.points[n]);
-    for (int i = i0 - 3; i <= i0 + 3; ++i)
-      for (int j = j0 - 3; j <= j0 + 3; ++j)
-        for (int k = std::max(0, k0 - 3); k <= k0 + 3; ++k) {
-          double lo = 0.0, hi = 1.0;
-          const Eigen::Vector3d cell(i, j, k);
-          for (int ax = 0; ax < 3; ++ax) {
-            const double d = b[ax] - a[ax];
-            if (std::abs(d) < 1e-15) {
-              if (a[ax] < cell[ax] || a[ax] >= cell[ax] + 1.0) hi = -1.0;
-            } else {
-              const double t0 = (cell[ax] - a[ax]) / d, t1 = (cell[ax] + 1.0 - a[ax]) / d;
-              lo = std::max(lo, std::min(t0, t1));
-              hi = std::min(hi, std::max(t0, t1));
-            }
-          }
-          if (lo < hi) expected.insert({i, j, k});
-        }
-  }
-  const auto seen = boxes(plain), all = boxes(p);
-  EXPECT_EQ(all, expected);
-  EXPECT_GT(all.size(), seen.size() + 5);
-  for (const auto& b : seen) EXPECT_TRUE(all.count(b));
-  EXPECT_EQ(p.shapes.size() - all.size(), plain.shapes.size() - seen.size());  // the wall's shapes
-  const double box_mass = deep.handle_density_fraction * deep.areal_density / deep.wall_thickness * v * v * v;
-  EXPECT_NEAR(p.mass_kg - plain.mass_kg, box_mass * static_cast<double>(all.size() - seen.size()), 1e-9);
-  // a cloud whose viewpoint is unknown (the default origin, inside its box) is refused
-  cloud::PointCloud no_camera = cylinder_view(0.0, 0.0, r, h, t, true);
-  EXPECT_THROW(proxy_from_cloud(no_camera, deep), std::invalid_argument);
-  EXPECT_NO_THROW(proxy_from_cloud(no_camera));
-  for (double d : {-0.001, 0.2, std::numeric_limits<double>::quiet_NaN()}) {
-    ProxyOptions bad;
-    bad.handle_depth = d;
-    EXPECT_THROW(bad.validate(), std::invalid_argument) << d;
-  }
-}
-
-// On a real handle seen by the default camera (the dev tankard's 17 mm D handle), the boxes
-// behind the seen side hold more of the handle's hidden surface: the share of the handle's mesh
-// vertices inside some box grows, and the added boxes stay on the handle (their centres within a
-// voxel of its surface).
-TEST(Proxy, TheHandlesBackPriorCoversMoreOfARealHandle) {
-  const Object tankard = make_object("tankard");
-  Rng rng(5);
-  const cloud::PointCloud view = cloud::sense(world_mesh(tankard), camera_looking_at(tankard), rng).cloud;
-  ProxyOptions deep;
-  deep.handle_depth = 0.01;
-  const Object plain = proxy_from_cloud(view), p = proxy_from_cloud(view, deep);
-  // the handle's vertices: more than 5 mm outside the 43 mm wall, world frame
-  std::vector<Eigen::Vector3d> handle;
-  for (const Eigen::Vector3d& q : world_mesh(tankard).vertices)
-    if (std::hypot(q.x() - tankard.table_T_object.position.x(), q.y() - tankard.table_T_object.position.y()) > 0.048)
-      handle.push_back(q);
-  ASSERT_GT(handle.size(), 50u);
-  auto covered = [&](const Object& o) {
-    int n = 0;
-    for (const Eigen::Vector3d& q : handle) {
-      const Eigen::Vector3d local = q - o.table_T_object.position;
-      for (const Shape& sh : o.shapes)
-        if (sh.kind == Shape::Kind::Box && signed_distance(sh, local) <= 0.0) {
-          ++n;
-          break;
-        }
-    }
-    return static_cast<double>(n) / static_cast<double>(handle.size());
-  };
-  const double before = covered(plain), after = covered(p);
-  RecordProperty("handle_vertices_covered_before", std::to_string(before));
-  RecordProperty("handle_vertices_covered_after", std::to_string(after));
-  EXPECT_GT(after, before + 0.1) << before << " -> " << after;
-  std::vector<double> off;  // the added boxes' centres' distance to the handle's nearest vertex
-  for (std::size_t i = plain.shapes.size(); i < p.shapes.size(); ++i) {
-    const Eigen::Vector3d c = p.shapes[i].object_T_shape.position + p.table_T_object.position;
-    double best = 1e9;
-    for (const Eigen::Vector3d& q : handle) best = std::min(best, (q - c).norm());
-    off.push_back(best);
-  }
-  ASSERT_FALSE(off.empty());
-  std::sort(off.begin(), off.end());
-  EXPECT_LT(off[off.size() / 2], deep.handle_voxel) << "the added boxes are off the handle";
-}
-
-// A bail raised over the rim (a pail's): a thin arch of points from 1 cm below the rim at +-y
-// up to 8 cm above it. The wall ends within a slab over the rim's slab (the highest holding a
-// quarter of the densest's points) and the arch becomes boxes; with rim_fraction 0 (session
-// 18's proxy) the wall went up to the arch's top.
-TEST(Proxy, TheWallEndsAtTheRimAndARaisedBailBecomesBoxes) {
-  const double r = 0.06, h = 0.15, t = 0.004;
-  cloud::PointCloud view = cylinder_view(0.0, 0.0, r, h, t, false);
-  for (int i = 0; i <= 60; ++i) {  // the arch: y = r cos(a), z = h - 1 cm + 9 cm sin(a), a in [0, pi]
-    const double a = kPi * i / 60.0;
-    for (double dx : {-0.002, 0.002}) view.points.emplace_back(dx, r * std::cos(a), h - 0.01 + 0.09 * std::sin(a));
-  }
-  ProxyOptions rim;
-  rim.rim_fraction = 0.25;
-  ProxyOptions top = rim;
-  top.rim_fraction = 0.0;
-  const Object p = proxy_from_cloud(view, rim), old = proxy_from_cloud(view, top);
-  // wall vertices towards the camera (+x, away from the bail's plane) more than the allowed
-  // slab over the rim's slab (the wall ends one slab over it: at most 2 slabs above the rim)
-  auto wall_above = [&](const Object& o) {
-    int n = 0;
-    for (const Eigen::Vector3d& v : o.mesh.vertices)
-      if (v.x() > 0.8 * r && v.z() > h + 2.0 * rim.rim_slab + 1e-9) ++n;
-    return n;
-  };
-  EXPECT_EQ(wall_above(p), 0) << "the wall goes on above the rim";
-  EXPECT_GT(wall_above(old), 0) << "the fixture's bail does not raise the old proxy's wall";
-  EXPECT_NEAR(p.bounds_max.z(), h + 0.08, 0.01);  // the bail's boxes reach the arch's top
-  EXPECT_LT(p.mass_kg, old.mass_kg);              // boxes of a handle's density instead of a wall
-  EXPECT_GT(p.shapes.size(), proxy_from_cloud(cylinder_view(0.0, 0.0, r, h, t, false), rim).shapes.size());
-  // without a bail nothing changes: the top slab of this even view holds a full share
-  const cloud::PointCloud plain = cylinder_view(0.1, -0.2, 0.05, 0.12, t, false);
-  EXPECT_EQ(proxy_from_cloud(plain, rim).mesh.vertices, proxy_from_cloud(plain, top).mesh.vertices);
-  for (double f : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
-    ProxyOptions bad;
-    bad.rim_fraction = f;
-    EXPECT_THROW(bad.validate(), std::invalid_argument) << f;
-  }
-  ProxyOptions bad;
-  bad.rim_slab = 0.0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
-}
-
-// The twelve dev objects the mass priors were fitted on; the dev set has two more (its ends of
-// mass, catalogue.cpp), which the priors were not fitted on.
+// The twelve dev objects the areal density was fitted on; the dev set has two more (its ends of
+// mass, catalogue.cpp), which it was not fitted on.
 const std::vector<std::string>& prior_fit_names() {
   static const std::vector<std::string> names = {"tea_mug", "conical_mug", "tankard",     "milk_jug",
                                                  "sauce_pot", "wine_cooler", "pail",      "tumbler",
@@ -283,57 +118,6 @@ TEST(Proxy, DefaultArealDensityIsTheDevObjectsMedian) {
   std::sort(per_object.begin(), per_object.end());
   EXPECT_NEAR(ProxyOptions{}.areal_density, per_object[per_object.size() / 2], 1e-9);
   EXPECT_EQ(ProxyOptions{}.areal_density, kDevArealDensity);
-}
-
-// The size-aware prior's constants are what the header says: the least-squares line of
-// log(mass) on log(half the mesh area) over the twelve dev objects it was fitted on (closed
-// form, normal equations).
-TEST(Proxy, SizeAwareMassPriorIsTheDevObjectsLeastSquaresFit) {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const std::string& name : prior_fit_names()) {
-    const Object o = make_object(name);
-    const double x = std::log(0.5 * o.mesh.surface_area()), y = std::log(o.mass_kg);
-    n += 1;
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  ASSERT_EQ(n, 12.0);
-  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), c = std::exp((sy - b * sx) / n);
-  EXPECT_NEAR(kDevMassExponent, b, 1e-12);
-  EXPECT_NEAR(kDevMassCoefficient, c, 1e-12);
-  EXPECT_GT(b, 0.3);  // the point of the prior: mass grows much slower than the area
-  EXPECT_LT(b, 0.6);
-}
-
-// With mass_exponent b the mass is areal_density * A^b, A the area the linear prior
-// multiplies (its mass over its areal density); the shape, the centre of mass and the inertia
-// per kilogram are the linear prior's; as b -> 1 (with the linear prior's coefficient) the
-// scaled path tends to the linear prior, so A is the area the linear prior multiplies.
-TEST(Proxy, SizeAwareMassPriorScalesOnlyTheMass) {
-  for (bool handle : {false, true}) {
-    const cloud::PointCloud view = cylinder_view(0.1, -0.2, 0.09, 0.25, 0.004, handle);
-    const Object linear = proxy_from_cloud(view);
-    ProxyOptions near_one;
-    near_one.mass_exponent = 1.0 + 1e-9;
-    const Object same = proxy_from_cloud(view, near_one);
-    EXPECT_NE(same.mass_kg, linear.mass_kg);  // the scaled path ran
-    EXPECT_NEAR(same.mass_kg, linear.mass_kg, 1e-8 * linear.mass_kg);
-    EXPECT_NEAR((same.inertia - linear.inertia).norm(), 0.0, 1e-8 * linear.inertia.norm());
-    ProxyOptions sized;
-    sized.areal_density = kDevMassCoefficient;
-    sized.mass_exponent = kDevMassExponent;
-    const Object p = proxy_from_cloud(view, sized);
-    const double area = linear.mass_kg / kDevArealDensity;
-    EXPECT_NEAR(p.mass_kg, kDevMassCoefficient * std::pow(area, kDevMassExponent), 1e-12);
-    EXPECT_LT(p.mass_kg, 0.8 * linear.mass_kg) << "a large thin vessel is lighter than the linear prior says";
-    EXPECT_EQ(p.mesh.vertices, linear.mesh.vertices);
-    EXPECT_EQ(p.shapes.size(), linear.shapes.size());
-    EXPECT_NEAR((p.centre_of_mass - linear.centre_of_mass).norm(), 0.0, 1e-12);
-    EXPECT_NEAR((p.inertia / p.mass_kg - linear.inertia / linear.mass_kg).norm(), 0.0, 1e-12);
-    EXPECT_EQ(p.material_volume_m3, linear.material_volume_m3);
-  }
 }
 
 // The same mesh, mass, inertia and centre of mass (only the collision shapes may differ).
@@ -445,7 +229,6 @@ TEST(Proxy, RefusesTooFewPointsNonFinitePointsAndBadOptions) {
     }
   };
   const double qnan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  refused("mass_exponent", &ProxyOptions::mass_exponent, {0.0, -0.5, qnan, inf});
   bad = ProxyOptions{};
   bad.band = 0.005;  // under twice the wall
   EXPECT_THROW(bad.validate(), std::invalid_argument);

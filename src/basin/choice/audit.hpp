@@ -31,7 +31,7 @@ struct AuditOutcome {
 
 /// One ranked grasp of a trial as the audit tried it.
 struct CandidateRecord {
-  int rank = 0;                 ///< its place in the ranking (0: the best; with verify_per_type not consecutive)
+  int rank = 0;                 ///< its place in the ranking (0: the best)
   std::string grasp_type;
   int example = -1;
   double likelihood = 0.0;      ///< Eq. 24

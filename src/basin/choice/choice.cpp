@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,9 +11,7 @@ namespace basin::choice {
 std::vector<std::size_t> candidate_ranks(const infer::InferResult& result, const ChoiceOptions& options) {
   const std::size_t wanted = static_cast<std::size_t>(std::max(options.verify_top, options.audit_top));
   std::vector<std::size_t> ranks;
-  std::map<std::string, int> per_type;
-  for (std::size_t i = 0; i < result.grasps.size() && ranks.size() < wanted; ++i)
-    if (options.verify_per_type == 0 || per_type[result.grasps[i].type]++ < options.verify_per_type) ranks.push_back(i);
+  for (std::size_t i = 0; i < result.grasps.size() && ranks.size() < wanted; ++i) ranks.push_back(i);
   return ranks;
 }
 
@@ -50,26 +47,17 @@ std::size_t verify(const hand::HandModel& hand, LazyProxy& proxy, const std::vec
                    Choice* out) {
   if (ranks.empty() || !proxy.get()) return 0;
   const std::size_t n = std::min(executed.size(), static_cast<std::size_t>(options.verify_top));
-  const ProxyChoice chosen =
-      choose_on_proxy(hand, *proxy.get(), executed, n, execution.trial, options.verify, execution.verify_errors);
+  const ProxyChoice chosen = choose_on_proxy(hand, *proxy.get(), executed, n, execution.trial);
   out->proxy_tried = chosen.tried;
   out->proxy_lifted = chosen.score;
   return ranks[chosen.index.value_or(0)];
 }
 
 // Step 4's prediction: `predicted` moved as the refinement moved `plan`'s final wrist pose to
-// `moved`'s (a shift), or turned about the final wrist position `kept_end` (the kept variant's)
-// as it turned it.
-Pose moved_prediction(Pose predicted, const sim::Grasp& plan, const sim::Grasp& moved, int index,
-                      const Eigen::Vector3d& kept_end) {
-  const Pose& from = plan.wrist_trajectory.back().world_T_wrist;
-  const Pose& to = moved.wrist_trajectory.back().world_T_wrist;
-  predicted.position += to.position - from.position;  // a turn keeps the final position (this is ~0)
-  if (index > kRefinementMoves) {                     // a turn: about the final wrist position, which the prediction is near
-    const Eigen::Quaterniond turn = to.rotation * from.rotation.conjugate();
-    predicted.position = kept_end + turn * (predicted.position - kept_end);
-    predicted.rotation = (turn * predicted.rotation).normalized();
-  }
+// `moved`'s (a shift).
+Pose moved_prediction(Pose predicted, const sim::Grasp& plan, const sim::Grasp& moved) {
+  predicted.position +=
+      moved.wrist_trajectory.back().world_T_wrist.position - plan.wrist_trajectory.back().world_T_wrist.position;
   return predicted;
 }
 
@@ -82,10 +70,8 @@ void refine(const hand::HandModel& hand, LazyProxy& proxy, const ChoiceOptions& 
   out->refined = r.index;
   out->refine_tried = r.tried;
   if (r.index == 0) return;
-  sim::Grasp kept = execution.kept(r.plan);
-  out->predicted_world_T_wrist = moved_prediction(out->predicted_world_T_wrist, out->plan, r.plan, r.index,
-                                                  kept.wrist_trajectory.back().world_T_wrist.position);
-  out->plan = std::move(kept);
+  out->predicted_world_T_wrist = moved_prediction(out->predicted_world_T_wrist, out->plan, r.plan);
+  out->plan = execution.kept(r.plan);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 //   1. the candidates: the ranked grasps the verification and the audit try (candidate_ranks),
 //      each as it would be executed (Execution::executed);
 //   2. the verification (verify_top > 0) picks one of them on the proxy guessed from the
-//      trial's cloud (choose_on_proxy under `verify`), else the best grasp stays;
+//      trial's cloud (choose_on_proxy), else the best grasp stays;
 //   3. the audit (audit_top > 0) tries the candidates on the proxy and on the object itself
 //      (audit_candidates); it changes nothing;
 //   4. the refinement (refine_offset_m > 0) replaces the plan by the neighbour that lifts the
@@ -31,17 +31,15 @@
 namespace basin::choice {
 
 /// The ranked grasps the verification and the audit try, as places in result.grasps: the
-/// first max(verify_top, audit_top), or with verify_per_type > 0 the best verify_per_type of
-/// each grasp type, in rank order, as many.
+/// first max(verify_top, audit_top).
 std::vector<std::size_t> candidate_ranks(const infer::InferResult& result, const ChoiceOptions& options);
 
 /// One trial's choice.
 struct Choice {
   /// The executed grasp's place in the ranking (0: the best).
   std::size_t rank = 0;
-  /// The verification: proxy trials run (each candidate up to verify.trials()), and the
-  /// executed grasp's score (how many of its trials lifted the proxy; 0 when none of any
-  /// candidate did). 0, 0 without verification or without a proxy.
+  /// The verification: proxy trials run (one per candidate tried), and whether the executed
+  /// grasp lifted the proxy (1, else 0). 0, 0 without verification or without a proxy.
   int proxy_tried = 0;
   int proxy_lifted = 0;
   /// The refinement: the variant executed (refinement_variants' index; 0: the plan itself,
@@ -52,8 +50,8 @@ struct Choice {
   std::vector<CandidateRecord> candidates;
   /// The plan to execute, with the recorded motor signal, kept (Execution::keep).
   sim::Grasp plan;
-  /// The predicted equilibrium's wrist pose: the ranked grasp's, moved or turned as the
-  /// refinement moved or turned the plan.
+  /// The predicted equilibrium's wrist pose: the ranked grasp's, moved as the refinement
+  /// moved the plan.
   Pose predicted_world_T_wrist;
   /// Wall times: the verification and the refinement together; the audit.
   double verify_s = 0.0;

@@ -2,16 +2,15 @@
 //
 // Three steps may follow inference before a plan is executed (all past the paper, all off by
 // default, so that the defaults are the paper's "execute the best grasp"; the `basin`
-// command's defaults turn on the first two: cli::kDefaultVerifyTop, cli::kDefaultRefineMetres;
-// why: docs/decisions.md):
+// command's defaults turn on the verification and the refinement: cli::kDefaultVerifyTop,
+// cli::kDefaultRefineMetres; why: docs/decisions.md):
 //   * the verification: the first ranked grasps, each tried (lift test only) on a proxy body
-//     guessed from the trial's cloud; the one that lifts it most often is executed;
+//     guessed from the trial's cloud; the first that lifts it is executed;
 //   * the candidate audit (a diagnostic that changes no choice): each of the first ranked
 //     grasps also tried once on the proxy and on the object itself, so that choice rules can
 //     be scored offline;
-//   * the local refinement: the plan about to be executed and copies of it moved (and turned)
-//     about its final wrist pose, tried on the proxy; the one that lifts it most often is
-//     executed.
+//   * the local refinement: the plan about to be executed and copies of it moved about its
+//     final wrist pose, tried on the proxy; the one that lifts it most often is executed.
 #pragma once
 
 #include <functional>
@@ -20,7 +19,6 @@
 
 #include "basin/choice/proxy_choice.hpp"
 #include "basin/core/rng.hpp"
-#include "basin/infer/pipeline.hpp"
 #include "basin/objects/proxy.hpp"
 #include "basin/sim/trial.hpp"
 
@@ -30,22 +28,12 @@ namespace basin::choice {
 /// std::invalid_argument naming the field and the value.
 struct ChoiceOptions {
   /// The verification (0, off: the best grasp is executed): the first verify_top candidates
-  /// (candidate_ranks) are each tried, lift test only, on a proxy body guessed from the trial's
-  /// cloud (objects::proxy_from_cloud with `proxy`), in rank order, under `verify`
-  /// (choose_on_proxy), and the one that lifts the proxy most often is executed, ties to the
-  /// better rank (with verify.errors = 0: the first that lifts it); if none does, the best is.
-  /// The proxy trials use the trial options without their disturbances; the execution's error
-  /// (if any) is not applied to them. Capped by the ranked list's length.
+  /// (candidate_ranks) are each tried once, as planned, lift test only, on a proxy body
+  /// guessed from the trial's cloud (objects::proxy_from_cloud with `proxy`), in rank order
+  /// (choose_on_proxy with the plain check), and the first that lifts it is executed; if none
+  /// does, the best is. The proxy trials use the trial options without their disturbances; the
+  /// execution's error (if any) is not applied to them. Capped by the ranked list's length.
   int verify_top = 0;
-  /// The verification's robustness (ProxyCheck): 0 errors, the default, is the plain check.
-  ProxyCheck verify;
-  /// Which ranked grasps the verification and the audit try (0, the best overall, by
-  /// default): > 0 makes them the best verify_per_type grasps of each grasp type, in rank order
-  /// (rank 0 first, up to verify_per_type × types grasps; verify_top and audit_top still cap
-  /// how many are tried), inference then keeping every ranked grasp (inference_for). The idea:
-  /// across types the best five are usually one type (105 of 144 dev trials), so the
-  /// verification cannot switch the type where the type is what fails.
-  int verify_per_type = 0;
   /// The proxy body guessed from the cloud, for the verification, the audit and the refinement.
   objects::ProxyOptions proxy;
   /// The candidate audit (a diagnostic that changes no choice; 0, off, by default): the first
@@ -63,15 +51,7 @@ struct ChoiceOptions {
   /// millimetres, so prefer a plan whose neighbourhood lifts the guessed body. No proxy: no
   /// refinement. Finite and >= 0.
   double refine_offset_m = 0.0;
-  /// The refinement's turns (an experiment; 0, off, by default): > 0 appends six more
-  /// variants, the plan turned by +-refine_turn_rad about the x, y, z axes of its final wrist
-  /// frame about the final wrist position, tried after the six moves (so a move that lifts the
-  /// proxy every time still stops the search first). Needs refine_offset_m > 0; finite, in
-  /// [0, pi).
-  double refine_turn_rad = 0.0;
-  /// The refinement's trials (2 wrist errors each; with refine.margin > 0, an experiment: a
-  /// variant that lifts the proxy every time stops the search only if it held it within that
-  /// margin, see ProxyCheck).
+  /// The refinement's trials (2 wrist errors each).
   ProxyCheck refine{2};
 
   bool verifies() const { return verify_top > 0; }
@@ -81,10 +61,6 @@ struct ChoiceOptions {
   bool any() const { return verifies() || audits() || refines(); }
   void validate() const;
 };
-
-/// `infer` as the choice needs inference to run: with verify_per_type > 0 every ranked grasp
-/// is kept (infer.top raised; the ranking is the same, only not truncated).
-infer::InferOptions inference_for(infer::InferOptions infer, const ChoiceOptions& options);
 
 /// How the trial's plan will be executed, which the choice's proxy trials imitate, and where
 /// their wrist errors come from.
@@ -98,9 +74,7 @@ struct Execution {
   /// as it is. The candidates pass through it before they are tried, the executed plan before
   /// it is returned (the refinement's variants are tried as moved from the kept plan).
   std::function<sim::Grasp(sim::Grasp)> keep;
-  /// The verification's wrist errors (candidate i's from verify_errors.split(i)) and the
-  /// refinement's (variant i's from refine_errors.split(i)).
-  Rng verify_errors{0};
+  /// The refinement's wrist errors (variant i's from refine_errors.split(i)).
   Rng refine_errors{0};
 
   /// `plan` through `keep`.

@@ -14,38 +14,24 @@ void ProxyCheck::validate(const std::string& name) const {
   if (errors < 0) bad("errors", ">= 0", std::to_string(errors));
   if (!(error_m >= 0) || !std::isfinite(error_m)) bad("error_m", "finite and >= 0", std::to_string(error_m));
   if (!(error_rad >= 0) || !std::isfinite(error_rad)) bad("error_rad", "finite and >= 0", std::to_string(error_rad));
-  if (!(margin >= 0 && margin <= 1)) bad("margin", "in [0, 1]", std::to_string(margin));
-  if (!(light >= 0 && light <= 1)) bad("light", "in [0, 1]", std::to_string(light));
 }
 
-double lift_margin(const sim::TrialResult& result, const sim::TrialOptions& trial) {
-  if (!result.success_lift) return std::numeric_limits<double>::infinity();
-  return std::max(result.displacement_m / trial.max_displacement, result.rotation_deg / trial.max_rotation_deg);
-}
-
-ProxyChoice choose_by_trials(std::size_t k, int per_grasp, double margin,
-                             const std::function<ProxyTrial(std::size_t, int)>& run) {
+ProxyChoice choose_by_trials(std::size_t k, int per_grasp, const std::function<bool(std::size_t, int)>& run) {
   ProxyChoice choice;
-  auto done = [&] { return choice.score == per_grasp && (margin <= 0 || choice.margin < margin); };
-  for (std::size_t i = 0; i < k && !done(); ++i) {
+  for (std::size_t i = 0; i < k && choice.score < per_grasp; ++i) {
     int score = 0;
-    double worst = 0.0;
     bool out = false;  // this grasp can no longer be chosen: its last trials are skipped
     for (int j = 0; j < per_grasp && !out; ++j) {
-      const ProxyTrial t = run(i, j);
+      if (run(i, j)) ++score;
       ++choice.tried;
-      if (t.lift) ++score;
-      worst = std::max(worst, t.lift ? t.margin : std::numeric_limits<double>::infinity());
       const int most = score + per_grasp - 1 - j;  // its score if every trial left lifts
-      // Ties go to the better rank (the best so far) unless a margin breaks them.
-      out = j + 1 < per_grasp && choice.score > 0 &&
-            (most < choice.score || (most == choice.score && (margin <= 0 || worst >= choice.margin)));
+      // Ties go to the better rank (the best so far).
+      out = j + 1 < per_grasp && choice.score > 0 && most <= choice.score;
     }
     if (out) continue;
-    if (score > choice.score || (margin > 0 && score > 0 && score == choice.score && worst < choice.margin)) {
+    if (score > choice.score) {
       choice.index = i;
       choice.score = score;
-      choice.margin = worst;
     }
   }
   return choice;
@@ -61,21 +47,12 @@ ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& 
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check, const Rng& errors) {
   check.validate();
   trial = lift_test(trial);
-  objects::Object light;  // the light copy (check.light > 0): the same shapes, a fraction of the mass
-  if (check.light > 0) {
-    light = proxy;
-    light.mass_kg *= check.light;
-    light.inertia *= check.light;
-  }
   Rng rng(0);  // grasp i's wrist errors, drawn in order from errors.split(i)
-  return choose_by_trials(std::min(k, grasps.size()), check.trials(), check.margin, [&](std::size_t i, int j) {
+  return choose_by_trials(std::min(k, grasps.size()), check.trials(), [&](std::size_t i, int j) {
     if (j == 0) rng = errors.split(static_cast<std::uint64_t>(i));
-    const bool on_light = check.light > 0 && j == 1 + check.errors;
-    const sim::Grasp g = j == 0 || on_light
-                             ? grasps[i]
-                             : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
-    const sim::TrialResult r = sim::run_trial(hand, on_light ? light : proxy, g, trial);
-    return ProxyTrial{r.success_lift, lift_margin(r, trial)};
+    const sim::Grasp g =
+        j == 0 ? grasps[i] : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
+    return sim::run_trial(hand, proxy, g, trial).success_lift;
   });
 }
 

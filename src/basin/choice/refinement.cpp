@@ -6,12 +6,10 @@
 
 namespace basin::choice {
 
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad) {
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m) {
   grasp.validate();
   if (!(offset_m >= 0) || !std::isfinite(offset_m))
     throw std::invalid_argument("refinement_variants: the offset must be finite and >= 0, got " + std::to_string(offset_m));
-  if (!(turn_rad >= 0) || !(turn_rad < static_cast<double>(EIGEN_PI)))
-    throw std::invalid_argument("refinement_variants: the turn must be finite and in [0, pi), got " + std::to_string(turn_rad));
   const Eigen::Matrix3d axes = grasp.wrist_trajectory.back().world_T_wrist.rotation.toRotationMatrix();
   std::vector<sim::Grasp> out{grasp};
   for (int axis = 0; axis < 3; ++axis)
@@ -20,19 +18,11 @@ std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offs
       move.shift = sign * offset_m * axes.col(axis);
       out.push_back(sim::with_wrist_error(grasp, move));
     }
-  if (turn_rad > 0)
-    for (int axis = 0; axis < 3; ++axis)
-      for (double sign : {1.0, -1.0}) {
-        sim::WristError turn;
-        turn.rotation = sign * turn_rad * axes.col(axis);
-        out.push_back(sim::with_wrist_error(grasp, turn));
-      }
   return out;
 }
 
 const char* refinement_variant_name(int index) {
-  static const char* const kNames[] = {"the plan itself", "+x", "-x", "+y", "-y", "+z", "-z",
-                                       "+rx", "-rx", "+ry", "-ry", "+rz", "-rz"};
+  static const char* const kNames[] = {"the plan itself", "+x", "-x", "+y", "-y", "+z", "-z"};
   static_assert(sizeof kNames / sizeof kNames[0] == kMaxRefinementVariant + 1);
   if (index < 0 || index > kMaxRefinementVariant)
     throw std::invalid_argument("refinement_variant_name: no variant " + std::to_string(index));
@@ -41,7 +31,7 @@ const char* refinement_variant_name(int index) {
 
 Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const sim::Grasp& plan,
                            const ChoiceOptions& options, const Execution& execution) {
-  std::vector<sim::Grasp> moves = refinement_variants(plan, options.refine_offset_m, options.refine_turn_rad);
+  std::vector<sim::Grasp> moves = refinement_variants(plan, options.refine_offset_m);
   std::vector<sim::Grasp> variants;  // each as it would be executed
   for (const sim::Grasp& g : moves) variants.push_back(sim::with_motor_profile(g, execution.motor_profile));
   const ProxyChoice best =

@@ -1,10 +1,9 @@
 // basin/choice/refinement.hpp — the local refinement: a plan's neighbours tried on the proxy.
 //
 // A verdict often flips under millimetres of the wrist's final pose. The refinement tries
-// the plan about to be executed and copies of it moved along (and, as an experiment, turned
-// about) the axes of its final wrist frame on the proxy body, and executes the copy that lifts
-// the proxy most often, ties to the plan itself (ChoiceOptions::refine_offset_m; why:
-// docs/decisions.md).
+// the plan about to be executed and copies of it moved along the axes of its final wrist
+// frame on the proxy body, and executes the copy that lifts the proxy most often, ties to the
+// plan itself (ChoiceOptions::refine_offset_m; why: docs/decisions.md).
 #pragma once
 
 #include <vector>
@@ -17,20 +16,15 @@
 
 namespace basin::choice {
 
-/// The local refinement's plans (ChoiceOptions::refine_offset_m, refine_turn_rad): `grasp`
-/// itself, then `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn)
-/// by +offset_m and -offset_m along the x, then y, then z axis of its final wrist frame; with
-/// turn_rad > 0 six more, the trajectory turned (sim::with_wrist_error, no shift) by +turn_rad
-/// and -turn_rad about the x, then y, then z axis of that frame, about the final wrist
-/// position (7 variants, or 13). Throws std::invalid_argument for an invalid grasp, an offset
-/// that is not finite and >= 0, or a turn that is not finite and in [0, pi).
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m, double turn_rad = 0.0);
+/// The local refinement's plans (ChoiceOptions::refine_offset_m): `grasp` itself, then
+/// `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn) by +offset_m
+/// and -offset_m along the x, then y, then z axis of its final wrist frame (7 variants).
+/// Throws std::invalid_argument for an invalid grasp or an offset that is not finite and >= 0.
+std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m);
 
-/// refinement_variants' indices: 1..kRefinementMoves are the moves, the turns follow up to
-/// kMaxRefinementVariant; refinement_variant_name gives the names by index ("the plan itself",
-/// "+x", …, "-z", "+rx", …, "-rz").
-inline constexpr int kRefinementMoves = 6;
-inline constexpr int kMaxRefinementVariant = 2 * kRefinementMoves;
+/// refinement_variants' indices: 0 is the plan itself, 1..kMaxRefinementVariant the moves;
+/// refinement_variant_name gives the names by index ("the plan itself", "+x", …, "-z").
+inline constexpr int kMaxRefinementVariant = 6;
 const char* refinement_variant_name(int index);
 
 /// The refinement's outcome: the variant chosen (its index in refinement_variants; 0, the plan
@@ -43,7 +37,7 @@ struct Refinement {
 };
 
 /// The refinement of `plan` (the recorded motor signal, as kept) on `proxy`: its
-/// refinement_variants under options.refine_offset_m and refine_turn_rad, each executed with
+/// refinement_variants under options.refine_offset_m, each executed with
 /// execution.motor_profile, chosen among by choose_on_proxy under options.refine with the
 /// errors of execution.refine_errors.
 Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const sim::Grasp& plan,

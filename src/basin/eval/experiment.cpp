@@ -43,7 +43,7 @@ const char* planner_name(Planner planner) { return planner == Planner::kRandom ?
 }  // namespace
 
 void EvaluationOptions::validate() const {
-  infer::matched_to_motor(infer, motor_profile, reach_alpha).validate();  // the options inference will run with
+  infer.validate();
   trial.validate();
   camera.validate();
   if (placements < 1) throw std::invalid_argument("evaluation: placements must be >= 1, got " + std::to_string(placements));
@@ -144,10 +144,8 @@ Plan random_plan(const hand::HandModel& hand, const Sensed& s, const choice::Exe
 std::optional<Plan> inferred_plan(const learn::GraspModels& models, const hand::HandModel& hand, const Sensed& s,
                                   const EvaluationOptions& options, const choice::Execution& execution,
                                   const Progress& progress, TrialRecord* rec, double* audit_s) {
-  const infer::InferOptions io =
-      choice::inference_for(infer::matched_to_motor(options.infer, options.motor_profile, options.reach_alpha), options.choice);
   Rng plan_rng = s.stream.split(1);
-  const infer::InferResult result = infer::infer(models, s.view.cloud, hand, io, plan_rng, progress);
+  const infer::InferResult result = infer::infer(models, s.view.cloud, hand, options.infer, plan_rng, progress);
   if (result.grasps.empty()) {
     rec->reason = "no reachable grasp found";
     return std::nullopt;
@@ -221,7 +219,6 @@ std::optional<Plan> plan_trial(const learn::GraspModels& models, const hand::Han
   execution.trial = options.trial;
   execution.motor_profile = options.motor_profile;
   if (!options.plans_out.empty()) execution.keep = read_back;
-  execution.verify_errors = s.stream.split(3);
   execution.refine_errors = s.stream.split(4);
   std::optional<Plan> plan;
   try {

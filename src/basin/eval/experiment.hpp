@@ -20,8 +20,8 @@
 //
 // Every random choice flows from options.seed, through the trial's stream
 // Rng(seed).split(hash(name)).split(placement): sensing from split(0), planning from
-// split(1), the error of execution from split(2), the verification's wrist errors from
-// split(3), the refinement's from split(4). The same seed gives the same records.
+// split(1), the error of execution from split(2), the refinement's wrist errors from
+// split(4). The same seed gives the same records.
 //
 // What a trial saw and did can be asked for too (TrialDetail; scene.hpp makes pictures of
 // it); asking changes no record.
@@ -58,10 +58,6 @@ struct EvaluationOptions {
   Planner planner = Planner::kInference;
   /// How the inferred grasp's motor signal is executed (sim::MotorProfile).
   sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
-  /// An experiment, 0 (off) by default: > 0 with kCloseAfterArrival makes W pose the open
-  /// hand at the reach waypoints with this α (1/m; infer::matched_to_motor, applied to
-  /// `infer` before inference).
-  double reach_alpha = 0.0;
   /// Placements run concurrently by evaluate (each on its own thread, with inference's own
   /// threads inside it); ≥ 1. The records, the observer's calls and the per-trial progress
   /// line come out in the same order, and are the same, whatever the count (only the

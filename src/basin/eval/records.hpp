@@ -44,18 +44,15 @@ struct TrialRecord {
   /// The verification step (choice::ChoiceOptions::verify_top): the executed grasp's place in
   /// the ranking (0: the best), how many grasps were tried on the proxy (it stops at the first
   /// that lifts it), whether the executed one lifted it (1) or none did (0), and its wall time.
-  /// 0, 0, 0 without verification. With verify.errors > 0, proxy_tried counts trials (each
-  /// grasp up to 1 + errors) and proxy_lifted is the executed grasp's score (how many of its
-  /// proxy trials lifted it, 0 when none of any grasp did).
+  /// 0, 0, 0 without verification.
   int rank = 0;
   int proxy_tried = 0;
   int proxy_lifted = 0;
   double verify_s = 0.0;
   /// The local refinement (choice::ChoiceOptions::refine_offset_m): which of
   /// choice::refinement_variants was executed (0: the plan itself, also without refinement;
-  /// 1..6: moved along +x, -x, +y, -y, +z, -z of its final wrist frame; 7..12, with
-  /// refine_turn_rad: turned about +x, -x, +y, -y, +z, -z) and how many proxy trials it ran
-  /// (its time is in verify_s).
+  /// 1..6: moved along +x, -x, +y, -y, +z, -z of its final wrist frame) and how many proxy
+  /// trials it ran (its time is in verify_s).
   int refined = 0;
   int refine_tried = 0;
   /// The candidate audit's rows (choice::ChoiceOptions::audit_top; empty without it), by rank.

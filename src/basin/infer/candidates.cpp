@@ -261,7 +261,6 @@ double CandidateSet::selection_cost(std::size_t i, const Eigen::VectorXd& x, dou
   const GraspLikelihood& L = c.problems[j].likelihood();
   const bool prune = o.reachability.enabled && o.reachability.at_selection;
   const bool eq21 = o.likelihood.objective == Objective::kEq21;
-  double value;
   if (prune && eq21 && L.sweeps_warped_trajectory()) {
     // One pass over the trajectory serves both W and the reachability test.
     if (!starts_clear(s.hand, L, x, o.reachability, s.grid)) return std::numeric_limits<double>::infinity();
@@ -269,14 +268,11 @@ double CandidateSet::selection_cost(std::size_t i, const Eigen::VectorXd& x, dou
     sweep.stop_below_z = o.reachability.table_z - o.reachability.table_margin;
     const double w = L.collision(x, nullptr, &sweep);
     if (!reachable_after_sweep(sweep, o.reachability, s.centre)) return std::numeric_limits<double>::infinity();
-    value = L.normalised_cost_given_eq21_and_collision(x, cost, w);
-  } else {
-    if (prune && !reachable(i, x)) return std::numeric_limits<double>::infinity();
-    // Under Eq. 21 the candidate's cost already holds config + query.
-    value = eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
+    return L.normalised_cost_given_eq21_and_collision(x, cost, w);
   }
-  if (o.upright_weight > 0) value += o.upright_weight * upright_cost(*c.type, L.world_T_wrist(x), o.upright_kappa);
-  return value;
+  if (prune && !reachable(i, x)) return std::numeric_limits<double>::infinity();
+  // Under Eq. 21 the candidate's cost already holds config + query.
+  return eq21 ? L.normalised_cost_given_eq21(x, cost) : L.normalised_cost(x);
 }
 
 RankedGrasp CandidateSet::grasp(std::size_t i, const Eigen::VectorXd& x, bool* is_reachable) const {
@@ -302,12 +298,6 @@ RankedGrasp CandidateSet::grasp(std::size_t i, const Eigen::VectorXd& x, bool* i
   g.terms = L.terms(x);
   for (const QueryDensity& q : example_queries) g.query_links.push_back(q.link_name());
   g.cost = g.terms.normalised();
-  if (o.surface_match_weight > 0) {
-    double mismatch = 0.0;
-    for (const QueryDensity& q : example_queries) mismatch -= q.log_mass();
-    g.cost += o.surface_match_weight * g.terms.query_weight * mismatch;
-  }
-  if (o.upright_weight > 0) g.cost += o.upright_weight * upright_cost(*c.type, g.world_T_wrist, o.upright_kappa);
   if (std::isnan(g.cost)) g.cost = std::numeric_limits<double>::infinity();
   g.warped = L.warped(x);
   if (is_reachable) *is_reachable = infer::reachable(s.hand, g.warped, o.reachability, s.centre, nullptr, &s.grid);

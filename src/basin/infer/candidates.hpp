@@ -80,8 +80,8 @@ class CandidateSet {
   double selection_cost(std::size_t i, const Eigen::VectorXd& x, double cost) const;
   /// Whether candidate i's plan at x passes step 5's reachability test.
   bool reachable(std::size_t i, const Eigen::VectorXd& x) const;
-  /// Candidate i at x as a ranked grasp (its cost the final ranking cost: Eq. 24 with W and
-  /// the options' extra experts); `reachable` (optional) receives step 5's test.
+  /// Candidate i at x as a ranked grasp (its cost the final ranking cost: Eq. 24 with W);
+  /// `reachable` (optional) receives step 5's test.
   RankedGrasp grasp(std::size_t i, const Eigen::VectorXd& x, bool* reachable = nullptr) const;
 
   const cloud::ObjectModel& object() const;

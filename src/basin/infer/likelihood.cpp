@@ -10,7 +10,6 @@
 #include <ceres/jet.h>
 
 #include "basin/hand/kinematics.hpp"
-#include "basin/hand/synergy.hpp"
 
 namespace basin::infer {
 namespace {
@@ -126,20 +125,6 @@ Objective objective_from_string(const std::string& name) {
   throw std::invalid_argument("unknown objective '" + name + "'; valid: eq21, eq22, eq24");
 }
 
-const char* to_string(ReachHand hand) {
-  switch (hand) {
-    case ReachHand::kWarped: return "warped";
-    case ReachHand::kOpen: return "open";
-  }
-  return "?";
-}
-
-ReachHand reach_hand_from_string(const std::string& name) {
-  if (name == "warped") return ReachHand::kWarped;
-  if (name == "open") return ReachHand::kOpen;
-  throw std::invalid_argument("unknown reach hand '" + name + "'; valid: warped, open");
-}
-
 void LikelihoodOptions::validate() const {
   const char* w = "LikelihoodOptions";
   if (!(translation_bound > 0) || !std::isfinite(translation_bound))
@@ -148,8 +133,6 @@ void LikelihoodOptions::validate() const {
     bad(w, "rotation_bound must be in (0, pi], got " + std::to_string(rotation_bound));
   if (!(collision_alpha > 0) || !std::isfinite(collision_alpha))
     bad(w, "collision_alpha must be finite and > 0, got " + std::to_string(collision_alpha));
-  if (!(reach_alpha >= 0) || !std::isfinite(reach_alpha))
-    bad(w, "reach_alpha must be finite and >= 0 (0: collision_alpha), got " + std::to_string(reach_alpha));
   if (collision_waypoints < 0) bad(w, "collision_waypoints must be >= 0 (0: every waypoint), got " + std::to_string(collision_waypoints));
 }
 
@@ -249,8 +232,6 @@ GraspLikelihood::GraspLikelihood(const LikelihoodContext& context, const learn::
       arrival = k;
       break;
     }
-  reach_end_ = std::min(arrival + 1, n - 1);
-  if (options.reach_hand == ReachHand::kOpen) open_hand_ = hand::free_space_closing(*context.hand, 0.0);
   std::vector<std::size_t> ks;
   if (options.collision_waypoints == 0) {
     // The whole trajectory (the default, the paper's "entire reach to grasp trajectory").
@@ -353,8 +334,7 @@ double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>*
 }
 
 bool GraspLikelihood::sweeps_warped_trajectory() const {
-  return context_.object_points != nullptr && options_.collision_waypoints == 0 &&
-         (options_.reach_hand == ReachHand::kWarped || reach_end_ == 0);
+  return context_.object_points != nullptr && options_.collision_waypoints == 0;
 }
 
 double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>* depths, WaypointSweep* sweep) const {
@@ -369,13 +349,9 @@ double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>*
     hand::HandData data(hand);
     Eigen::VectorXd q(dofs_);
     double w = 0.0;
-    const bool open_reach = options_.reach_hand == ReachHand::kOpen;
-    const double reach_alpha = options_.reach_alpha > 0 ? options_.reach_alpha : options_.collision_alpha;
     for (const auto& [k, omega] : collision_waypoints_) {  // ω rising to 1 at the final
-      const bool reach = k < reach_end_;
-      if (!(reach && open_reach)) warped_configuration(hand, *trajectory_, k, hc, q);
-      hand::forward_kinematics(hand, data, world_T_candidate * trajectory_->final_T_wrist[k],
-                               reach && open_reach ? open_hand_ : q);
+      warped_configuration(hand, *trajectory_, k, hc, q);
+      hand::forward_kinematics(hand, data, world_T_candidate * trajectory_->final_T_wrist[k], q);
       const double d = hand::max_penetration(hand, data, *context_.object_points).depth;
       if (depths) depths->push_back(d);
       if (sweep) {  // max_penetration has posed the shapes (data.aabb_min)
@@ -387,7 +363,7 @@ double GraspLikelihood::collision(const Eigen::VectorXd& x, std::vector<double>*
           return kInf;
         }
       }
-      w += omega * std::expm1((reach ? reach_alpha : options_.collision_alpha) * d);  // Eq. 22's W, as −log W
+      w += omega * std::expm1(options_.collision_alpha * d);  // Eq. 22's W, as −log W
     }
     return std::isfinite(w) ? w : kInf;
   } catch (...) {

@@ -38,16 +38,6 @@
 // the end).
 // α = collision_alpha = 100 /m (DESIGN.md: a 1 cm penetration costs e − 1 ≈ 1.7 nats at
 // the final waypoint, 3 cm costs 19).
-// The reach. Waypoints k < reach_end() — up to and including the arrival waypoint a, never
-// the final one — are the REACH, where the hand should touch nothing. reach_hand = kWarped
-// (the default, the paper) poses the warped configuration there; kOpen poses the open hand
-// (free-space closing at σ = 0), which is what the after-arrival motor profile
-// (formats/grasp_plan.hpp) executes: the warped configuration closes during the reach, the
-// executed hand does not, and its open fingers are what met the objects in the
-// failed trials of docs/history.md. reach_alpha > 0 replaces α there (e.g. 1000 /m, so 5 mm costs ≈ 147 nats:
-// the penetration depth saturates at a link's smallest half-extent, 6.75 mm for a finger
-// box, so only a steep α makes a reach contact decisive). infer::matched_to_motor sets both
-// from the motor profile; off by default (docs/history.md has what it measured).
 // Costs (−log of):
 //   Eq. 21  config + query                          (the paper's annealing objective)
 //   Eq. 22  collision + config + query              (the selection criterion of one type)
@@ -110,23 +100,12 @@ const char* to_string(Objective objective);
 /// Parses "eq21" | "eq22" | "eq24" (std::invalid_argument otherwise).
 Objective objective_from_string(const std::string& name);
 
-/// How W poses the hand at the REACH waypoints (see the header comment): kWarped, the
-/// warped demonstration's configuration (the paper); kOpen, the open hand (free-space
-/// closing at σ = 0), which is what the after-arrival motor profile executes there.
-enum class ReachHand { kWarped, kOpen };
-/// "warped", "open".
-const char* to_string(ReachHand hand);
-/// Parses "warped" | "open" (std::invalid_argument otherwise).
-ReachHand reach_hand_from_string(const std::string& name);
-
 struct LikelihoodOptions {
   double translation_bound = 0.05;  ///< m, ± about the reference wrist, per axis
   double rotation_bound = 0.5;      ///< rad, ± per rotation-vector coordinate
   double collision_alpha = 100.0;   ///< α, 1/m
   int collision_waypoints = 0;      ///< 0: W scores every waypoint; n > 0: the last n − 1 of the reach and the final
   Objective objective = Objective::kEq21;
-  ReachHand reach_hand = ReachHand::kWarped;  ///< the hand W poses at the reach waypoints
-  double reach_alpha = 0.0;         ///< α at the reach waypoints, 1/m; 0: collision_alpha
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -228,16 +207,13 @@ class GraspLikelihood {
   double normalised_cost_given_eq21_and_collision(const Eigen::VectorXd& x, double eq21, double collision) const;
   /// The waypoints W scores and their weights ω (see the header comment), earliest first.
   const std::vector<std::pair<std::size_t, double>>& collision_waypoints() const { return collision_waypoints_; }
-  /// Waypoints k < reach_end() are the reach: up to and including the wrist's arrival
-  /// waypoint, never the final one.
-  std::size_t reach_end() const { return reach_end_; }
   /// −log W at x; `depths` (optional) receives d_k per collision waypoint.
   double collision(const Eigen::VectorXd& x, std::vector<double>* depths = nullptr) const;
   /// The same, and what the pass posed at each of W's waypoints (`sweep`, earliest first).
   double collision(const Eigen::VectorXd& x, std::vector<double>* depths, WaypointSweep* sweep) const;
   /// Whether W's pass poses the hand at every waypoint exactly as warped(x) does (every
-  /// waypoint scored, the warped hand at the reach, an object cloud to score against), so
-  /// that its sweep can stand for a pass over the warped trajectory (the reachability test).
+  /// waypoint scored, an object cloud to score against), so that its sweep can stand for a
+  /// pass over the warped trajectory (the reachability test).
   bool sweeps_warped_trajectory() const;
   /// The objective and its gradient (see the header comment); +∞ (gradient zero) where
   /// the value is not finite. `gradient` is resized to dimension().
@@ -266,8 +242,6 @@ class GraspLikelihood {
   LikelihoodOptions options_;
   int dofs_ = 0;
   std::vector<std::pair<std::size_t, double>> collision_waypoints_;
-  std::size_t reach_end_ = 0;   ///< waypoints k < reach_end_ are the reach (see the header comment)
-  Eigen::VectorXd open_hand_;   ///< free-space closing at σ = 0 (set only for ReachHand::kOpen)
 };
 
 /// One candidate as an opt::Problem: value = GraspLikelihood::cost, gradient by automatic

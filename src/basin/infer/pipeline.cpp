@@ -62,12 +62,6 @@ void SearchOptions::validate() const {
 
 void InferOptions::validate() const {
   const char* w = "InferOptions";
-  if (!(surface_match_weight >= 0) || !std::isfinite(surface_match_weight))
-    bad(w, "surface_match_weight must be finite and >= 0, got " + std::to_string(surface_match_weight));
-  if (!(upright_weight >= 0) || !std::isfinite(upright_weight))
-    bad(w, "upright_weight must be finite and >= 0, got " + std::to_string(upright_weight));
-  if (!(upright_kappa > 0) || !std::isfinite(upright_kappa))
-    bad(w, "upright_kappa must be finite and > 0, got " + std::to_string(upright_kappa));
   try {
     opt::search_method_from_name(optimizer);
   } catch (const std::invalid_argument& e) {
@@ -95,22 +89,6 @@ void InferOptions::validate() const {
 }
 
 // --- seeds and trajectories (Sec. VI.B–C) ------------------------------------------------------
-
-double upright_cost(const learn::TypeModel& type, const Pose& world_T_wrist, double kappa) {
-  if (type.examples.empty()) throw std::invalid_argument("upright_cost: type '" + type.name + "' has no example");
-  if (!(kappa > 0) || !std::isfinite(kappa)) throw std::invalid_argument("upright_cost: kappa must be finite and > 0");
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d u = world_T_wrist.rotation.conjugate() * up;
-  // log-sum-exp of κ(u·u_b − 1) ≤ 0, stable for any κ
-  std::vector<double> e;
-  e.reserve(type.examples.size());
-  for (const learn::ExampleModel& ex : type.examples)
-    e.push_back(kappa * (u.dot(ex.object_T_wrist.rotation.conjugate() * up) - 1.0));
-  const double m = *std::max_element(e.begin(), e.end());
-  double sum = 0.0;
-  for (double v : e) sum += std::exp(v - m);
-  return -(m + std::log(sum / double(e.size())));
-}
 
 std::vector<TrajectoryRef> type_trajectories(const learn::TypeModel& type) {
   std::vector<TrajectoryRef> out;
@@ -458,19 +436,6 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
   say("infer: " + std::to_string(result.ranked) + " grasps ranked, " + std::to_string(result.unreachable) +
       " unreachable pruned, " + std::to_string(result.grasps.size()) + " kept" + fmt(" (%.2f s in total)", result.total_s));
   return result;
-}
-
-InferOptions matched_to_motor(InferOptions options, sim::MotorProfile motor, double reach_alpha) {
-  if (!(reach_alpha >= 0) || !std::isfinite(reach_alpha))
-    throw std::invalid_argument("InferOptions: reach_alpha must be finite and >= 0 (0: off), got " + std::to_string(reach_alpha));
-  if (motor == sim::MotorProfile::kCloseAfterArrival && reach_alpha > 0) {
-    options.likelihood.reach_hand = ReachHand::kOpen;
-    options.likelihood.reach_alpha = reach_alpha;
-  } else {
-    options.likelihood.reach_hand = ReachHand::kWarped;
-    options.likelihood.reach_alpha = 0.0;
-  }
-  return options;
 }
 
 // --- output ----------------------------------------------------------------------------------

@@ -198,29 +198,9 @@ struct InferOptions {
   /// With "sa" a smaller budget truncates the annealing.
   std::int64_t budget = 0;
   SearchOptions search;
-  /// An experiment, off by default (0 = the paper): w > 0 adds w · (N_Q^max/N_Q^g) ·
-  /// Σ_i −QueryDensity::log_mass() of the candidate's example to the final cross-type ranking
-  /// cost, so that an object whose surface resembles no part of a type's training surfaces
-  /// (e.g. a handle type on a cup) cannot rank that type on the normalised densities alone.
-  double surface_match_weight = 0.0;
-  /// An experiment, off by default (0 = the paper): the upright expert. w > 0 adds
-  /// w · upright_cost(type, world_T_wrist, upright_kappa) (below) to the selection cost at the
-  /// selection steps and to the final ranking cost, so that the wrist keeps the relation to
-  /// gravity the examples of its type had (a rim grasp from above stays from above).
-  double upright_weight = 0.0;
-  double upright_kappa = 8.0;           ///< concentration of its von Mises–Fisher kernels
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
-
-/// The upright expert's cost (nats, ≥ 0 up to rounding): with u = world_R_wristᵀ·ẑ the
-/// world's up direction seen from the wrist, and u_b = object_R_wristᵀ·ẑ that of example b
-/// at its equilibrium (the training object rests upright, its z axis the world's up),
-///     U = −log( (1/B) Σ_b exp(κ·(u·u_b − 1)) ),
-/// a von Mises–Fisher kernel density over the examples scaled to 1 at a kernel's centre.
-/// 0 when u equals every u_b; κ·(1 − cos θ) for one example at angle θ. Throws
-/// std::invalid_argument for a type without examples or κ ≤ 0.
-double upright_cost(const learn::TypeModel& type, const Pose& world_T_wrist, double kappa);
 
 /// One reach-to-grasp trajectory of a type: example and index in its bundle.
 struct TrajectoryRef {
@@ -318,14 +298,6 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
 /// "wrist_pose" ([x, y, z, qw, qx, qy, qz]), "seed". `object` names the object if known.
 sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object = "",
                              sim::MotorProfile motor = sim::MotorProfile::kCloseAfterArrival);
-
-/// `options` with the collision expert matched to how the grasps will be executed, an
-/// experiment (off with reach_alpha = 0, the default everywhere): under kCloseAfterArrival
-/// with reach_alpha > 0 the hand is open until the wrist arrives, so W poses the open hand
-/// at the reach waypoints with α = reach_alpha (LikelihoodOptions::reach_hand,
-/// reach_alpha; 1000 /m makes 5 mm cost e⁵ − 1 ≈ 147 nats). Otherwise the paper's W (the
-/// warped configuration, α = collision_alpha). docs/history.md has what it measured.
-InferOptions matched_to_motor(InferOptions options, sim::MotorProfile motor, double reach_alpha);
 
 /// The annealing traces: header `type,step,temperature,evaluations,best,median`, one row
 /// per type per step (step 0: the initial population); best and median are −log L of the

@@ -355,10 +355,7 @@ QueryDensity make_query_density(const learn::ContactModel& contact, const Object
     weights.push_back(w[j]);
   }
   const density::Bandwidth& bw = contact.density.bandwidth();
-  QueryDensity q(std::move(kept), std::move(weights), bw.position, bw.kappa, contact.link, contact.link_name, options);
-  // Alg. 1's weights before normalisation: log of their mean, (1/K_Q) Σ_j M_i(r̂_j).
-  q.set_log_mass(max_log_w + std::log(total) - std::log(static_cast<double>(k_q)));
-  return q;
+  return QueryDensity(std::move(kept), std::move(weights), bw.position, bw.kappa, contact.link, contact.link_name, options);
 }
 
 QueryDensitySet make_query_densities(const learn::GraspModels& models, const cloud::ObjectModel& object,

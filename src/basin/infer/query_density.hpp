@@ -134,12 +134,6 @@ class QueryDensity {
   double effective_sample_size() const { return effective_sample_size_; }
   /// n of the cut-offs (the options' cutoff_sigmas).
   double cutoff_sigmas() const { return cutoff_sigmas_; }
-  /// log of the mean of Alg. 1's weights BEFORE their normalisation, log (1/K_Q) Σ_j M_i(r̂_j):
-  /// how well the object's surface curvatures match the contact model's (a Monte Carlo
-  /// estimate of E_O[M_i(r)]). Eq. 18 normalises this away (the paper does too); it is kept
-  /// as a diagnostic and for InferOptions::surface_match_weight. NaN when not made by Alg. 1.
-  double log_mass() const { return log_mass_; }
-  void set_log_mass(double log_mass) { log_mass_ = log_mass; }
 
   /// log Q(world_T_link), truncated, with the fallback (finite for finite queries; NaN for NaN).
   double log_pdf(const Pose& world_T_link) const { return log_pdf(world_T_link.position, world_T_link.rotation); }
@@ -169,7 +163,6 @@ class QueryDensity {
   int link_ = -1;
   std::string link_name_;
   double effective_sample_size_ = 0.0;
-  double log_mass_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Alg. 1: the query density of contact model `contact` on object model `object`,
