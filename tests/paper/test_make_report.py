@@ -248,6 +248,20 @@ with tempfile.TemporaryDirectory() as d:
     assert "| walls | walls of 7.5 mm boxes | " in report_with(base, res, out)
     assert "| nojitter | walls of 30 mm boxes | " in report_with(dict(base, wall_box_width_m=0.0075), res, out)
     shutil.rmtree(os.path.join(res, "experiments", "walls"))
+    # the size of the refinement's wrist errors: refine_error in newer runs, the verification's
+    # error size (verify_errors) in older ones; compared where a refinement with errors ran
+    refined = dict(base, refine={"m": 0.02, "errors": 2})
+    for name, extra in (("errsize", {"refine_error": {"m": 0.004, "deg": 2.0}}),
+                        ("errsize_old", {"verify_errors": {"n": 0, "m": 0.004, "deg": 2.0}}),
+                        ("errsize_none", {"refine_error": {"m": 0.004, "deg": 2.0}, "refine": {"m": 0.02, "errors": 0}})):
+        os.makedirs(os.path.join(res, "experiments", name))
+        json.dump(dict(refined, **extra), open(os.path.join(res, "experiments", name, "summary.json"), "w"))
+    text = report_with(refined, res, out)
+    assert "| errsize | refinement errors of 4 mm, 2° | " in text, text
+    assert "| errsize_old | refinement errors of 4 mm, 2° | " in text, text
+    assert "| errsize_none | refined on the proxy by ±20 mm moves, 0 wrist errors each | " in text, text
+    for name in ("errsize", "errsize_old", "errsize_none"):
+        shutil.rmtree(os.path.join(res, "experiments", name))
     # the set-up names the verification and its errors when the main run had them
     text = report_with(dict(base, verify_top=5, verify_errors={"n": 2, "m": 0.003, "deg": 2.0}), res, out)
     assert "`--verify 5`" in text and "under 2 wrist errors of 3 mm and 2° (`--verify-errors 2`)" in text, text
