@@ -1,9 +1,9 @@
 // `basin bench` — optimisers compared on one objective: objects × seeds × optimisers.
 //
 //   basin bench --models DIR (--objects NAMES | --meshes DIR [--scale S])
-//               [--optimizers sa,crs2,...] [--budget N] [--seeds K] [--seed S]
+//               [--optimizers sa,crs2,...] [--budget N] [--repetitions K] [--seed S]
 //               [--seeds-per-type N] [--query-kernels K] [--steps N] [--collision-alpha A]
-//               [--threads N] [--selection per-type|across-types] [--no-disturbances] [--no-trials] --out DIR
+//               [--threads N] [--selection across-types|per-type] [--no-disturbances] [--no-trials] --out DIR
 //
 // Workload. Each object rests on the table at its rest pose (eval::place_object, placement 0)
 // and is sensed ONCE by the default camera (objects::camera_looking_at, cloud::sense) with the
@@ -16,10 +16,10 @@
 // what the annealing spends at this workload) — see infer/pipeline.hpp, step 4. The top grasp
 // is executed in simulation (sim::run_trial, the trial protocol of `basin execute`) unless
 // --no-trials.
-// Selection. bench's default is --selection per-type (one population per grasp type, each
-// with the budget), as the shipped optimiser tables were made, while infer, evaluate and
-// reproduce default to the paper's across-types selection; `--selection across-types` runs
-// that search (one population of every type's candidates, which gets budget × types).
+// Selection. The default is the paper's --selection across-types, as in infer, evaluate and
+// reproduce: one population of every type's candidates, which gets budget × types;
+// `--selection per-type` runs one population per grasp type, each with the budget, as the
+// shipped optimiser tables (paper/results/bench, bench-default) were made.
 //
 // Outputs (every file written atomically; summary.csv rewritten after each object and seed):
 //   DIR/traces/OPT__OBJ__seedS.csv  iteration,evaluations,best,current,control,elapsed_s
@@ -98,7 +98,7 @@ struct BenchOptions {
   std::int64_t budget = 0;
   int repetitions = 5;
   std::uint64_t seed = 1;
-  int seeds_per_type = 10000;
+  int seeds_per_type = infer::InferOptions{}.seeds;
   int query_kernels = 10000;
   int steps = 500;
   double collision_alpha = 100.0;
@@ -108,7 +108,7 @@ struct BenchOptions {
   bool no_trials = false;
   bool resume = false;
   std::string motor = "after-arrival";
-  std::string selection = "per-type";
+  std::string selection = kDefaultSelection;
   std::string out;
 };
 
@@ -342,10 +342,10 @@ void print_table(const std::vector<Row>& rows, const std::vector<std::string>& o
   }
 }
 
-void run_bench(const BenchOptions& o, const CLI::App& sub) {
+void run_bench(const BenchOptions& o) {
   if (o.objects.empty() == o.meshes.empty()) throw UsageError("bench: give exactly one of --objects NAMES or --meshes DIR");
-  check_mesh_import_options(sub, o.import, !o.meshes.empty(), "bench", "--meshes");
-  if (o.repetitions < 1) throw UsageError("bench: --seeds must be >= 1, got " + std::to_string(o.repetitions));
+  check_mesh_import_options(o.import, !o.meshes.empty(), "bench", "--meshes");
+  if (o.repetitions < 1) throw UsageError("bench: --repetitions must be >= 1, got " + std::to_string(o.repetitions));
   if (o.budget < 0) throw UsageError("bench: --budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
   if (o.out.empty()) throw UsageError("bench: --out DIR is required");
   std::vector<std::string> optimizers;
@@ -372,8 +372,7 @@ void run_bench(const BenchOptions& o, const CLI::App& sub) {
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.budget = o.budget;
-  // Default per type: one population per grasp type, each with the budget, as the optimiser
-  // comparison's tables were made (the across-types search gives budget x types to one).
+  // Across types (the default) one population gets budget x types; per type each type's gets the budget.
   options.select_across_types = selection_across_types(o.selection);
   options.validate();
   sim::TrialOptions trial_options;
@@ -551,8 +550,8 @@ void add_bench_command(CLI::App& app) {
       "paper/scripts/plot-traces OUT) and OUT/summary.csv, and prints medians over seeds per optimiser.\n"
       "Optimizers: " + known + ".\n"
       "Examples:\n"
-      "  basin bench --models models --objects test --seeds 5 --out bench\n"
-      "  basin bench --models models --objects mug_round,jug,cup --optimizers sa,ceres,sa+ceres --seeds 2 \\\n"
+      "  basin bench --models models --objects test --repetitions 5 --out bench\n"
+      "  basin bench --models models --objects mug_round,jug,cup --optimizers sa,ceres,sa+ceres --repetitions 2 \\\n"
       "              --seeds-per-type 1000 --query-kernels 2000 --no-disturbances --out bench-small\n"
       "  basin bench --models models --meshes scans/ --scale 0.001 --optimizers sa,crs2 --budget 50000 --out bench-scans");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
@@ -560,9 +559,11 @@ void add_bench_command(CLI::App& app) {
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--optimizers", opts->optimizers, "comma separated: " + known)->capture_default_str();
-  sub->add_option("--budget", opts->budget, "likelihood evaluations per grasp type; 0: what the annealing spends")
+  sub->add_option("--budget", opts->budget,
+                  "likelihood evaluations per grasp type (across types the one population gets budget x types); 0: "
+                  "what the annealing spends")
       ->capture_default_str();
-  sub->add_option("--seeds", opts->repetitions, "repetitions, seeds S, S+1, ..., S+K-1")->capture_default_str();
+  sub->add_option("--repetitions", opts->repetitions, "repetitions K, with seeds S, S+1, ..., S+K-1")->capture_default_str();
   sub->add_option("--seed", opts->seed, "first seed (sensing uses it too)")->capture_default_str();
   sub->add_option("--seeds-per-type", opts->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
@@ -576,14 +577,10 @@ void add_bench_command(CLI::App& app) {
   sub->add_option("--motor", opts->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
-  sub->add_option("--selection", opts->selection,
-                  "how the selection steps rank candidates: per-type (each type keeps its own best 10% with its own "
-                  "budget; bench's default, as its tables were made) or across-types (the paper's Sec. VI.E and the "
-                  "other commands' default: one population of every type, budget x types)")
-      ->capture_default_str();
+  add_selection_option(sub, &opts->selection);
   sub->add_flag("--resume", opts->resume, "keep OUT/summary.csv's rows and run only the missing ones");
   sub->add_option("--out", opts->out, "output folder")->required();
-  sub->callback([opts, sub] { run_bench(*opts, *sub); });
+  sub->callback([opts] { run_bench(*opts); });
 }
 
 }  // namespace basin::cli

@@ -1,6 +1,6 @@
 // `basin demonstrate` — regenerate the demonstration set in simulation.
 //
-//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--re-aim K] [--friction MU] [--pad-rolling M --pad-spinning M]
+//   basin demonstrate [--seed S] [--trajectories N] [--max-tries M] [--jobs J] [--re-aim K] [--friction MU] [--pad-rolling M --pad-spinning M]
 //                    [--wall-box-width W] --out DIR
 //
 // Runs the scripted teacher (sim/teacher.hpp): 3 grasp types × 3 examples on the training
@@ -32,7 +32,7 @@ struct DemonstrateOptions {
   std::uint64_t seed = 1;
   int trajectories = 10;
   int max_tries = 24;
-  int threads = 2;
+  int jobs = 2;
   int re_aims = 0;
   PadFriction pad;
   std::string out;
@@ -41,7 +41,7 @@ struct DemonstrateOptions {
 void run_demonstrate(const DemonstrateOptions& o) {
   if (o.trajectories < 1) throw UsageError("--trajectories must be >= 1");
   if (o.max_tries < 0) throw UsageError("--max-tries must be >= 0");
-  if (o.threads < 1) throw UsageError("--threads must be >= 1");
+  if (o.jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(o.jobs));
   if (o.re_aims < 0) throw UsageError("--re-aim must be >= 0, got " + std::to_string(o.re_aims));
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
@@ -50,7 +50,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
   sim::TeacherOptions options;
   options.trajectories = o.trajectories;
   options.max_tries = o.max_tries;
-  options.threads = o.threads;
+  options.threads = o.jobs;
   options.re_aims = o.re_aims;
   apply_pad_options(o.pad, &options.trial);
   options.catalogue = catalogue_options(o.pad);
@@ -60,7 +60,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
     std::fflush(stderr);
   };
   sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
-  // The generator line records the flags that change the set (the threads do not).
+  // The generator line records the flags that change the set (--jobs does not).
   char flags[200];
   std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g --wall-box-width %g",
                 o.trajectories, o.max_tries, o.pad.rolling, o.pad.spinning, o.pad.wall_box_width);
@@ -130,7 +130,7 @@ void add_demonstrate_command(CLI::App& app) {
   sub->add_option("--seed", opts->seed, "seed of the start-pose perturbations and the camera noise")->capture_default_str();
   sub->add_option("--trajectories", opts->trajectories, "trajectories to keep per example")->capture_default_str();
   sub->add_option("--max-tries", opts->max_tries, "perturbed reaches simulated at most per example")->capture_default_str();
-  sub->add_option("--threads", opts->threads, "examples simulated in parallel (the result does not depend on it)")
+  sub->add_option("--jobs", opts->jobs, "examples simulated at once (the result does not depend on it)")
       ->capture_default_str();
   sub->add_option("--re-aim", opts->re_aims,
                   "times each example's target is moved to the equilibrium relation its reach produced and "

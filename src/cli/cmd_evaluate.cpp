@@ -1,7 +1,7 @@
 // `basin evaluate` — sense → infer → execute over a set of objects → success table (CSV).
 //
 //   basin evaluate --models DIR (--objects NAMES | --meshes DIR [--scale S]) [--placements N]
-//                  [--seed S] [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
+//                  [--seed S] [--seeds-per-type N] [--query-kernels K] [--steps N] [--threads N] [--collision-alpha A]
 //                  [--selection across-types|per-type] [--reachable-search] [--no-disturbances] [--verify K]
 //                  [--refine M --refine-errors E] [--scenes DIR] --out results.csv
 //
@@ -59,7 +59,7 @@ struct EvaluateOptions {
   int placements = 1;
   std::uint64_t seed = 1;
   std::string motor = "after-arrival";
-  int seeds = 10000;
+  int seeds_per_type = infer::InferOptions{}.seeds;
   int query_kernels = 10000;
   int steps = 500;
   double collision_alpha = 100.0;
@@ -76,9 +76,9 @@ struct EvaluateOptions {
   std::string out;
 };
 
-void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
+void run_evaluate(const EvaluateOptions& o) {
   if (o.objects.empty() == o.meshes.empty()) throw UsageError("evaluate: give exactly one of --objects NAMES or --meshes DIR");
-  check_mesh_import_options(sub, o.import, !o.meshes.empty(), "evaluate", "--meshes");
+  check_mesh_import_options(o.import, !o.meshes.empty(), "evaluate", "--meshes");
   if (file_extension(o.out) != ".csv") throw UsageError("--out must end in .csv, got '" + o.out + "'");
   if (o.placements < 1) throw UsageError("--placements must be >= 1");
   if (o.jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(o.jobs));
@@ -92,7 +92,7 @@ void run_evaluate(const EvaluateOptions& o, const CLI::App& sub) {
     names = paths;
   }
 
-  infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
+  infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = 1;
   options.select_across_types = selection_across_types(o.selection);
   check_reachability_options(o.reachability);
@@ -159,7 +159,7 @@ void add_evaluate_command(CLI::App& app) {
       "  basin evaluate --models models --objects mug_round,jug --placements 3 --seed 2 --out results.csv\n"
       "  basin evaluate --models models --meshes scans/ --scale 0.001 --out results.csv");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | validation | all");
+  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | dev | validation | all");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();
@@ -168,7 +168,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_option("--motor", opts->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
-  sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
+  sub->add_option("--seeds-per-type", opts->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
   sub->add_option("--collision-alpha", opts->collision_alpha, "collision expert: cost exp(alpha * depth) - 1, alpha in 1/m")
@@ -183,7 +183,7 @@ void add_evaluate_command(CLI::App& app) {
   add_refine_options(sub, &opts->refine);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");
   sub->add_option("--out", opts->out, "output table (.csv)")->required();
-  sub->callback([opts, sub] { run_evaluate(*opts, *sub); });
+  sub->callback([opts] { run_evaluate(*opts); });
 }
 
 }  // namespace basin::cli

@@ -55,7 +55,7 @@ struct ExecuteOptions {
 
 void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   if (o.object.empty() == o.mesh.empty()) throw UsageError("execute: give exactly one of --object NAME or --mesh FILE");
-  check_mesh_import_options(sub, o.import, !o.mesh.empty(), "execute", "--mesh");
+  check_mesh_import_options(o.import, !o.mesh.empty(), "execute", "--mesh");
   check_wrist_error_options(o.wrist_error);
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.record.empty() && file_extension(o.record) != ".csv") throw UsageError("--record must end in .csv, got '" + o.record + "'");

@@ -29,7 +29,7 @@ void run_features(const FeaturesArgs& args) {
   if (points.empty()) {
     std::ostringstream what;
     what << args.cloud << ": no point has " << args.options.min_neighbours << " neighbours within "
-         << args.options.radius << " m; try a larger --radius";
+         << args.options.radius << " m; try a larger --feature-radius";
     throw std::runtime_error(what.str());
   }
   write_file_atomic(args.out, [&](std::ostream& out) {
@@ -68,7 +68,7 @@ void add_features_command(CLI::App& app) {
       "x = k1 direction, y = normal x k1 direction, z = normal)");
   sub->add_option("--cloud", args->cloud, "input cloud (.pcd or .ply)")->required();
   sub->add_option("--out", args->out, "output CSV file (written atomically)")->required();
-  sub->add_option("--radius", args->options.radius, "neighbourhood radius in metres")->capture_default_str();
+  sub->add_option("--feature-radius", args->options.radius, "surface-feature neighbourhood radius, m (as learn --feature-radius)")->capture_default_str();
   sub->add_option("--voxel", args->options.voxel, "one query point per voxel of this size in metres; 0 = every point")
       ->capture_default_str();
   sub->add_option("--min-neighbours", args->options.min_neighbours, "fewest neighbours for a feature (>= 6)")

@@ -1,7 +1,7 @@
 // `basin infer` — learned models + one cloud of a novel object → ranked grasps (JSON).
 //
 //   basin infer --models DIR --cloud FILE [--seed S] [--trace FILE.csv] [--top K]
-//               [--seeds N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
+//               [--seeds-per-type N] [--query-kernels K] [--steps N] [--threads N] [--types a,b]
 //               [--objective eq21|eq22|eq24] [--cutoff N] [--collision-alpha A]
 //               [--optimizer sa|crs2|isres|esch|direct|mlsl|ceres|sa+ceres|multistart-ceres] [--budget N]
 //               [--selection across-types|per-type] [--reachable-search] [--verify K]
@@ -51,7 +51,7 @@ struct InferCliOptions {
   std::string trace;
   std::string out;
   int top = 10;
-  int seeds = 10000;
+  int seeds_per_type = infer::InferOptions{}.seeds;
   int query_kernels = 10000;
   int steps = 500;
   double collision_alpha = 100.0;
@@ -72,7 +72,7 @@ void run_infer(const InferCliOptions& o) {
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
   const sim::MotorProfile motor = motor_profile_option(o.motor);
-  infer::InferOptions options = workload_options(o.seeds, o.query_kernels, o.steps, o.threads, o.collision_alpha);
+  infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = o.top;
   options.query.cutoff_sigmas = o.cutoff;
   options.types = o.types;
@@ -169,7 +169,7 @@ void add_infer_command(CLI::App& app) {
   sub->add_option("--seed", opts->seed, "seed of every random choice")->capture_default_str();
   sub->add_option("--top", opts->top, "grasps to write, best first")->capture_default_str();
   add_verify_options(sub, &opts->verify);
-  sub->add_option("--seeds", opts->seeds, "initial candidates per grasp type")->capture_default_str();
+  sub->add_option("--seeds-per-type", opts->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
   sub->add_option("--query-kernels", opts->query_kernels, "kernels per query density (K_Q)")->capture_default_str();
   sub->add_option("--steps", opts->steps, "annealing steps")->capture_default_str();
   sub->add_option("--motor", opts->motor,

@@ -1,7 +1,7 @@
 // basin learn — demonstration set → model files (paper Sec. IV).
 //
 //   basin learn --demos data/demos --out models/   [--hand H.urdf --synergy H.json]
-//       [--cutoff M] [--lambda L] [--min-features N] [--sigma-config RAD] [--waypoints N]
+//       [--contact-cutoff M] [--lambda L] [--min-features N] [--sigma-config RAD] [--waypoints N]
 //
 // Reads DIR/demos.json and the training clouds beside it, learns contact models (Eq. 14–16),
 // configuration models (Eq. 17) and reach-to-grasp bundles, writes OUT/models.json atomically
@@ -31,7 +31,7 @@ void add_learn_command(CLI::App& app) {
   sub->add_option("--out", opt->out, "folder to write models.json into (created if missing)")->required();
   sub->add_option("--hand", opt->urdf, "hand URDF (default: the shipped SoftHand)");
   sub->add_option("--synergy", opt->synergy, "hand synergy file (with --hand)");
-  sub->add_option("--cutoff", opt->learn.contact.cutoff_m, "contact cut-off delta, m (Eq. 14)")->capture_default_str();
+  sub->add_option("--contact-cutoff", opt->learn.contact.cutoff_m, "contact cut-off delta, m (Eq. 14)")->capture_default_str();
   sub->add_option("--lambda", opt->learn.contact.lambda, "contact weight lambda, 1/m^2 (0: 3/delta^2)")->capture_default_str();
   sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p, m (Eq. 16)")

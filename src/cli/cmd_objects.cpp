@@ -166,10 +166,10 @@ void add_objects_command(CLI::App& app) {
   sub->add_flag("--shapes", opts->shapes, "with --export: write the simulator shapes (as one mesh) instead of the mesh");
   sub->add_option("--mesh", opts->mesh, "a user's mesh file (OBJ, STL, PLY): print what basin makes of it (size, mass, rest pose)");
   add_mesh_import_options(sub, &opts->import, "--mesh");
-  sub->callback([opts, sub] {
+  sub->callback([opts] {
     if (int(opts->list) + int(!opts->export_name.empty()) + int(!opts->mesh.empty()) > 1)
       throw UsageError("objects: give one of --list, --export or --mesh");
-    check_mesh_import_options(*sub, opts->import, !opts->mesh.empty(), "objects", "--mesh");
+    check_mesh_import_options(opts->import, !opts->mesh.empty(), "objects", "--mesh");
     if (opts->list) return list_objects(*opts);
     if (!opts->export_name.empty()) return export_object(*opts);
     if (!opts->mesh.empty()) return inspect_mesh(*opts);

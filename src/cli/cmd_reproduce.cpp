@@ -91,7 +91,7 @@ void add_reproduce_command(CLI::App& app) {
     int placements = 1;
     int jobs = 2;
     std::uint64_t seed = 1;
-    int seeds_per_type = 0;
+    int seeds_per_type = infer::InferOptions{}.seeds;
     infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
     bool ablations = false;
     std::string optimizer = "sa";
@@ -125,7 +125,7 @@ void add_reproduce_command(CLI::App& app) {
   sub->add_option("--jobs", opt->jobs, "placements run at once, each with its own threads (the results do not depend on it)")
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
-  sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type (0: the default)");
+  sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
   add_reachability_options(sub, &opt->reachability);
   add_optimizer_options(sub, &opt->optimizer, &opt->budget);
   add_selection_option(sub, &opt->selection);
@@ -220,7 +220,7 @@ void add_reproduce_command(CLI::App& app) {
     eo.placements = opt->placements;
     eo.jobs = opt->jobs;
     eo.seed = opt->seed;
-    if (opt->seeds_per_type > 0) eo.infer.seeds = opt->seeds_per_type;
+    eo.infer.seeds = opt->seeds_per_type;
     eo.infer.reachability = opt->reachability;
     eo.infer.optimizer = opt->optimizer;
     eo.infer.budget = opt->budget;

@@ -36,9 +36,9 @@ struct SenseOptions {
   std::string out;
 };
 
-void run_sense(const SenseOptions& o, const CLI::App& sub) {
+void run_sense(const SenseOptions& o) {
   if (o.object.empty() == o.mesh.empty()) throw UsageError("sense: give exactly one of --object NAME or --mesh FILE");
-  check_mesh_import_options(sub, o.import, !o.mesh.empty(), "sense", "--mesh");
+  check_mesh_import_options(o.import, !o.mesh.empty(), "sense", "--mesh");
   const std::string ext = file_extension(o.out);
   if (ext != ".pcd" && ext != ".ply") throw UsageError("--out must end in .pcd or .ply, got '" + o.out + "'");
   o.camera.validate();  // std::invalid_argument naming the field: exit 2
@@ -85,7 +85,7 @@ void add_sense_command(CLI::App& app) {
   sub->add_option("--noise", opts->camera.noise_m, "standard deviation of the depth noise, metres")->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of the depth noise")->capture_default_str();
   sub->add_option("--out", opts->out, "output cloud, .pcd or .ply")->required();
-  sub->callback([opts, sub] { run_sense(*opts, *sub); });
+  sub->callback([opts] { run_sense(*opts); });
 }
 
 }  // namespace basin::cli

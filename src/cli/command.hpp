@@ -132,10 +132,11 @@ infer::InferOptions workload_options(int seeds, int query_kernels, int steps, in
 /// --scale, --up, --density and --mass, each described as applying with `mesh_flag`
 /// ("--mesh" or "--meshes").
 void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const std::string& mesh_flag);
-/// UsageError "<command>: --up applies to --mesh only" when one of those flags is given
-/// without a mesh; UsageError naming the flag for a bad value.
-void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
-                               const std::string& command, const std::string& mesh_flag);
+/// UsageError "<command>: --up applies to --mesh only" when one of those flags is set to other
+/// than its default without a mesh (a flag at its default, as a written configuration holds
+/// every flag, changes nothing); UsageError naming the flag for a bad value.
+void check_mesh_import_options(const objects::MeshImport& import, bool mesh_given, const std::string& command,
+                               const std::string& mesh_flag);
 
 /// An error of execution for execute, evaluate and reproduce (eval::EvaluationOptions::wrist_error_*):
 /// --wrist-error (m), --wrist-error-deg and --wrist-error-seed. check_wrist_error_options

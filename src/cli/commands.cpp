@@ -212,10 +212,15 @@ void add_mesh_import_options(CLI::App* sub, objects::MeshImport* import, const s
       ->capture_default_str();
 }
 
-void check_mesh_import_options(const CLI::App& sub, const objects::MeshImport& import, bool mesh_given,
-                               const std::string& command, const std::string& mesh_flag) {
-  for (const char* flag : {"--scale", "--up", "--density", "--mass"})
-    if (!mesh_given && sub.count(flag) > 0) throw UsageError(command + ": " + flag + " applies to " + mesh_flag + " only");
+void check_mesh_import_options(const objects::MeshImport& import, bool mesh_given, const std::string& command,
+                               const std::string& mesh_flag) {
+  const objects::MeshImport defaults;
+  const std::pair<const char*, bool> set[] = {{"--scale", !(import.scale == defaults.scale)},
+                                              {"--up", import.up != defaults.up},
+                                              {"--density", !(import.density == defaults.density)},
+                                              {"--mass", !(import.mass_kg == defaults.mass_kg)}};
+  for (const auto& [flag, changed] : set)
+    if (!mesh_given && changed) throw UsageError(command + ": " + flag + " applies to " + mesh_flag + " only");
   try {
     import.validate();
   } catch (const std::invalid_argument& e) {
@@ -238,7 +243,9 @@ void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   sub->add_option("--verify", verify->top,
                   "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
                   "cloud (a body of revolution, objects/proxy.hpp) and execute the first that lifts it (infer: write "
-                  "it first); 0: the best grasp, as the paper does")
+                  "it first); 0: the best grasp, as the paper does. The default is 0 for infer, which writes the "
+                  "planner's ranking, and " + std::to_string(kDefaultVerifyTop) +
+                      " for evaluate and reproduce, basin's method (docs/decisions.md)")
       ->capture_default_str();
 }
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +10,7 @@
 #include "basin/core/version.hpp"
 #include "command.hpp"
 #include "commands.hpp"
+#include "config.hpp"
 
 namespace basin::cli {
 
@@ -32,6 +34,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("basin ") + basin::kVersion);
   app.require_subcommand(0, 1);
   register_commands(app);
+  std::shared_ptr<const ConfigOrigins> from_file;  // the options a --config file set
+  try {
+    from_file = add_config_options(app);  // --config FILE on every subcommand
+  } catch (const std::exception& e) {
+    std::cerr << "basin: " << e.what() << "\n";
+    return 1;
+  }
   // Name an unknown subcommand plainly (CLI11 would only say that arguments were not expected).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
@@ -47,14 +56,15 @@ int main(int argc, char** argv) {
       std::cerr << "basin: a subcommand is required (see basin --help)\n";
       return 2;
     }
+    write_effective_config(app);  // beside the outputs of the run that just ended
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help/version (code 0) or the parse error
     return code == 0 ? 0 : 2;
   } catch (const UsageError& e) {
-    std::cerr << "basin: " << e.what() << "\n";
+    std::cerr << "basin: " << e.what() << from_file->of(e.what()) << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "basin: " << e.what() << "\n";
+    std::cerr << "basin: " << e.what() << from_file->of(e.what()) << "\n";
     return 2;
   } catch (const NotBuilt& e) {
     std::cerr << "basin: " << e.what() << "\n";

@@ -90,6 +90,7 @@ basin_cli_test(evaluate_unknown_selection 2 "--selection: unknown value 'x'"
 basin_cli_test(reproduce_default_selection 0 "--selection TEXT=across-types" reproduce --help)
 basin_cli_test(infer_default_selection 0 "--selection TEXT=across-types" infer --help)
 basin_cli_test(evaluate_default_selection 0 "--selection TEXT=across-types" evaluate --help)
+basin_cli_test(bench_default_selection 0 "--selection TEXT=across-types" bench --help)
 # The verification step is basin's default for the experiment commands (5), off for infer (0).
 basin_cli_test(evaluate_default_verify 0 "--verify INT=5" evaluate --help)
 basin_cli_test(reproduce_default_verify 0 "--verify INT=5" reproduce --help)
@@ -136,3 +137,31 @@ basin_cli_test(reproduce_negative_refine_errors 2 "--refine-errors must be >= 0,
 basin_cli_test(evaluate_negative_refine 2 "--refine must be" evaluate --models never --objects jug --out never.csv --refine -1)
 basin_cli_test(reproduce_nan_wrist_error_deg 2 "--wrist-error-deg must be finite and >= 0, got nan"
                reproduce --out never --wrist-error-deg nan)
+# One name, one meaning: --seeds-per-type is the initial candidates per grasp type on every
+# command that infers, with one default; bench's repetitions are --repetitions; no old name stays.
+foreach(cmd infer evaluate bench reproduce)
+  basin_cli_test(${cmd}_seeds_per_type 0 "--seeds-per-type INT=10000 +initial candidates per grasp type" ${cmd} --help)
+endforeach()
+basin_cli_test(infer_no_seeds 2 "--seeds" infer --models none --cloud none.pcd --out g.json --seeds 5)
+basin_cli_test(evaluate_no_seeds 2 "--seeds" evaluate --models none --objects jug --out r.csv --seeds 5)
+basin_cli_test(bench_no_seeds 2 "--seeds" bench --models none --objects jug --out b --seeds 5)
+basin_cli_test(bench_repetitions 0 "--repetitions INT=5 " bench --help)
+basin_cli_test(learn_contact_cutoff 0 "--contact-cutoff FLOAT=0.01 " learn --help)
+basin_cli_test(features_feature_radius 0 "--feature-radius FLOAT=0.015 " features --help)
+basin_cli_test(demonstrate_jobs 0 "--jobs INT=2 " demonstrate --help)
+basin_cli_test(demonstrate_zero_jobs 2 "--jobs must be >= 1, got 0" demonstrate --out never --jobs 0)
+# A mesh-import flag at its default without a mesh is no error (a written configuration holds
+# every flag); set to another value, it still is.
+basin_cli_test(evaluate_default_density_without_meshes 2 "--jobs must be >= 1"
+               evaluate --models none --objects jug --out r.csv --density 1000 --scale 1 --jobs 0)
+# --config FILE on every subcommand (src/cli/config.hpp): a bad file is one line naming the
+# file and the key, exit 2; the effective configuration a run writes beside its outputs repeats
+# the run (learn, sense, infer byte for byte; a small reproduce's rows but their wall times).
+add_test(NAME cli.config_errors
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config-errors
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/config_errors.cmake)
+set_tests_properties(cli.config_errors PROPERTIES LABELS cli)
+add_test(NAME cli.config_repeats
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DDEMOS=${PROJECT_SOURCE_DIR}/data/demos
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config-repeats -P ${CMAKE_CURRENT_SOURCE_DIR}/config_repeats.cmake)
+set_tests_properties(cli.config_repeats PROPERTIES LABELS cli TIMEOUT 1200)

@@ -47,9 +47,9 @@ if(NOT nz MATCHES "^(1|0\\.9999)")
   message(FATAL_ERROR "plane.csv row 221: nz = ${nz}, expected 1: ${middle}")
 endif()
 
-run(0 "features from 441 points \\(radius 0.005" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/small.csv" --radius 0.005)
+run(0 "features from 441 points \\(radius 0.005" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/small.csv" --feature-radius 0.005)
 run(0 "voxel" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/voxel.csv" --voxel 0.01)
-run(0 "--radius" --help)
+run(0 "--feature-radius" --help)
 
 # Bad input: exit non-zero, one line naming the file or value, and no output file.
 file(WRITE "${WORK_DIR}/empty.ply" "")
@@ -63,8 +63,8 @@ run(1 "empty.ply: empty file" --cloud "${WORK_DIR}/empty.ply" --out "${WORK_DIR}
 run(1 "three.ply: 3 points, fewer than the minimum 10" --cloud "${WORK_DIR}/three.ply" --out "${WORK_DIR}/bad2.csv")
 run(1 "truncated.ply: element 'vertex' 3: unexpected end of data" --cloud "${WORK_DIR}/truncated.ply" --out "${WORK_DIR}/bad3.csv")
 run(1 "missing.pcd: no such file" --cloud "${WORK_DIR}/missing.pcd" --out "${WORK_DIR}/bad4.csv")
-run(1 "no point has 10 neighbours" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/bad5.csv" --radius 0.0001)
-run(2 "radius must be positive" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/bad6.csv" --radius -1)
+run(1 "no point has 10 neighbours" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/bad5.csv" --feature-radius 0.0001)
+run(2 "radius must be positive" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/bad6.csv" --feature-radius -1)
 run(1 "does not exist" --cloud "${WORK_DIR}/plane.ply" --out "${WORK_DIR}/no/such/dir/out.csv")
 execute_process(COMMAND "${BASIN}" features --out "${WORK_DIR}/bad7.csv" RESULT_VARIABLE code ERROR_VARIABLE err)
 if(NOT code EQUAL 2 OR NOT err MATCHES "--cloud is required")

@@ -1,14 +1,15 @@
 # basin bench end to end on a tiny workload: models learned from the shipped demonstrations,
-# one object, two optimisers, one seed, the lift test only. Checks the summary's columns and
-# rows, the trace files and their header, the printed table, and the usage errors (exit 2,
-# one line naming the bad value, nothing written).
+# one object, two optimisers, one seed, the lift test only, one population per grasp type
+# (--selection per-type, as the shipped optimiser tables; the default is across-types). Checks
+# the summary's columns and rows, the trace files and their header, the printed table, and the
+# usage errors (exit 2, one line naming the bad value, nothing written).
 # cmake -DEXE=basin -DDEMOS=data/demos -DOUT=dir -P cli_bench.cmake
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} learn --demos ${DEMOS} --out ${OUT}/models RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "basin learn failed (${rc}):\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres --seeds 1 --seed 3
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres --repetitions 1 --selection per-type --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -47,7 +48,7 @@ if(NOT out MATCHES "all objects:" OR NOT out MATCHES "\n  sa +1 " OR NOT out MAT
   message(FATAL_ERROR "no table of medians:\n${out}")
 endif()
 # --resume keeps the two rows and runs only the missing optimiser; the kept rows are unchanged.
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --seeds 1
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --repetitions 1 --selection per-type
                         --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
                         --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -72,7 +73,7 @@ endif()
 if(NOT ms MATCHES ",0.003,0.003,per-type$")
   message(FATAL_ERROR "multistart-ceres row lacks the default pad friction and selection: ${ms}")
 endif()
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --repetitions 1 --selection per-type
                         --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
                         --pad-rolling 0 --pad-spinning 0 --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -80,7 +81,7 @@ if(NOT rc EQUAL 1 OR NOT err MATCHES "bench/summary.csv" OR NOT err MATCHES "pad
   message(FATAL_ERROR "--resume with other pads: exit ${rc}, ${err}")
 endif()
 # A kept row of another budget: one line naming the file and the values, exit 1, file untouched.
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --repetitions 1 --selection per-type --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --budget 999 --resume
                         --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -95,7 +96,7 @@ endif()
 # --selection across-types: the paper's search (one population of every type); its row says so
 # and its trace is the one search's (rows, not empty); --resume of per-type rows with it is
 # refused; an unknown value is a usage error (exit 2, nothing written).
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --repetitions 1 --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --selection across-types
                         --out ${OUT}/bench-x
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -113,7 +114,7 @@ list(LENGTH xtrace n)
 if(n LESS 3)
   message(FATAL_ERROR "across-types trace has ${n} lines: ${xtrace}")
 endif()
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --repetitions 1 --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --selection across-types
                         --resume --out ${OUT}/bench
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -131,7 +132,7 @@ file(READ ${OUT}/bench/summary.csv current)
 string(REPLACE ",selection\n" "\n" old "${current}")
 string(REPLACE ",per-type\n" "\n" old "${old}")
 file(WRITE ${OUT}/bench-old/summary.csv "${old}")
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --seeds 1
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa,ceres,multistart-ceres --repetitions 1 --selection per-type
                         --seed 3 --seeds-per-type 40 --query-kernels 300 --steps 60 --no-disturbances --resume
                         --out ${OUT}/bench-old
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -143,7 +144,7 @@ if(old MATCHES "per-type" OR NOT current MATCHES "per-type")
 endif()
 # A malformed summary: one line naming the file and the value, exit 1.
 file(WRITE ${OUT}/broken/summary.csv "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,pad_spinning_m\nsa,mug_round,3,12x,1,,,,,1,0,0,0,,,,,,0.003,0.002\n")
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --seeds 1 --seed 3
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --optimizers sa --repetitions 1 --selection per-type --seed 3
                         --seeds-per-type 40 --query-kernels 300 --steps 60 --no-trials --resume --out ${OUT}/broken
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 1 OR NOT err MATCHES "broken/summary.csv" OR NOT err MATCHES "evaluations = '12x'")
@@ -155,7 +156,7 @@ execute_process(COMMAND ${EXE} sense --object mug_round --out ${OUT}/mug.pcd RES
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "basin sense failed (${rc})")
 endif()
-set(tiny --seeds 40 --query-kernels 300 --steps 60 --quiet)
+set(tiny --seeds-per-type 40 --query-kernels 300 --steps 60 --quiet)
 execute_process(COMMAND ${EXE} infer --models ${OUT}/models --cloud ${OUT}/mug.pcd ${tiny} --out ${OUT}/plain.json
                 RESULT_VARIABLE rc1 OUTPUT_QUIET ERROR_VARIABLE e1)
 execute_process(COMMAND ${EXE} infer --models ${OUT}/models --cloud ${OUT}/mug.pcd --collision-cloud ${OUT}/mug.pcd ${tiny}
@@ -235,10 +236,10 @@ execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects no_such_ob
 if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_object")
   message(FATAL_ERROR "unknown object: exit ${rc}, ${err}")
 endif()
-execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --seeds 0 --out ${OUT}/bad
+execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round --repetitions 0 --out ${OUT}/bad
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 2 OR NOT err MATCHES "--seeds")
-  message(FATAL_ERROR "--seeds 0: exit ${rc}, ${err}")
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--repetitions")
+  message(FATAL_ERROR "--repetitions 0: exit ${rc}, ${err}")
 endif()
 execute_process(COMMAND ${EXE} bench --models ${OUT}/models --objects mug_round RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--out")
