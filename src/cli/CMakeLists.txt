@@ -2,7 +2,7 @@
 # defines add_<name>_command(CLI::App&) (declared in commands.hpp), and commands.cpp
 # registers it in place of the "not built yet" placeholder.
 set(basin_cli_commands objects sense features hand demonstrate learn models infer execute evaluate bench reproduce)
-set(sources main.cpp commands.cpp config.cpp)
+set(sources main.cpp commands.cpp config.cpp bench_summary.cpp)
 set(defs "")
 foreach(cmd ${basin_cli_commands})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)

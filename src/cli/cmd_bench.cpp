@@ -60,10 +60,9 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
-#include <map>
 #include <memory>
+#include <optional>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,6 +79,7 @@
 #include "basin/optimizers/population_search.hpp"
 #include "basin/optimizers/result.hpp"
 #include "basin/sim/trial.hpp"
+#include "bench_summary.hpp"
 #include "command.hpp"
 #include "commands.hpp"
 
@@ -110,21 +110,6 @@ struct BenchOptions {
   std::string motor = "after-arrival";
   std::string selection = kDefaultSelection;
   std::string out;
-};
-
-struct Row {
-  std::string optimizer, object;
-  std::uint64_t seed = 0;
-  std::int64_t evaluations = 0, gradient_evaluations = 0, budget = 0;
-  double wall_s = 0, infer_s = 0, trial_s = 0;
-  double best_nll = kInf, objective_best = kInf;
-  bool has_grasp = false, executed = false, success_lift = false, success_strict = false;
-  std::int64_t evals_to_sa_final = -1;
-  std::string grasp_type, reason;
-  double displacement_m = kInf, rotation_deg = kInf;
-  double pad_rolling_m = 0, pad_spinning_m = 0;
-  std::string selection = "per-type";
-  std::vector<opt::TraceRow> trace;
 };
 
 /// The types' traces merged (see the header comment).
@@ -170,117 +155,6 @@ std::vector<opt::TraceRow> merged_trace(const infer::InferResult& r) {
   return out;
 }
 
-std::string summary_csv(const std::vector<Row>& rows) {
-  CsvWriter csv(
-      "optimizer,object,seed,evaluations,wall_s,best_nll,success_lift,success_strict,evals_to_sa_final,objective_best,"
-      "gradient_evaluations,budget,infer_s,trial_s,grasp_type,displacement_m,rotation_deg,reason,pad_rolling_m,"
-      "pad_spinning_m,selection");
-  for (const Row& r : rows) {
-    const bool trial = r.executed;
-    csv.text(r.optimizer).text(r.object).integer(r.seed).integer(r.evaluations).number(r.wall_s, "%.4f");
-    csv.number_if(r.has_grasp, r.best_nll, "%.9g").flag_if(trial, r.success_lift).flag_if(trial, r.success_strict);
-    csv.integer_if(r.evals_to_sa_final >= 0, r.evals_to_sa_final).number(r.objective_best, "%.9g");
-    csv.integer(r.gradient_evaluations).integer(r.budget).number(r.infer_s, "%.4f").number_if(trial, r.trial_s, "%.3f");
-    csv.text(r.grasp_type).number_if(trial, r.displacement_m).number_if(trial, r.rotation_deg).text(r.reason);
-    csv.number(r.pad_rolling_m, "%.6g").number(r.pad_spinning_m, "%.6g").text(r.selection).end_row();
-  }
-  return csv.str();
-}
-
-/// One line of a CSV file split into fields (RFC 4180 quoting; no newlines inside fields).
-std::vector<std::string> csv_fields(const std::string& line, const std::string& path) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"' && out.back().empty()) {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  if (quoted) throw FileError(path, "unterminated quoted field in '" + line + "'");
-  return out;
-}
-
-/// The rows of a summary.csv this command wrote (for --resume); traces are not read back.
-std::vector<Row> read_summary(const std::string& path) {
-  const std::string text = read_file(path);
-  std::istringstream in(text);
-  std::string line;
-  const std::string header = summary_csv({});
-  // Older summaries lack the last column (selection); those runs were all per type.
-  const std::string per_type_header = header.substr(0, header.size() - std::string(",selection\n").size()) + "\n";
-  if (!std::getline(in, line) || (line + "\n" != header && line + "\n" != per_type_header))
-    throw FileError(path, "not a basin bench summary (header '" + line.substr(0, 80) + "')");
-  const std::size_t fields = line + "\n" == header ? 21 : 20;
-  auto real = [&](const std::string& v, const char* key, double empty) {
-    if (v.empty()) return empty;
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || !std::isfinite(x)) throw FileError(path, std::string(key) + " = '" + v + "' is not a finite number");
-    return x;
-  };
-  auto integer = [&](const std::string& v, const char* key, std::int64_t empty) {
-    const double x = real(v, key, double(empty));
-    if (x != std::floor(x) || std::abs(x) > 9e15) throw FileError(path, std::string(key) + " = '" + v + "' is not an integer");
-    return static_cast<std::int64_t>(x);
-  };
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const std::vector<std::string> f = csv_fields(line, path);
-    if (f.size() != fields)
-      throw FileError(path, "a row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(fields) + ": '" + line + "'");
-    Row r;
-    r.optimizer = f[0];
-    r.object = f[1];
-    const std::int64_t seed = integer(f[2], "seed", -1);
-    if (seed < 0) throw FileError(path, "seed = '" + f[2] + "' is not a seed");
-    r.seed = static_cast<std::uint64_t>(seed);
-    r.evaluations = integer(f[3], "evaluations", 0);
-    r.wall_s = real(f[4], "wall_s", 0);
-    r.has_grasp = !f[5].empty();
-    r.best_nll = real(f[5], "best_nll", kInf);
-    r.executed = !f[6].empty();
-    r.success_lift = integer(f[6], "success_lift", 0) != 0;
-    r.success_strict = integer(f[7], "success_strict", 0) != 0;
-    r.evals_to_sa_final = integer(f[8], "evals_to_sa_final", -1);
-    r.objective_best = real(f[9], "objective_best", kInf);
-    r.gradient_evaluations = integer(f[10], "gradient_evaluations", 0);
-    r.budget = integer(f[11], "budget", 0);
-    r.infer_s = real(f[12], "infer_s", 0);
-    r.trial_s = real(f[13], "trial_s", 0);
-    r.grasp_type = f[14];
-    r.displacement_m = real(f[15], "displacement_m", kInf);
-    r.rotation_deg = real(f[16], "rotation_deg", kInf);
-    r.reason = f[17];
-    r.pad_rolling_m = real(f[18], "pad_rolling_m", 0);
-    r.pad_spinning_m = real(f[19], "pad_spinning_m", 0);
-    r.selection = fields == 21 ? f[20] : "per-type";
-    if (r.selection != "per-type" && r.selection != "across-types")
-      throw FileError(path, "selection = '" + r.selection + "' is not per-type or across-types");
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
 /// A file-name-safe object name: [A-Za-z0-9_.-], no "__" (the trace names' separator).
 std::string safe_name(const std::string& name) {
   std::string s = std::filesystem::path(name).stem().string();
@@ -300,15 +174,15 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-void print_table(const std::vector<Row>& rows, const std::vector<std::string>& optimizers, const std::string& title,
-                 const std::function<bool(const Row&)>& keep) {
+void print_table(const std::vector<BenchRow>& rows, const std::vector<std::string>& optimizers, const std::string& title,
+                 const std::function<bool(const BenchRow&)>& keep) {
   std::printf("%s\n", title.c_str());
   std::printf("  %-17s %5s %12s %9s %10s %10s %14s %9s %9s\n", "optimizer", "runs", "evaluations", "wall_s", "best_nll",
               "objective", "evals_to_sa", "lift", "strict");
   for (const std::string& o : optimizers) {
     std::vector<double> ev, wall, nll, obj, to_sa;
     int runs = 0, reached = 0, trials = 0, lift = 0, strict = 0;
-    for (const Row& r : rows) {
+    for (const BenchRow& r : rows) {
       if (r.optimizer != o || !keep(r)) continue;
       ++runs;
       ev.push_back(double(r.evaluations));
@@ -342,14 +216,10 @@ void print_table(const std::vector<Row>& rows, const std::vector<std::string>& o
   }
 }
 
-void run_bench(const BenchOptions& o) {
-  if (o.objects.empty() == o.meshes.empty()) throw UsageError("bench: give exactly one of --objects NAMES or --meshes DIR");
-  check_mesh_import_options(o.import, !o.meshes.empty(), "bench", "--meshes");
-  if (o.repetitions < 1) throw UsageError("bench: --repetitions must be >= 1, got " + std::to_string(o.repetitions));
-  if (o.budget < 0) throw UsageError("bench: --budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
-  if (o.out.empty()) throw UsageError("bench: --out DIR is required");
+/// --optimizers as a list, each a known optimiser listed once (UsageError otherwise).
+std::vector<std::string> optimizer_list(const std::string& list) {
   std::vector<std::string> optimizers;
-  for (const std::string& name : split_list(o.optimizers)) {
+  for (const std::string& name : split_list(list)) {
     try {
       opt::search_method_from_name(name);
     } catch (const std::invalid_argument& e) {
@@ -360,181 +230,244 @@ void run_bench(const BenchOptions& o) {
     optimizers.push_back(name);
   }
   if (optimizers.empty()) throw UsageError("bench: --optimizers names no optimizer");
+  return optimizers;
+}
 
-  std::vector<std::string> names, paths;
+/// What every run of one bench shares: the models, the hand, the inference and trial options,
+/// the budget per type its rows record, and where the traces go.
+struct Workload {
+  std::vector<std::string> optimizers;
+  std::vector<std::string> names, paths;  // catalogue names, or mesh files (then names = paths)
+  infer::InferOptions infer;
+  sim::TrialOptions trial;
+  sim::MotorProfile motor = sim::MotorProfile::kCloseAfterArrival;
+  learn::GraspModels models;
+  hand::HandModel hand = hand::HandModel::softhand();
+  std::int64_t budget = 0;
+  std::filesystem::path traces;
+  std::string summary;  // OUT/summary.csv
+};
+
+/// The workload of the flags, every flag checked before any file is read (UsageError naming it).
+Workload prepare(const BenchOptions& o) {
+  if (o.objects.empty() == o.meshes.empty()) throw UsageError("bench: give exactly one of --objects NAMES or --meshes DIR");
+  check_mesh_import_options(o.import, !o.meshes.empty(), "bench", "--meshes");
+  if (o.repetitions < 1) throw UsageError("bench: --repetitions must be >= 1, got " + std::to_string(o.repetitions));
+  if (o.budget < 0) throw UsageError("bench: --budget must be >= 0 (0: what the annealing spends), got " + std::to_string(o.budget));
+  if (o.out.empty()) throw UsageError("bench: --out DIR is required");
+  Workload w;
+  w.optimizers = optimizer_list(o.optimizers);
   if (!o.objects.empty()) {
-    names = catalogue_selection(o.objects);
+    w.names = catalogue_selection(o.objects);
   } else {
-    paths = mesh_files_in(o.meshes);
-    names = paths;
+    w.paths = mesh_files_in(o.meshes);
+    w.names = w.paths;
   }
-
-  infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
-  options.top = 1;
-  options.budget = o.budget;
+  w.infer = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
+  w.infer.top = 1;
+  w.infer.budget = o.budget;
   // Across types (the default) one population gets budget x types; per type each type's gets the budget.
-  options.select_across_types = selection_across_types(o.selection);
-  options.validate();
-  sim::TrialOptions trial_options;
-  trial_options.disturbances = !o.no_disturbances;
-  apply_pad_options(o.pad, &trial_options);
-  trial_options.record_interval = 0.0;
-  trial_options.validate();
-
-  const sim::MotorProfile motor = motor_profile_option(o.motor);
-  const learn::GraspModels models = learn::load_models(models_file(o.models));
-  const hand::HandModel hand = hand::HandModel::softhand();
-  infer::check_models_match_hand(models, hand);
-
-  const std::filesystem::path out_dir(o.out), traces_dir = out_dir / "traces";
+  w.infer.select_across_types = selection_across_types(o.selection);
+  w.infer.validate();
+  w.trial.disturbances = !o.no_disturbances;
+  apply_pad_options(o.pad, &w.trial);
+  w.trial.record_interval = 0.0;
+  w.trial.validate();
+  w.motor = motor_profile_option(o.motor);
+  w.models = learn::load_models(models_file(o.models));
+  infer::check_models_match_hand(w.models, w.hand);
+  w.budget = o.budget > 0 ? o.budget
+                          : opt::stage_plan(static_cast<std::size_t>(w.infer.seeds), w.infer.steps,
+                                            w.infer.selection_steps, w.infer.selection_keep)
+                                .annealing_total;
+  const std::filesystem::path out_dir(o.out);
+  w.traces = out_dir / "traces";
   std::error_code ec;
-  std::filesystem::create_directories(traces_dir, ec);
-  if (ec) throw FileError(traces_dir.string(), "cannot create the folder: " + ec.message());
-  const std::string summary_path = (out_dir / "summary.csv").string();
+  std::filesystem::create_directories(w.traces, ec);
+  if (ec) throw FileError(w.traces.string(), "cannot create the folder: " + ec.message());
+  w.summary = (out_dir / "summary.csv").string();
+  return w;
+}
 
-  const std::int64_t budget =
-      o.budget > 0 ? o.budget
-                   : opt::stage_plan(static_cast<std::size_t>(options.seeds), options.steps, options.selection_steps,
-                                     options.selection_keep)
-                         .annealing_total;
-  std::vector<Row> rows;
-  std::set<std::string> have;  // optimizer|object|seed of the kept rows
-  auto key = [](const std::string& optimizer, const std::string& object, std::uint64_t seed) {
-    return optimizer + "|" + object + "|" + std::to_string(seed);
-  };
-  if (o.resume && std::filesystem::exists(summary_path)) {
-    rows = read_summary(summary_path);
-    for (const Row& r : rows) {
-      if (r.budget != budget)
-        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
-                                          ") has budget " + std::to_string(r.budget) + ", this run's is " +
-                                          std::to_string(budget) + "; use another --out");
-      if (csv_number(r.pad_rolling_m) != csv_number(trial_options.world.pad_rolling_friction) ||
-          csv_number(r.pad_spinning_m) != csv_number(trial_options.world.pad_spinning_friction))  // as written (%.6g)
-        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
-                                          ") has pad friction " + csv_number(r.pad_rolling_m, "%.6g") + "/" + csv_number(r.pad_spinning_m, "%.6g") +
-                                          " m, this run's is " + csv_number(trial_options.world.pad_rolling_friction, "%.6g") + "/" +
-                                          csv_number(trial_options.world.pad_spinning_friction, "%.6g") + "; use another --out");
-      if (r.selection != o.selection)
-        throw FileError(summary_path, "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) +
-                                          ") has selection " + r.selection + ", this run's is " + o.selection + "; use another --out");
-      have.insert(key(r.optimizer, r.object, r.seed));
-    }
-    std::fprintf(stderr, "bench: --resume: %zu runs kept from %s\n", rows.size(), summary_path.c_str());
-  }
-  const int total = static_cast<int>(names.size()) * o.repetitions * static_cast<int>(optimizers.size());
-  int done = 0;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const objects::Object object = paths.empty() ? objects::make_object(names[i], catalogue_options(o.pad)) : load_user_mesh(names[i], o.import, "bench");
-    const std::string object_name = paths.empty() ? object.name : safe_name(names[i]);
-    const objects::Object placed = eval::place_object(object, 0, o.seed);
-    Rng sense_rng = Rng(o.seed).split(kSenseStream).split(i);
-    const cloud::SensedCloud sensed =
-        cloud::sense(objects::world_mesh(placed), objects::camera_looking_at(placed, cloud::CameraParams{}), sense_rng);
-    std::fprintf(stderr, "bench: %s: %zu points, coverage %.3f\n", object_name.c_str(), sensed.cloud.points.size(), sensed.coverage);
-    for (int k = 0; k < o.repetitions; ++k) {
-      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
-      std::vector<Row> group;
-      for (const std::string& optimizer : optimizers) {
-        if (have.count(key(optimizer, object_name, seed)) > 0) {
-          ++done;
-          continue;
-        }
-        Row row;
-        row.pad_rolling_m = trial_options.world.pad_rolling_friction;
-        row.pad_spinning_m = trial_options.world.pad_spinning_friction;
-        row.selection = o.selection;
-        row.optimizer = optimizer;
-        row.object = object_name;
-        row.seed = seed;
-        infer::InferOptions io = options;
-        io.optimizer = optimizer;
-        Rng rng = Rng(seed).split(i);
-        sim::Grasp grasp;
-        try {
-          const infer::InferResult result = infer::infer(models, sensed.cloud, hand, io, rng);
-          for (const infer::TypeReport& t : result.types) {
-            row.evaluations += t.annealing.evaluations;
-            row.gradient_evaluations += t.annealing.gradient_evaluations;
-          }
-          row.budget = budget;
-          row.wall_s = result.anneal_s;
-          row.infer_s = result.total_s;
-          row.trace = merged_trace(result);
-          if (!row.trace.empty()) row.objective_best = row.trace.back().best;
-          if (!result.grasps.empty()) {
-            row.has_grasp = true;
-            row.best_nll = result.grasps.front().cost;
-            row.grasp_type = result.grasps.front().type;
-            grasp = infer::to_grasp_plan(result, hand, object_name, motor).grasps.front();
-          } else {
-            row.reason = "no reachable grasp found";
-          }
-        } catch (const std::invalid_argument& e) {
-          row.reason = std::string("planning failed: ") + e.what();
-        }
-        write_file_atomic((traces_dir / (optimizer + "__" + object_name + "__seed" + std::to_string(seed) + ".csv")).string(),
-                          [&](std::ostream& out) { opt::write_trace_csv(out, row.trace); });
-        if (row.has_grasp && !o.no_trials) {
-          const auto t0 = std::chrono::steady_clock::now();
-          try {
-            const sim::TrialResult verdict = sim::run_trial(hand, placed, grasp, trial_options);
-            row.executed = true;
-            row.success_lift = verdict.success_lift;
-            row.success_strict = verdict.success_strict;
-            row.displacement_m = verdict.displacement_m;
-            row.rotation_deg = verdict.rotation_deg;
-            row.reason = verdict.reason;
-          } catch (const std::invalid_argument& e) {
-            row.reason = std::string("trial failed: ") + e.what();
-          }
-          row.trial_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        }
-        ++done;
-        std::fprintf(stderr, "bench: [%d/%d] %s seed %llu %s: %lld evaluations, %.2f s, best -log L %s, lift %s (trial %.1f s)\n",
-                     done, total, object_name.c_str(), static_cast<unsigned long long>(seed), optimizer.c_str(),
-                     static_cast<long long>(row.evaluations), row.wall_s, row.has_grasp ? csv_number(row.best_nll, "%.3f").c_str() : "-",
-                     row.executed ? (row.success_lift ? "yes" : "no") : "-", row.trial_s);
-        group.push_back(std::move(row));
-      }
-      // Evaluations to reach the annealing's final best, same object and seed (the sa run of
-      // this group, or a kept one).
-      auto is_sa = [&](const Row& r) { return r.optimizer == "sa" && r.object == object_name && r.seed == seed; };
-      const Row* sa = nullptr;
-      if (auto it = std::find_if(group.begin(), group.end(), is_sa); it != group.end()) sa = &*it;
-      if (auto it = std::find_if(rows.begin(), rows.end(), is_sa); sa == nullptr && it != rows.end()) sa = &*it;
-      if (sa != nullptr && std::isfinite(sa->objective_best)) {
-        const double target = sa->objective_best + 1e-9 * std::max(1.0, std::abs(sa->objective_best));
-        for (Row& r : group)
-          for (const opt::TraceRow& t : r.trace)
-            if (t.best <= target) {
-              r.evals_to_sa_final = t.evaluations;
-              break;
-            }
-      }
-      if (group.empty()) continue;
-      for (Row& r : group) {
-        r.trace.clear();
-        rows.push_back(std::move(r));
-      }
-      write_file_atomic(summary_path, summary_csv(rows));
-    }
-  }
+std::string run_key(const std::string& optimizer, const std::string& object, std::uint64_t seed) {
+  return optimizer + "|" + object + "|" + std::to_string(seed);
+}
 
-  std::printf("wrote %s: %zu runs (%zu objects x %d seeds x %zu optimizers); traces in %s\n", summary_path.c_str(), rows.size(),
-              names.size(), o.repetitions, optimizers.size(), traces_dir.string().c_str());
+/// --resume: the rows of an existing summary, each of this run's budget per type, pad friction
+/// and selection (else a FileError naming the file and the value).
+std::vector<BenchRow> kept_rows(const BenchOptions& o, const Workload& w) {
+  if (!o.resume || !std::filesystem::exists(w.summary)) return {};
+  std::vector<BenchRow> rows = read_bench_summary(w.summary);
+  const sim::WorldOptions& world = w.trial.world;
+  for (const BenchRow& r : rows) {
+    const std::string row = "--resume: a row (" + r.optimizer + ", " + r.object + ", seed " + std::to_string(r.seed) + ")";
+    if (r.budget != w.budget)
+      throw FileError(w.summary, row + " has budget " + std::to_string(r.budget) + ", this run's is " +
+                                     std::to_string(w.budget) + "; use another --out");
+    if (csv_number(r.pad_rolling_m) != csv_number(world.pad_rolling_friction) ||
+        csv_number(r.pad_spinning_m) != csv_number(world.pad_spinning_friction))  // as written (%.6g)
+      throw FileError(w.summary, row + " has pad friction " + csv_number(r.pad_rolling_m, "%.6g") + "/" +
+                                     csv_number(r.pad_spinning_m, "%.6g") + " m, this run's is " +
+                                     csv_number(world.pad_rolling_friction, "%.6g") + "/" +
+                                     csv_number(world.pad_spinning_friction, "%.6g") + "; use another --out");
+    if (r.selection != o.selection)
+      throw FileError(w.summary, row + " has selection " + r.selection + ", this run's is " + o.selection + "; use another --out");
+  }
+  std::fprintf(stderr, "bench: --resume: %zu runs kept from %s\n", rows.size(), w.summary.c_str());
+  return rows;
+}
+
+/// One object on the table at its rest pose and its one view.
+struct Scene {
+  std::string name;  // the catalogue's name, or the mesh file's (safe_name)
+  objects::Object placed;
+  cloud::SensedCloud sensed;
+};
+
+Scene sense_object(const BenchOptions& o, const Workload& w, std::size_t i) {
+  const objects::Object object = w.paths.empty() ? objects::make_object(w.names[i], catalogue_options(o.pad))
+                                                 : load_user_mesh(w.names[i], o.import, "bench");
+  Scene s{w.paths.empty() ? object.name : safe_name(w.names[i]), eval::place_object(object, 0, o.seed), {}};
+  Rng sense_rng = Rng(o.seed).split(kSenseStream).split(i);
+  s.sensed = cloud::sense(objects::world_mesh(s.placed), objects::camera_looking_at(s.placed, cloud::CameraParams{}), sense_rng);
+  std::fprintf(stderr, "bench: %s: %zu points, coverage %.3f\n", s.name.c_str(), s.sensed.cloud.points.size(),
+               s.sensed.coverage);
+  return s;
+}
+
+/// Inference with `optimizer` on the object's cloud (stream Rng(seed).split(index)) into `row`;
+/// the top grasp's plan, if any.
+std::optional<sim::Grasp> infer_row(const Workload& w, const Scene& s, std::size_t index, BenchRow* row) {
+  infer::InferOptions io = w.infer;
+  io.optimizer = row->optimizer;
+  Rng rng = Rng(row->seed).split(index);
+  try {
+    const infer::InferResult result = infer::infer(w.models, s.sensed.cloud, w.hand, io, rng);
+    for (const infer::TypeReport& t : result.types) {
+      row->evaluations += t.annealing.evaluations;
+      row->gradient_evaluations += t.annealing.gradient_evaluations;
+    }
+    row->budget = w.budget;
+    row->wall_s = result.anneal_s;
+    row->infer_s = result.total_s;
+    row->trace = merged_trace(result);
+    if (!row->trace.empty()) row->objective_best = row->trace.back().best;
+    if (result.grasps.empty()) {
+      row->reason = "no reachable grasp found";
+      return std::nullopt;
+    }
+    row->has_grasp = true;
+    row->best_nll = result.grasps.front().cost;
+    row->grasp_type = result.grasps.front().type;
+    return infer::to_grasp_plan(result, w.hand, s.name, w.motor).grasps.front();
+  } catch (const std::invalid_argument& e) {
+    row->reason = std::string("planning failed: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+/// The top grasp executed on the placed object (sim::run_trial) into `row`.
+void execute_row(const Workload& w, const Scene& s, const sim::Grasp& grasp, BenchRow* row) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const sim::TrialResult verdict = sim::run_trial(w.hand, s.placed, grasp, w.trial);
+    row->executed = true;
+    row->success_lift = verdict.success_lift;
+    row->success_strict = verdict.success_strict;
+    row->displacement_m = verdict.displacement_m;
+    row->rotation_deg = verdict.rotation_deg;
+    row->reason = verdict.reason;
+  } catch (const std::invalid_argument& e) {
+    row->reason = std::string("trial failed: ") + e.what();
+  }
+  row->trial_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One run: inference with `optimizer`, its trace written, the top grasp executed (unless --no-trials).
+BenchRow run_one(const BenchOptions& o, const Workload& w, const Scene& s, std::size_t index, const std::string& optimizer,
+                 std::uint64_t seed) {
+  BenchRow row;
+  row.pad_rolling_m = w.trial.world.pad_rolling_friction;
+  row.pad_spinning_m = w.trial.world.pad_spinning_friction;
+  row.selection = o.selection;
+  row.optimizer = optimizer;
+  row.object = s.name;
+  row.seed = seed;
+  const std::optional<sim::Grasp> grasp = infer_row(w, s, index, &row);
+  write_file_atomic((w.traces / (optimizer + "__" + s.name + "__seed" + std::to_string(seed) + ".csv")).string(),
+                    [&](std::ostream& out) { opt::write_trace_csv(out, row.trace); });
+  if (grasp && !o.no_trials) execute_row(w, s, *grasp, &row);
+  return row;
+}
+
+/// Evaluations to reach the annealing's final best, same object and seed (the sa run of the
+/// group, or a kept one): each of the group's rows' first trace row at or below it.
+void mark_evals_to_sa(const std::vector<BenchRow>& kept, const std::string& object, std::uint64_t seed,
+                      std::vector<BenchRow>* group) {
+  auto is_sa = [&](const BenchRow& r) { return r.optimizer == "sa" && r.object == object && r.seed == seed; };
+  const BenchRow* sa = nullptr;
+  if (auto it = std::find_if(group->begin(), group->end(), is_sa); it != group->end()) sa = &*it;
+  if (auto it = std::find_if(kept.begin(), kept.end(), is_sa); sa == nullptr && it != kept.end()) sa = &*it;
+  if (sa == nullptr || !std::isfinite(sa->objective_best)) return;
+  const double target = sa->objective_best + 1e-9 * std::max(1.0, std::abs(sa->objective_best));
+  for (BenchRow& r : *group)
+    for (const opt::TraceRow& t : r.trace)
+      if (t.best <= target) {
+        r.evals_to_sa_final = t.evaluations;
+        break;
+      }
+}
+
+void print_tables(const std::vector<BenchRow>& rows, const Workload& w, int repetitions) {
+  std::printf("wrote %s: %zu runs (%zu objects x %d seeds x %zu optimizers); traces in %s\n", w.summary.c_str(),
+              rows.size(), w.names.size(), repetitions, w.optimizers.size(), w.traces.string().c_str());
   std::printf("medians over runs; evals_to_sa: median evaluations to reach the sa run's final best (runs that did); "
               "lift/strict: successes/trials\n");
-  print_table(rows, optimizers, "all objects:", [](const Row&) { return true; });
-  if (names.size() > 1) {
+  print_table(rows, w.optimizers, "all objects:", [](const BenchRow&) { return true; });
+  if (w.names.size() > 1) {
     std::set<std::string> seen;
-    for (const Row& r : rows) {
+    for (const BenchRow& r : rows) {
       if (!seen.insert(r.object).second) continue;
       const std::string obj = r.object;
-      print_table(rows, optimizers, obj + ":", [obj](const Row& x) { return x.object == obj; });
+      print_table(rows, w.optimizers, obj + ":", [obj](const BenchRow& x) { return x.object == obj; });
     }
   }
   std::fflush(stdout);
+}
+
+void run_bench(const BenchOptions& o) {
+  const Workload w = prepare(o);
+  std::vector<BenchRow> rows = kept_rows(o, w);
+  std::set<std::string> have;  // the kept runs
+  for (const BenchRow& r : rows) have.insert(run_key(r.optimizer, r.object, r.seed));
+  const int total = static_cast<int>(w.names.size()) * o.repetitions * static_cast<int>(w.optimizers.size());
+  int done = 0;
+  for (std::size_t i = 0; i < w.names.size(); ++i) {
+    const Scene s = sense_object(o, w, i);
+    for (int k = 0; k < o.repetitions; ++k) {
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
+      std::vector<BenchRow> group;
+      for (const std::string& optimizer : w.optimizers) {
+        ++done;
+        if (have.count(run_key(optimizer, s.name, seed)) > 0) continue;
+        BenchRow row = run_one(o, w, s, i, optimizer, seed);
+        std::fprintf(stderr, "bench: [%d/%d] %s seed %llu %s: %lld evaluations, %.2f s, best -log L %s, lift %s (trial %.1f s)\n",
+                     done, total, s.name.c_str(), static_cast<unsigned long long>(seed), optimizer.c_str(),
+                     static_cast<long long>(row.evaluations), row.wall_s,
+                     row.has_grasp ? csv_number(row.best_nll, "%.3f").c_str() : "-",
+                     row.executed ? (row.success_lift ? "yes" : "no") : "-", row.trial_s);
+        group.push_back(std::move(row));
+      }
+      mark_evals_to_sa(rows, s.name, seed, &group);
+      if (group.empty()) continue;
+      for (BenchRow& r : group) {
+        r.trace.clear();
+        rows.push_back(std::move(r));
+      }
+      write_file_atomic(w.summary, bench_summary_csv(rows));
+    }
+  }
+  print_tables(rows, w, o.repetitions);
 }
 
 }  // namespace

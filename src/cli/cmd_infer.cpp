@@ -68,10 +68,9 @@ struct InferCliOptions {
   VerifyOptions verify{0};  // infer writes the planner's ranking unless asked
 };
 
-void run_infer(const InferCliOptions& o) {
-  if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
-  if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
-  const sim::MotorProfile motor = motor_profile_option(o.motor);
+/// The inference's options and the verification's (--verify), every flag checked before any
+/// file is read (UsageError or std::invalid_argument naming it: exit 2).
+infer::InferOptions inference_options(const InferCliOptions& o, choice::ChoiceOptions* choosing) {
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
   options.top = o.top;
   options.query.cutoff_sigmas = o.cutoff;
@@ -83,11 +82,55 @@ void run_infer(const InferCliOptions& o) {
   options.select_across_types = selection_across_types(o.selection);
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
-  choice::ChoiceOptions choosing;  // the verification only (--verify)
-  apply_verify_options(o.verify, &choosing);
-  choosing.validate();
-  options.validate();  // std::invalid_argument → exit 2
+  apply_verify_options(o.verify, choosing);
+  choosing->validate();
+  options.validate();
+  return options;
+}
 
+/// --verify: the first K grasps of `plan` tried on a proxy body guessed from the cloud; the
+/// first that lifts it moves to the front, the others keep their order.
+choice::ProxyChoice verify_first(const InferCliOptions& o, const cloud::PointCloud& cloud, const hand::HandModel& hand,
+                                 const choice::ChoiceOptions& choosing, sim::GraspPlan* plan) {
+  objects::Object proxy;
+  try {
+    proxy = objects::proxy_from_cloud(cloud, choosing.proxy);
+  } catch (const std::invalid_argument& e) {
+    throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify.top,
+                 proxy.mass_kg, proxy.bounds_max.z());
+  // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
+  const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(*plan), o.out);
+  const choice::ProxyChoice verified = choice::choose_on_proxy(
+      hand, proxy, as_read.grasps, static_cast<std::size_t>(choosing.verify_top), sim::TrialOptions{});
+  if (verified.index && *verified.index > 0) {
+    const auto first = plan->grasps.begin();
+    const auto chosen = first + static_cast<std::ptrdiff_t>(*verified.index);
+    std::rotate(first, chosen, chosen + 1);
+  }
+  return verified;
+}
+
+void print_ranking(const InferCliOptions& o, const infer::InferResult& result) {
+  std::printf("wrote %s: %zu grasps (%d ranked, %d unreachable pruned) in %.2f s\n", o.out.c_str(),
+              result.grasps.size(), result.ranked, result.unreachable, result.total_s);
+  std::printf("%-4s %-8s %-8s %12s %10s %10s %10s\n", "rank", "type", "example", "likelihood", "config", "query",
+              "collision");
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    const infer::RankedGrasp& g = result.grasps[i];
+    std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
+                g.terms.config, g.terms.query, g.terms.collision);
+  }
+}
+
+void run_infer(const InferCliOptions& o) {
+  if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
+  if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
+  const sim::MotorProfile motor = motor_profile_option(o.motor);
+  choice::ChoiceOptions choosing;  // the verification only (--verify)
+  infer::InferOptions options = inference_options(o, &choosing);
   const learn::GraspModels models = learn::load_models(models_file(o.models));
   const cloud::PointCloud cloud = cloud::load_cloud(o.cloud);
   cloud::PointCloud collision_cloud;
@@ -102,50 +145,21 @@ void run_infer(const InferCliOptions& o) {
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
   sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
-  choice::ProxyChoice verified;  // the verification's choice (empty without --verify)
-  if (choosing.verifies() && !plan.grasps.empty()) {
-    objects::Object proxy;
-    try {
-      proxy = objects::proxy_from_cloud(cloud, choosing.proxy);
-    } catch (const std::invalid_argument& e) {
-      throw FileError(o.cloud, std::string("--verify: no proxy body can be made of this cloud: ") + e.what());
-    }
-    if (!o.quiet)
-      std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify.top,
-                   proxy.mass_kg, proxy.bounds_max.z());
-    // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
-    const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(plan), o.out);
-    verified = choice::choose_on_proxy(hand, proxy, as_read.grasps, static_cast<std::size_t>(choosing.verify_top),
-                                       sim::TrialOptions{});
-    if (verified.index && *verified.index > 0) {  // the verified grasp first, the others in their order
-      const auto first = plan.grasps.begin();
-      const auto chosen = first + static_cast<std::ptrdiff_t>(*verified.index);
-      std::rotate(first, chosen, chosen + 1);
-    }
-  }
+  const bool verifies = choosing.verifies() && !plan.grasps.empty();
+  const choice::ProxyChoice verified = verifies ? verify_first(o, cloud, hand, choosing, &plan) : choice::ProxyChoice{};
   write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
   if (!o.trace.empty()) {
     std::ostringstream csv;
     infer::write_trace_csv(csv, result);
     write_file_atomic(o.trace, csv.str());
   }
-  std::printf("wrote %s: %zu grasps (%d ranked, %d unreachable pruned) in %.2f s\n", o.out.c_str(),
-              result.grasps.size(), result.ranked, result.unreachable, result.total_s);
-  std::printf("%-4s %-8s %-8s %12s %10s %10s %10s\n", "rank", "type", "example", "likelihood", "config", "query",
-              "collision");
-  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
-    const infer::RankedGrasp& g = result.grasps[i];
-    std::printf("%-4zu %-8s %-8d %12.4f %10.4f %10.4f %10.4f\n", i, g.type.c_str(), g.example_id, g.likelihood(),
-                g.terms.config, g.terms.query, g.terms.collision);
-  }
-  if (choosing.verifies() && !plan.grasps.empty()) {
-    if (verified.index)
-      std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
-                  verified.tried);
-    else
-      std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
-                  std::min(o.verify.top, static_cast<int>(plan.grasps.size())), verified.tried);
-  }
+  print_ranking(o, result);
+  if (verifies && verified.index)
+    std::printf("verified: rank %zu lifted the proxy body (%d tried); it is the plan's first grasp\n", *verified.index,
+                verified.tried);
+  else if (verifies)
+    std::printf("verified: none of the first %d lifted the proxy body (%d tried); the plan keeps the ranking\n",
+                std::min(o.verify.top, static_cast<int>(plan.grasps.size())), verified.tried);
   if (!o.trace.empty()) std::printf("wrote %s\n", o.trace.c_str());
   std::fflush(stdout);
 }

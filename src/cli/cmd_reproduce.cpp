@@ -6,7 +6,7 @@
 //                   [--selection across-types|per-type] [--tendon-stiffness K] [--joint-damping B]
 //                   [--reachable-search] [--squeeze S] [--types a,b]
 //                   [--wrist-error M --wrist-error-deg D --wrist-error-seed K] [--verify K]
-//                   [--audit K] [--refine M --refine-errors E]
+//                   [--audit K] [--refine M --refine-errors E] [--config FILE]
 //
 // 1. learn from the shipped demonstration set (data/demos: 9 grasps, 3 types, 2 objects);
 // 2. for each novel test object (default: the first 15 of the catalogue's test set, as the
@@ -15,9 +15,11 @@
 //    "execute the best grasp") the first of the best 5 grasps that lifts a proxy
 //    body guessed from the view executed in simulation (eval/experiment.hpp, choice/choice.hpp);
 // 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
-//    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv and
-//    OUT/summary.json; with --ablations also the ablations (single trajectory per example,
-//    one example per type, no collision expert, random grasps) to OUT/ablations.csv;
+//    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv,
+//    OUT/summary.json and OUT/config.toml (the run's effective configuration: --config of it
+//    repeats the run, src/cli/config.hpp); with --ablations also the ablations (single
+//    trajectory per example, one example per type, no collision expert, random grasps) to
+//    OUT/ablations.csv;
 // 4. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
 //    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
@@ -33,13 +35,11 @@
 //    executed and six copies moved by +-M along its final wrist frame's axes are tried on the
 //    proxy (also under --refine-errors wrist errors each) and the one that lifts it most often
 //    is executed.
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,13 +56,48 @@
 #include "basin/hand/hand_model.hpp"
 #include "basin/learn/learner.hpp"
 #include "basin/objects/object.hpp"
-#include "basin/optimizers/population_search.hpp"
 #include "command.hpp"
 #include "commands.hpp"
 
 namespace basin::cli {
 
 namespace {
+
+struct ReproduceOptions {
+  std::string out = "results/reproduce";
+  std::string demos;
+  std::string objects;
+  int placements = 1;
+  int jobs = 2;
+  std::uint64_t seed = 1;
+  int seeds_per_type = infer::InferOptions{}.seeds;
+  infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
+  bool ablations = false;
+  std::string optimizer = "sa";
+  std::int64_t budget = 0;
+  bool no_scenes = false;
+  std::string motor = "after-arrival";
+  PadFriction pad;
+  WristErrorOptions wrist_error;
+  VerifyOptions verify{kDefaultVerifyTop};
+  RefineOptions refine;
+  learn::LearnOptions learn;  // only --sigma-position is exposed
+  double cutoff = infer::QueryOptions{}.cutoff_sigmas;
+  std::string plans_out;
+  std::string replay;
+  int audit = 0;
+  std::string selection = kDefaultSelection;
+  std::vector<std::string> types;  // empty: every type of the models
+};
+
+/// What one run works on: the test objects, the hand, the models learned and the experiment's options.
+struct Workload {
+  std::vector<std::string> names;
+  std::vector<objects::Object> objects;
+  hand::HandModel hand = hand::HandModel::softhand();
+  learn::GraspModels models;
+  eval::EvaluationOptions evaluation;
+};
 
 std::string percent(const eval::Rate& r) {
   char b[64];
@@ -81,287 +116,284 @@ nlohmann::json rate_json(const eval::Rate& r) {
   return {{"successes", r.successes}, {"trials", r.trials}, {"rate", r.rate}, {"wilson95", {r.low, r.high}}};
 }
 
-}  // namespace
-
-void add_reproduce_command(CLI::App& app) {
-  struct Options {
-    std::string out = "results/reproduce";
-    std::string demos;
-    std::string objects;
-    int placements = 1;
-    int jobs = 2;
-    std::uint64_t seed = 1;
-    int seeds_per_type = infer::InferOptions{}.seeds;
-    infer::ReachabilityOptions reachability;  // --start-penetration, --reachable-search
-    bool ablations = false;
-    std::string optimizer = "sa";
-    std::int64_t budget = 0;
-    bool no_scenes = false;
-    std::string motor = "after-arrival";
-    PadFriction pad;
-    WristErrorOptions wrist_error;
-    VerifyOptions verify{kDefaultVerifyTop};
-    RefineOptions refine;
-    learn::LearnOptions learn;  // only --sigma-position is exposed
-    double cutoff = infer::QueryOptions{}.cutoff_sigmas;
-    std::string plans_out;
-    std::string replay;
-    int audit = 0;
-    std::string selection = kDefaultSelection;
-    std::vector<std::string> types;  // empty: every type of the models
-  };
-  auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
-  sub->add_option("--out", opt->out,
-                  "folder for reproduce.csv, summary.json, ablations.csv (the shipped results are paper/results: "
-                  "regenerate them with --out paper/results)")
+void add_options(CLI::App* sub, ReproduceOptions* o) {
+  sub->add_option("--out", o->out,
+                  "folder for reproduce.csv, summary.json, ablations.csv and config.toml (the shipped results are "
+                  "paper/results: regenerate them with --out paper/results)")
       ->capture_default_str();
-  sub->add_option("--demos", opt->demos, "demonstration set folder (default: the shipped data/demos)");
-  sub->add_option("--objects", opt->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all); "
-                                             "default: the paper's 15, the first 15 test objects; validation: the "
-                                             "others (train, extra, the rest of test), for deciding on changes");
-  sub->add_option("--placements", opt->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
+  sub->add_option("--demos", o->demos, "demonstration set folder (default: the shipped data/demos)");
+  sub->add_option("--objects", o->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all); "
+                                           "default: the paper's 15, the first 15 test objects; validation: the "
+                                           "others (train, extra, the rest of test), for deciding on changes");
+  sub->add_option("--placements", o->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
       ->capture_default_str();
-  sub->add_option("--jobs", opt->jobs, "placements run at once, each with its own threads (the results do not depend on it)")
+  sub->add_option("--jobs", o->jobs, "placements run at once, each with its own threads (the results do not depend on it)")
       ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "seed of every random choice")->capture_default_str();
-  sub->add_option("--seeds-per-type", opt->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
-  add_reachability_options(sub, &opt->reachability);
-  add_optimizer_options(sub, &opt->optimizer, &opt->budget);
-  add_selection_option(sub, &opt->selection);
-  sub->add_option("--types", opt->types,
+  sub->add_option("--seed", o->seed, "seed of every random choice")->capture_default_str();
+  sub->add_option("--seeds-per-type", o->seeds_per_type, "initial candidates per grasp type")->capture_default_str();
+  add_reachability_options(sub, &o->reachability);
+  add_optimizer_options(sub, &o->optimizer, &o->budget);
+  add_selection_option(sub, &o->selection);
+  sub->add_option("--types", o->types,
                   "grasp types to search, comma separated (default: every type of the models; one type searches it "
                   "alone, e.g. to measure each type's success on the same placements)")
       ->delimiter(',');
-  sub->add_option("--motor", opt->motor,
+  sub->add_option("--motor", o->motor,
                   "how the motor signal is executed: after-arrival (hold the hand open until the wrist arrives, then close; basin's default) or recorded (the warped demonstration's signal, as in the paper)")
       ->capture_default_str();
-  add_pad_options(sub, &opt->pad);
-  add_wrist_error_options(sub, &opt->wrist_error);
-  add_verify_options(sub, &opt->verify);
-  add_refine_options(sub, &opt->refine);
-  sub->add_option("--sigma-position", opt->learn.contact.sigma_position,
+  add_pad_options(sub, &o->pad);
+  add_wrist_error_options(sub, &o->wrist_error);
+  add_verify_options(sub, &o->verify);
+  add_refine_options(sub, &o->refine);
+  sub->add_option("--sigma-position", o->learn.contact.sigma_position,
                   "contact-model (and query-density) position bandwidth sigma_p of the models learned, m (Eq. 16)")
       ->capture_default_str();
-  sub->add_option("--cutoff", opt->cutoff, "query-density kernel cut-off, in sigma_p (as infer --cutoff)")
+  sub->add_option("--cutoff", o->cutoff, "query-density kernel cut-off, in sigma_p (as infer --cutoff)")
       ->capture_default_str();
-  sub->add_option("--plans-out", opt->plans_out, "keep each trial's plan in this folder (for --replay)");
-  sub->add_option("--replay", opt->replay,
+  sub->add_option("--plans-out", o->plans_out, "keep each trial's plan in this folder (for --replay)");
+  sub->add_option("--replay", o->replay,
                   "execute the plans an earlier run kept (--plans-out) instead of inferring: same objects, "
                   "placements and seed; other trial options allowed");
-  sub->add_option("--audit", opt->audit,
+  sub->add_option("--audit", o->audit,
                   "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
                   "the proxy and on the object itself; OUT/audit.csv")
       ->capture_default_str();
-  sub->add_flag("--ablations", opt->ablations, "also run the ablations (about 4x the time)");
-  sub->add_flag("--no-scenes", opt->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
-  sub->callback([opt] {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (opt->placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(opt->placements));
-    if (opt->jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(opt->jobs));
-    check_optimizer_options(opt->optimizer, opt->budget);
-    const bool across_types = selection_across_types(opt->selection);  // an unknown value exits here
-    check_reachability_options(opt->reachability);  // before the models are learned
-    check_wrist_error_options(opt->wrist_error);  // before the models are learned
-    {
-      choice::ChoiceOptions check;  // --verify's and --refine's values, before the models are learned
-      apply_verify_options(opt->verify, &check);
-      apply_refine_options(opt->refine, &check);
+  sub->add_flag("--ablations", o->ablations, "also run the ablations (about 4x the time)");
+  sub->add_flag("--no-scenes", o->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
+}
+
+/// The flags that combine (--replay, --plans-out, --audit, --ablations), and the learning's
+/// values, checked before anything is learned.
+void check_run_options(const ReproduceOptions& o) {
+  if (o.placements < 1) throw UsageError("--placements must be >= 1, got " + std::to_string(o.placements));
+  if (o.jobs < 1) throw UsageError("--jobs must be >= 1, got " + std::to_string(o.jobs));
+  try {
+    o.learn.contact.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--sigma-position: ") + e.what());
+  }
+  infer::QueryOptions query;
+  query.cutoff_sigmas = o.cutoff;
+  try {
+    query.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--cutoff: ") + e.what());
+  }
+  if (!o.replay.empty() && o.ablations)
+    throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
+  if (!o.replay.empty() && !o.plans_out.empty())
+    throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + o.replay + ")");
+  if (o.audit < 0) throw UsageError("--audit must be >= 0, got " + std::to_string(o.audit));
+  if (o.audit > 0 && !o.replay.empty())
+    throw UsageError("--audit with --replay: a replay keeps only the executed plan, not the ranked grasps to audit");
+  if (!o.replay.empty() && !std::filesystem::is_directory(o.replay))
+    throw UsageError("--replay: '" + o.replay + "' is not a folder");
+}
+
+/// The experiment's options from the flags, every value checked (UsageError naming the flag).
+eval::EvaluationOptions evaluation_options(const ReproduceOptions& o) {
+  check_optimizer_options(o.optimizer, o.budget);
+  check_reachability_options(o.reachability);
+  eval::EvaluationOptions eo;
+  eo.placements = o.placements;
+  eo.jobs = o.jobs;
+  eo.seed = o.seed;
+  eo.infer.seeds = o.seeds_per_type;
+  eo.infer.reachability = o.reachability;
+  eo.infer.optimizer = o.optimizer;
+  eo.infer.budget = o.budget;
+  eo.infer.select_across_types = selection_across_types(o.selection);
+  eo.infer.types = o.types;
+  eo.infer.query.cutoff_sigmas = o.cutoff;
+  eo.plans_out = o.plans_out;
+  eo.replay_plans = o.replay;
+  eo.motor_profile = motor_profile_option(o.motor);
+  apply_pad_options(o.pad, &eo.trial);
+  apply_wrist_error_options(o.wrist_error, &eo);
+  apply_verify_options(o.verify, &eo.choice);
+  eo.choice.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
+  apply_refine_options(o.refine, &eo.choice);
+  eo.choice.audit_top = o.audit;
+  eo.validate();
+  return eo;
+}
+
+/// The test objects (an unknown name: exit 2), the models learned from the demonstrations and
+/// the experiment's options; every flag is checked before anything is learned.
+Workload prepare(const ReproduceOptions& o) {
+  check_run_options(o);
+  Workload w;
+  w.evaluation = evaluation_options(o);
+  w.names = o.objects.empty() ? objects::paper_test_names() : catalogue_selection(o.objects);  // names and sets
+  for (const std::string& n : w.names) w.objects.push_back(objects::make_object(n, catalogue_options(o.pad)));
+  const std::string demos = o.demos.empty() ? data_path("demos") : o.demos;
+  std::cerr << "basin reproduce: learning from " << demos << "\n";
+  w.models = learn::learn_models(demos, w.hand, o.learn);
+  for (const std::string& t : o.types)
+    if (!w.models.type(t)) {
+      std::string have;
+      for (const learn::TypeModel& m : w.models.types) have += (have.empty() ? "" : ", ") + m.name;
+      throw UsageError("--types: the models learned from " + demos + " have no grasp type '" + t + "' (they have " +
+                       have + ")");
     }
-    try {
-      opt->learn.contact.validate();
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--sigma-position: ") + e.what());
-    }
-    {
-      infer::QueryOptions query;
-      query.cutoff_sigmas = opt->cutoff;
-      try {
-        query.validate();
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--cutoff: ") + e.what());
-      }
-    }
-    if (!opt->replay.empty() && opt->ablations)
-      throw UsageError("--replay executes the main run's kept plans; the ablations plan their own (drop --ablations)");
-    if (!opt->replay.empty() && !opt->plans_out.empty())
-      throw UsageError("--replay and --plans-out together: a replay keeps no plans (they are in " + opt->replay + ")");
-    if (opt->audit < 0) throw UsageError("--audit must be >= 0, got " + std::to_string(opt->audit));
-    if (opt->audit > 0 && !opt->replay.empty())
-      throw UsageError("--audit with --replay: a replay keeps only the executed plan, not the ranked grasps to audit");
-    if (!opt->replay.empty() && !std::filesystem::is_directory(opt->replay))
-      throw UsageError("--replay: '" + opt->replay + "' is not a folder");
-    const sim::MotorProfile motor = motor_profile_option(opt->motor);
-    sim::TrialOptions trial;
-    apply_pad_options(opt->pad, &trial);
-    const sim::WorldOptions& world = trial.world;
+  return w;
+}
 
-    std::vector<std::string> names;
-    if (opt->objects.empty()) {
-      names = objects::paper_test_names();
-    } else {
-      names = catalogue_selection(opt->objects);  // names and set names (test, extra, ...)
-    }
-    std::vector<objects::Object> objs;
-    for (const std::string& n : names) objs.push_back(objects::make_object(n, catalogue_options(opt->pad)));  // unknown name → exit 2
-    const std::string demos = opt->demos.empty() ? data_path("demos") : opt->demos;
-    const hand::HandModel hand = hand::HandModel::softhand();
-    std::cerr << "basin reproduce: learning from " << demos << "\n";
-    const learn::GraspModels models = learn::learn_models(demos, hand, opt->learn);
-    for (const std::string& t : opt->types)
-      if (!models.type(t)) {
-        std::string have;
-        for (const learn::TypeModel& m : models.types) have += (have.empty() ? "" : ", ") + m.name;
-        throw UsageError("--types: the models learned from " + demos + " have no grasp type '" + t + "' (they have " +
-                         have + ")");
-      }
+/// One scene file per trial in `dir`, written as the trial ends (nothing with --no-scenes).
+eval::TrialObserver scene_writer(const ReproduceOptions& o, const hand::HandModel& hand, const std::string& dir) {
+  if (o.no_scenes) return {};
+  std::filesystem::create_directories(dir);
+  const std::uint64_t seed = o.seed;
+  return [dir, seed, &hand](const eval::TrialRecord& r, const eval::TrialDetail& d) {
+    write_file_atomic(dir + "/" + eval::scene_file_name(r.object, r.placement),
+                      eval::scene_json(eval::make_scene(hand, r, d, seed), hand));
+  };
+}
 
-    eval::EvaluationOptions eo;
-    eo.placements = opt->placements;
-    eo.jobs = opt->jobs;
-    eo.seed = opt->seed;
-    eo.infer.seeds = opt->seeds_per_type;
-    eo.infer.reachability = opt->reachability;
-    eo.infer.optimizer = opt->optimizer;
-    eo.infer.budget = opt->budget;
-    eo.infer.select_across_types = across_types;
-    eo.infer.types = opt->types;
-    eo.infer.query.cutoff_sigmas = opt->cutoff;
-    eo.plans_out = opt->plans_out;
-    eo.replay_plans = opt->replay;
-    eo.motor_profile = motor;
-    eo.trial = trial;
-    apply_wrist_error_options(opt->wrist_error, &eo);
-    apply_verify_options(opt->verify, &eo.choice);
-    eo.choice.proxy.wall_box_width = opt->pad.wall_box_width;  // the proxy's walls are the objects'
-    apply_refine_options(opt->refine, &eo.choice);
-    eo.choice.audit_top = opt->audit;
-    eo.validate();
-    std::filesystem::create_directories(opt->out);
-    if (!opt->plans_out.empty()) std::filesystem::create_directories(opt->plans_out);
-    auto progress = [](const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; };
-    // One scene file per trial, written as the trial ends.
-    auto scenes_to = [&](const std::string& dir) -> eval::TrialObserver {
-      if (opt->no_scenes) return {};
-      std::filesystem::create_directories(dir);
-      const std::uint64_t seed = opt->seed;
-      return [dir, seed, &hand](const eval::TrialRecord& r, const eval::TrialDetail& d) {
-        write_file_atomic(dir + "/" + eval::scene_file_name(r.object, r.placement),
-                          eval::scene_json(eval::make_scene(hand, r, d, seed), hand));
-      };
-    };
+void progress(const std::string& line) { std::cerr << "basin reproduce: " << line << "\n"; }
 
-    const std::vector<eval::TrialRecord> records =
-        eval::evaluate(models, hand, objs, eo, progress, scenes_to(opt->out + "/scenes"));
-    write_file_atomic(opt->out + "/reproduce.csv", eval::records_csv(records));
-    if (opt->audit > 0) write_file_atomic(opt->out + "/audit.csv", eval::audit_csv(records));
+void print_trials(const std::vector<eval::TrialRecord>& records) {
+  std::printf("%-14s %-4s %-7s %10s %5s %7s %9s %5s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage",
+              "held");
+  for (const eval::TrialRecord& r : records)
+    std::printf("%-14s %-4d %-7s %10.2f %5s %7s %9.3f %5s\n", r.object.c_str(), r.placement,
+                r.grasp_type.empty() ? "-" : r.grasp_type.c_str(), r.likelihood, r.success_lift ? "yes" : "no",
+                r.success_strict ? "yes" : "no", r.coverage, r.held ? "yes" : "no");
+}
 
-    std::printf("%-14s %-4s %-7s %10s %5s %7s %9s %5s\n", "object", "pl.", "type", "likelihood", "lift", "strict", "coverage",
-                "held");
-    for (const eval::TrialRecord& r : records)
-      std::printf("%-14s %-4d %-7s %10.2f %5s %7s %9.3f %5s\n", r.object.c_str(), r.placement,
-                  r.grasp_type.empty() ? "-" : r.grasp_type.c_str(), r.likelihood, r.success_lift ? "yes" : "no",
-                  r.success_strict ? "yes" : "no", r.coverage, r.held ? "yes" : "no");
-    const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
-    const eval::Rate held = eval::held_rate(records);
+/// summary.json: the options the run used and its rates (the ablations and the wall time are added later).
+nlohmann::json summary_json(const ReproduceOptions& o, const Workload& w, const std::vector<eval::TrialRecord>& records) {
+  const eval::EvaluationOptions& eo = w.evaluation;
+  const sim::WorldOptions& world = eo.trial.world;
+  return {{"objects", w.names},
+          {"placements", o.placements},
+          {"jobs", o.jobs},
+          {"seed", o.seed},
+          {"optimizer", o.optimizer},
+          {"budget", o.budget},
+          {"selection", o.selection},
+          // the grasp types searched (every type of the models unless --types)
+          {"types", o.types.empty() ? nlohmann::json("all") : nlohmann::json(o.types)},
+          {"motor", o.motor},
+          {"ablations", o.ablations},
+          // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
+          {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},
+          {"pad_rolling_m", world.pad_rolling_friction},
+          {"pad_spinning_m", world.pad_spinning_friction},
+          {"tendon_max_nm", world.max_tendon_tension},
+          {"tendon_stiffness_nm_per_rad", world.tendon_stiffness},
+          {"joint_damping_nms_per_rad", world.joint_damping},
+          // the squeeze's ramp after closing (0: none)
+          {"squeeze_s", eo.trial.squeeze_duration},
+          // the walls' box width, objects' and proxy's (m)
+          {"wall_box_width_m", o.pad.wall_box_width},
+          // an error of execution (0 and 0: the plans as planned)
+          {"wrist_error", {{"m", o.wrist_error.metres}, {"deg", o.wrist_error.degrees}, {"seed", o.wrist_error.seed}}},
+          // the verification step's K (0: the paper's best grasp)
+          {"verify_top", o.verify.top},
+          // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
+          {"audit_top", o.audit},
+          // the local refinement on the proxy (0 m: none)
+          {"refine", {{"m", o.refine.metres}, {"errors", o.refine.errors}}},
+          // the size of its wrist errors (--verify-error, --verify-error-deg)
+          {"refine_error", {{"m", o.refine.error_metres}, {"deg", o.refine.error_degrees}}},
+          // plans whose open hand at the first waypoint holds the cloud deeper are pruned
+          {"start_penetration_m", eo.infer.reachability.start_penetration},
+          {"reachable_search", eo.infer.reachability.during_search},
+          // the contact models' position bandwidth (m)
+          {"contact_sigma_position_m", w.models.options.contact.sigma_position},
+          // the query densities' kernel cut-off, in σ_p
+          {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
+          // the plans executed were an earlier run's (--replay), not inferred here
+          {"replay", o.replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.replay)},
+          {"lift", rate_json(eval::lift_rate(records))},
+          {"strict", rate_json(eval::strict_rate(records))},
+          // a diagnostic, not a verdict: lifted, then held within the limits over the hold, re-seating
+          // during the lift allowed (sim/trial.hpp)
+          {"held", rate_json(eval::held_rate(records))},
+          {"paper", {{"successes", 12}, {"trials", 15}, {"rate", 0.8}}}};
+}
 
-    nlohmann::json summary{{"objects", names},
-                           {"placements", opt->placements},
-                           {"jobs", opt->jobs},
-                           {"seed", opt->seed},
-                           {"optimizer", opt->optimizer},
-                           {"budget", opt->budget},
-                           {"selection", opt->selection},
-                           // the grasp types searched (every type of the models unless --types)
-                           {"types", opt->types.empty() ? nlohmann::json("all") : nlohmann::json(opt->types)},
-                           {"motor", opt->motor},
-                           {"ablations", opt->ablations},
-                           // the hand-object μ: --friction, or "object" (each object's own, 1.0 in the catalogue)
-                           {"friction", world.friction >= 0.0 ? nlohmann::json(world.friction) : nlohmann::json("object")},
-                           {"pad_rolling_m", world.pad_rolling_friction},
-                           {"pad_spinning_m", world.pad_spinning_friction},
-                           {"tendon_max_nm", world.max_tendon_tension},
-                           {"tendon_stiffness_nm_per_rad", world.tendon_stiffness},
-                           {"joint_damping_nms_per_rad", world.joint_damping},
-                           // the squeeze's ramp after closing (0: none)
-                           {"squeeze_s", trial.squeeze_duration},
-                           // the walls' box width, objects' and proxy's (m)
-                           {"wall_box_width_m", opt->pad.wall_box_width},
-                           // an error of execution (0 and 0: the plans as planned)
-                           {"wrist_error", {{"m", opt->wrist_error.metres}, {"deg", opt->wrist_error.degrees},
-                                            {"seed", opt->wrist_error.seed}}},
-                           // the verification step's K (0: the paper's best grasp)
-                           {"verify_top", opt->verify.top},
-                           // the candidate audit's K (a diagnostic; 0: none, OUT/audit.csv otherwise)
-                           {"audit_top", opt->audit},
-                           // the local refinement on the proxy (0 m: none)
-                           {"refine", {{"m", opt->refine.metres}, {"errors", opt->refine.errors}}},
-                           // the size of its wrist errors (--verify-error, --verify-error-deg)
-                           {"refine_error", {{"m", opt->refine.error_metres}, {"deg", opt->refine.error_degrees}}},
-                           // plans whose open hand at the first waypoint holds the cloud deeper are pruned
-                           {"start_penetration_m", eo.infer.reachability.start_penetration},
-                           {"reachable_search", eo.infer.reachability.during_search},
-                           // the contact models' position bandwidth (m)
-                           {"contact_sigma_position_m", models.options.contact.sigma_position},
-                           // the query densities' kernel cut-off, in σ_p
-                           {"query_cutoff_sigmas", eo.infer.query.cutoff_sigmas},
-                           // the plans executed were an earlier run's (--replay), not inferred here
-                           {"replay", opt->replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->replay)},
-                           {"lift", rate_json(lift)},
-                           {"strict", rate_json(strict)},
-                           // a diagnostic, not a verdict: lifted, then held within the limits over the hold, re-seating
-                           // during the lift allowed (sim/trial.hpp)
-                           {"held", rate_json(held)},
-                           {"paper", {{"successes", 12}, {"trials", 15}, {"rate", 0.8}}}};
+/// The ablations on the same placements: OUT/ablation_<variant>.csv each, OUT/ablations.csv
+/// beside the full run's rates; returns summary.json's "ablations".
+nlohmann::json run_ablations(const ReproduceOptions& o, const Workload& w, const std::vector<eval::TrialRecord>& full) {
+  struct Variant {
+    std::string name;
+    learn::GraspModels models;
+    eval::EvaluationOptions options;
+  };
+  eval::EvaluationOptions eo = w.evaluation;
+  eo.choice.audit_top = 0;  // the audit is the main run's
+  std::vector<Variant> variants;
+  variants.push_back({"single_trajectory", eval::single_trajectory(w.models), eo});
+  variants.push_back({"single_example", eval::single_example(w.models), eo});
+  eval::EvaluationOptions no_collision = eo;
+  no_collision.infer.use_collision_expert = false;
+  variants.push_back({"no_collision_expert", w.models, no_collision});
+  eval::EvaluationOptions random = eo;
+  random.planner = eval::Planner::kRandom;
+  random.choice.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
+  variants.push_back({"random_grasp", w.models, random});
+  auto row = [](const std::string& name, const eval::Rate& l, const eval::Rate& s) {
+    char text[256];
+    std::snprintf(text, sizeof text, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", name.c_str(), l.successes, s.successes, l.trials,
+                  l.rate, l.low, l.high, s.rate);
+    return std::string(text);
+  };
+  std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
+  csv += row("full", eval::lift_rate(full), eval::strict_rate(full));
+  nlohmann::json ablations = nlohmann::json::object();
+  for (const Variant& v : variants) {
+    std::cerr << "basin reproduce: ablation " << v.name << "\n";
+    const auto rec = eval::evaluate(v.models, w.hand, w.objects, v.options, progress,
+                                    scene_writer(o, w.hand, o.out + "/scenes/" + v.name));
+    write_file_atomic(o.out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
+    const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
+    csv += row(v.name, l, s);
+    ablations[v.name] = {{"lift", l.successes}, {"strict", s.successes}, {"trials", l.trials}};
+    std::printf("ablation %-20s lift %s %s, strict %s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
+                percent(s).c_str());
+  }
+  write_file_atomic(o.out + "/ablations.csv", csv);
+  return ablations;
+}
 
-    if (opt->ablations) {
-      struct Variant {
-        std::string name;
-        learn::GraspModels models;
-        eval::EvaluationOptions options;
-      };
-      std::vector<Variant> variants;
-      eo.choice.audit_top = 0;  // the audit is the main run's
-      variants.push_back({"single_trajectory", eval::single_trajectory(models), eo});
-      variants.push_back({"single_example", eval::single_example(models), eo});
-      eval::EvaluationOptions no_collision = eo;
-      no_collision.infer.use_collision_expert = false;
-      variants.push_back({"no_collision_expert", models, no_collision});
-      eval::EvaluationOptions random = eo;
-      random.planner = eval::Planner::kRandom;
-      random.choice.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
-      variants.push_back({"random_grasp", models, random});
-      std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
-      char row[256];
-      std::snprintf(row, sizeof row, "full,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", lift.successes, strict.successes, lift.trials,
-                    lift.rate, lift.low, lift.high, strict.rate);
-      csv += row;
-      nlohmann::json ab = nlohmann::json::object();
-      for (const Variant& v : variants) {
-        std::cerr << "basin reproduce: ablation " << v.name << "\n";
-        const auto rec = eval::evaluate(v.models, hand, objs, v.options, progress, scenes_to(opt->out + "/scenes/" + v.name));
-        write_file_atomic(opt->out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
-        const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
-        std::snprintf(row, sizeof row, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", v.name.c_str(), l.successes, s.successes,
-                      l.trials, l.rate, l.low, l.high, s.rate);
-        csv += row;
-        ab[v.name] = {{"lift", l.successes}, {"strict", s.successes}, {"trials", l.trials}};
-        std::printf("ablation %-20s lift %s %s, strict %s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
-                    percent(s).c_str());
-      }
-      write_file_atomic(opt->out + "/ablations.csv", csv);
-      summary["ablations"] = ab;
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    summary["wall_s"] = wall;
-    write_file_atomic(opt->out + "/summary.json", summary.dump(2) + "\n");
-    std::printf("wall time %.1f s; wrote %s/reproduce.csv and %s/summary.json\n", wall, opt->out.c_str(), opt->out.c_str());
-    std::printf("held (diagnostic: lifted and held, re-seating during the lift allowed): %s %s\n", percent(held).c_str(),
-                interval(held).c_str());
-    std::printf("strict (disturbance test): %s %s\n", percent(strict).c_str(), interval(strict).c_str());
-    std::printf("success: %s %s  (paper: 12/15 (80%%))\n", percent(lift).c_str(),
-                opt->placements > 1 ? ("95% Wilson " + interval(lift)).c_str() : "");
-  });
+void print_rates(const ReproduceOptions& o, const std::vector<eval::TrialRecord>& records, double wall) {
+  const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
+  const eval::Rate held = eval::held_rate(records);
+  std::printf("wall time %.1f s; wrote %s/reproduce.csv and %s/summary.json\n", wall, o.out.c_str(), o.out.c_str());
+  std::printf("held (diagnostic: lifted and held, re-seating during the lift allowed): %s %s\n", percent(held).c_str(),
+              interval(held).c_str());
+  std::printf("strict (disturbance test): %s %s\n", percent(strict).c_str(), interval(strict).c_str());
+  std::printf("success: %s %s  (paper: 12/15 (80%%))\n", percent(lift).c_str(),
+              o.placements > 1 ? ("95% Wilson " + interval(lift)).c_str() : "");
+}
+
+void run_reproduce(const ReproduceOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Workload w = prepare(o);
+  std::filesystem::create_directories(o.out);
+  if (!o.plans_out.empty()) std::filesystem::create_directories(o.plans_out);
+  const std::vector<eval::TrialRecord> records =
+      eval::evaluate(w.models, w.hand, w.objects, w.evaluation, progress, scene_writer(o, w.hand, o.out + "/scenes"));
+  write_file_atomic(o.out + "/reproduce.csv", eval::records_csv(records));
+  if (o.audit > 0) write_file_atomic(o.out + "/audit.csv", eval::audit_csv(records));
+  print_trials(records);
+  nlohmann::json summary = summary_json(o, w, records);
+  if (o.ablations) summary["ablations"] = run_ablations(o, w, records);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["wall_s"] = wall;
+  write_file_atomic(o.out + "/summary.json", summary.dump(2) + "\n");
+  print_rates(o, records, wall);
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  auto opts = std::make_shared<ReproduceOptions>();
+  CLI::App* sub = app.add_subcommand("reproduce", "the paper's experiment end to end on the shipped data");
+  add_options(sub, opts.get());
+  sub->callback([opts] { run_reproduce(*opts); });
 }
 
 }  // namespace basin::cli
