@@ -92,7 +92,7 @@ TEST(Proxy, PointsOutsideTheWallBecomeHandleBoxes) {
 }
 
 // The twelve dev objects the areal density was fitted on; the dev set has two more (its ends of
-// mass, catalogue.cpp), which it was not fitted on.
+// mass, catalogue_deep.cpp), which it was not fitted on.
 const std::vector<std::string>& prior_fit_names() {
   static const std::vector<std::string> names = {"tea_mug", "conical_mug", "tankard",     "milk_jug",
                                                  "sauce_pot", "wine_cooler", "pail",      "tumbler",

@@ -75,8 +75,9 @@
 // Walls are modelled thicker than real sheet metal or plastic (≥ 1.5 mm, 3 mm for
 // cookware, so the simulator's thin boxes stay stable at a 1 ms step); their densities are
 // "effective" values, real density × real thickness / modelled thickness, so masses are
-// those of the real articles (each recipe in catalogue.cpp states both). Where a
-// handle's end is buried in a wall the overlap (a few mm³) is counted twice.
+// those of the real articles (each recipe, in catalogue_objects.cpp or catalogue_deep.cpp,
+// states both). Where a handle's end is buried in a wall the overlap (a few mm³) is counted
+// twice.
 //
 // A user mesh (object_from_mesh) gets no shapes — the simulator uses it as a trimesh —
 // and its mass comes from the mesh: if the mesh is closed (every edge shared by exactly
