@@ -32,7 +32,7 @@ const hand::HandModel& softhand() {
   return h;
 }
 
-sim::Grasp teacher_grasp(int example) {
+formats::Grasp teacher_grasp(int example) {
   const sim::TeacherTarget t = sim::teacher_targets()[static_cast<std::size_t>(example)];
   return sim::reach_grasp(t, 0.07, 1.0);
 }
@@ -40,7 +40,7 @@ sim::Grasp teacher_grasp(int example) {
 void run(benchmark::State& state, const char* object_name, int example, bool disturbances, bool rest_rule = true,
          int quickstep_iterations = 0, double time_step = 0.0, bool same_contact_spring = false) {
   const objects::Object object = objects::make_object(object_name);
-  const sim::Grasp g = teacher_grasp(example);
+  const formats::Grasp g = teacher_grasp(example);
   sim::TrialOptions options;
   options.disturbances = disturbances;
   options.rest.enabled = rest_rule;

@@ -240,7 +240,7 @@ struct Workload {
   std::vector<std::string> names, paths;  // catalogue names, or mesh files (then names = paths)
   infer::InferOptions infer;
   sim::TrialOptions trial;
-  sim::MotorProfile motor = sim::MotorProfile::kCloseAfterArrival;
+  formats::MotorProfile motor = formats::MotorProfile::kCloseAfterArrival;
   learn::GraspModels models;
   hand::HandModel hand = hand::HandModel::softhand();
   std::int64_t budget = 0;
@@ -337,7 +337,7 @@ Scene sense_object(const BenchOptions& o, const Workload& w, std::size_t i) {
 
 /// Inference with `optimizer` on the object's cloud (stream Rng(seed).split(index)) into `row`;
 /// the top grasp's plan, if any.
-std::optional<sim::Grasp> infer_row(const Workload& w, const Scene& s, std::size_t index, BenchRow* row) {
+std::optional<formats::Grasp> infer_row(const Workload& w, const Scene& s, std::size_t index, BenchRow* row) {
   infer::InferOptions io = w.infer;
   io.optimizer = row->optimizer;
   Rng rng = Rng(row->seed).split(index);
@@ -367,7 +367,7 @@ std::optional<sim::Grasp> infer_row(const Workload& w, const Scene& s, std::size
 }
 
 /// The top grasp executed on the placed object (sim::run_trial) into `row`.
-void execute_row(const Workload& w, const Scene& s, const sim::Grasp& grasp, BenchRow* row) {
+void execute_row(const Workload& w, const Scene& s, const formats::Grasp& grasp, BenchRow* row) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     const sim::TrialResult verdict = sim::run_trial(w.hand, s.placed, grasp, w.trial);
@@ -393,7 +393,7 @@ BenchRow run_one(const BenchOptions& o, const Workload& w, const Scene& s, std::
   row.optimizer = optimizer;
   row.object = s.name;
   row.seed = seed;
-  const std::optional<sim::Grasp> grasp = infer_row(w, s, index, &row);
+  const std::optional<formats::Grasp> grasp = infer_row(w, s, index, &row);
   write_file_atomic((w.traces / (optimizer + "__" + s.name + "__seed" + std::to_string(seed) + ".csv")).string(),
                     [&](std::ostream& out) { opt::write_trace_csv(out, row.trace); });
   if (grasp && !o.no_trials) execute_row(w, s, *grasp, &row);

@@ -59,7 +59,7 @@ void run_demonstrate(const DemonstrateOptions& o) {
     std::fprintf(stderr, "demonstrate: %s\n", line.c_str());
     std::fflush(stderr);
   };
-  sim::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
+  formats::DemoSet set = sim::demonstrate_all(hand, options, o.seed, progress);
   // The generator line records the flags that change the set (--jobs does not).
   char flags[200];
   std::snprintf(flags, sizeof flags, " --trajectories %d --max-tries %d --pad-rolling %g --pad-spinning %g --wall-box-width %g",
@@ -81,11 +81,11 @@ void run_demonstrate(const DemonstrateOptions& o) {
   const Rng root(o.seed);
   std::map<std::string, bool> done;
   std::uint64_t stream = 1000;
-  for (const sim::DemoExample& e : set.examples) {
+  for (const formats::DemoExample& e : set.examples) {
     if (done[e.object]) continue;
     done[e.object] = true;
     const objects::Object object = objects::make_object(e.object, options.catalogue);
-    sim::DemoCloud entry;
+    formats::DemoCloud entry;
     entry.object = e.object;
     entry.voxel_m = options.cloud_voxel;
     for (int k = 0; k < options.cloud_views; ++k) {
@@ -99,10 +99,10 @@ void run_demonstrate(const DemonstrateOptions& o) {
     set.clouds.push_back(entry);
   }
   const std::string path = (std::filesystem::path(o.out) / "demos.json").string();
-  sim::save_demo_set(path, set);
+  formats::save_demo_set(path, set);
   std::printf("%-8s %-8s %s\n", "type", "example", "kept/tried");
   int failed = 0;
-  for (const sim::DemoExample& e : set.examples) {
+  for (const formats::DemoExample& e : set.examples) {
     std::printf("%-8s %-8d %zu/%d%s\n", e.type.c_str(), e.index, e.bundle.size(), e.tried,
                 e.bundle.empty() ? "  (no target variant holds)" : "");
     failed += e.bundle.empty() ? 1 : 0;

@@ -12,7 +12,7 @@
 // (held, seat_displacement_m, seat_rotation_deg), reason, the equilibrium state and
 // timings. --wrist-error moves the grasp's whole wrist trajectory rigidly by exactly M metres
 // and turns it by exactly D degrees about its final position, in directions drawn from
-// Rng(K) (sim::random_wrist_error; the error is written as "wrist_error"). --record writes
+// Rng(K) (formats::random_wrist_error; the error is written as "wrist_error"). --record writes
 // the recorded trajectory (every 10 ms) as CSV. --time-step runs the simulator at another
 // fixed step than its 1 ms (below the joints' stability bound, sim/world.hpp), a lever
 // measured against the nominal trial in docs/performance-trial.md. The last line
@@ -74,7 +74,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   }
   options.record_interval = o.record.empty() ? 0.0 : o.record_interval;
   options.validate();
-  const sim::GraspPlan plan = sim::load_grasp_plan(o.grasp);
+  const formats::GraspPlan plan = formats::load_grasp_plan(o.grasp);
   if (plan.grasps.empty()) throw FileError(o.grasp, "the plan holds no grasp");
   if (o.index < 0 || o.index >= static_cast<int>(plan.grasps.size()))
     throw UsageError("--index " + std::to_string(o.index) + " is out of range: the plan holds " +
@@ -82,11 +82,11 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   // The error of execution, from its own stream Rng(--wrist-error-seed); of size 0 the plan is
   // executed exactly as given (not passed through with_wrist_error, which would round).
   Rng error_rng(o.wrist_error.seed);
-  const sim::WristError error =
-      sim::random_wrist_error(o.wrist_error.metres, o.wrist_error.degrees * M_PI / 180.0, error_rng);
+  const formats::WristError error =
+      formats::random_wrist_error(o.wrist_error.metres, o.wrist_error.degrees * M_PI / 180.0, error_rng);
   const bool moved = o.wrist_error.metres > 0 || o.wrist_error.degrees > 0;
-  const sim::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
-  const sim::Grasp grasp = moved ? sim::with_wrist_error(planned, error) : planned;
+  const formats::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
+  const formats::Grasp grasp = moved ? formats::with_wrist_error(planned, error) : planned;
   const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object, catalogue_options(o.pad));
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   if (moved)

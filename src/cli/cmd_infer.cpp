@@ -91,7 +91,7 @@ infer::InferOptions inference_options(const InferCliOptions& o, choice::ChoiceOp
 /// --verify: the first K grasps of `plan` tried on a proxy body guessed from the cloud; the
 /// first that lifts it moves to the front, the others keep their order.
 choice::ProxyChoice verify_first(const InferCliOptions& o, const cloud::PointCloud& cloud, const hand::HandModel& hand,
-                                 const choice::ChoiceOptions& choosing, sim::GraspPlan* plan) {
+                                 const choice::ChoiceOptions& choosing, formats::GraspPlan* plan) {
   objects::Object proxy;
   try {
     proxy = objects::proxy_from_cloud(cloud, choosing.proxy);
@@ -102,7 +102,7 @@ choice::ProxyChoice verify_first(const InferCliOptions& o, const cloud::PointClo
     std::fprintf(stderr, "infer: verifying the first %d grasps on a proxy body (%.3f kg, %.3f m tall)\n", o.verify.top,
                  proxy.mass_kg, proxy.bounds_max.z());
   // each grasp as `basin execute` will read it back (the file's quaternions renormalised)
-  const sim::GraspPlan as_read = sim::parse_grasp_plan(sim::grasp_plan_to_json(*plan), o.out);
+  const formats::GraspPlan as_read = formats::parse_grasp_plan(formats::grasp_plan_to_json(*plan), o.out);
   const choice::ProxyChoice verified = choice::choose_on_proxy(
       hand, proxy, as_read.grasps, static_cast<std::size_t>(choosing.verify_top), sim::TrialOptions{});
   if (verified.index && *verified.index > 0) {
@@ -128,7 +128,7 @@ void print_ranking(const InferCliOptions& o, const infer::InferResult& result) {
 void run_infer(const InferCliOptions& o) {
   if (file_extension(o.out) != ".json") throw UsageError("--out must end in .json, got '" + o.out + "'");
   if (!o.trace.empty() && file_extension(o.trace) != ".csv") throw UsageError("--trace must end in .csv, got '" + o.trace + "'");
-  const sim::MotorProfile motor = motor_profile_option(o.motor);
+  const formats::MotorProfile motor = motor_profile_option(o.motor);
   choice::ChoiceOptions choosing;  // the verification only (--verify)
   infer::InferOptions options = inference_options(o, &choosing);
   const learn::GraspModels models = learn::load_models(models_file(o.models));
@@ -144,10 +144,10 @@ void run_infer(const InferCliOptions& o) {
     if (!o.quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
   const infer::InferResult result = infer::infer(models, cloud, hand, options, rng, progress);
-  sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
+  formats::GraspPlan plan = infer::to_grasp_plan(result, hand, "", motor);
   const bool verifies = choosing.verifies() && !plan.grasps.empty();
   const choice::ProxyChoice verified = verifies ? verify_first(o, cloud, hand, choosing, &plan) : choice::ProxyChoice{};
-  write_file_atomic(o.out, sim::grasp_plan_to_json(plan));
+  write_file_atomic(o.out, formats::grasp_plan_to_json(plan));
   if (!o.trace.empty()) {
     std::ostringstream csv;
     infer::write_trace_csv(csv, result);

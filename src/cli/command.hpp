@@ -54,8 +54,8 @@ std::vector<std::string> catalogue_selection(const std::string& list);
 /// PATH/models.json (basin learn's output folder).
 std::string models_file(const std::string& path);
 
-/// A --motor value (sim::motor_profile_from_string); an unknown one throws UsageError naming it.
-sim::MotorProfile motor_profile_option(const std::string& name);
+/// A --motor value (formats::motor_profile_from_string); an unknown one throws UsageError naming it.
+formats::MotorProfile motor_profile_option(const std::string& name);
 
 /// "sa, crs2, ..." (opt::search_method_names(), for help texts).
 std::string optimizer_names();

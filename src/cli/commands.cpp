@@ -47,9 +47,9 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
   return names;
 }
 
-sim::MotorProfile motor_profile_option(const std::string& name) {
+formats::MotorProfile motor_profile_option(const std::string& name) {
   try {
-    return sim::motor_profile_from_string(name);
+    return formats::motor_profile_from_string(name);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--motor: ") + e.what());
   }

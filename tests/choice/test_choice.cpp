@@ -121,8 +121,8 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
       cloud::sense(objects::world_mesh(placed), objects::camera_looking_at(placed, cloud::CameraParams{}), sense_rng);
   const infer::InferResult result = infer::infer(models, sensed.cloud, hand, io, plan_rng);
   ASSERT_GE(result.grasps.size(), 3u);
-  const sim::GraspPlan plan = infer::to_grasp_plan(result, hand, "tumbler", sim::MotorProfile::kCloseAfterArrival);
-  std::vector<sim::Grasp> grasps = {plan.grasps[0]};
+  const formats::GraspPlan plan = infer::to_grasp_plan(result, hand, "tumbler", formats::MotorProfile::kCloseAfterArrival);
+  std::vector<formats::Grasp> grasps = {plan.grasps[0]};
   for (auto& w : grasps[0].wrist_trajectory) w.world_T_wrist.position.z() += 0.5;  // in the air
   for (std::size_t i : {1u, 0u, 2u}) grasps.push_back(plan.grasps[i]);
   const objects::Object proxy = objects::proxy_from_cloud(sensed.cloud);
@@ -138,7 +138,7 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
     int s = planned.back();
     for (int e = 0; e < check.errors; ++e)
       s += sim::run_trial(hand, proxy,
-                          sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng)), lift)
+                          formats::with_wrist_error(grasps[i], formats::random_wrist_error(check.error_m, check.error_rad, rng)), lift)
                .success_lift;
     score.push_back(s);
   }
@@ -180,7 +180,7 @@ TEST(Verification, ChoosesTheGraspThatLiftsTheProxyMostOften) {
 // The local refinement's plans: the plan itself, then moved by exactly +-d along each axis of
 // its final wrist frame, every waypoint by the same vector, orientations and motor unchanged.
 TEST(Refinement, VariantsMoveTheWholeTrajectoryAlongTheFinalWristAxes) {
-  sim::Grasp g;
+  formats::Grasp g;
   g.type = "rim";
   const Eigen::Quaterniond q_end(Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()));
   for (int k = 0; k < 4; ++k) {
@@ -189,7 +189,7 @@ TEST(Refinement, VariantsMoveTheWholeTrajectoryAlongTheFinalWristAxes) {
     g.motor.push_back({0.5 * k, 0.25 * k});
   }
   const double d = 0.01;
-  const std::vector<sim::Grasp> v = refinement_variants(g, d);
+  const std::vector<formats::Grasp> v = refinement_variants(g, d);
   ASSERT_EQ(v.size(), 7u);
   const Eigen::Matrix3d axes = q_end.toRotationMatrix();
   for (std::size_t i = 0; i < v.size(); ++i) {

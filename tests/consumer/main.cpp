@@ -21,7 +21,7 @@ int main() {
   if (!std::isfinite(lc)) return 1;
 #endif
 #ifdef HAVE_BASIN_FORMATS
-  const basin::sim::GraspPlan plan = basin::sim::parse_grasp_plan(
+  const basin::formats::GraspPlan plan = basin::formats::parse_grasp_plan(
       R"({"format_version": 1, "grasps": [{"type": "rim", "motor": [{"t": 0, "sigma": 0}, {"t": 1, "sigma": 1}],
           "wrist_trajectory": [{"t": 0, "position": [0, 0, 0.1], "quaternion": [1, 0, 0, 0]}]}]})");
   if (plan.grasps.size() != 1 || plan.grasps[0].motor_at(0.25) != 0.25) return 1;

@@ -46,7 +46,7 @@ TEST(RandomGrasp, FacesTheCloudCentreFromAboveTheTableWithinReach) {
   const Eigen::Vector3d centre(0.1495, -0.05, 0.0695);
   Rng rng(3);
   for (int k = 0; k < 50; ++k) {
-    const sim::Grasp g = random_grasp(hand, cloud, rng);
+    const formats::Grasp g = random_grasp(hand, cloud, rng);
     ASSERT_EQ(g.wrist_trajectory.size(), 2u);
     const Pose wrist_T_palm = hand::wrist_T_link(hand, hand.palm_link(), Eigen::VectorXd::Zero(hand.num_dofs()));
     const Pose world_T_palm = g.wrist_trajectory.back().world_T_wrist * wrist_T_palm;
@@ -109,7 +109,7 @@ TEST(Transfer, TheSaucepanGetsAHandleGraspThatHolds) {
 TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
   const hand::HandModel hand = hand::HandModel::softhand();
   const std::vector<objects::Object> objs{objects::make_object("coffee_tin")};
-  auto run = [&](double metres, double radians, std::uint64_t seed, std::vector<sim::Grasp>* executed) {
+  auto run = [&](double metres, double radians, std::uint64_t seed, std::vector<formats::Grasp>* executed) {
     EvaluationOptions o = random_lift_options(3);
     o.placements = 1;
     o.wrist_error_m = metres;
@@ -118,7 +118,7 @@ TEST(Evaluate, WristErrorMovesTheExecutedPlanOnly) {
     return evaluate(learn::GraspModels{}, hand, objs, o, {},
                     [&](const TrialRecord&, const TrialDetail& d) { executed->push_back(d.grasp); });
   };
-  std::vector<sim::Grasp> plain, none, moved, moved_again, other;
+  std::vector<formats::Grasp> plain, none, moved, moved_again, other;
   const auto r_plain = run(0.0, 0.0, 1, &plain);
   const auto r_none = run(0.0, 0.0, 9, &none);  // no error: the seed does nothing
   run(0.002, 0.0175, 1, &moved);

@@ -172,10 +172,10 @@ TEST(Evaluate, RefinementExecutesTheFirstVariantThatLiftsTheProxy) {
     EXPECT_EQ(p.refine_tried, 0);
     const objects::Object proxy = objects::proxy_from_cloud(refined_detail[i].cloud);
     // the plan as plans_out keeps it (quaternions renormalised by the JSON round trip), as the run refines it
-    sim::GraspPlan one;
+    formats::GraspPlan one;
     one.grasps.push_back(plain_detail[i].grasp);
-    const sim::Grasp as_kept = sim::parse_grasp_plan(sim::grasp_plan_to_json(one), "plan").grasps.front();
-    const std::vector<sim::Grasp> variants = choice::refinement_variants(as_kept, o.choice.refine_offset_m);
+    const formats::Grasp as_kept = formats::parse_grasp_plan(formats::grasp_plan_to_json(one), "plan").grasps.front();
+    const std::vector<formats::Grasp> variants = choice::refinement_variants(as_kept, o.choice.refine_offset_m);
     int first = -1, tried = 0;
     for (std::size_t k = 0; k < variants.size() && first < 0; ++k) {
       ++tried;

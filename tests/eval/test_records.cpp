@@ -41,7 +41,7 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   r.predicted_world_T_wrist = Pose(Eigen::Vector3d(0.1, -0.2, 0.3),
                                    Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
   r.predicted_configuration = Eigen::VectorXd::LinSpaced(19, 0.0, 1.0 / 3.0);
-  sim::Grasp g;
+  formats::Grasp g;
   g.type = "handle";
   for (int k = 0; k < 5; ++k) {
     const double t = 0.1 * k + 1e-3 / 3.0;

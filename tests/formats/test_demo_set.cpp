@@ -12,7 +12,7 @@
 #include "basin/formats/demo_set.hpp"
 #include "hostile.hpp"
 
-namespace basin::sim {
+namespace basin::formats {
 namespace {
 
 using formats::test::expect_refused;
@@ -133,4 +133,4 @@ TEST(DemoSet, RefusesHostileFiles) {
 }
 
 }  // namespace
-}  // namespace basin::sim
+}  // namespace basin::formats

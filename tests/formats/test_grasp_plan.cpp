@@ -11,7 +11,7 @@
 #include "../sim/sim_test_util.hpp"
 #include "hostile.hpp"
 
-namespace basin::sim {
+namespace basin::formats {
 namespace {
 
 std::string error_of(const std::string& text) {
@@ -25,7 +25,7 @@ std::string error_of(const std::string& text) {
 
 TEST(GraspPlan, RoundTripIsExact) {
   GraspPlan plan;
-  Grasp g = test::saucepan_handle_grasp();
+  Grasp g = sim::test::saucepan_handle_grasp();
   g.has_score = true;
   g.score = -12.25;
   g.configuration = Eigen::VectorXd::LinSpaced(3, 0.1, 0.3);
@@ -33,7 +33,7 @@ TEST(GraspPlan, RoundTripIsExact) {
   g.comment = "test";
   g.extra.emplace_back("candidate", "{\"rank\":3}");
   plan.grasps.push_back(g);
-  plan.grasps.push_back(test::saucepan_handle_grasp(0.12, 0.3));
+  plan.grasps.push_back(sim::test::saucepan_handle_grasp(0.12, 0.3));
   const GraspPlan back = parse_grasp_plan(grasp_plan_to_json(plan));
   ASSERT_EQ(back.grasps.size(), 2u);
   const Grasp& b = back.grasps[0];
@@ -188,7 +188,7 @@ TEST(GraspPlan, RefusesHostileFiles) {
 // The error of execution: the final wrist pose moves by exactly the error, every waypoint
 // keeps its relation to the others, the motor signal is untouched.
 TEST(GraspPlan, WristErrorMovesTheWholeTrajectoryRigidlyAboutItsEnd) {
-  Grasp g = test::saucepan_handle_grasp();
+  Grasp g = sim::test::saucepan_handle_grasp();
   Pose mid = g.wrist_trajectory.front().world_T_wrist;
   mid.position += Eigen::Vector3d(0.01, -0.02, 0.03);
   g.wrist_trajectory.insert(g.wrist_trajectory.begin() + 1, WristWaypoint{0.5, mid});
@@ -259,4 +259,4 @@ TEST(GraspPlan, RandomWristErrorHasExactSizesAndSeededUniformDirections) {
 }
 
 }  // namespace
-}  // namespace basin::sim
+}  // namespace basin::formats

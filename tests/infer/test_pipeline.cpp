@@ -305,7 +305,7 @@ TEST(Infer, CollisionCloudReplacesTheSensedCloudInW) {
     InferOptions same_cloud = o;
     same_cloud.collision_cloud = &patch;
     const InferResult same = infer(models, patch, hand, same_cloud, b);
-    EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(plain, hand)), sim::grasp_plan_to_json(to_grasp_plan(same, hand)));
+    EXPECT_EQ(formats::grasp_plan_to_json(to_grasp_plan(plain, hand)), formats::grasp_plan_to_json(to_grasp_plan(same, hand)));
   }
   // W is soft (a cost, not a constraint): at the default α = 100 /m a 7 mm penetration costs
   // ~1 nat, less than the query density pays for the learned place, so on a smooth density
@@ -402,9 +402,9 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
     o.query.threads = 1;
     const InferResult rb = infer(d.models, d.cloud, d.hand, o, b);
     const InferResult rc = infer(d.models, d.cloud, d.hand, o, c);
-    const std::string ja = sim::grasp_plan_to_json(to_grasp_plan(ra, d.hand, "mug_round"));
-    const std::string jb = sim::grasp_plan_to_json(to_grasp_plan(rb, d.hand, "mug_round"));
-    const std::string jc = sim::grasp_plan_to_json(to_grasp_plan(rc, d.hand, "mug_round"));
+    const std::string ja = formats::grasp_plan_to_json(to_grasp_plan(ra, d.hand, "mug_round"));
+    const std::string jb = formats::grasp_plan_to_json(to_grasp_plan(rb, d.hand, "mug_round"));
+    const std::string jc = formats::grasp_plan_to_json(to_grasp_plan(rc, d.hand, "mug_round"));
     EXPECT_EQ(ja, jb) << "same seed, other thread counts";
     EXPECT_NE(ja, jc) << "another seed";
     std::ostringstream sa, sb;
@@ -418,10 +418,10 @@ TEST(Infer, SameSeedSameGraspPlanAndAValidPlan) {
     // A valid plan that `basin execute` reads back: ranked, with the documented extras.
     ASSERT_FALSE(ra.grasps.empty());
     const hand::PointGrid grid(d.cloud.points);
-    const sim::GraspPlan plan = sim::parse_grasp_plan(ja);
+    const formats::GraspPlan plan = formats::parse_grasp_plan(ja);
     ASSERT_EQ(plan.grasps.size(), ra.grasps.size());
     for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
-      const sim::Grasp& g = plan.grasps[i];
+      const formats::Grasp& g = plan.grasps[i];
       EXPECT_NO_THROW(g.validate());
       EXPECT_EQ(g.type, ra.grasps[i].type);
       EXPECT_TRUE(g.has_score);
@@ -592,8 +592,8 @@ TEST(Infer, WithOneTypeBothSelectionsAreTheSameSearch) {
   o.select_across_types = true;
   const InferResult across = infer(d.models, d.cloud, d.hand, o, b);
   ASSERT_FALSE(per_type.grasps.empty());
-  EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(per_type, d.hand, "mug_round")),
-            sim::grasp_plan_to_json(to_grasp_plan(across, d.hand, "mug_round")));
+  EXPECT_EQ(formats::grasp_plan_to_json(to_grasp_plan(per_type, d.hand, "mug_round")),
+            formats::grasp_plan_to_json(to_grasp_plan(across, d.hand, "mug_round")));
 }
 
 TEST(Infer, BadInputsGiveClearErrors) {

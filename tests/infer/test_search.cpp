@@ -424,7 +424,7 @@ TEST(InferWithOptimizer, EveryOptimizerKeepsTheBudgetAndIsIndependentOfThreads) 
       EXPECT_EQ(t.seeds, 60);
     }
     ASSERT_FALSE(ra.grasps.empty());
-    EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(ra, hand)), sim::grasp_plan_to_json(to_grasp_plan(rb, hand)));
+    EXPECT_EQ(formats::grasp_plan_to_json(to_grasp_plan(ra, hand)), formats::grasp_plan_to_json(to_grasp_plan(rb, hand)));
     std::ostringstream ta, tb;
     write_trace_csv(ta, ra);
     write_trace_csv(tb, rb);
@@ -447,7 +447,7 @@ TEST(InferWithOptimizer, TheDefaultIsTheAnnealingAndItsBudgetChangesNothing) {
   const InferResult ra = infer(models, cloud, hand, o, a);
   o.budget = opt::stage_plan(60, 60, {1, 50}, 0.1).annealing_total;  // exactly what it spends
   const InferResult rb = infer(models, cloud, hand, o, b);
-  EXPECT_EQ(sim::grasp_plan_to_json(to_grasp_plan(ra, hand)), sim::grasp_plan_to_json(to_grasp_plan(rb, hand)));
+  EXPECT_EQ(formats::grasp_plan_to_json(to_grasp_plan(ra, hand)), formats::grasp_plan_to_json(to_grasp_plan(rb, hand)));
   for (const TypeReport& t : ra.types) {
     EXPECT_EQ(t.annealing.evaluations, o.budget);
     EXPECT_EQ(t.annealing.optimizer, "sa");

@@ -94,18 +94,18 @@ TEST(LearnShipped, LearningIsDeterministicAndRoundTripsThroughTheModelFile) {
 }
 
 TEST(LearnShipped, RefusesMismatchedHandsAndMissingClouds) {
-  sim::DemoSet set = sim::load_demo_set(kDemos + "/demos.json");
-  sim::DemoSet renamed = set;
+  formats::DemoSet set = formats::load_demo_set(kDemos + "/demos.json");
+  formats::DemoSet renamed = set;
   renamed.joint_names[3] = "toe_joint";
   EXPECT_THROW(learn_models(renamed, kDemos, softhand()), std::invalid_argument);
-  sim::DemoSet shorter = set;
+  formats::DemoSet shorter = set;
   shorter.joint_names.pop_back();
   EXPECT_THROW(learn_models(shorter, kDemos, softhand()), std::invalid_argument);
   // Clouds are looked up beside demos.json: another folder has none.
   const fs::path empty = fs::temp_directory_path() / "basin_test_learn_nocloud";
   fs::create_directories(empty);
   EXPECT_THROW(learn_models(set, empty.string(), softhand()), FileError);
-  sim::DemoSet no_examples = set;
+  formats::DemoSet no_examples = set;
   no_examples.examples.clear();
   EXPECT_THROW(learn_models(no_examples, kDemos, softhand()), std::invalid_argument);
   EXPECT_THROW(learn_models(empty.string(), softhand()), FileError);  // no demos.json

@@ -21,8 +21,8 @@ namespace {
 
 const std::string kDemoDir = std::string(BASIN_DATA_DIR) + "/demos";
 
-const DemoSet& shipped() {
-  static const DemoSet set = load_demo_set(kDemoDir + "/demos.json");
+const formats::DemoSet& shipped() {
+  static const formats::DemoSet set = formats::load_demo_set(kDemoDir + "/demos.json");
   return set;
 }
 
@@ -32,15 +32,15 @@ const hand::HandModel& softhand() {
 }
 
 TEST(DemoSet, ShippedSetIsComplete) {
-  const DemoSet& set = shipped();
-  EXPECT_EQ(set.format_version, kDemoSetFormatVersion);
+  const formats::DemoSet& set = shipped();
+  EXPECT_EQ(set.format_version, formats::kDemoSetFormatVersion);
   EXPECT_EQ(set.hand, softhand().name());
   ASSERT_EQ(static_cast<int>(set.joint_names.size()), softhand().num_dofs());
   for (int k = 0; k < softhand().num_dofs(); ++k) EXPECT_EQ(set.joint_names[static_cast<std::size_t>(k)], softhand().dof_name(k));
   for (const char* type : {"rim", "pinch", "handle"}) {
     const auto examples = set.of_type(type);
     ASSERT_EQ(examples.size(), 3u) << type;
-    for (const DemoExample* e : examples) {
+    for (const formats::DemoExample* e : examples) {
       EXPECT_EQ(e->object, std::string(type) == "handle" ? "saucepan" : "colander");
       EXPECT_GE(e->bundle.size(), 1u) << type << " " << e->index;
       EXPECT_FALSE(e->contacts.empty()) << type << " " << e->index;
@@ -48,7 +48,7 @@ TEST(DemoSet, ShippedSetIsComplete) {
       // object_T_wrist is consistent with the two world poses.
       const Pose expect = e->world_T_object.inverse() * e->world_T_wrist;
       EXPECT_LT((expect.position - e->object_T_wrist.position).norm(), 1e-4);
-      for (const DemoTrajectory& t : e->bundle) {
+      for (const formats::DemoTrajectory& t : e->bundle) {
         ASSERT_GE(t.size(), 2u);
         EXPECT_EQ(t.t.front(), 0.0);
         // Every trajectory ends at the example's final wrist pose (relative pose = identity)
@@ -64,9 +64,9 @@ TEST(DemoSet, ShippedSetIsComplete) {
 }
 
 TEST(DemoSet, CloudsLoad) {
-  const DemoSet& set = shipped();
+  const formats::DemoSet& set = shipped();
   for (const char* object : {"colander", "saucepan"}) {
-    const DemoCloud* c = set.cloud_of(object);
+    const formats::DemoCloud* c = set.cloud_of(object);
     ASSERT_NE(c, nullptr) << object;
     ASSERT_FALSE(c->files.empty());
     for (const std::string& f : c->files) {
@@ -88,12 +88,12 @@ TEST(DemoSet, CloudsLoad) {
 // the walls it was made on (3 cm boxes, wider than the catalogue's default; a generator line
 // without --wall-box-width means them).
 TEST(DemoSet, EveryExampleHolds) {
-  const DemoSet& set = shipped();
+  const formats::DemoSet& set = shipped();
   ASSERT_NE(set.generator.find("--pad-rolling 0 --pad-spinning 0 --friction 0.5"), std::string::npos) << set.generator;
-  for (const DemoExample& e : set.examples) {
+  for (const formats::DemoExample& e : set.examples) {
     ASSERT_FALSE(e.bundle.empty());
-    const DemoTrajectory& t = e.bundle.front();
-    Grasp g;
+    const formats::DemoTrajectory& t = e.bundle.front();
+    formats::Grasp g;
     g.type = e.type;
     for (std::size_t i = 0; i < t.size(); ++i) {
       g.wrist_trajectory.push_back({t.t[i], t.world_T_wrist[i]});
@@ -128,7 +128,7 @@ TEST(Teacher, SameSeedSameExample) {
   options.trial.hold_duration = 0.3;
   const TeacherTarget target = teacher_targets()[6];  // handle 0
   const objects::Object pan = objects::make_object(target.object);
-  DemoSet a, b;
+  formats::DemoSet a, b;
   a.hand = b.hand = "x";
   a.joint_names = b.joint_names = {"q"};
   Rng r1(7), r2(7);
@@ -136,7 +136,7 @@ TEST(Teacher, SameSeedSameExample) {
   b.examples.push_back(demonstrate_example(softhand(), pan, target, options, r2));
   EXPECT_EQ(a.examples[0].tried, 2);
   EXPECT_FALSE(a.examples[0].bundle.empty());
-  EXPECT_EQ(demo_set_to_json(a), demo_set_to_json(b));
+  EXPECT_EQ(formats::demo_set_to_json(a), formats::demo_set_to_json(b));
 }
 
 // object_motion_m against analytic motions of the object's own mesh: none, a translation
@@ -172,9 +172,9 @@ TEST(Teacher, ReAimingArrivesWhereTheGraspEndedAndMovesTheObjectLess) {
   const TeacherTarget target = teacher_targets()[6];  // handle 0
   const objects::Object pan = objects::make_object(target.object);
   Rng r0(3), r1(3);
-  const DemoExample plain = demonstrate_example(softhand(), pan, target, options, r0);
+  const formats::DemoExample plain = demonstrate_example(softhand(), pan, target, options, r0);
   options.re_aims = 1;
-  const DemoExample aimed = demonstrate_example(softhand(), pan, target, options, r1);
+  const formats::DemoExample aimed = demonstrate_example(softhand(), pan, target, options, r1);
   ASSERT_FALSE(plain.bundle.empty());
   ASSERT_FALSE(aimed.bundle.empty());
   EXPECT_EQ(aimed.tried, plain.tried + 1);
@@ -204,7 +204,7 @@ namespace {
 // the wall (radius from the colander's axis < 0.1035 m inside, > 0.1065 m outside).
 TEST(DemoSet, DistalLinksOnTheirSideOfTheRim) {
   int checked = 0;
-  for (const DemoExample& e : shipped().examples) {
+  for (const formats::DemoExample& e : shipped().examples) {
     if (e.type != "pinch" && e.type != "rim") continue;
     ASSERT_EQ(e.object, "colander");
     const RimSides sides = rim_sides(softhand(), e.object_T_wrist, e.configuration);

@@ -103,14 +103,14 @@ TEST(Judge, TheDrawSetsTheTrialsFrictionAndPadsAndNothingElse) {
 }
 
 TEST(Judge, TheErrorMovesTheFinalWristByItsSize) {
-  Grasp g;
+  formats::Grasp g;
   g.type = "rim";
   g.wrist_trajectory = {{0.0, Pose(Eigen::Vector3d(0.3, 0, 0.2), Eigen::Quaterniond::Identity())},
                         {1.0, Pose(Eigen::Vector3d(0.1, 0, 0.1), Eigen::Quaterniond::Identity())}};
   g.motor = {{0.0, 0.0}, {1.0, 1.0}};
   Rng rng(3);
   const JudgeDraw d = draw_judge(JudgeRanges{}, rng);
-  const Grasp j = judged_grasp(g, d);
+  const formats::Grasp j = judged_grasp(g, d);
   const Pose& before = g.wrist_trajectory.back().world_T_wrist;
   const Pose& after = j.wrist_trajectory.back().world_T_wrist;
   EXPECT_NEAR((after.position - before.position).norm(), 0.002, 1e-12);

@@ -100,7 +100,7 @@ TEST(RestRule, ValidateNamesTheField) {
 
 // Runs the trial twice, with the rest rule and with every phase at its full duration, and
 // checks the verdicts are the same and the measures within the rule's bound.
-void expect_same_verdicts(const objects::Object& object, const Grasp& grasp, TrialOptions options, bool expect_shortcut) {
+void expect_same_verdicts(const objects::Object& object, const formats::Grasp& grasp, TrialOptions options, bool expect_shortcut) {
   options.record_interval = 0.0;
   options.rest.enabled = false;
   const TrialResult full = run_trial(softhand(), object, grasp, options);
@@ -178,11 +178,11 @@ TEST(RestRule, SameVerdictsAsFullPhasesWhenThePanStaysBehind) {
 // test), whatever its verdict (the handle's is the saucepan test above; the colander's 152
 // shapes make every colander trial slow, so one).
 TEST(RestRule, SameVerdictsAsFullPhasesOnAShippedDemo) {
-  const DemoSet set = load_demo_set(std::string(BASIN_DATA_DIR) + "/demos/demos.json");
+  const formats::DemoSet set = formats::load_demo_set(std::string(BASIN_DATA_DIR) + "/demos/demos.json");
   for (const char* type : {"rim"}) {
-    const DemoExample* e = set.of_type(type).front();
-    const DemoTrajectory& t = e->bundle.front();
-    Grasp g;
+    const formats::DemoExample* e = set.of_type(type).front();
+    const formats::DemoTrajectory& t = e->bundle.front();
+    formats::Grasp g;
     g.type = e->type;
     for (std::size_t i = 0; i < t.size(); ++i) {
       g.wrist_trajectory.push_back({t.t[i], t.world_T_wrist[i]});

@@ -38,9 +38,9 @@ struct TempDir {
 
 TEST(ExecuteCli, RunsAPlan) {
   TempDir dir;
-  basin::sim::GraspPlan plan;
+  basin::formats::GraspPlan plan;
   plan.grasps.push_back(basin::sim::test::saucepan_handle_grasp());
-  basin::sim::save_grasp_plan(dir / "plan.json", plan);
+  basin::formats::save_grasp_plan(dir / "plan.json", plan);
   ASSERT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object saucepan --no-disturbances --record " + (dir / "run.csv") +
                 " --out " + (dir / "trial.json")),
             0);
@@ -78,9 +78,9 @@ TEST(ExecuteCli, RunsAPlan) {
 // moved by it; without the flags the error is zero and the plan runs as given.
 TEST(ExecuteCli, WristErrorMovesTheExecutedWristByExactlyTheDrawnError) {
   TempDir dir;
-  basin::sim::GraspPlan plan;
+  basin::formats::GraspPlan plan;
   plan.grasps.push_back(basin::sim::test::saucepan_handle_grasp());
-  basin::sim::save_grasp_plan(dir / "plan.json", plan);
+  basin::formats::save_grasp_plan(dir / "plan.json", plan);
   const std::string base = "execute --grasp " + (dir / "plan.json") + " --object saucepan --no-disturbances";
   ASSERT_EQ(run(base + " --out " + (dir / "plain.json")), 0);
   ASSERT_EQ(run(base + " --wrist-error 0.002 --wrist-error-deg 1 --wrist-error-seed 3 --out " + (dir / "moved.json")), 0);
@@ -113,9 +113,9 @@ TEST(ExecuteCli, WristErrorMovesTheExecutedWristByExactlyTheDrawnError) {
 
 TEST(ExecuteCli, BadUsageAndBadFiles) {
   TempDir dir;
-  basin::sim::GraspPlan plan;
+  basin::formats::GraspPlan plan;
   plan.grasps.push_back(basin::sim::test::saucepan_handle_grasp());
-  basin::sim::save_grasp_plan(dir / "plan.json", plan);
+  basin::formats::save_grasp_plan(dir / "plan.json", plan);
   const std::string out = dir / "trial.json";
   EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --index 3 --object saucepan --out " + out), 2);
   EXPECT_EQ(run("execute --grasp " + (dir / "plan.json") + " --object nosuchthing --out " + out), 2);

@@ -154,7 +154,7 @@ TEST(Trial, SqueezeHoldsTheTendonAtItsCapFromTheSettleOn) {
   plain.record_interval = plain.world.time_step;
   TrialOptions squeezed = plain;
   squeezed.squeeze_duration = 0.25;
-  const Grasp grasp = test::saucepan_handle_grasp(0.02);
+  const formats::Grasp grasp = test::saucepan_handle_grasp(0.02);
   const TrialResult a = run_trial(softhand(), saucepan(), grasp, plain);
   const TrialResult b = run_trial(softhand(), saucepan(), grasp, squeezed);
   ASSERT_TRUE(a.equilibrium.valid && b.equilibrium.valid) << a.reason << " / " << b.reason;
@@ -187,7 +187,7 @@ TEST(Trial, Deterministic) {
   TrialOptions options;
   options.disturbances = false;
   options.hold_duration = 0.5;
-  const Grasp g = test::saucepan_handle_grasp(0.1);
+  const formats::Grasp g = test::saucepan_handle_grasp(0.1);
   const TrialResult a = run_trial(softhand(), saucepan(), g, options);
   const TrialResult b = run_trial(softhand(), saucepan(), g, options);
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
@@ -223,7 +223,7 @@ TEST(Trial, RandomReachesNeverProduceNaN) {
                 Eigen::Quaterniond(rng.normal_vector<4>()).normalized());
     Pose start = target;
     start.position += Eigen::Vector3d(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(0.0, 0.05));
-    Grasp g;
+    formats::Grasp g;
     g.type = "random";
     g.wrist_trajectory = {{0.0, start}, {0.15, target}};
     g.motor = {{0.0, 0.0}, {0.15, rng.uniform(0.0, 0.6)}};

@@ -15,7 +15,7 @@ AuditOutcome audit_outcome(const sim::TrialResult& r) {
 std::vector<CandidateRecord> audit_candidates(const hand::HandModel& hand, const objects::Object& placed,
                                               const std::optional<objects::Object>& proxy,
                                               const infer::InferResult& result, const std::vector<std::size_t>& ranks,
-                                              const std::vector<sim::Grasp>& executed, std::size_t count,
+                                              const std::vector<formats::Grasp>& executed, std::size_t count,
                                               const sim::TrialOptions& trial) {
   const sim::TrialOptions lift = lift_test(trial);
   std::vector<CandidateRecord> out;

@@ -43,7 +43,7 @@ class LazyProxy {
 // Step 2: the verification on the candidates (`executed`, at `ranks`); the executed grasp's
 // rank (the best when no proxy can be made or none lifted it).
 std::size_t verify(const hand::HandModel& hand, LazyProxy& proxy, const std::vector<std::size_t>& ranks,
-                   const std::vector<sim::Grasp>& executed, const ChoiceOptions& options, const Execution& execution,
+                   const std::vector<formats::Grasp>& executed, const ChoiceOptions& options, const Execution& execution,
                    Choice* out) {
   if (ranks.empty() || !proxy.get()) return 0;
   const std::size_t n = std::min(executed.size(), static_cast<std::size_t>(options.verify_top));
@@ -55,7 +55,7 @@ std::size_t verify(const hand::HandModel& hand, LazyProxy& proxy, const std::vec
 
 // Step 4's prediction: `predicted` moved as the refinement moved `plan`'s final wrist pose to
 // `moved`'s (a shift).
-Pose moved_prediction(Pose predicted, const sim::Grasp& plan, const sim::Grasp& moved) {
+Pose moved_prediction(Pose predicted, const formats::Grasp& plan, const formats::Grasp& moved) {
   predicted.position +=
       moved.wrist_trajectory.back().world_T_wrist.position - plan.wrist_trajectory.back().world_T_wrist.position;
   return predicted;
@@ -77,14 +77,14 @@ void refine(const hand::HandModel& hand, LazyProxy& proxy, const ChoiceOptions& 
 }  // namespace
 
 Choice choose(const hand::HandModel& hand, const cloud::PointCloud& cloud, const objects::Object& placed,
-              const infer::InferResult& result, const std::vector<sim::Grasp>& ranked, const ChoiceOptions& options,
+              const infer::InferResult& result, const std::vector<formats::Grasp>& ranked, const ChoiceOptions& options,
               const Execution& execution) {
   options.validate();
   if (result.grasps.empty() || ranked.size() != result.grasps.size())
     throw std::invalid_argument("choose: " + std::to_string(ranked.size()) + " plans for a ranking of " +
                                 std::to_string(result.grasps.size()) + " grasps (at least one expected)");
   const std::vector<std::size_t> ranks = candidate_ranks(result, options);
-  std::vector<sim::Grasp> executed;  // the candidates, each as it would be executed
+  std::vector<formats::Grasp> executed;  // the candidates, each as it would be executed
   for (std::size_t i : ranks) executed.push_back(execution.executed(ranked[i]));
   LazyProxy proxy(cloud, options.proxy);
   Choice out;

@@ -49,7 +49,7 @@ struct Choice {
   /// The audit's rows, by candidate (empty without it).
   std::vector<CandidateRecord> candidates;
   /// The plan to execute, with the recorded motor signal, kept (Execution::keep).
-  sim::Grasp plan;
+  formats::Grasp plan;
   /// The predicted equilibrium's wrist pose: the ranked grasp's, moved as the refinement
   /// moved the plan.
   Pose predicted_world_T_wrist;
@@ -60,11 +60,11 @@ struct Choice {
 
 /// The choice for one trial (see the header comment): `result` the trial's ranking (not
 /// empty), `ranked` its grasps as plans with the recorded motor signal (infer::to_grasp_plan
-/// with sim::MotorProfile::kRecorded), `cloud` the trial's cloud, `placed` the object the
+/// with formats::MotorProfile::kRecorded), `cloud` the trial's cloud, `placed` the object the
 /// audit tries the candidates on. Throws std::invalid_argument for invalid options or an
 /// empty ranking.
 Choice choose(const hand::HandModel& hand, const cloud::PointCloud& cloud, const objects::Object& placed,
-              const infer::InferResult& result, const std::vector<sim::Grasp>& ranked, const ChoiceOptions& options,
+              const infer::InferResult& result, const std::vector<formats::Grasp>& ranked, const ChoiceOptions& options,
               const Execution& execution);
 
 }  // namespace basin::choice

@@ -69,18 +69,18 @@ struct Execution {
   sim::TrialOptions trial;
   /// How a plan's motor signal is executed (the plans the choice is given and returns hold
   /// the recorded signal).
-  sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
+  formats::MotorProfile motor_profile = formats::MotorProfile::kCloseAfterArrival;
   /// How a plan is kept before it is executed (e.g. written to its file and read back); empty:
   /// as it is. The candidates pass through it before they are tried, the executed plan before
   /// it is returned (the refinement's variants are tried as moved from the kept plan).
-  std::function<sim::Grasp(sim::Grasp)> keep;
+  std::function<formats::Grasp(formats::Grasp)> keep;
   /// The refinement's wrist errors (variant i's from refine_errors.split(i)).
   Rng refine_errors{0};
 
   /// `plan` through `keep`.
-  sim::Grasp kept(sim::Grasp plan) const { return keep ? keep(std::move(plan)) : plan; }
+  formats::Grasp kept(formats::Grasp plan) const { return keep ? keep(std::move(plan)) : plan; }
   /// `plan` (recorded motor signal) as it would be executed: kept, then the motor profile applied.
-  sim::Grasp executed(const sim::Grasp& plan) const { return sim::with_motor_profile(kept(plan), motor_profile); }
+  formats::Grasp executed(const formats::Grasp& plan) const { return formats::with_motor_profile(kept(plan), motor_profile); }
 };
 
 }  // namespace basin::choice

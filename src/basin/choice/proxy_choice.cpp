@@ -43,15 +43,15 @@ sim::TrialOptions lift_test(sim::TrialOptions trial) {
   return trial;
 }
 
-ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
+ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<formats::Grasp>& grasps,
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check, const Rng& errors) {
   check.validate();
   trial = lift_test(trial);
   Rng rng(0);  // grasp i's wrist errors, drawn in order from errors.split(i)
   return choose_by_trials(std::min(k, grasps.size()), check.trials(), [&](std::size_t i, int j) {
     if (j == 0) rng = errors.split(static_cast<std::uint64_t>(i));
-    const sim::Grasp g =
-        j == 0 ? grasps[i] : sim::with_wrist_error(grasps[i], sim::random_wrist_error(check.error_m, check.error_rad, rng));
+    const formats::Grasp g =
+        j == 0 ? grasps[i] : formats::with_wrist_error(grasps[i], formats::random_wrist_error(check.error_m, check.error_rad, rng));
     return sim::run_trial(hand, proxy, g, trial).success_lift;
   });
 }

@@ -25,7 +25,7 @@ namespace basin::choice {
 
 /// How hard the choice tries each grasp on the proxy (choose_on_proxy): besides the planned
 /// trial, `errors` trials with the whole wrist trajectory moved by exactly error_m and turned
-/// by error_rad (sim::WristError): a grasp that lifts the proxy only when executed exactly as
+/// by error_rad (formats::WristError): a grasp that lifts the proxy only when executed exactly as
 /// planned is a coin (docs/history.md). Defaults: none; the size when errors > 0 is 3 mm and
 /// 2 degrees. The refinement's trials use 2 errors (ChoiceOptions::refine); the verification's
 /// are the plain check.
@@ -42,7 +42,7 @@ struct ProxyCheck {
 /// The choice on the proxy: the first k of `grasps` (each as it will be executed) tried in
 /// rank order on `proxy` under `trial` with its disturbances off (the lift test), each once as
 /// planned and, with `check.errors` = E > 0, E more times with a wrist error of exactly
-/// check.error_m and check.error_rad (sim::random_wrist_error; grasp i's errors drawn in order
+/// check.error_m and check.error_rad (formats::random_wrist_error; grasp i's errors drawn in order
 /// from errors.split(i)). A grasp's score is how many of its 1 + E trials lifted the proxy;
 /// the choice is the highest score, ties to the better rank (so with E = 0: the first that
 /// lifts it), and the trials stop once a grasp scores 1 + E. nullopt when no trial lifted it.
@@ -61,7 +61,7 @@ struct ProxyChoice {
 /// proxy trial.
 ProxyChoice choose_by_trials(std::size_t k, int per_grasp, const std::function<bool(std::size_t, int)>& run);
 
-ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<sim::Grasp>& grasps,
+ProxyChoice choose_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const std::vector<formats::Grasp>& grasps,
                             std::size_t k, sim::TrialOptions trial, const ProxyCheck& check = {}, const Rng& errors = Rng(0));
 
 /// The proxy guessed from `cloud` (objects::proxy_from_cloud with `options`), or nullopt for a

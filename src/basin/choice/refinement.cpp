@@ -6,17 +6,17 @@
 
 namespace basin::choice {
 
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m) {
+std::vector<formats::Grasp> refinement_variants(const formats::Grasp& grasp, double offset_m) {
   grasp.validate();
   if (!(offset_m >= 0) || !std::isfinite(offset_m))
     throw std::invalid_argument("refinement_variants: the offset must be finite and >= 0, got " + std::to_string(offset_m));
   const Eigen::Matrix3d axes = grasp.wrist_trajectory.back().world_T_wrist.rotation.toRotationMatrix();
-  std::vector<sim::Grasp> out{grasp};
+  std::vector<formats::Grasp> out{grasp};
   for (int axis = 0; axis < 3; ++axis)
     for (double sign : {1.0, -1.0}) {
-      sim::WristError move;
+      formats::WristError move;
       move.shift = sign * offset_m * axes.col(axis);
-      out.push_back(sim::with_wrist_error(grasp, move));
+      out.push_back(formats::with_wrist_error(grasp, move));
     }
   return out;
 }
@@ -29,11 +29,11 @@ const char* refinement_variant_name(int index) {
   return kNames[index];
 }
 
-Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const sim::Grasp& plan,
+Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const formats::Grasp& plan,
                            const ChoiceOptions& options, const Execution& execution) {
-  std::vector<sim::Grasp> moves = refinement_variants(plan, options.refine_offset_m);
-  std::vector<sim::Grasp> variants;  // each as it would be executed
-  for (const sim::Grasp& g : moves) variants.push_back(sim::with_motor_profile(g, execution.motor_profile));
+  std::vector<formats::Grasp> moves = refinement_variants(plan, options.refine_offset_m);
+  std::vector<formats::Grasp> variants;  // each as it would be executed
+  for (const formats::Grasp& g : moves) variants.push_back(formats::with_motor_profile(g, execution.motor_profile));
   const ProxyChoice best =
       choose_on_proxy(hand, proxy, variants, variants.size(), execution.trial, options.refine, execution.refine_errors);
   Refinement out;

@@ -17,10 +17,10 @@
 namespace basin::choice {
 
 /// The local refinement's plans (ChoiceOptions::refine_offset_m): `grasp` itself, then
-/// `grasp` with its whole wrist trajectory moved (sim::with_wrist_error, no turn) by +offset_m
+/// `grasp` with its whole wrist trajectory moved (formats::with_wrist_error, no turn) by +offset_m
 /// and -offset_m along the x, then y, then z axis of its final wrist frame (7 variants).
 /// Throws std::invalid_argument for an invalid grasp or an offset that is not finite and >= 0.
-std::vector<sim::Grasp> refinement_variants(const sim::Grasp& grasp, double offset_m);
+std::vector<formats::Grasp> refinement_variants(const formats::Grasp& grasp, double offset_m);
 
 /// refinement_variants' indices: 0 is the plan itself, 1..kMaxRefinementVariant the moves;
 /// refinement_variant_name gives the names by index ("the plan itself", "+x", …, "-z").
@@ -33,14 +33,14 @@ const char* refinement_variant_name(int index);
 struct Refinement {
   int index = 0;
   int tried = 0;
-  sim::Grasp plan;
+  formats::Grasp plan;
 };
 
 /// The refinement of `plan` (the recorded motor signal, as kept) on `proxy`: its
 /// refinement_variants under options.refine_offset_m, each executed with
 /// execution.motor_profile, chosen among by choose_on_proxy under options.refine with the
 /// errors of execution.refine_errors.
-Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const sim::Grasp& plan,
+Refinement refine_on_proxy(const hand::HandModel& hand, const objects::Object& proxy, const formats::Grasp& plan,
                            const ChoiceOptions& options, const Execution& execution);
 
 }  // namespace basin::choice

@@ -7,7 +7,7 @@
 
 namespace basin::eval {
 
-sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cloud, Rng& rng) {
+formats::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cloud, Rng& rng) {
   if (cloud.points.empty()) throw std::invalid_argument("random grasp: empty cloud");
   Eigen::Vector3d lo = cloud.points[0], hi = cloud.points[0];
   for (const Eigen::Vector3d& p : cloud.points) {
@@ -38,7 +38,7 @@ sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cl
     const Pose world_T_palm(palm_position, q);
     return world_T_palm * wrist_T_palm.inverse();
   };
-  sim::Grasp g;
+  formats::Grasp g;
   g.type = "random";
   g.wrist_trajectory.push_back({0.0, wrist_for_palm_at(centre + (distance + 0.10) * d)});
   g.wrist_trajectory.push_back({1.5, wrist_for_palm_at(centre + distance * d)});

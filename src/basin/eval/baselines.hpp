@@ -17,7 +17,7 @@ namespace basin::eval {
 
 /// The random-grasp baseline's plan for a cloud (see the header comment). Throws
 /// std::invalid_argument for an empty cloud.
-sim::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cloud, Rng& rng);
+formats::Grasp random_grasp(const hand::HandModel& hand, const cloud::PointCloud& cloud, Rng& rng);
 
 /// Model ablations: keep only the first trajectory of every bundle; keep only the first
 /// example of every grasp type.

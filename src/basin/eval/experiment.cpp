@@ -97,8 +97,8 @@ struct Sensed {
 /// A trial's plan: the grasp as executed (the motor profile applied), with its recorded
 /// motor signal as plans_out keeps it, and the predicted equilibrium.
 struct Plan {
-  sim::Grasp executed;
-  sim::Grasp recorded;
+  formats::Grasp executed;
+  formats::Grasp recorded;
   Pose predicted_world_T_wrist;
   Eigen::VectorXd predicted_configuration;
 };
@@ -122,10 +122,10 @@ Sensed sense_placement(const objects::Object& object, int placement, const Evalu
 
 // The plan as a replay will read it back: the plan file renormalises each quaternion (a
 // last-bit change that a long trial could amplify), so with plans kept it is read back here too.
-sim::Grasp read_back(sim::Grasp g) {
-  sim::GraspPlan one;
+formats::Grasp read_back(formats::Grasp g) {
+  formats::GraspPlan one;
   one.grasps.push_back(std::move(g));
-  return sim::parse_grasp_plan(sim::grasp_plan_to_json(one), "plan").grasps.front();
+  return formats::parse_grasp_plan(formats::grasp_plan_to_json(one), "plan").grasps.front();
 }
 
 // Step 2, the random baseline: its plan for the trial's cloud, executed as it is.
@@ -152,7 +152,7 @@ std::optional<Plan> inferred_plan(const learn::GraspModels& models, const hand::
   }
   rec->grasps = result.grasps.size();
   // to_grasp_plan applies the motor profile to the recorded signal: kept raw, executed with it
-  const sim::GraspPlan ranked = infer::to_grasp_plan(result, hand, s.placed.name, sim::MotorProfile::kRecorded);
+  const formats::GraspPlan ranked = infer::to_grasp_plan(result, hand, s.placed.name, formats::MotorProfile::kRecorded);
   choice::Choice c = choice::choose(hand, s.view.cloud, s.placed, result, ranked.grasps, options.choice, execution);
   rec->rank = static_cast<int>(c.rank);
   rec->proxy_tried = c.proxy_tried;
@@ -167,7 +167,7 @@ std::optional<Plan> inferred_plan(const learn::GraspModels& models, const hand::
   rec->example = chosen.example_id;
   rec->likelihood = chosen.likelihood();
   Plan p;
-  p.executed = sim::with_motor_profile(c.plan, options.motor_profile);
+  p.executed = formats::with_motor_profile(c.plan, options.motor_profile);
   p.recorded = std::move(c.plan);
   p.predicted_world_T_wrist = c.predicted_world_T_wrist;
   p.predicted_configuration = chosen.configuration;
@@ -261,7 +261,7 @@ std::optional<Plan> replayed_plan(const hand::HandModel& hand, const std::string
   rec->likelihood = r.likelihood;
   Plan p;
   p.recorded = *r.grasp;
-  p.executed = options.planner == Planner::kRandom ? *r.grasp : sim::with_motor_profile(*r.grasp, options.motor_profile);
+  p.executed = options.planner == Planner::kRandom ? *r.grasp : formats::with_motor_profile(*r.grasp, options.motor_profile);
   p.predicted_world_T_wrist = r.predicted_world_T_wrist;
   p.predicted_configuration = r.predicted_configuration;
   return p;
@@ -276,10 +276,10 @@ void execute_plan(const hand::HandModel& hand, const Sensed& s, const Plan& plan
   // Recording only reads the simulation's state: with a detail, keep the first and last
   // states (an interval longer than any trial), else nothing.
   trial.record_interval = detail ? 1000.0 : 0.0;
-  sim::Grasp grasp = plan.executed;
+  formats::Grasp grasp = plan.executed;
   if (options.wrist_error_m > 0 || options.wrist_error_rad > 0) {
     Rng error_rng = s.stream.split(2).split(options.wrist_error_seed);
-    grasp = sim::with_wrist_error(grasp, sim::random_wrist_error(options.wrist_error_m, options.wrist_error_rad, error_rng));
+    grasp = formats::with_wrist_error(grasp, formats::random_wrist_error(options.wrist_error_m, options.wrist_error_rad, error_rng));
   }
   sim::TrialResult verdict = sim::run_trial(hand, s.placed, grasp, trial);
   rec->trial_s = seconds_since(t1);

@@ -56,8 +56,8 @@ struct EvaluationOptions {
   int placements = 1;
   std::uint64_t seed = 1;
   Planner planner = Planner::kInference;
-  /// How the inferred grasp's motor signal is executed (sim::MotorProfile).
-  sim::MotorProfile motor_profile = sim::MotorProfile::kCloseAfterArrival;
+  /// How the inferred grasp's motor signal is executed (formats::MotorProfile).
+  formats::MotorProfile motor_profile = formats::MotorProfile::kCloseAfterArrival;
   /// Placements run concurrently by evaluate (each on its own thread, with inference's own
   /// threads inside it); ≥ 1. The records, the observer's calls and the per-trial progress
   /// line come out in the same order, and are the same, whatever the count (only the
@@ -75,7 +75,7 @@ struct EvaluationOptions {
   /// missing file is a FileError. The motor profile is applied to the recorded plan, so a
   /// replay may use another one. Empty: plan. Not with plans_out.
   std::string replay_plans;
-  /// An error of execution (sim::WristError), off (0, 0) by default: each trial's plan is
+  /// An error of execution (formats::WristError), off (0, 0) by default: each trial's plan is
   /// executed with its whole wrist trajectory moved by exactly wrist_error_m (m) and turned by
   /// wrist_error_rad (rad) about its final position, in directions drawn from a stream of
   /// (seed, object, placement, wrist_error_seed) that no other draw uses — so sensing and
@@ -105,7 +105,7 @@ struct TrialDetail {
   cloud::PointCloud cloud;         ///< the sensed cloud, world frame
   bool executed = false;           ///< a grasp was planned and simulated (else the fields below are empty)
   std::string planner;             ///< "inference" or "random"
-  sim::Grasp grasp;                ///< the executed plan
+  formats::Grasp grasp;                ///< the executed plan
   /// The predicted equilibrium: for inference the ranked grasp's wrist pose and
   /// configuration h_c; for the random baseline the last wrist waypoint and the free-space
   /// configuration at the plan's last motor value.

@@ -71,9 +71,9 @@ std::string plan_record_json(const PlanRecord& r) {
     j["predicted"] = {{"world_T_wrist", pose_json(r.predicted_world_T_wrist)},
                       {"configuration", std::vector<double>(r.predicted_configuration.data(),
                                                             r.predicted_configuration.data() + r.predicted_configuration.size())}};
-    sim::GraspPlan plan;
+    formats::GraspPlan plan;
     plan.grasps.push_back(*r.grasp);
-    j["plan"] = nlohmann::json::parse(sim::grasp_plan_to_json(plan));
+    j["plan"] = nlohmann::json::parse(formats::grasp_plan_to_json(plan));
   }
   return j.dump(1) + "\n";
 }
@@ -115,7 +115,7 @@ void parse_plan(const nlohmann::json& j, const std::string& name, PlanRecord* r,
   if (w.size() != 7) bad("predicted.world_T_wrist has " + std::to_string(w.size()) + " values, not 7");
   r->predicted_world_T_wrist = Pose(Eigen::Vector3d(w[0], w[1], w[2]), Eigen::Quaterniond(w[3], w[4], w[5], w[6]));
   r->predicted_configuration = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-  const sim::GraspPlan plan = sim::parse_grasp_plan(j.at("plan").dump(), name);
+  const formats::GraspPlan plan = formats::parse_grasp_plan(j.at("plan").dump(), name);
   if (plan.grasps.size() != 1) bad("plan holds " + std::to_string(plan.grasps.size()) + " grasps, not 1");
   r->grasp = plan.grasps.front();
 }

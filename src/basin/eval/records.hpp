@@ -94,7 +94,7 @@ struct PlanRecord {
   double likelihood = 0.0;
   Pose predicted_world_T_wrist;
   Eigen::VectorXd predicted_configuration;
-  std::optional<sim::Grasp> grasp;
+  std::optional<formats::Grasp> grasp;
   int rank = 0;          ///< TrialRecord::rank, proxy_tried, proxy_lifted (the verification step)
   int proxy_tried = 0;
   int proxy_lifted = 0;

@@ -10,7 +10,7 @@
 #include "basin/core/io.hpp"
 #include "basin/formats/json_io.h"
 
-namespace basin::sim {
+namespace basin::formats {
 namespace {
 
 using formats::JsonReader;
@@ -196,4 +196,4 @@ DemoSet load_demo_set(const std::string& path) {
   return set;
 }
 
-}  // namespace basin::sim
+}  // namespace basin::formats

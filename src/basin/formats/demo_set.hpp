@@ -6,8 +6,7 @@
 // there, and a bundle of reach-to-grasp trajectories (h_w^{0:e}, h_c^{0:e}, h_m^{0:e}) that
 // all end in (nearly) that state: the attractor basin of Fig. 4. basin's set is made by a
 // scripted teacher (sim/teacher.hpp) and shipped in data/demos/, so the learner never runs
-// the simulator, and the format needs none: learn links basin::formats, not basin::sim (the
-// types are in namespace basin::sim, beside the teacher that makes them). The training
+// the simulator, and the format needs none: learn links basin::formats, not basin::sim. The training
 // objects' point clouds, as a depth camera sees them, ship beside it.
 //
 // File: data/demos/demos.json (JSON, format_version 1). World frame = table frame, metres,
@@ -64,7 +63,7 @@
 
 #include "basin/core/pose.hpp"
 
-namespace basin::sim {
+namespace basin::formats {
 
 inline constexpr int kDemoSetFormatVersion = 1;
 
@@ -124,4 +123,4 @@ std::string demo_set_to_json(const DemoSet& set);
 /// Writes demos.json atomically. Throws FileError.
 void save_demo_set(const std::string& path, const DemoSet& set);
 
-}  // namespace basin::sim
+}  // namespace basin::formats

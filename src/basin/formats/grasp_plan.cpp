@@ -11,7 +11,7 @@
 #include "basin/core/io.hpp"
 #include "basin/formats/json_io.h"
 
-namespace basin::sim {
+namespace basin::formats {
 namespace {
 
 using formats::JsonReader;
@@ -249,4 +249,4 @@ std::string grasp_plan_to_json(const GraspPlan& plan) {
 
 void save_grasp_plan(const std::string& path, const GraspPlan& plan) { write_file_atomic(path, grasp_plan_to_json(plan)); }
 
-}  // namespace basin::sim
+}  // namespace basin::formats

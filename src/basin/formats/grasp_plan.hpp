@@ -3,9 +3,7 @@
 // A grasp is the command sequence of Sec. VI.F of the paper: a wrist-pose trajectory and a
 // motor-signal trajectory (the hand is underactuated: the configuration is not commanded).
 // The inference stage writes plans; `basin execute` and run_trial (sim/trial.hpp) play them.
-// The format needs no simulator, so inference links basin::formats and not basin::sim; the
-// types are in namespace basin::sim because the trial, the teacher and the experiment,
-// which execute them, name them so (sim::Grasp).
+// The format needs no simulator, so inference links basin::formats and not basin::sim.
 //
 // File format (JSON, format_version 1). World frame, metres, seconds; the object is at its
 // rest pose (Object::table_T_object) when the plan starts; quaternions are [w, x, y, z]:
@@ -44,7 +42,7 @@
 #include "basin/core/pose.hpp"
 #include "basin/core/rng.hpp"
 
-namespace basin::sim {
+namespace basin::formats {
 
 inline constexpr int kGraspPlanFormatVersion = 1;
 
@@ -130,4 +128,4 @@ std::string grasp_plan_to_json(const GraspPlan& plan);
 /// Writes atomically. Throws std::invalid_argument for an invalid grasp, FileError on I/O.
 void save_grasp_plan(const std::string& path, const GraspPlan& plan);
 
-}  // namespace basin::sim
+}  // namespace basin::formats

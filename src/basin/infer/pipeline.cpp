@@ -446,13 +446,13 @@ nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::js
 
 }  // namespace
 
-sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object,
-                             sim::MotorProfile motor) {
-  sim::GraspPlan plan;
+formats::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object,
+                             formats::MotorProfile motor) {
+  formats::GraspPlan plan;
   std::vector<std::string> joint_names;
   for (int k = 0; k < hand.num_dofs(); ++k) joint_names.push_back(hand.dof_name(k));
   for (const RankedGrasp& g : result.grasps) {
-    sim::Grasp out;
+    formats::Grasp out;
     out.type = g.type;
     out.object = object;
     const WarpedTrajectory& w = g.warped;

@@ -296,8 +296,8 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
 /// ({"example", "index"}), "likelihood", "terms" ({"config", "query", "collision",
 /// "query_weight", "normalised_query", "per_link": {link: −log Q_i}, "penetration_m": [...]}),
 /// "wrist_pose" ([x, y, z, qw, qx, qy, qz]), "seed". `object` names the object if known.
-sim::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object = "",
-                             sim::MotorProfile motor = sim::MotorProfile::kCloseAfterArrival);
+formats::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object = "",
+                             formats::MotorProfile motor = formats::MotorProfile::kCloseAfterArrival);
 
 /// The annealing traces: header `type,step,temperature,evaluations,best,median`, one row
 /// per type per step (step 0: the initial population); best and median are −log L of the

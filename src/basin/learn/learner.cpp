@@ -12,7 +12,7 @@ namespace basin::learn {
 
 namespace {
 
-std::vector<density::Feature> object_features(const sim::DemoCloud& cloud, const std::string& demo_dir,
+std::vector<density::Feature> object_features(const formats::DemoCloud& cloud, const std::string& demo_dir,
                                               const LearnOptions& options) {
   cloud::FeatureOptions fo;
   fo.radius = options.feature_radius;
@@ -28,7 +28,7 @@ std::vector<density::Feature> object_features(const sim::DemoCloud& cloud, const
 
 }  // namespace
 
-GraspModels learn_models(const sim::DemoSet& demos, const std::string& demo_dir, const hand::HandModel& hand,
+GraspModels learn_models(const formats::DemoSet& demos, const std::string& demo_dir, const hand::HandModel& hand,
                          const LearnOptions& options) {
   options.validate();
   // The set must be for this hand: the same coordinates in the same order.
@@ -50,16 +50,16 @@ GraspModels learn_models(const sim::DemoSet& demos, const std::string& demo_dir,
   std::map<std::string, std::vector<density::Feature>> features_of;  // per training object
   hand::HandData data(hand);
   std::vector<std::string> type_order;
-  for (const sim::DemoExample& ex : demos.examples)
+  for (const formats::DemoExample& ex : demos.examples)
     if (std::find(type_order.begin(), type_order.end(), ex.type) == type_order.end()) type_order.push_back(ex.type);
 
   for (const std::string& type : type_order) {
     TypeModel tm;
     tm.name = type;
     tm.configuration_sigma = options.configuration.sigma;
-    for (const sim::DemoExample* ex : demos.of_type(type)) {
+    for (const formats::DemoExample* ex : demos.of_type(type)) {
       if (!features_of.count(ex->object)) {
-        const sim::DemoCloud* c = demos.cloud_of(ex->object);
+        const formats::DemoCloud* c = demos.cloud_of(ex->object);
         if (!c) throw std::invalid_argument("no cloud of training object '" + ex->object + "' in the demonstration set");
         features_of[ex->object] = object_features(*c, demo_dir, options);
       }
@@ -72,7 +72,7 @@ GraspModels learn_models(const sim::DemoSet& demos, const std::string& demo_dir,
       // The hand at the equilibrium, in the frame of the clouds (object at rest).
       hand::forward_kinematics(hand, data, ex->world_T_object_rest * ex->object_T_wrist, em.configuration);
       em.contact_models = learn_contact_models(hand, data, features_of[ex->object], options.contact);
-      for (const sim::DemoTrajectory& tr : ex->bundle)
+      for (const formats::DemoTrajectory& tr : ex->bundle)
         em.trajectories.push_back(resample_trajectory(tr.t, tr.final_T_wrist, tr.configuration, tr.motor, options.waypoints));
       if (em.trajectories.empty())
         throw std::invalid_argument("example " + std::to_string(ex->index) + " of type '" + type + "' has no trajectories");
@@ -84,7 +84,7 @@ GraspModels learn_models(const sim::DemoSet& demos, const std::string& demo_dir,
 }
 
 GraspModels learn_models(const std::string& demo_dir, const hand::HandModel& hand, const LearnOptions& options) {
-  return learn_models(sim::load_demo_set(demo_dir + "/demos.json"), demo_dir, hand, options);
+  return learn_models(formats::load_demo_set(demo_dir + "/demos.json"), demo_dir, hand, options);
 }
 
 }  // namespace basin::learn

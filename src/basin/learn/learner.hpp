@@ -22,7 +22,7 @@ namespace basin::learn {
 /// Learns from a loaded set whose clouds live in `demo_dir`. Throws basin::FileError for a
 /// missing or bad cloud, std::invalid_argument when the set does not match the hand (joint
 /// names), names an unknown link, or has an empty grasp type.
-GraspModels learn_models(const sim::DemoSet& demos, const std::string& demo_dir, const hand::HandModel& hand,
+GraspModels learn_models(const formats::DemoSet& demos, const std::string& demo_dir, const hand::HandModel& hand,
                          const LearnOptions& options = {});
 
 /// The same from demo_dir/demos.json.

@@ -37,7 +37,7 @@ JudgeDraw draw_judge(const JudgeRanges& ranges, Rng& rng) {
   for (int a = 0; a < 3; ++a) d.com_offset[a] = rng.uniform(-ranges.com_offset, ranges.com_offset);
   d.pad_rolling = rng.uniform(0.0, ranges.pad_max);
   d.pad_spinning = rng.uniform(0.0, ranges.pad_max);
-  d.wrist = random_wrist_error(ranges.wrist_error_m, ranges.wrist_error_deg * M_PI / 180.0, rng);
+  d.wrist = formats::random_wrist_error(ranges.wrist_error_m, ranges.wrist_error_deg * M_PI / 180.0, rng);
   return d;
 }
 
@@ -55,7 +55,7 @@ TrialOptions judged_options(TrialOptions options, const JudgeDraw& draw) {
   return options;
 }
 
-Grasp judged_grasp(const Grasp& grasp, const JudgeDraw& draw) { return with_wrist_error(grasp, draw.wrist); }
+formats::Grasp judged_grasp(const formats::Grasp& grasp, const JudgeDraw& draw) { return formats::with_wrist_error(grasp, draw.wrist); }
 
 std::string describe(const JudgeDraw& draw) {
   char buf[200];

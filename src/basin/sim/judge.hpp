@@ -56,7 +56,7 @@ struct JudgeDraw {
   Eigen::Vector3d com_offset = Eigen::Vector3d::Zero();  ///< object frame, m
   double pad_rolling = 0.003;                            ///< m
   double pad_spinning = 0.003;                           ///< m
-  WristError wrist;
+  formats::WristError wrist;
 };
 
 /// Draws in the header comment's order from `rng` (ranges validated first).
@@ -67,7 +67,7 @@ objects::Object judged_object(objects::Object object, const JudgeDraw& draw);
 /// `options` with the draw's hand–object friction and pad resistances.
 TrialOptions judged_options(TrialOptions options, const JudgeDraw& draw);
 /// `grasp` with the draw's error of execution.
-Grasp judged_grasp(const Grasp& grasp, const JudgeDraw& draw);
+formats::Grasp judged_grasp(const formats::Grasp& grasp, const JudgeDraw& draw);
 
 /// One line: "friction 0.73, mass x1.12, com (+1.2, -3.4, +0.5) mm, pads 4.1/0.8 mm, wrist 2 mm 1 deg".
 std::string describe(const JudgeDraw& draw);

@@ -84,7 +84,7 @@ Eigen::Vector3d perturb_direction(const Eigen::Vector3d& dir, double angle, Rng&
 }
 
 /// Resamples the reach (samples up to the equilibrium) to n waypoints evenly in time.
-DemoTrajectory resample(const TrialResult& r, int n) {
+formats::DemoTrajectory resample(const TrialResult& r, int n) {
   struct S {
     double t;
     Pose w;
@@ -96,7 +96,7 @@ DemoTrajectory resample(const TrialResult& r, int n) {
   for (const TrialSample& x : r.trajectory)
     if (x.t < t_eq - 1e-9) s.push_back({x.t, x.world_T_wrist, x.configuration, x.motor});
   s.push_back({t_eq, r.equilibrium.world_T_wrist, r.equilibrium.configuration, r.equilibrium.motor});
-  DemoTrajectory out;
+  formats::DemoTrajectory out;
   const Pose final_T_world = r.equilibrium.world_T_wrist.inverse();
   std::size_t j = 0;
   for (int k = 0; k < n; ++k) {
@@ -183,8 +183,8 @@ std::vector<TeacherTarget> target_variants(const TeacherTarget& target) {
   return out;
 }
 
-Grasp reach_grasp(const TeacherTarget& target, double distance, double duration, double sigma_end) {
-  Grasp g;
+formats::Grasp reach_grasp(const TeacherTarget& target, double distance, double duration, double sigma_end) {
+  formats::Grasp g;
   g.type = target.type;
   g.object = target.object;
   Pose start = target.world_T_wrist;
@@ -247,7 +247,7 @@ bool equilibrium_sides_ok(const hand::HandModel& hand, const std::string& type, 
 }
 }  // namespace
 
-bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const DemoExample& example,
+bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const formats::DemoExample& example,
                          const EquilibriumState& eq) {
   if (!eq.valid || eq.configuration.size() != example.configuration.size()) return false;
   std::set<std::string> a;
@@ -257,14 +257,14 @@ bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& h
   return (eq.configuration - example.configuration).cwiseAbs().maxCoeff() <= options.max_configuration_difference;
 }
 
-DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
+formats::DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
                                 const TeacherOptions& options, Rng& rng, const Progress& progress) {
   options.validate();
   auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
   const std::string name = target.type + " " + std::to_string(target.index);
-  DemoExample ex;
+  formats::DemoExample ex;
   ex.type = target.type;
   ex.index = target.index;
   ex.object = object.name;
@@ -333,7 +333,7 @@ DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Obje
     const double duration = options.approach_duration * rng.uniform(0.8, 1.25);
     const double close_start = rng.uniform(0.55, 0.8);
     const double sigma_end = rng.uniform(0.3, 0.6);
-    Grasp g;
+    formats::Grasp g;
     g.type = target.type;
     g.object = object.name;
     Pose start(chosen.world_T_wrist.position + distance * dir, chosen.world_T_wrist.rotation * quaternion_exp<double>(w));
@@ -371,9 +371,9 @@ cloud::PointCloud training_cloud_view(const objects::Object& object, int k, int 
   return thin;
 }
 
-DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& options, std::uint64_t seed, const Progress& progress) {
+formats::DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& options, std::uint64_t seed, const Progress& progress) {
   options.validate();
-  DemoSet set;
+  formats::DemoSet set;
   set.seed = seed;
   set.generator = "basin demonstrate --seed " + std::to_string(seed);
   set.hand = hand.name();

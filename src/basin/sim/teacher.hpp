@@ -133,14 +133,14 @@ std::vector<TeacherTarget> target_variants(const TeacherTarget& target);
 
 /// The straight reach of a target: from target + distance·direction to the target in
 /// `duration` s, the motor 0 until 70 % of it and `sigma_end` at its end.
-Grasp reach_grasp(const TeacherTarget& target, double distance, double duration, double sigma_end = 0.5);
+formats::Grasp reach_grasp(const TeacherTarget& target, double distance, double duration, double sigma_end = 0.5);
 
 /// Progress messages (one line each, no newline).
 using Progress = std::function<void(const std::string&)>;
 
 /// Demonstrates one example: the target (or its first passing variant) and its bundle.
 /// `example` is false-valued (tried = 0, empty bundle) if no variant passes.
-DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
+formats::DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
                                 const TeacherOptions& options, Rng& rng, const Progress& progress = {});
 
 /// The colander's wall at the top of the bowl (catalogue recipe: bowl midline radius
@@ -169,7 +169,7 @@ RimSides rim_sides(const hand::HandModel& hand, const Pose& object_T_wrist, cons
 bool rim_sides_ok(const std::string& type, const RimSides& sides, std::string* why = nullptr);
 
 /// Whether a trial's equilibrium matches an example's (the keep rule above).
-bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const DemoExample& example,
+bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& hand, const formats::DemoExample& example,
                          const EquilibriumState& equilibrium);
 
 /// View k of `views` of a training object at its rest pose (azimuth 30° + k·360°/views,
@@ -183,7 +183,7 @@ double object_motion_m(const objects::Object& object, const Pose& world_T_object
 
 /// The whole set: every example of teacher_targets(), with the hand's names filled in
 /// (clouds are listed by `basin demonstrate`, which writes them).
-DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& options, std::uint64_t seed,
+formats::DemoSet demonstrate_all(const hand::HandModel& hand, const TeacherOptions& options, std::uint64_t seed,
                         const Progress& progress = {});
 
 }  // namespace basin::sim

@@ -46,7 +46,7 @@ struct Runner {
   Pose wrist_T_object_ref;
   Eigen::Vector3d wrist_p_com_ref = Eigen::Vector3d::Zero();
 
-  Runner(const hand::HandModel& h, const objects::Object& o, const Grasp& g, const TrialOptions& opt, TrialResult& r)
+  Runner(const hand::HandModel& h, const objects::Object& o, const formats::Grasp& g, const TrialOptions& opt, TrialResult& r)
       : hand(h), object(o), options(opt), sim(h, &o, opt.world, g.wrist_at(0.0), g.motor_at(0.0)), result(r) {
     record_every = opt.record_interval > 0.0 ? std::max(1L, std::lround(opt.record_interval / opt.world.time_step)) : 0;
   }
@@ -168,7 +168,7 @@ void TrialOptions::validate() const {
   check_duration(record_interval, "record_interval");
 }
 
-TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const Grasp& grasp,
+TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const formats::Grasp& grasp,
                       const TrialOptions& options) {
   options.validate();
   grasp.validate();

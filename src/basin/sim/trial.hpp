@@ -232,7 +232,7 @@ struct TrialResult {
 
 /// Runs one trial (see the header comment). Throws std::invalid_argument for bad options or
 /// an invalid grasp; never for what happens in the simulation.
-TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const Grasp& grasp,
+TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const formats::Grasp& grasp,
                       const TrialOptions& options = {});
 
 /// The verdict as JSON (format_version 1): success_lift, success_strict, displacement_m,
