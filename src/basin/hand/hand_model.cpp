@@ -12,10 +12,10 @@
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
-#include <nlohmann/json.hpp>
 
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/hand/hand_model_builder.h"
 
 namespace basin::hand {
 
@@ -170,483 +170,315 @@ bool finite3(double a, double b, double c) {
 
 }  // namespace
 
-/// Builds a HandModel from urdfdom's model and the synergy JSON; every check lives here.
-class HandModelBuilder {
- public:
-  HandModelBuilder(const std::string& urdf_name, const std::string& synergy_name)
-      : urdf_name_(urdf_name), synergy_name_(synergy_name) {}
+// --- HandModelBuilder: the URDF half (the synergy file's is in synergy_io.cpp) ------------
 
-  HandModel build(const std::string& urdf_xml, const std::string& synergy_json) {
-    const urdf::ModelInterfaceSharedPtr urdf_model = parse_urdf(urdf_xml);
-    const std::vector<std::string> joint_order = joint_file_order(urdf_xml);
-    HandModel model;
-    model.name_ = urdf_model->getName();
-    build_tree(*urdf_model, joint_order, model);
-    resolve_dofs(model);
-    read_synergy(synergy_json, model);
-    finish(model);
-    return model;
-  }
+HandModel HandModelBuilder::build(const std::string& urdf_xml, const std::string& synergy_json) {
+  const urdf::ModelInterfaceSharedPtr urdf_model = parse_urdf(urdf_xml);
+  const std::vector<std::string> joint_order = joint_file_order(urdf_xml);
+  HandModel model;
+  model.name_ = urdf_model->getName();
+  build_tree(*urdf_model, joint_order, model);
+  resolve_dofs(model);
+  read_synergy(synergy_json, model);
+  finish(model);
+  return model;
+}
 
- private:
-  [[noreturn]] void urdf_error(const std::string& what) const { throw FileError(urdf_name_, what); }
-  [[noreturn]] void synergy_error(const std::string& what) const {
-    throw FileError(synergy_name_, what);
-  }
+void HandModelBuilder::urdf_error(const std::string& what) const {
+  throw FileError(urdf_name_, what);
+}
 
-  urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) const {
-    CaptureConsole capture;
-    urdf::ModelInterfaceSharedPtr model;
-    {
-      std::lock_guard<std::mutex> lock(console_mutex());
-      console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-      console_bridge::useOutputHandler(&capture);
-      try {
-        model = urdf::parseURDF(xml);
-      } catch (const std::exception& e) {
-        capture.messages.push_back(e.what());
-        model.reset();
-      }
-      console_bridge::useOutputHandler(previous);
-    }
-    if (!model) {
-      std::string why =
-          capture.messages.empty() ? "urdfdom could not parse it" : join(capture.messages, "; ");
-      if (why.find("No root link found") != std::string::npos)
-        why += " (every link has a parent: the joints form a cycle)";
-      if (why.find("Two root links") != std::string::npos)
-        why += " (a link that no joint attaches to the tree)";
-      urdf_error("not a valid URDF: " + why);
-    }
-    if (!model->getRoot()) urdf_error("not a valid URDF: no root link");
-    return model;
-  }
+void HandModelBuilder::synergy_error(const std::string& what) const {
+  throw FileError(synergy_name_, what);
+}
 
-  /// Joint names in document order (urdfdom keeps them in a map, sorted by name).
-  static std::vector<std::string> joint_file_order(const std::string& xml) {
-    std::vector<std::string> names;
-    TiXmlDocument doc;
-    doc.Parse(xml.c_str());
-    const TiXmlElement* robot = doc.FirstChildElement("robot");
-    if (!robot) return names;
-    for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
-         e = e->NextSiblingElement("joint")) {
-      if (const char* name = e->Attribute("name")) names.emplace_back(name);
-    }
-    return names;
-  }
-
-  Pose to_pose(const urdf::Pose& p, const std::string& what) const {
-    const auto& t = p.position;
-    const auto& r = p.rotation;
-    if (!finite3(t.x, t.y, t.z) || !finite3(r.x, r.y, r.z) || !std::isfinite(r.w))
-      urdf_error(what + ": origin is not finite");
-    Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
-    if (!(q.norm() > 0.5)) urdf_error(what + ": origin rotation is degenerate");
-    return Pose(Eigen::Vector3d(t.x, t.y, t.z), q.normalized());
-  }
-
-  Shape to_shape(const urdf::Collision& collision, const std::string& link_name) const {
-    const std::string what = "link [" + link_name + "] collision";
-    if (!collision.geometry) urdf_error(what + " has no geometry");
-    Shape shape;
-    shape.link_T_shape = to_pose(collision.origin, what);
-    const auto positive = [&](double v, const char* field) {
-      if (!std::isfinite(v) || !(v > 0.0))
-        urdf_error(what + ": " + field + " = " + std::to_string(v) +
-                   " is not a positive finite number");
-      return v;
-    };
-    switch (collision.geometry->type) {
-      case urdf::Geometry::BOX: {
-        const auto& box = static_cast<const urdf::Box&>(*collision.geometry);
-        shape.type = ShapeType::kBox;
-        shape.half_extents = 0.5 * Eigen::Vector3d(positive(box.dim.x, "box size x"),
-                                                   positive(box.dim.y, "box size y"),
-                                                   positive(box.dim.z, "box size z"));
-        break;
-      }
-      case urdf::Geometry::SPHERE: {
-        const auto& sphere = static_cast<const urdf::Sphere&>(*collision.geometry);
-        shape.type = ShapeType::kSphere;
-        shape.radius = positive(sphere.radius, "sphere radius");
-        break;
-      }
-      case urdf::Geometry::CYLINDER: {
-        const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision.geometry);
-        shape.type = ShapeType::kCylinder;
-        shape.radius = positive(cylinder.radius, "cylinder radius");
-        shape.half_length = 0.5 * positive(cylinder.length, "cylinder length");
-        break;
-      }
-      case urdf::Geometry::MESH:
-      default:
-        urdf_error(what +
-                   ": mesh geometry is not supported (use box, cylinder or sphere primitives)");
-    }
-    return shape;
-  }
-
-  void build_tree(const urdf::ModelInterface& urdf_model,
-                  const std::vector<std::string>& joint_order, HandModel& model) {
-    // A tree: every link the child of at most one joint, all reachable from one root.
-    std::map<std::string, std::string> parent_joint_of;  // child link -> joint
-    for (const auto& [name, joint] : urdf_model.joints_) {
-      const std::string& child = joint->child_link_name;
-      if (urdf_model.links_.count(joint->parent_link_name) == 0)
-        urdf_error("joint [" + name + "] names an unknown parent link [" + joint->parent_link_name +
-                   "]");
-      if (urdf_model.links_.count(child) == 0)
-        urdf_error("joint [" + name + "] names an unknown child link [" + child + "]");
-      if (joint->parent_link_name == child)
-        urdf_error("joint [" + name + "] connects link [" + child + "] to itself");
-      const auto [it, inserted] = parent_joint_of.emplace(child, name);
-      if (!inserted) {
-        urdf_error("link [" + child + "] is the child of two joints, [" + it->second + "] and [" +
-                   name + "]: the links do not form a tree (a cycle or a second parent)");
-      }
-    }
-    std::map<std::string, int> file_rank;
-    for (std::size_t i = 0; i < joint_order.size(); ++i)
-      file_rank.emplace(joint_order[i], static_cast<int>(i));
-    std::map<std::string, std::vector<const urdf::Joint*>> children;  // parent link -> joints
-    for (const auto& [name, joint] : urdf_model.joints_)
-      children[joint->parent_link_name].push_back(joint.get());
-    for (auto& [parent, list] : children) {
-      std::sort(list.begin(), list.end(), [&](const urdf::Joint* a, const urdf::Joint* b) {
-        const auto ra = file_rank.count(a->name) ? file_rank.at(a->name) : 1 << 30;
-        const auto rb = file_rank.count(b->name) ? file_rank.at(b->name) : 1 << 30;
-        return ra != rb ? ra < rb : a->name < b->name;
-      });
-    }
-
-    // Depth-first preorder from the root: parents before children, chains contiguous.
-    const std::string root = urdf_model.getRoot()->name;
-    std::set<std::string> visited;
-    std::vector<std::pair<std::string, const urdf::Joint*>> stack{{root, nullptr}};
-    while (!stack.empty()) {
-      const auto [link_name, via] = stack.back();
-      stack.pop_back();
-      if (!visited.insert(link_name).second)
-        urdf_error("link [" + link_name + "] is reached twice: the joints form a cycle");
-      add_link(*urdf_model.links_.at(link_name), via, model);
-      const auto it = children.find(link_name);
-      if (it != children.end())
-        for (auto j = it->second.rbegin(); j != it->second.rend(); ++j)
-          stack.emplace_back((*j)->child_link_name, *j);
-    }
-    for (const auto& [name, link] : urdf_model.links_) {
-      if (!visited.count(name))
-        urdf_error("link [" + name + "] is not connected to the root link [" + root +
-                   "] (the joints form a cycle)");
-    }
-  }
-
-  void add_link(const urdf::Link& urdf_link, const urdf::Joint* via, HandModel& model) {
-    Link link;
-    link.name = urdf_link.name;
-    for (const auto& collision : urdf_link.collision_array)
-      if (collision) link.shapes.push_back(to_shape(*collision, link.name));
-    if (urdf_link.inertial) {
-      const urdf::Inertial& in = *urdf_link.inertial;
-      const std::string what = "link [" + link.name + "] inertial";
-      if (!std::isfinite(in.mass) || in.mass < 0.0)
-        urdf_error(what + ": mass " + std::to_string(in.mass) + " is not a finite number >= 0");
-      if (!finite3(in.ixx, in.ixy, in.ixz) || !finite3(in.iyy, in.iyz, in.izz))
-        urdf_error(what + ": inertia is not finite");
-      const Pose link_T_inertial = to_pose(in.origin, what);
-      Eigen::Matrix3d inertia;
-      inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      const Eigen::Matrix3d r = link_T_inertial.rotation.toRotationMatrix();
-      link.has_inertial = true;
-      link.inertial.mass = in.mass;
-      link.inertial.com = link_T_inertial.position;
-      link.inertial.inertia = r * inertia * r.transpose();
-    }
-    if (via) {
-      Joint joint;
-      joint.name = via->name;
-      const std::string what = "joint [" + joint.name + "]";
-      switch (via->type) {
-        case urdf::Joint::FIXED:
-          joint.type = JointType::kFixed;
-          break;
-        case urdf::Joint::REVOLUTE:
-          joint.type = JointType::kRevolute;
-          break;
-        case urdf::Joint::PRISMATIC:
-          joint.type = JointType::kPrismatic;
-          break;
-        case urdf::Joint::CONTINUOUS:
-          urdf_error(what + " is continuous: basin needs limits on every joint (use revolute)");
-        default:
-          urdf_error(what + " has an unsupported type (floating, planar or unknown)");
-      }
-      joint.parent_link = model.find_link(via->parent_link_name);
-      joint.child_link = static_cast<int>(model.links_.size());
-      joint.parent_T_joint = to_pose(via->parent_to_joint_origin_transform, what);
-      if (joint.movable()) {
-        const Eigen::Vector3d axis(via->axis.x, via->axis.y, via->axis.z);
-        if (!axis.allFinite() || !(axis.norm() > 1e-12))
-          urdf_error(what + ": axis is zero or not finite");
-        joint.axis = axis.normalized();
-        if (!via->limits) urdf_error(what + " has no <limit>");
-        const urdf::JointLimits& lim = *via->limits;
-        if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper))
-          urdf_error(what + ": limits are not finite");
-        if (lim.lower > lim.upper) {
-          urdf_error(what + ": lower limit " + std::to_string(lim.lower) + " > upper limit " +
-                     std::to_string(lim.upper));
-        }
-        if (!std::isfinite(lim.effort) || !std::isfinite(lim.velocity))
-          urdf_error(what + ": effort or velocity limit is not finite");
-        joint.lower = lim.lower;
-        joint.upper = lim.upper;
-        joint.effort = lim.effort;
-        joint.velocity = lim.velocity;
-        if (via->dynamics) {
-          if (!std::isfinite(via->dynamics->damping) || !std::isfinite(via->dynamics->friction))
-            urdf_error(what + ": dynamics are not finite");
-          joint.damping = via->dynamics->damping;
-          joint.friction = via->dynamics->friction;
-        }
-        if (via->mimic) {
-          joint.is_mimic = true;
-          joint.multiplier = via->mimic->multiplier;
-          joint.offset = via->mimic->offset;
-          if (!std::isfinite(joint.multiplier) || !std::isfinite(joint.offset))
-            urdf_error(what + ": mimic multiplier or offset is not finite");
-          mimic_source_.emplace(joint.name, via->mimic->joint_name);
-        }
-      }
-      joint.origin_axis = joint.parent_T_joint.rotation *
-                          Eigen::Quaterniond(0.0, joint.axis.x(), joint.axis.y(), joint.axis.z());
-      joint.origin_axis_vector = joint.parent_T_joint.rotation * joint.axis;
-      model.links_[static_cast<std::size_t>(joint.parent_link)].child_joints.push_back(
-          static_cast<int>(model.joints_.size()));
-      link.parent_joint = static_cast<int>(model.joints_.size());
-      model.joints_.push_back(joint);
-    }
-    model.links_.push_back(std::move(link));
-  }
-
-  /// Coordinates: one per movable non-mimic joint, ordered later by the synergy file.
-  void resolve_dofs(HandModel& model) const {
-    for (Joint& joint : model.joints_) {
-      if (!joint.is_mimic) continue;
-      const std::string& source = mimic_source_.at(joint.name);
-      const int s = model.find_joint(source);
-      if (s < 0) urdf_error("joint [" + joint.name + "] mimics an unknown joint [" + source + "]");
-      const Joint& src = model.joints_[static_cast<std::size_t>(s)];
-      if (!src.movable())
-        urdf_error("joint [" + joint.name + "] mimics the fixed joint [" + source + "]");
-      if (src.is_mimic)
-        urdf_error("joint [" + joint.name + "] mimics [" + source +
-                   "], which is itself a mimic joint");
-    }
-  }
-
-  void read_synergy(const std::string& text, HandModel& model) {
-    using nlohmann::json;
-    json doc;
-    std::string last_key, last_name;  // where a parse error happened, for the message
+urdf::ModelInterfaceSharedPtr HandModelBuilder::parse_urdf(const std::string& xml) const {
+  CaptureConsole capture;
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    std::lock_guard<std::mutex> lock(console_mutex());
+    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&capture);
     try {
-      doc = json::parse(text, [&](int, json::parse_event_t event, json& parsed) {
-        if (event == json::parse_event_t::key) last_key = parsed.get<std::string>();
-        if (event == json::parse_event_t::value && last_key == "name" && parsed.is_string())
-          last_name = parsed.get<std::string>();
-        return true;
-      });
-    } catch (const json::exception& e) {
-      std::string where;
-      if (!last_key.empty())
-        where = " (at key \"" + last_key + "\"" +
-                (last_name.empty() ? "" : ", after name \"" + last_name + "\"") + ")";
-      synergy_error(std::string("not valid JSON: ") + e.what() + where);
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      capture.messages.push_back(e.what());
+      model.reset();
     }
-    if (!doc.is_object()) synergy_error("the synergy file must hold a JSON object");
-    static const std::set<std::string> known{
-        "format_version",     "hand",   "comment",       "wrist_link",   "palm_link",
-        "actuator_reduction", "joints", "closed_joints", "contact_links"};
-    for (const auto& item : doc.items())
-      if (!known.count(item.key())) synergy_error("unknown key \"" + item.key() + "\"");
-    if (!doc.contains("format_version") || !doc["format_version"].is_number_integer() ||
-        doc["format_version"].get<int>() != 1)
-      synergy_error("\"format_version\" must be 1");
+    console_bridge::useOutputHandler(previous);
+  }
+  if (!model) {
+    std::string why =
+        capture.messages.empty() ? "urdfdom could not parse it" : join(capture.messages, "; ");
+    if (why.find("No root link found") != std::string::npos)
+      why += " (every link has a parent: the joints form a cycle)";
+    if (why.find("Two root links") != std::string::npos)
+      why += " (a link that no joint attaches to the tree)";
+    urdf_error("not a valid URDF: " + why);
+  }
+  if (!model->getRoot()) urdf_error("not a valid URDF: no root link");
+  return model;
+}
 
-    const auto number = [&](const json& v, const std::string& what) {
-      if (!v.is_number()) synergy_error(what + " must be a number");
-      const double x = v.get<double>();
-      if (!std::isfinite(x)) synergy_error(what + " is not finite");
-      return x;
-    };
-    const auto string = [&](const json& v, const std::string& what) {
-      if (!v.is_string()) synergy_error(what + " must be a string");
-      return v.get<std::string>();
-    };
-    const auto link_named = [&](const std::string& name, const std::string& what) {
-      const int i = model.find_link(name);
-      if (i < 0) synergy_error(what + ": unknown link [" + name + "] (not in " + urdf_name_ + ")");
-      return i;
-    };
+/// Joint names in document order (urdfdom keeps them in a map, sorted by name).
+std::vector<std::string> HandModelBuilder::joint_file_order(const std::string& xml) {
+  std::vector<std::string> names;
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return names;
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
+       e = e->NextSiblingElement("joint")) {
+    if (const char* name = e->Attribute("name")) names.emplace_back(name);
+  }
+  return names;
+}
 
-    if (!doc.contains("wrist_link")) synergy_error("missing \"wrist_link\"");
-    model.wrist_link_ = link_named(string(doc["wrist_link"], "\"wrist_link\""), "\"wrist_link\"");
-    if (doc.contains("palm_link"))
-      model.palm_link_ = link_named(string(doc["palm_link"], "\"palm_link\""), "\"palm_link\"");
+Pose HandModelBuilder::to_pose(const urdf::Pose& p, const std::string& what) const {
+  const auto& t = p.position;
+  const auto& r = p.rotation;
+  if (!finite3(t.x, t.y, t.z) || !finite3(r.x, r.y, r.z) || !std::isfinite(r.w))
+    urdf_error(what + ": origin is not finite");
+  Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
+  if (!(q.norm() > 0.5)) urdf_error(what + ": origin rotation is degenerate");
+  return Pose(Eigen::Vector3d(t.x, t.y, t.z), q.normalized());
+}
 
-    if (!doc.contains("actuator_reduction")) synergy_error("missing \"actuator_reduction\"");
-    model.synergy_.actuator_reduction = number(doc["actuator_reduction"], "\"actuator_reduction\"");
-    if (!(model.synergy_.actuator_reduction > 0.0))
-      synergy_error("\"actuator_reduction\" must be > 0");
-
-    if (!doc.contains("joints") || !doc["joints"].is_array() || doc["joints"].empty())
-      synergy_error("\"joints\" must be a non-empty array");
-    std::vector<double> r, k;
-    for (std::size_t i = 0; i < doc["joints"].size(); ++i) {
-      const json& entry = doc["joints"][i];
-      const std::string where = "joints[" + std::to_string(i) + "]";
-      if (!entry.is_object()) synergy_error(where + " must be an object");
-      for (const auto& item : entry.items())
-        if (item.key() != "name" && item.key() != "transmission" && item.key() != "stiffness")
-          synergy_error(where + ": unknown key \"" + item.key() + "\"");
-      if (!entry.contains("name") || !entry.contains("transmission") ||
-          !entry.contains("stiffness"))
-        synergy_error(where + " needs \"name\", \"transmission\" and \"stiffness\"");
-      const std::string name = string(entry["name"], where + ".name");
-      const int j = model.find_joint(name);
-      if (j < 0)
-        synergy_error(where + ": unknown joint [" + name + "] (not in " + urdf_name_ + ")");
-      const Joint& joint = model.joints_[static_cast<std::size_t>(j)];
-      if (!joint.movable()) synergy_error(where + ": joint [" + name + "] is fixed");
-      if (joint.is_mimic)
-        synergy_error(where + ": joint [" + name + "] is a mimic joint; list the joint it follows");
-      if (std::find(model.dof_joints_.begin(), model.dof_joints_.end(), j) !=
-          model.dof_joints_.end())
-        synergy_error(where + ": joint [" + name + "] is listed twice");
-      const double ri = number(entry["transmission"], where + ".transmission (" + name + ")");
-      const double ki = number(entry["stiffness"], where + ".stiffness (" + name + ")");
-      if (!(ki > 0.0)) synergy_error(where + ".stiffness (" + name + ") must be > 0");
-      model.dof_joints_.push_back(j);
-      r.push_back(ri);
-      k.push_back(ki);
+Shape HandModelBuilder::to_shape(const urdf::Collision& collision,
+                                 const std::string& link_name) const {
+  const std::string what = "link [" + link_name + "] collision";
+  if (!collision.geometry) urdf_error(what + " has no geometry");
+  Shape shape;
+  shape.link_T_shape = to_pose(collision.origin, what);
+  const auto positive = [&](double v, const char* field) {
+    if (!std::isfinite(v) || !(v > 0.0))
+      urdf_error(what + ": " + field + " = " + std::to_string(v) +
+                 " is not a positive finite number");
+    return v;
+  };
+  switch (collision.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*collision.geometry);
+      shape.type = ShapeType::kBox;
+      shape.half_extents = 0.5 * Eigen::Vector3d(positive(box.dim.x, "box size x"),
+                                                 positive(box.dim.y, "box size y"),
+                                                 positive(box.dim.z, "box size z"));
+      break;
     }
-    for (const Joint& joint : model.joints_) {
-      if (joint.movable() && !joint.is_mimic &&
-          std::find(model.dof_joints_.begin(), model.dof_joints_.end(),
-                    model.find_joint(joint.name)) == model.dof_joints_.end()) {
-        synergy_error("joint [" + joint.name + "] of " + urdf_name_ +
-                      " is missing from \"joints\"");
-      }
+    case urdf::Geometry::SPHERE: {
+      const auto& sphere = static_cast<const urdf::Sphere&>(*collision.geometry);
+      shape.type = ShapeType::kSphere;
+      shape.radius = positive(sphere.radius, "sphere radius");
+      break;
     }
-    const int d = static_cast<int>(r.size());
-    model.synergy_.transmission = Eigen::Map<const Eigen::VectorXd>(r.data(), d);
-    model.synergy_.stiffness = Eigen::Map<const Eigen::VectorXd>(k.data(), d);
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision.geometry);
+      shape.type = ShapeType::kCylinder;
+      shape.radius = positive(cylinder.radius, "cylinder radius");
+      shape.half_length = 0.5 * positive(cylinder.length, "cylinder length");
+      break;
+    }
+    case urdf::Geometry::MESH:
+    default:
+      urdf_error(what +
+                 ": mesh geometry is not supported (use box, cylinder or sphere primitives)");
+  }
+  return shape;
+}
 
-    // dof index of every joint, and coordinate limits (intersected with mimic limits)
-    model.lower_.resize(d);
-    model.upper_.resize(d);
-    for (int i = 0; i < d; ++i) {
-      Joint& joint =
-          model.joints_[static_cast<std::size_t>(model.dof_joints_[static_cast<std::size_t>(i)])];
-      joint.dof = i;
-      model.lower_[i] = joint.lower;
-      model.upper_[i] = joint.upper;
-    }
-    for (Joint& joint : model.joints_) {
-      if (!joint.is_mimic) continue;
-      const int source = model.find_joint(mimic_source_.at(joint.name));
-      const int i = model.joints_[static_cast<std::size_t>(source)].dof;
-      joint.dof = i;
-      if (joint.multiplier == 0.0) {
-        if (joint.offset < joint.lower || joint.offset > joint.upper)
-          urdf_error("joint [" + joint.name + "]: mimic offset is outside its own limits");
-        continue;
-      }
-      double lo = (joint.lower - joint.offset) / joint.multiplier;
-      double hi = (joint.upper - joint.offset) / joint.multiplier;
-      if (lo > hi) std::swap(lo, hi);
-      model.lower_[i] = std::max(model.lower_[i], lo);
-      model.upper_[i] = std::min(model.upper_[i], hi);
-      if (model.lower_[i] > model.upper_[i])
-        urdf_error("the limits of mimic joint [" + joint.name + "] leave no range for joint [" +
-                   model.dof_name(i) + "]");
-    }
-
-    // closed coordinates and λ₁ (synergy.hpp, Eq. 4)
-    std::vector<int> closed;
-    if (doc.contains("closed_joints")) {
-      if (!doc["closed_joints"].is_array() || doc["closed_joints"].empty())
-        synergy_error("\"closed_joints\" must be a non-empty array of joint names");
-      for (const json& v : doc["closed_joints"]) {
-        const std::string name = string(v, "\"closed_joints\" entry");
-        const int i = model.find_dof(name);
-        if (i < 0) synergy_error("\"closed_joints\": [" + name + "] is not one of \"joints\"");
-        if (std::find(closed.begin(), closed.end(), i) != closed.end())
-          synergy_error("\"closed_joints\": [" + name + "] is listed twice");
-        if (model.synergy_.transmission[i] == 0.0)
-          synergy_error("\"closed_joints\": [" + name +
-                        "] has transmission 0, so the tendon never closes it");
-        closed.push_back(i);
-      }
-    } else {
-      for (int i = 0; i < d; ++i)
-        if (model.synergy_.transmission[i] != 0.0) closed.push_back(i);
-      if (closed.empty()) synergy_error("every transmission is 0: the tendon moves no joint");
-    }
-    double lambda1 = 0.0;
-    for (int i : closed) {
-      const double ri = model.synergy_.transmission[i];
-      const double limit = ri > 0.0 ? model.upper_[i] : model.lower_[i];
-      const double lambda = limit * model.synergy_.stiffness[i] / ri;
-      if (!(lambda > 0.0)) {
-        synergy_error("joint [" + model.dof_name(i) +
-                      "] cannot close: its limit in the direction of its transmission (" +
-                      std::to_string(limit) + ") is not beyond 0");
-      }
-      lambda1 = std::max(lambda1, lambda);
-    }
-    model.synergy_.closed_dofs = closed;
-    model.synergy_.closing_multiplier = lambda1;
-
-    if (!doc.contains("contact_links") || !doc["contact_links"].is_array())
-      synergy_error("\"contact_links\" must be an array of link names");
-    for (const json& v : doc["contact_links"]) {
-      const std::string name = string(v, "\"contact_links\" entry");
-      const int i = link_named(name, "\"contact_links\"");
-      if (model.links_[static_cast<std::size_t>(i)].shapes.empty())
-        synergy_error("\"contact_links\": link [" + name + "] has no collision geometry");
-      if (std::find(model.contact_links_.begin(), model.contact_links_.end(), i) !=
-          model.contact_links_.end())
-        synergy_error("\"contact_links\": link [" + name + "] is listed twice");
-      model.contact_links_.push_back(i);
+void HandModelBuilder::build_tree(const urdf::ModelInterface& urdf_model,
+                                  const std::vector<std::string>& joint_order, HandModel& model) {
+  // A tree: every link the child of at most one joint, all reachable from one root.
+  std::map<std::string, std::string> parent_joint_of;  // child link -> joint
+  for (const auto& [name, joint] : urdf_model.joints_) {
+    const std::string& child = joint->child_link_name;
+    if (urdf_model.links_.count(joint->parent_link_name) == 0)
+      urdf_error("joint [" + name + "] names an unknown parent link [" + joint->parent_link_name +
+                 "]");
+    if (urdf_model.links_.count(child) == 0)
+      urdf_error("joint [" + name + "] names an unknown child link [" + child + "]");
+    if (joint->parent_link_name == child)
+      urdf_error("joint [" + name + "] connects link [" + child + "] to itself");
+    const auto [it, inserted] = parent_joint_of.emplace(child, name);
+    if (!inserted) {
+      urdf_error("link [" + child + "] is the child of two joints, [" + it->second + "] and [" +
+                 name + "]: the links do not form a tree (a cycle or a second parent)");
     }
   }
-
-  void finish(HandModel& model) const {
-    model.chains_.assign(model.links_.size(), {});
-    for (std::size_t i = 1; i < model.links_.size(); ++i) {
-      const Joint& joint = model.joints_[static_cast<std::size_t>(model.links_[i].parent_joint)];
-      model.chains_[i] = model.chains_[static_cast<std::size_t>(joint.parent_link)];
-      model.chains_[i].push_back(model.links_[i].parent_joint);
-    }
-    Pose root_T_wrist;
-    for (int j : model.chains_[static_cast<std::size_t>(model.wrist_link_)]) {
-      const Joint& joint = model.joints_[static_cast<std::size_t>(j)];
-      if (joint.movable())
-        synergy_error("\"wrist_link\" [" +
-                      model.links_[static_cast<std::size_t>(model.wrist_link_)].name +
-                      "] hangs from the root through the movable joint [" + joint.name + "]");
-      root_T_wrist = root_T_wrist * joint.parent_T_joint;
-    }
-    model.root_T_wrist_ = root_T_wrist.normalized();
-    model.num_shapes_ = 0;
-    for (const Link& link : model.links_) model.num_shapes_ += static_cast<int>(link.shapes.size());
+  std::map<std::string, int> file_rank;
+  for (std::size_t i = 0; i < joint_order.size(); ++i)
+    file_rank.emplace(joint_order[i], static_cast<int>(i));
+  std::map<std::string, std::vector<const urdf::Joint*>> children;  // parent link -> joints
+  for (const auto& [name, joint] : urdf_model.joints_)
+    children[joint->parent_link_name].push_back(joint.get());
+  for (auto& [parent, list] : children) {
+    std::sort(list.begin(), list.end(), [&](const urdf::Joint* a, const urdf::Joint* b) {
+      const auto ra = file_rank.count(a->name) ? file_rank.at(a->name) : 1 << 30;
+      const auto rb = file_rank.count(b->name) ? file_rank.at(b->name) : 1 << 30;
+      return ra != rb ? ra < rb : a->name < b->name;
+    });
   }
 
-  std::string urdf_name_, synergy_name_;
-  std::map<std::string, std::string> mimic_source_;  // mimic joint -> joint it follows
-};
+  // Depth-first preorder from the root: parents before children, chains contiguous.
+  const std::string root = urdf_model.getRoot()->name;
+  std::set<std::string> visited;
+  std::vector<std::pair<std::string, const urdf::Joint*>> stack{{root, nullptr}};
+  while (!stack.empty()) {
+    const auto [link_name, via] = stack.back();
+    stack.pop_back();
+    if (!visited.insert(link_name).second)
+      urdf_error("link [" + link_name + "] is reached twice: the joints form a cycle");
+    add_link(*urdf_model.links_.at(link_name), via, model);
+    const auto it = children.find(link_name);
+    if (it != children.end())
+      for (auto j = it->second.rbegin(); j != it->second.rend(); ++j)
+        stack.emplace_back((*j)->child_link_name, *j);
+  }
+  for (const auto& [name, link] : urdf_model.links_) {
+    if (!visited.count(name))
+      urdf_error("link [" + name + "] is not connected to the root link [" + root +
+                 "] (the joints form a cycle)");
+  }
+}
+
+// A link (its shapes, then its inertial) and the joint it hangs from, appended to the model.
+void HandModelBuilder::add_link(const urdf::Link& urdf_link, const urdf::Joint* via,
+                                HandModel& model) {
+  Link link;
+  link.name = urdf_link.name;
+  for (const auto& collision : urdf_link.collision_array)
+    if (collision) link.shapes.push_back(to_shape(*collision, link.name));
+  if (urdf_link.inertial) read_inertial(*urdf_link.inertial, link);
+  if (via) {
+    const Joint joint = read_joint(*via, model);
+    model.links_[static_cast<std::size_t>(joint.parent_link)].child_joints.push_back(
+        static_cast<int>(model.joints_.size()));
+    link.parent_joint = static_cast<int>(model.joints_.size());
+    model.joints_.push_back(joint);
+  }
+  model.links_.push_back(std::move(link));
+}
+
+// The link's mass, centre of mass and inertia, the inertia turned into the link frame.
+void HandModelBuilder::read_inertial(const urdf::Inertial& in, Link& link) const {
+  const std::string what = "link [" + link.name + "] inertial";
+  if (!std::isfinite(in.mass) || in.mass < 0.0)
+    urdf_error(what + ": mass " + std::to_string(in.mass) + " is not a finite number >= 0");
+  if (!finite3(in.ixx, in.ixy, in.ixz) || !finite3(in.iyy, in.iyz, in.izz))
+    urdf_error(what + ": inertia is not finite");
+  const Pose link_T_inertial = to_pose(in.origin, what);
+  Eigen::Matrix3d inertia;
+  inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::Matrix3d r = link_T_inertial.rotation.toRotationMatrix();
+  link.has_inertial = true;
+  link.inertial.mass = in.mass;
+  link.inertial.com = link_T_inertial.position;
+  link.inertial.inertia = r * inertia * r.transpose();
+}
+
+// The joint `via` into the link about to be appended: its type, links, origin and, when it
+// moves, its axis, limits, dynamics and mimic.
+Joint HandModelBuilder::read_joint(const urdf::Joint& via, const HandModel& model) {
+  Joint joint;
+  joint.name = via.name;
+  const std::string what = "joint [" + joint.name + "]";
+  switch (via.type) {
+    case urdf::Joint::FIXED:
+      joint.type = JointType::kFixed;
+      break;
+    case urdf::Joint::REVOLUTE:
+      joint.type = JointType::kRevolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      joint.type = JointType::kPrismatic;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      urdf_error(what + " is continuous: basin needs limits on every joint (use revolute)");
+    default:
+      urdf_error(what + " has an unsupported type (floating, planar or unknown)");
+  }
+  joint.parent_link = model.find_link(via.parent_link_name);
+  joint.child_link = static_cast<int>(model.links_.size());
+  joint.parent_T_joint = to_pose(via.parent_to_joint_origin_transform, what);
+  if (joint.movable()) read_motion(via, what, joint);
+  joint.origin_axis = joint.parent_T_joint.rotation *
+                      Eigen::Quaterniond(0.0, joint.axis.x(), joint.axis.y(), joint.axis.z());
+  joint.origin_axis_vector = joint.parent_T_joint.rotation * joint.axis;
+  return joint;
+}
+
+// A movable joint's axis, limits, dynamics and mimic (its source is resolved later).
+void HandModelBuilder::read_motion(const urdf::Joint& via, const std::string& what, Joint& joint) {
+  const Eigen::Vector3d axis(via.axis.x, via.axis.y, via.axis.z);
+  if (!axis.allFinite() || !(axis.norm() > 1e-12))
+    urdf_error(what + ": axis is zero or not finite");
+  joint.axis = axis.normalized();
+  if (!via.limits) urdf_error(what + " has no <limit>");
+  const urdf::JointLimits& lim = *via.limits;
+  if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper))
+    urdf_error(what + ": limits are not finite");
+  if (lim.lower > lim.upper) {
+    urdf_error(what + ": lower limit " + std::to_string(lim.lower) + " > upper limit " +
+               std::to_string(lim.upper));
+  }
+  if (!std::isfinite(lim.effort) || !std::isfinite(lim.velocity))
+    urdf_error(what + ": effort or velocity limit is not finite");
+  joint.lower = lim.lower;
+  joint.upper = lim.upper;
+  joint.effort = lim.effort;
+  joint.velocity = lim.velocity;
+  if (via.dynamics) {
+    if (!std::isfinite(via.dynamics->damping) || !std::isfinite(via.dynamics->friction))
+      urdf_error(what + ": dynamics are not finite");
+    joint.damping = via.dynamics->damping;
+    joint.friction = via.dynamics->friction;
+  }
+  if (via.mimic) {
+    joint.is_mimic = true;
+    joint.multiplier = via.mimic->multiplier;
+    joint.offset = via.mimic->offset;
+    if (!std::isfinite(joint.multiplier) || !std::isfinite(joint.offset))
+      urdf_error(what + ": mimic multiplier or offset is not finite");
+    mimic_source_.emplace(joint.name, via.mimic->joint_name);
+  }
+}
+
+/// Coordinates: one per movable non-mimic joint, ordered later by the synergy file.
+void HandModelBuilder::resolve_dofs(HandModel& model) const {
+  for (Joint& joint : model.joints_) {
+    if (!joint.is_mimic) continue;
+    const std::string& source = mimic_source_.at(joint.name);
+    const int s = model.find_joint(source);
+    if (s < 0) urdf_error("joint [" + joint.name + "] mimics an unknown joint [" + source + "]");
+    const Joint& src = model.joints_[static_cast<std::size_t>(s)];
+    if (!src.movable())
+      urdf_error("joint [" + joint.name + "] mimics the fixed joint [" + source + "]");
+    if (src.is_mimic)
+      urdf_error("joint [" + joint.name + "] mimics [" + source +
+                 "], which is itself a mimic joint");
+  }
+}
+
+void HandModelBuilder::finish(HandModel& model) const {
+  model.chains_.assign(model.links_.size(), {});
+  for (std::size_t i = 1; i < model.links_.size(); ++i) {
+    const Joint& joint = model.joints_[static_cast<std::size_t>(model.links_[i].parent_joint)];
+    model.chains_[i] = model.chains_[static_cast<std::size_t>(joint.parent_link)];
+    model.chains_[i].push_back(model.links_[i].parent_joint);
+  }
+  Pose root_T_wrist;
+  for (int j : model.chains_[static_cast<std::size_t>(model.wrist_link_)]) {
+    const Joint& joint = model.joints_[static_cast<std::size_t>(j)];
+    if (joint.movable())
+      synergy_error("\"wrist_link\" [" +
+                    model.links_[static_cast<std::size_t>(model.wrist_link_)].name +
+                    "] hangs from the root through the movable joint [" + joint.name + "]");
+    root_T_wrist = root_T_wrist * joint.parent_T_joint;
+  }
+  model.root_T_wrist_ = root_T_wrist.normalized();
+  model.num_shapes_ = 0;
+  for (const Link& link : model.links_) model.num_shapes_ += static_cast<int>(link.shapes.size());
+}
 
 HandModel HandModel::from_strings(const std::string& urdf_xml, const std::string& synergy_json,
                                   const std::string& urdf_name, const std::string& synergy_name) {
