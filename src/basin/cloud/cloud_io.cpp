@@ -135,8 +135,8 @@ class QuietPcl {
   pcl::console::VERBOSITY_LEVEL saved_;
 };
 
-PointCloud read_pcd(const std::string& path, const std::string& content) {
-  const PcdHeader header = scan_pcd_header(path, content);
+/// The data section's size against the header's, before PCL allocates anything from it.
+void check_pcd_data_size(const std::string& path, const std::string& content, const PcdHeader& header) {
   const std::uint64_t remaining = content.size() - header.data_start;
   const std::uint64_t body = header.point_step * header.points;
   if (header.data == "binary" && body > remaining)
@@ -159,34 +159,39 @@ PointCloud read_pcd(const std::string& path, const std::string& content) {
     if (body > 128 * (static_cast<std::uint64_t>(sizes[0]) + 16))
       throw FileError(path, "corrupt PCD: implausible compression ratio");
   }
+}
 
+/// The whole file through PCL's reader (header, then ascii, binary or compressed body).
+pcl::PCLPointCloud2 read_with_pcl(const std::string& path, const std::string& content) {
   pcl::PCLPointCloud2 cloud2;
-  {
-    QuietPcl quiet;
-    pcl::PCDReader reader;
-    std::istringstream stream(content);
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_idx = 0;
-    if (reader.readHeader(stream, cloud2, origin, orientation, version, data_type, data_idx) < 0)
-      throw FileError(path, "malformed PCD header");
-    int status = 0;
-    if (cloud2.width * cloud2.height > 0) {
-      if (data_type == 0) {
-        stream.clear();
-        stream.seekg(data_idx);
-        status = reader.readBodyASCII(stream, cloud2, version);
-      } else {
-        status = reader.readBodyBinary(reinterpret_cast<const unsigned char*>(content.data()), cloud2, version,
-                                       data_type == 2, data_idx);
-      }
+  QuietPcl quiet;
+  pcl::PCDReader reader;
+  std::istringstream stream(content);
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  if (reader.readHeader(stream, cloud2, origin, orientation, version, data_type, data_idx) < 0)
+    throw FileError(path, "malformed PCD header");
+  int status = 0;
+  if (cloud2.width * cloud2.height > 0) {
+    if (data_type == 0) {
+      stream.clear();
+      stream.seekg(data_idx);
+      status = reader.readBodyASCII(stream, cloud2, version);
+    } else {
+      status = reader.readBodyBinary(reinterpret_cast<const unsigned char*>(content.data()), cloud2, version,
+                                     data_type == 2, data_idx);
     }
-    if (status < 0) throw FileError(path, "malformed or truncated PCD data");
   }
-  const std::size_t n = static_cast<std::size_t>(cloud2.width) * cloud2.height;
-  if (cloud2.data.size() < n * cloud2.point_step) throw FileError(path, "truncated PCD data");
+  if (status < 0) throw FileError(path, "malformed or truncated PCD data");
+  return cloud2;
+}
 
+/// basin's cloud from PCL's fields: x, y, z required, normals kept only when all are finite;
+/// an organised cloud's non-finite points are pixels with no return and are skipped.
+PointCloud cloud_from_fields(const std::string& path, const pcl::PCLPointCloud2& cloud2, std::size_t n,
+                             const Eigen::Vector3d& viewpoint) {
   const auto find = [&](const char* name) -> const pcl::PCLPointField* {
     for (const pcl::PCLPointField& f : cloud2.fields)
       if (f.name == name) return &f;
@@ -203,7 +208,7 @@ PointCloud read_pcd(const std::string& path, const std::string& content) {
   const bool organised = cloud2.height > 1;
 
   PointCloud cloud;
-  cloud.viewpoint = header.viewpoint;
+  cloud.viewpoint = viewpoint;
   cloud.points.reserve(n);
   bool normals_ok = with_normals;
   for (std::size_t i = 0; i < n; ++i) {
@@ -222,6 +227,15 @@ PointCloud read_pcd(const std::string& path, const std::string& content) {
   }
   if (!normals_ok) cloud.normals.clear();
   return cloud;
+}
+
+PointCloud read_pcd(const std::string& path, const std::string& content) {
+  const PcdHeader header = scan_pcd_header(path, content);
+  check_pcd_data_size(path, content, header);
+  const pcl::PCLPointCloud2 cloud2 = read_with_pcl(path, content);
+  const std::size_t n = static_cast<std::size_t>(cloud2.width) * cloud2.height;
+  if (cloud2.data.size() < n * cloud2.point_step) throw FileError(path, "truncated PCD data");
+  return cloud_from_fields(path, cloud2, n, header.viewpoint);
 }
 
 PointCloud read_ply_cloud(const std::string& path, const std::string& content) {
