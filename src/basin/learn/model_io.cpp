@@ -140,21 +140,12 @@ namespace {
 // The file holds every number at full precision: its quaternions are unit to rounding.
 constexpr double kQuaternionTolerance = 1e-6;
 
-}  // namespace
+using formats::JsonReader;
 
-GraspModels load_models(const std::string& path) {
-  const formats::JsonReader rd(path);
-  const json root = rd.parse(read_file(path));
-  rd.check_format_version(root, kModelFormatVersion, "model file");
-  GraspModels m;
-  if (root.contains("generator")) m.generator = rd.text(root, "generator", "");
-  m.hand = rd.text(root, "hand", "");
-  for (const json& n : rd.array(root, "joint_names", "")) m.joint_names.push_back(rd.text(n, "joint_names"));
-  for (const json& n : rd.array(root, "link_names", "")) m.link_names.push_back(rd.text(n, "link_names"));
-  const std::size_t dofs = m.joint_names.size();
+/// "options": the learning options the models were made with, checked as learn checks them.
+void read_options(const JsonReader& rd, const json& root, const std::string& path, LearnOptions& o) {
   const json& jo = rd.at(root, "options", "");
   const json& jc = rd.at(jo, "contact", "options");
-  LearnOptions& o = m.options;
   o.contact.cutoff_m = rd.number(jc, "cutoff_m", "options.contact");
   o.contact.lambda = rd.number(jc, "lambda", "options.contact");
   o.contact.min_features = static_cast<int>(rd.number(jc, "min_features", "options.contact"));
@@ -174,78 +165,102 @@ GraspModels load_models(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw FileError(path, std::string("options: ") + e.what());
   }
+}
 
-  const json& jtypes = rd.array(root, "types", "");
-  for (std::size_t ti = 0; ti < jtypes.size(); ++ti) {
-    const std::string wt = "types[" + std::to_string(ti) + "]";
-    const json& jt = jtypes[ti];
-    TypeModel t;
-    t.name = rd.text(jt, "name", wt);
-    t.configuration_sigma = rd.number(jt, "configuration_sigma", wt);
-    const json& jex = rd.array(jt, "examples", wt);
-    if (jex.empty()) rd.fail(wt, "grasp type '" + t.name + "' has no examples");
-    for (std::size_t ei = 0; ei < jex.size(); ++ei) {
-      const std::string we = wt + ".examples[" + std::to_string(ei) + "]";
-      const json& je = jex[ei];
-      ExampleModel e;
-      e.index = static_cast<int>(rd.number(je, "index", we));
-      e.object = rd.text(je, "object", we);
-      e.object_T_wrist = rd.pose(rd.at(je, "object_T_wrist", we), we + ".object_T_wrist", kQuaternionTolerance);
-      e.configuration = rd.vector(rd.at(je, "configuration", we), we + ".configuration", dofs);
-      e.motor = rd.number(je, "motor", we);
-      const json& jcm = rd.array(je, "contact_models", we);
-      for (std::size_t ci = 0; ci < jcm.size(); ++ci) {
-        const std::string wc = we + ".contact_models[" + std::to_string(ci) + "]";
-        const json& c = jcm[ci];
-        const std::string link_name = rd.text(c, "link", wc);
-        int link = -1;
-        for (std::size_t l = 0; l < m.link_names.size(); ++l)
-          if (m.link_names[l] == link_name) link = static_cast<int>(l);
-        if (link < 0) rd.fail(wc, "unknown link '" + link_name + "'");
-        const int feature_count = static_cast<int>(rd.number(c, "features", wc));
-        const Eigen::VectorXd bwv = rd.vector(rd.at(c, "bandwidth", wc), wc + ".bandwidth", 3);
-        density::Bandwidth bw{bwv[0], bwv[1], bwv[2]};
-        const json& jk = rd.array(c, "kernels", wc);
-        std::vector<density::Feature> kernels;
-        std::vector<double> weights;
-        kernels.reserve(jk.size());
-        for (std::size_t k = 0; k < jk.size(); ++k) {
-          const Eigen::VectorXd v = rd.vector(jk[k], wc + ".kernels[" + std::to_string(k) + "]", 10);
-          density::Feature f;
-          f.pose = Pose(v.head<3>(), Eigen::Quaterniond(v[3], v[4], v[5], v[6]));
-          f.r = Eigen::Vector2d(v[7], v[8]);
-          kernels.push_back(f);
-          weights.push_back(v[9]);
-        }
-        try {
-          std::vector<double> raw = weights;
-          e.contact_models.push_back(ContactModel{
-              link, link_name, feature_count, std::move(raw),
-              density::FeatureDensity(std::move(kernels), std::move(weights), bw, o.contact.truncation)});
-        } catch (const std::invalid_argument& err) {
-          rd.fail(wc, err.what());
-        }
-      }
-      const json& jtr = rd.array(je, "trajectories", we);
-      for (std::size_t ri = 0; ri < jtr.size(); ++ri) {
-        const std::string wr = we + ".trajectories[" + std::to_string(ri) + "]";
-        ReachTrajectory r;
-        r.duration = rd.number(jtr[ri], "duration", wr);
-        const json& jp = rd.array(jtr[ri], "final_T_wrist", wr);
-        const json& jq = rd.array(jtr[ri], "configuration", wr, jp.size());
-        const json& jm = rd.array(jtr[ri], "motor", wr, jp.size());
-        for (std::size_t k = 0; k < jp.size(); ++k) {
-          r.final_T_wrist.push_back(rd.pose(jp[k], wr + ".final_T_wrist[" + std::to_string(k) + "]", kQuaternionTolerance));
-          r.configuration.push_back(rd.vector(jq[k], wr + ".configuration[" + std::to_string(k) + "]", dofs));
-          r.motor.push_back(rd.number(jm[k], wr + ".motor[" + std::to_string(k) + "]"));
-        }
-        if (r.size() < 2) rd.fail(wr, "a trajectory needs at least 2 waypoints");
-        e.trajectories.push_back(std::move(r));
-      }
-      t.examples.push_back(std::move(e));
-    }
-    m.types.push_back(std::move(t));
+/// One contact model (`wc` names it in errors): its link, bandwidth and weighted kernels.
+void read_contact_model(const JsonReader& rd, const json& c, const std::string& wc, const GraspModels& m,
+                        std::vector<ContactModel>& out) {
+  const std::string link_name = rd.text(c, "link", wc);
+  int link = -1;
+  for (std::size_t l = 0; l < m.link_names.size(); ++l)
+    if (m.link_names[l] == link_name) link = static_cast<int>(l);
+  if (link < 0) rd.fail(wc, "unknown link '" + link_name + "'");
+  const int feature_count = static_cast<int>(rd.number(c, "features", wc));
+  const Eigen::VectorXd bwv = rd.vector(rd.at(c, "bandwidth", wc), wc + ".bandwidth", 3);
+  density::Bandwidth bw{bwv[0], bwv[1], bwv[2]};
+  const json& jk = rd.array(c, "kernels", wc);
+  std::vector<density::Feature> kernels;
+  std::vector<double> weights;
+  kernels.reserve(jk.size());
+  for (std::size_t k = 0; k < jk.size(); ++k) {
+    const Eigen::VectorXd v = rd.vector(jk[k], wc + ".kernels[" + std::to_string(k) + "]", 10);
+    density::Feature f;
+    f.pose = Pose(v.head<3>(), Eigen::Quaterniond(v[3], v[4], v[5], v[6]));
+    f.r = Eigen::Vector2d(v[7], v[8]);
+    kernels.push_back(f);
+    weights.push_back(v[9]);
   }
+  try {
+    std::vector<double> raw = weights;
+    out.push_back(ContactModel{link, link_name, feature_count, std::move(raw),
+                               density::FeatureDensity(std::move(kernels), std::move(weights), bw,
+                                                       m.options.contact.truncation)});
+  } catch (const std::invalid_argument& err) {
+    rd.fail(wc, err.what());
+  }
+}
+
+/// One reach-to-grasp trajectory (`wr` names it in errors), of at least 2 waypoints.
+ReachTrajectory read_trajectory(const JsonReader& rd, const json& jr, const std::string& wr, std::size_t dofs) {
+  ReachTrajectory r;
+  r.duration = rd.number(jr, "duration", wr);
+  const json& jp = rd.array(jr, "final_T_wrist", wr);
+  const json& jq = rd.array(jr, "configuration", wr, jp.size());
+  const json& jm = rd.array(jr, "motor", wr, jp.size());
+  for (std::size_t k = 0; k < jp.size(); ++k) {
+    r.final_T_wrist.push_back(rd.pose(jp[k], wr + ".final_T_wrist[" + std::to_string(k) + "]", kQuaternionTolerance));
+    r.configuration.push_back(rd.vector(jq[k], wr + ".configuration[" + std::to_string(k) + "]", dofs));
+    r.motor.push_back(rd.number(jm[k], wr + ".motor[" + std::to_string(k) + "]"));
+  }
+  if (r.size() < 2) rd.fail(wr, "a trajectory needs at least 2 waypoints");
+  return r;
+}
+
+/// One example (`we` names it in errors): its grasp, contact models and trajectories.
+ExampleModel read_example(const JsonReader& rd, const json& je, const std::string& we, const GraspModels& m) {
+  const std::size_t dofs = m.joint_names.size();
+  ExampleModel e;
+  e.index = static_cast<int>(rd.number(je, "index", we));
+  e.object = rd.text(je, "object", we);
+  e.object_T_wrist = rd.pose(rd.at(je, "object_T_wrist", we), we + ".object_T_wrist", kQuaternionTolerance);
+  e.configuration = rd.vector(rd.at(je, "configuration", we), we + ".configuration", dofs);
+  e.motor = rd.number(je, "motor", we);
+  const json& jcm = rd.array(je, "contact_models", we);
+  for (std::size_t ci = 0; ci < jcm.size(); ++ci)
+    read_contact_model(rd, jcm[ci], we + ".contact_models[" + std::to_string(ci) + "]", m, e.contact_models);
+  const json& jtr = rd.array(je, "trajectories", we);
+  for (std::size_t ri = 0; ri < jtr.size(); ++ri)
+    e.trajectories.push_back(read_trajectory(rd, jtr[ri], we + ".trajectories[" + std::to_string(ri) + "]", dofs));
+  return e;
+}
+
+/// One grasp type (`wt` names it in errors), with at least one example.
+TypeModel read_type(const JsonReader& rd, const json& jt, const std::string& wt, const GraspModels& m) {
+  TypeModel t;
+  t.name = rd.text(jt, "name", wt);
+  t.configuration_sigma = rd.number(jt, "configuration_sigma", wt);
+  const json& jex = rd.array(jt, "examples", wt);
+  if (jex.empty()) rd.fail(wt, "grasp type '" + t.name + "' has no examples");
+  for (std::size_t ei = 0; ei < jex.size(); ++ei)
+    t.examples.push_back(read_example(rd, jex[ei], wt + ".examples[" + std::to_string(ei) + "]", m));
+  return t;
+}
+
+}  // namespace
+
+GraspModels load_models(const std::string& path) {
+  const formats::JsonReader rd(path);
+  const json root = rd.parse(read_file(path));
+  rd.check_format_version(root, kModelFormatVersion, "model file");
+  GraspModels m;
+  if (root.contains("generator")) m.generator = rd.text(root, "generator", "");
+  m.hand = rd.text(root, "hand", "");
+  for (const json& n : rd.array(root, "joint_names", "")) m.joint_names.push_back(rd.text(n, "joint_names"));
+  for (const json& n : rd.array(root, "link_names", "")) m.link_names.push_back(rd.text(n, "link_names"));
+  read_options(rd, root, path, m.options);
+  const json& jtypes = rd.array(root, "types", "");
+  for (std::size_t ti = 0; ti < jtypes.size(); ++ti)
+    m.types.push_back(read_type(rd, jtypes[ti], "types[" + std::to_string(ti) + "]", m));
   if (m.types.empty()) rd.fail("types", "no grasp types");
   return m;
 }
