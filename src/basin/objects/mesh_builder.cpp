@@ -81,9 +81,9 @@ std::vector<V> simplify_any(const std::vector<V>& p, double tol, const std::vect
   return out;
 }
 
-}  // namespace
-
-cloud::TriangleMesh revolve(const Profile& polygon_in, int segments, const std::vector<RevolveHole>& holes) {
+/// The profile checked (at least 3 finite vertices, r ≥ 0, counter-clockwise) with radii
+/// within kAxisEps of the axis set to 0.
+Profile checked_profile(const Profile& polygon_in, int segments) {
   const int n = static_cast<int>(polygon_in.size());
   if (n < 3) throw std::invalid_argument("revolve: profile needs at least 3 vertices, got " + std::to_string(n));
   if (segments < 3) throw std::invalid_argument("revolve: segments must be >= 3, got " + std::to_string(segments));
@@ -96,59 +96,86 @@ cloud::TriangleMesh revolve(const Profile& polygon_in, int segments, const std::
   }
   if (signed_area(polygon) <= 0.0)
     throw std::invalid_argument("revolve: profile must be counter-clockwise in (r, z) (material on its left)");
+  return polygon;
+}
 
-  auto on_axis = [&](int i) { return polygon[i].x() == 0.0; };
-  const int N = segments;
-  cloud::TriangleMesh mesh;
-  std::vector<int> base(n);
-  for (int i = 0; i < n; ++i) {
-    base[i] = static_cast<int>(mesh.vertices.size());
-    const double r = polygon[i].x(), z = polygon[i].y();
-    if (on_axis(i)) {
-      mesh.vertices.emplace_back(0.0, 0.0, z);
-    } else {
-      for (int j = 0; j < N; ++j) {
-        const double phi = 2.0 * kPi * j / N;
-        mesh.vertices.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+/// The revolved vertices: one pole for a profile vertex on the axis, else a ring of
+/// `segments` at φ_j = 2π j / segments; vid(i, j) is vertex i's at angle j (any j).
+class RevolveGrid {
+ public:
+  RevolveGrid(const Profile& polygon, int segments, cloud::TriangleMesh& mesh)
+      : polygon_(polygon), n_(segments), base_(polygon.size()) {
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      base_[i] = static_cast<int>(mesh.vertices.size());
+      const double r = polygon[i].x(), z = polygon[i].y();
+      if (on_axis(static_cast<int>(i))) {
+        mesh.vertices.emplace_back(0.0, 0.0, z);
+      } else {
+        for (int j = 0; j < n_; ++j) {
+          const double phi = 2.0 * kPi * j / n_;
+          mesh.vertices.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+        }
       }
     }
   }
-  auto vid = [&](int i, int j) { return on_axis(i) ? base[i] : base[i] + ((j % N) + N) % N; };
 
+  bool on_axis(int i) const { return polygon_[i].x() == 0.0; }
+  int vid(int i, int j) const { return on_axis(i) ? base_[i] : base_[i] + ((j % n_) + n_) % n_; }
+
+ private:
+  const Profile& polygon_;
+  int n_;
+  std::vector<int> base_;
+};
+
+/// The (edge, segment) cells the holes remove, each hole checked: in range, off the axis,
+/// overlapping no other.
+std::set<std::pair<int, int>> removed_cells(const std::vector<RevolveHole>& holes, int n, int segments,
+                                            const RevolveGrid& grid) {
   std::set<std::pair<int, int>> removed;  // (edge, segment)
   for (const RevolveHole& h : holes) {
     const std::string what = "revolve: hole (outer edge " + std::to_string(h.outer_edge) + ", inner edge " +
                              std::to_string(h.inner_edge) + ", segment " + std::to_string(h.segment) + ")";
     if (h.outer_edge < 0 || h.outer_edge >= n || h.inner_edge < 0 || h.inner_edge >= n || h.segment < 0 ||
-        h.segment >= N || h.outer_edge == h.inner_edge)
+        h.segment >= segments || h.outer_edge == h.inner_edge)
       throw std::invalid_argument(what + " is out of range");
     const int ea = h.outer_edge, eb = (h.outer_edge + 1) % n, fa = h.inner_edge, fb = (h.inner_edge + 1) % n;
-    if (on_axis(ea) || on_axis(eb) || on_axis(fa) || on_axis(fb))
+    if (grid.on_axis(ea) || grid.on_axis(eb) || grid.on_axis(fa) || grid.on_axis(fb))
       throw std::invalid_argument(what + " touches the axis");
     if (!removed.insert({h.outer_edge, h.segment}).second || !removed.insert({h.inner_edge, h.segment}).second)
       throw std::invalid_argument(what + " overlaps another hole");
   }
+  return removed;
+}
 
+/// The surface of revolution: every profile edge off the axis swept through every segment
+/// not removed, as triangles (one at a pole) wound outwards.
+void add_revolved_cells(int n, int segments, const RevolveGrid& grid, const std::set<std::pair<int, int>>& removed,
+                        cloud::TriangleMesh& mesh) {
   auto add = [&](int a, int b, int c) { mesh.triangles.emplace_back(a, b, c); };
   for (int e = 0; e < n; ++e) {
     const int ia = e, ib = (e + 1) % n;
-    if (on_axis(ia) && on_axis(ib)) continue;
-    for (int j = 0; j < N; ++j) {
+    if (grid.on_axis(ia) && grid.on_axis(ib)) continue;
+    for (int j = 0; j < segments; ++j) {
       if (removed.count({e, j})) continue;
       // Outward order of the cell: (a, j), (a, j+1), (b, j+1), (b, j).
-      if (on_axis(ia)) {
-        add(vid(ia, 0), vid(ib, j + 1), vid(ib, j));
-      } else if (on_axis(ib)) {
-        add(vid(ia, j), vid(ia, j + 1), vid(ib, 0));
+      if (grid.on_axis(ia)) {
+        add(grid.vid(ia, 0), grid.vid(ib, j + 1), grid.vid(ib, j));
+      } else if (grid.on_axis(ib)) {
+        add(grid.vid(ia, j), grid.vid(ia, j + 1), grid.vid(ib, 0));
       } else {
-        add(vid(ia, j), vid(ia, j + 1), vid(ib, j + 1));
-        add(vid(ia, j), vid(ib, j + 1), vid(ib, j));
+        add(grid.vid(ia, j), grid.vid(ia, j + 1), grid.vid(ib, j + 1));
+        add(grid.vid(ia, j), grid.vid(ib, j + 1), grid.vid(ib, j));
       }
     }
   }
-  // Hole walls: each directed boundary edge u → v of the removed outer cell is now needed
-  // by the wall quad (u, v, v', u'), where ' is the matching inner vertex; the removed
-  // inner cell ran v' → u', which the quad supplies as well.
+}
+
+/// Hole walls: each directed boundary edge u → v of the removed outer cell is now needed
+/// by the wall quad (u, v, v', u'), where ' is the matching inner vertex; the removed
+/// inner cell ran v' → u', which the quad supplies as well.
+void add_hole_walls(const std::vector<RevolveHole>& holes, int n, const RevolveGrid& grid, cloud::TriangleMesh& mesh) {
+  auto add = [&](int a, int b, int c) { mesh.triangles.emplace_back(a, b, c); };
   for (const RevolveHole& h : holes) {
     const int a = h.outer_edge, b = (h.outer_edge + 1) % n;
     const int ai = (h.inner_edge + 1) % n, bi = h.inner_edge;  // inner counterparts of a, b
@@ -159,12 +186,92 @@ cloud::TriangleMesh revolve(const Profile& polygon_in, int segments, const std::
                                                    {{b, j}, {a, j}}};
     auto inner_of = [&](int i) { return i == a ? ai : bi; };
     for (const auto& uv : outer_edges) {
-      const int u = vid(uv[0].first, uv[0].second), v = vid(uv[1].first, uv[1].second);
-      const int ui = vid(inner_of(uv[0].first), uv[0].second), vi = vid(inner_of(uv[1].first), uv[1].second);
+      const int u = grid.vid(uv[0].first, uv[0].second), v = grid.vid(uv[1].first, uv[1].second);
+      const int ui = grid.vid(inner_of(uv[0].first), uv[0].second), vi = grid.vid(inner_of(uv[1].first), uv[1].second);
       add(u, v, vi);
       add(u, vi, ui);
     }
   }
+}
+
+/// The unit direction of each path segment, the arguments checked first.
+std::vector<Eigen::Vector3d> tube_directions(const Polyline& path, double radius, int sides) {
+  const int m = static_cast<int>(path.size());
+  if (m < 2) throw std::invalid_argument("sweep_tube: path needs at least 2 points, got " + std::to_string(m));
+  if (!(radius > 0.0) || !std::isfinite(radius)) throw std::invalid_argument("sweep_tube: radius must be positive, got " + fmt(radius));
+  if (sides < 3) throw std::invalid_argument("sweep_tube: sides must be >= 3, got " + std::to_string(sides));
+  std::vector<Eigen::Vector3d> d(m - 1);
+  for (int k = 0; k + 1 < m; ++k) {
+    if (!finite3(path[k]) || !finite3(path[k + 1])) throw std::invalid_argument("sweep_tube: path point is not finite");
+    const Eigen::Vector3d s = path[k + 1] - path[k];
+    if (s.norm() < 1e-9) throw std::invalid_argument("sweep_tube: path points " + std::to_string(k) + " and " + std::to_string(k + 1) + " coincide");
+    d[k] = s.normalized();
+  }
+  return d;
+}
+
+/// The tube's vertices ring by ring, start cap to end cap, then its triangles.
+class TubeBuilder {
+ public:
+  explicit TubeBuilder(int sides) : sides_(sides) {}
+
+  /// A ring of radius r about c in the plane of u, v; with a mitre, projected along
+  /// *mitre_dir onto the plane through c normal to *mitre_normal.
+  void add_ring(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double r,
+                const Eigen::Vector3d* mitre_dir, const Eigen::Vector3d* mitre_normal) {
+    std::vector<int> ring;
+    for (int k = 0; k < sides_; ++k) {
+      const double a = 2.0 * kPi * k / sides_;
+      Eigen::Vector3d p = c + r * (std::cos(a) * u + std::sin(a) * v);
+      if (mitre_dir) p -= ((p - c).dot(*mitre_normal) / mitre_dir->dot(*mitre_normal)) * (*mitre_dir);
+      ring.push_back(static_cast<int>(mesh_.vertices.size()));
+      mesh_.vertices.push_back(p);
+    }
+    rings_.push_back(std::move(ring));
+  }
+
+  /// A single vertex (a cap's pole or a flat end's centre); returns its index.
+  int add_vertex(const Eigen::Vector3d& p) {
+    mesh_.vertices.push_back(p);
+    return static_cast<int>(mesh_.vertices.size()) - 1;
+  }
+
+  /// The end fans about start_vertex and end_vertex, then the bands between the rings.
+  cloud::TriangleMesh finish(int start_vertex, int end_vertex) {
+    for (int k = 0; k < sides_; ++k) {
+      const int k1 = (k + 1) % sides_;
+      mesh_.triangles.emplace_back(start_vertex, rings_.front()[k1], rings_.front()[k]);
+      mesh_.triangles.emplace_back(end_vertex, rings_.back()[k], rings_.back()[k1]);
+    }
+    for (std::size_t i = 0; i + 1 < rings_.size(); ++i) {
+      for (int k = 0; k < sides_; ++k) {
+        const int k1 = (k + 1) % sides_;
+        const int a = rings_[i][k], b = rings_[i][k1], c = rings_[i + 1][k1], dd = rings_[i + 1][k];
+        mesh_.triangles.emplace_back(a, b, c);
+        mesh_.triangles.emplace_back(a, c, dd);
+      }
+    }
+    return std::move(mesh_);
+  }
+
+ private:
+  int sides_;
+  cloud::TriangleMesh mesh_;
+  std::vector<std::vector<int>> rings_;
+};
+
+constexpr int kCapRings = 4;  // rings on a hemispherical cap, excluding the pole
+
+}  // namespace
+
+cloud::TriangleMesh revolve(const Profile& polygon_in, int segments, const std::vector<RevolveHole>& holes) {
+  const Profile polygon = checked_profile(polygon_in, segments);
+  const int n = static_cast<int>(polygon.size());
+  cloud::TriangleMesh mesh;
+  const RevolveGrid grid(polygon, segments, mesh);
+  const std::set<std::pair<int, int>> removed = removed_cells(holes, n, segments, grid);
+  add_revolved_cells(n, segments, grid, removed, mesh);
+  add_hole_walls(holes, n, grid, mesh);
   return mesh;
 }
 
@@ -238,86 +345,49 @@ ShellProfile thick_profile(const Profile& midline, double thickness, int rim_poi
 }
 
 cloud::TriangleMesh sweep_tube(const Polyline& path, double radius, int sides, TubeCap start, TubeCap end) {
+  const std::vector<Eigen::Vector3d> d = tube_directions(path, radius, sides);
   const int m = static_cast<int>(path.size());
-  if (m < 2) throw std::invalid_argument("sweep_tube: path needs at least 2 points, got " + std::to_string(m));
-  if (!(radius > 0.0) || !std::isfinite(radius)) throw std::invalid_argument("sweep_tube: radius must be positive, got " + fmt(radius));
-  if (sides < 3) throw std::invalid_argument("sweep_tube: sides must be >= 3, got " + std::to_string(sides));
-  std::vector<Eigen::Vector3d> d(m - 1);
-  for (int k = 0; k + 1 < m; ++k) {
-    if (!finite3(path[k]) || !finite3(path[k + 1])) throw std::invalid_argument("sweep_tube: path point is not finite");
-    const Eigen::Vector3d s = path[k + 1] - path[k];
-    if (s.norm() < 1e-9) throw std::invalid_argument("sweep_tube: path points " + std::to_string(k) + " and " + std::to_string(k + 1) + " coincide");
-    d[k] = s.normalized();
-  }
-
-  cloud::TriangleMesh mesh;
-  std::vector<std::vector<int>> rings;
-  auto add_ring = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double r,
-                      const Eigen::Vector3d* mitre_dir, const Eigen::Vector3d* mitre_normal) {
-    std::vector<int> ring;
-    for (int k = 0; k < sides; ++k) {
-      const double a = 2.0 * kPi * k / sides;
-      Eigen::Vector3d p = c + r * (std::cos(a) * u + std::sin(a) * v);
-      if (mitre_dir) p -= ((p - c).dot(*mitre_normal) / mitre_dir->dot(*mitre_normal)) * (*mitre_dir);
-      ring.push_back(static_cast<int>(mesh.vertices.size()));
-      mesh.vertices.push_back(p);
-    }
-    rings.push_back(std::move(ring));
-  };
-  const int cap_rings = 4;  // rings on a hemispherical cap, excluding the pole
+  TubeBuilder tube(sides);
   Eigen::Vector3d u = any_perpendicular(d[0]);
   Eigen::Vector3d v = d[0].cross(u);
 
-  int start_vertex = static_cast<int>(mesh.vertices.size());
+  // The start: a hemisphere's pole and rings, or a flat disc's centre.
+  int start_vertex;
   if (start == TubeCap::Round) {
-    mesh.vertices.push_back(path[0] - radius * d[0]);
-    for (int l = cap_rings - 1; l >= 1; --l) {
-      const double b = 0.5 * kPi * l / cap_rings;
-      add_ring(path[0] - radius * std::sin(b) * d[0], u, v, radius * std::cos(b), nullptr, nullptr);
+    start_vertex = tube.add_vertex(path[0] - radius * d[0]);
+    for (int l = kCapRings - 1; l >= 1; --l) {
+      const double b = 0.5 * kPi * l / kCapRings;
+      tube.add_ring(path[0] - radius * std::sin(b) * d[0], u, v, radius * std::cos(b), nullptr, nullptr);
     }
   } else {
-    mesh.vertices.push_back(path[0]);
+    start_vertex = tube.add_vertex(path[0]);
   }
-  add_ring(path[0], u, v, radius, nullptr, nullptr);
+  // The path's rings, mitred at interior points; the frame is parallel-transported.
+  tube.add_ring(path[0], u, v, radius, nullptr, nullptr);
   for (int i = 1; i + 1 < m; ++i) {
     const Eigen::Vector3d& din = d[i - 1];
     const Eigen::Vector3d& dout = d[i];
     const Eigen::Vector3d mn = (din + dout).normalized();
     if (!(din.dot(mn) > kMinHalfTurnCos)) throw std::invalid_argument("sweep_tube: the path bends too sharply at point " + std::to_string(i));
-    add_ring(path[i], u, v, radius, &din, &mn);
+    tube.add_ring(path[i], u, v, radius, &din, &mn);
     const Eigen::Matrix3d rot = rotation_between(din, dout);
     u = (rot * u).normalized();
     u = (u - u.dot(dout) * dout).normalized();
     v = dout.cross(u);
   }
-  add_ring(path[m - 1], u, v, radius, nullptr, nullptr);
+  tube.add_ring(path[m - 1], u, v, radius, nullptr, nullptr);
+  // The end: rings and pole, or the centre.
   int end_vertex;
   if (end == TubeCap::Round) {
-    for (int l = 1; l < cap_rings; ++l) {
-      const double b = 0.5 * kPi * l / cap_rings;
-      add_ring(path[m - 1] + radius * std::sin(b) * d[m - 2], u, v, radius * std::cos(b), nullptr, nullptr);
+    for (int l = 1; l < kCapRings; ++l) {
+      const double b = 0.5 * kPi * l / kCapRings;
+      tube.add_ring(path[m - 1] + radius * std::sin(b) * d[m - 2], u, v, radius * std::cos(b), nullptr, nullptr);
     }
-    end_vertex = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.push_back(path[m - 1] + radius * d[m - 2]);
+    end_vertex = tube.add_vertex(path[m - 1] + radius * d[m - 2]);
   } else {
-    end_vertex = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.push_back(path[m - 1]);
+    end_vertex = tube.add_vertex(path[m - 1]);
   }
-
-  for (int k = 0; k < sides; ++k) {
-    const int k1 = (k + 1) % sides;
-    mesh.triangles.emplace_back(start_vertex, rings.front()[k1], rings.front()[k]);
-    mesh.triangles.emplace_back(end_vertex, rings.back()[k], rings.back()[k1]);
-  }
-  for (std::size_t i = 0; i + 1 < rings.size(); ++i) {
-    for (int k = 0; k < sides; ++k) {
-      const int k1 = (k + 1) % sides;
-      const int a = rings[i][k], b = rings[i][k1], c = rings[i + 1][k1], dd = rings[i + 1][k];
-      mesh.triangles.emplace_back(a, b, c);
-      mesh.triangles.emplace_back(a, c, dd);
-    }
-  }
-  return mesh;
+  return tube.finish(start_vertex, end_vertex);
 }
 
 cloud::TriangleMesh box_mesh(const Eigen::Vector3d& size, double max_cell) {
