@@ -357,6 +357,87 @@ Penetration max_penetration(const HandModel& model, HandData& data, const PointG
 
 // --- export -----------------------------------------------------------------------------
 
+namespace {
+
+/// A shape's polyhedron in its own frame: vertices and triangles (any winding).
+struct ShapeMesh {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> t;
+};
+
+/// A box: its 8 corners, two triangles per face.
+void box_polyhedron(const Shape& shape, ShapeMesh& m) {
+  const Eigen::Vector3d& h = shape.half_extents;
+  for (int i = 0; i < 8; ++i)
+    m.v.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(), (i & 4 ? 1 : -1) * h.z());
+  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& f : faces) {
+    m.t.emplace_back(f[0], f[1], f[2]);
+    m.t.emplace_back(f[0], f[2], f[3]);
+  }
+}
+
+/// A cylinder along z: `segments` vertex pairs (bottom, top) around, the two caps' centres
+/// last; a quad per side and a fan on each cap.
+void cylinder_polyhedron(const Shape& shape, int segments, ShapeMesh& m) {
+  const int n = segments;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    m.v.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a), -shape.half_length);
+    m.v.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a), shape.half_length);
+  }
+  m.v.emplace_back(0.0, 0.0, -shape.half_length);
+  m.v.emplace_back(0.0, 0.0, shape.half_length);
+  const int bottom = 2 * n, top = 2 * n + 1;
+  for (int i = 0; i < n; ++i) {
+    const int a0 = 2 * i, a1 = 2 * i + 1, b0 = 2 * ((i + 1) % n), b1 = b0 + 1;
+    m.t.emplace_back(a0, b0, b1);
+    m.t.emplace_back(a0, b1, a1);
+    m.t.emplace_back(bottom, b0, a0);
+    m.t.emplace_back(top, a1, b1);
+  }
+}
+
+/// A sphere: the bottom pole, rings of `segments` vertices at max(2, segments / 2) − 1
+/// polar angles, the top pole; fans at the poles and quads between the rings.
+void sphere_polyhedron(const Shape& shape, int segments, ShapeMesh& m) {
+  const int n = segments, rings = std::max(2, segments / 2);
+  m.v.emplace_back(0.0, 0.0, -shape.radius);
+  for (int r = 1; r < rings; ++r) {
+    const double polar = M_PI * r / rings;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * i / n;
+      m.v.emplace_back(shape.radius * std::sin(polar) * std::cos(a),
+                       shape.radius * std::sin(polar) * std::sin(a),
+                       -shape.radius * std::cos(polar));
+    }
+  }
+  m.v.emplace_back(0.0, 0.0, shape.radius);
+  const auto ring = [&](int r, int i) { return 1 + (r - 1) * n + (i % n); };
+  const int top = static_cast<int>(m.v.size()) - 1;
+  for (int i = 0; i < n; ++i) {
+    m.t.emplace_back(0, ring(1, i + 1), ring(1, i));
+    m.t.emplace_back(top, ring(rings - 1, i), ring(rings - 1, i + 1));
+    for (int r = 1; r + 1 < rings; ++r) {
+      m.t.emplace_back(ring(r, i), ring(r, i + 1), ring(r + 1, i + 1));
+      m.t.emplace_back(ring(r, i), ring(r + 1, i + 1), ring(r + 1, i));
+    }
+  }
+}
+
+/// Every triangle oriented outwards (the shapes are convex about their centre).
+void orient_outwards(ShapeMesh& m) {
+  for (Eigen::Vector3i& tri : m.t) {
+    const Eigen::Vector3d& a = m.v[static_cast<std::size_t>(tri[0])];
+    const Eigen::Vector3d& b = m.v[static_cast<std::size_t>(tri[1])];
+    const Eigen::Vector3d& c = m.v[static_cast<std::size_t>(tri[2])];
+    if ((b - a).cross(c - a).dot(a + b + c) < 0.0) std::swap(tri[1], tri[2]);
+  }
+}
+
+}  // namespace
+
 HandMesh collision_mesh(const HandModel& model, HandData& data, int segments) {
   if (segments < 3)
     throw std::invalid_argument("collision_mesh: segments = " + std::to_string(segments) + " < 3");
@@ -364,79 +445,24 @@ HandMesh collision_mesh(const HandModel& model, HandData& data, int segments) {
   HandMesh mesh;
   for (const PosedShape& posed : data.shapes) {
     const Shape& shape = model.link(posed.link).shapes[static_cast<std::size_t>(posed.shape)];
-    std::vector<Eigen::Vector3d> v;
-    std::vector<Eigen::Vector3i> t;
+    ShapeMesh m;
     switch (shape.type) {
-      case ShapeType::kBox: {
-        const Eigen::Vector3d& h = shape.half_extents;
-        for (int i = 0; i < 8; ++i)
-          v.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
-                         (i & 4 ? 1 : -1) * h.z());
-        const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
-                                 {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-        for (const auto& f : faces) {
-          t.emplace_back(f[0], f[1], f[2]);
-          t.emplace_back(f[0], f[2], f[3]);
-        }
+      case ShapeType::kBox:
+        box_polyhedron(shape, m);
         break;
-      }
-      case ShapeType::kCylinder: {
-        const int n = segments;
-        for (int i = 0; i < n; ++i) {
-          const double a = 2.0 * M_PI * i / n;
-          v.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a),
-                         -shape.half_length);
-          v.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a), shape.half_length);
-        }
-        v.emplace_back(0.0, 0.0, -shape.half_length);
-        v.emplace_back(0.0, 0.0, shape.half_length);
-        const int bottom = 2 * n, top = 2 * n + 1;
-        for (int i = 0; i < n; ++i) {
-          const int a0 = 2 * i, a1 = 2 * i + 1, b0 = 2 * ((i + 1) % n), b1 = b0 + 1;
-          t.emplace_back(a0, b0, b1);
-          t.emplace_back(a0, b1, a1);
-          t.emplace_back(bottom, b0, a0);
-          t.emplace_back(top, a1, b1);
-        }
+      case ShapeType::kCylinder:
+        cylinder_polyhedron(shape, segments, m);
         break;
-      }
-      case ShapeType::kSphere: {
-        const int n = segments, rings = std::max(2, segments / 2);
-        v.emplace_back(0.0, 0.0, -shape.radius);
-        for (int r = 1; r < rings; ++r) {
-          const double polar = M_PI * r / rings;
-          for (int i = 0; i < n; ++i) {
-            const double a = 2.0 * M_PI * i / n;
-            v.emplace_back(shape.radius * std::sin(polar) * std::cos(a),
-                           shape.radius * std::sin(polar) * std::sin(a),
-                           -shape.radius * std::cos(polar));
-          }
-        }
-        v.emplace_back(0.0, 0.0, shape.radius);
-        const auto ring = [&](int r, int i) { return 1 + (r - 1) * n + (i % n); };
-        const int top = static_cast<int>(v.size()) - 1;
-        for (int i = 0; i < n; ++i) {
-          t.emplace_back(0, ring(1, i + 1), ring(1, i));
-          t.emplace_back(top, ring(rings - 1, i), ring(rings - 1, i + 1));
-          for (int r = 1; r + 1 < rings; ++r) {
-            t.emplace_back(ring(r, i), ring(r, i + 1), ring(r + 1, i + 1));
-            t.emplace_back(ring(r, i), ring(r + 1, i + 1), ring(r + 1, i));
-          }
-        }
+      case ShapeType::kSphere:
+        sphere_polyhedron(shape, segments, m);
         break;
-      }
     }
-    // Orient every triangle outwards (the shapes are convex about their centre).
-    for (Eigen::Vector3i& tri : t) {
-      const Eigen::Vector3d& a = v[static_cast<std::size_t>(tri[0])];
-      const Eigen::Vector3d& b = v[static_cast<std::size_t>(tri[1])];
-      const Eigen::Vector3d& c = v[static_cast<std::size_t>(tri[2])];
-      if ((b - a).cross(c - a).dot(a + b + c) < 0.0) std::swap(tri[1], tri[2]);
-    }
+    orient_outwards(m);
+    // Posed in the world and appended, each triangle tagged with its link.
     const int base = static_cast<int>(mesh.vertices.size());
-    for (const Eigen::Vector3d& p : v)
+    for (const Eigen::Vector3d& p : m.v)
       mesh.vertices.push_back(posed.world_R_shape * p + posed.world_p_shape);
-    for (const Eigen::Vector3i& tri : t) {
+    for (const Eigen::Vector3i& tri : m.t) {
       mesh.triangles.push_back(tri + Eigen::Vector3i::Constant(base));
       mesh.triangle_link.push_back(posed.link);
     }
