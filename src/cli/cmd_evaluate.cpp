@@ -21,7 +21,9 @@
 // Columns: eval::records_csv (object, placement, azimuth_deg, shift_x_m, shift_y_m, coverage,
 // cloud_points, grasps, grasp_type, example, likelihood, success_lift, success_strict (1/0),
 // displacement_m, rotation_deg, reason, infer_s, trial_s, held, seat_displacement_m,
-// seat_rotation_deg, rank, proxy_tried, proxy_lifted, verify_s, refined, refine_tried). The success rates are printed last. Same seed → the same table (wall times
+// seat_rotation_deg, rank, proxy_tried, proxy_lifted, verify_s, refined, refine_tried, and the
+// randomised judge's judged_lift ... judge_draw, docs/trial-protocol.md; --no-judge leaves them
+// empty). Both judges' success rates are printed last. Same seed → the same table (wall times
 // aside).
 #include <algorithm>
 #include <cmath>
@@ -69,6 +71,7 @@ struct EvaluateOptions {
   bool no_disturbances = false;
   PadFriction pad;
   WristErrorOptions wrist_error;
+  bool no_judge = false;
   VerifyOptions verify{kDefaultVerifyTop};
   RefineOptions refine;
   std::string selection = kDefaultSelection;
@@ -107,6 +110,7 @@ void run_evaluate(const EvaluateOptions& o) {
   eo.seed = o.seed;
   eo.motor_profile = motor_profile_option(o.motor);
   apply_wrist_error_options(o.wrist_error, &eo);
+  eo.judge = !o.no_judge;
   apply_verify_options(o.verify, &eo.choice);
   eo.choice.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
   apply_refine_options(o.refine, &eo.choice);
@@ -132,11 +136,9 @@ void run_evaluate(const EvaluateOptions& o) {
   const std::vector<eval::TrialRecord> records = eval::evaluate(
       models, hand, objs, eo, [](const std::string& line) { std::fprintf(stderr, "evaluate: %s\n", line.c_str()); }, observer);
   write_file_atomic(o.out, eval::records_csv(records));
-  const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
-  std::printf("wrote %s: %d trials\n", o.out.c_str(), lift.trials);
-  std::printf("success_lift: %d/%d (%.1f %%) [95%% Wilson %.0f-%.0f %%]  success_strict: %d/%d (%.1f %%)\n", lift.successes,
-              lift.trials, 100.0 * lift.rate, 100.0 * lift.low, 100.0 * lift.high, strict.successes, strict.trials,
-              100.0 * strict.rate);
+  std::printf("wrote %s: %zu trials\n", o.out.c_str(), records.size());
+  std::printf("nominal judge (95%% Wilson): %s\n", lift_and_strict(records, false, true).c_str());
+  if (eo.judge) std::printf("randomised judge (95%% Wilson): %s\n", lift_and_strict(records, true, true).c_str());
   const eval::Rate held = eval::held_rate(records);
   std::printf("held (a diagnostic, not a verdict: lifted, then held over the hold from its pose in the hand there): "
               "%d/%d (%.1f %%)\n",
@@ -179,6 +181,7 @@ void add_evaluate_command(CLI::App& app) {
   sub->add_flag("--no-disturbances", opts->no_disturbances, "lift test only");
   add_pad_options(sub, &opts->pad);
   add_wrist_error_options(sub, &opts->wrist_error);
+  add_judge_option(sub, &opts->no_judge);
   add_verify_options(sub, &opts->verify);
   add_refine_options(sub, &opts->refine);
   sub->add_option("--scenes", opts->scenes, "folder for one scene per trial (<object>__p<k>.json), for render-grasps");

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/core/io.hpp"
+#include "basin/formats/json_io.h"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/hand_model.hpp"
 #include "basin/hand/kinematics.hpp"
@@ -123,9 +124,9 @@ std::string link_poses_json(const hand::HandModel& model, const hand::HandData& 
     const Pose& pose = data.world_T_link[static_cast<std::size_t>(l)];
     Eigen::Quaterniond q = pose.rotation.normalized();
     if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // same rotation; w ≥ 0 reads better
-    links.push_back({{"name", model.link(l).name},
-                     {"position", {pose.position.x(), pose.position.y(), pose.position.z()}},
-                     {"quaternion", {q.w(), q.x(), q.y(), q.z()}}});
+    nlohmann::json link = formats::position_quaternion_json(Pose(pose.position, q));
+    link["name"] = model.link(l).name;
+    links.push_back(std::move(link));
   }
   return nlohmann::json{{"links", links}}.dump(2) + "\n";
 }

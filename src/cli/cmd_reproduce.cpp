@@ -14,21 +14,24 @@
 //    the paper's annealing, then (basin's verification step; --verify 0 for the paper's
 //    "execute the best grasp") the first of the best 5 grasps that lifts a proxy
 //    body guessed from the view executed in simulation (eval/experiment.hpp, choice/choice.hpp);
-// 3. prints a table (object, grasp type, likelihood, lift, strict, coverage) and, last,
-//    `success: N/15 (P%)` beside the paper's 12/15 (80 %); writes OUT/reproduce.csv,
+// 3. executes each plan twice: at the nominal physics and under the randomised judge (a draw
+//    of physics and wrist error per trial, docs/trial-protocol.md; --no-judge: the first only);
+// 4. prints a table (object, grasp type, likelihood, lift, strict, coverage), both judges'
+//    rates and, last, `success: lift N/15 (P%), strict N/15 (P%) under the randomised judge`
+//    beside the paper's 12/15 (80 %); writes OUT/reproduce.csv,
 //    OUT/summary.json and OUT/config.toml (the run's effective configuration: --config of it
 //    repeats the run, src/cli/config.hpp); with --ablations also the ablations (single
 //    trajectory per example, one example per type, no collision expert, random grasps) to
 //    OUT/ablations.csv;
-// 4. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
+// 5. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
 //    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
 //    ablations' to OUT/scenes/<variant>/; paper/scripts/render-grasps draws them.
-// 5. --plans-out DIR keeps each trial's plan (eval::PlanRecord); --replay DIR executes those
+// 6. --plans-out DIR keeps each trial's plan (eval::PlanRecord); --replay DIR executes those
 //    plans again instead of inferring (the same objects, placements and seed), e.g. under
 //    other trial options (--pad-*, --friction, --tendon-max, --squeeze, --motor), without inference,
 //    or with an error of execution (--wrist-error, --wrist-error-deg; --wrist-error-seed for
 //    another draw of the same size): how sensitive each verdict is to its plan.
-// 6. --audit K (a diagnostic that changes no verdict): each trial's first K ranked grasps are
+// 7. --audit K (a diagnostic that changes no verdict): each trial's first K ranked grasps are
 //    also tried once, lift test only, on the proxy and on the object itself, one row each in
 //    OUT/audit.csv (eval::audit_csv); paper/scripts/audit-rules scores choice rules on it.
 //    --refine M (M = 0.02 m by default; 0: off): the plan about to be
@@ -47,6 +50,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/choice/options.hpp"
+#include "basin/core/csv.hpp"
 #include "basin/core/io.hpp"
 #include "basin/eval/baselines.hpp"
 #include "basin/eval/experiment.hpp"
@@ -79,6 +83,7 @@ struct ReproduceOptions {
   std::string motor = "after-arrival";
   PadFriction pad;
   WristErrorOptions wrist_error;
+  bool no_judge = false;
   VerifyOptions verify{kDefaultVerifyTop};
   RefineOptions refine;
   learn::LearnOptions learn;  // only --sigma-position is exposed
@@ -116,6 +121,17 @@ nlohmann::json rate_json(const eval::Rate& r) {
   return {{"successes", r.successes}, {"trials", r.trials}, {"rate", r.rate}, {"wilson95", {r.low, r.high}}};
 }
 
+/// summary.json's "judge": the randomised judge's ranges and its lift and strict rates.
+nlohmann::json judge_json(const sim::JudgeRanges& r, const std::vector<eval::TrialRecord>& records) {
+  return {{"friction", {r.friction_min, r.friction_max}},
+          {"mass_fraction", r.mass_fraction},
+          {"com_offset_m", r.com_offset},
+          {"pad_max_m", r.pad_max},
+          {"wrist_error", {{"m", r.wrist_error_m}, {"deg", r.wrist_error_deg}}},
+          {"lift", rate_json(eval::judged_lift_rate(records))},
+          {"strict", rate_json(eval::judged_strict_rate(records))}};
+}
+
 void add_options(CLI::App* sub, ReproduceOptions* o) {
   sub->add_option("--out", o->out,
                   "folder for reproduce.csv, summary.json, ablations.csv and config.toml (the shipped results are "
@@ -143,6 +159,7 @@ void add_options(CLI::App* sub, ReproduceOptions* o) {
       ->capture_default_str();
   add_pad_options(sub, &o->pad);
   add_wrist_error_options(sub, &o->wrist_error);
+  add_judge_option(sub, &o->no_judge);
   add_verify_options(sub, &o->verify);
   add_refine_options(sub, &o->refine);
   sub->add_option("--sigma-position", o->learn.contact.sigma_position,
@@ -210,6 +227,7 @@ eval::EvaluationOptions evaluation_options(const ReproduceOptions& o) {
   eo.motor_profile = motor_profile_option(o.motor);
   apply_pad_options(o.pad, &eo.trial);
   apply_wrist_error_options(o.wrist_error, &eo);
+  eo.judge = !o.no_judge;
   apply_verify_options(o.verify, &eo.choice);
   eo.choice.proxy.wall_box_width = o.pad.wall_box_width;  // the proxy's walls are the objects'
   apply_refine_options(o.refine, &eo.choice);
@@ -308,6 +326,8 @@ nlohmann::json summary_json(const ReproduceOptions& o, const Workload& w, const 
           {"replay", o.replay.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.replay)},
           {"lift", rate_json(eval::lift_rate(records))},
           {"strict", rate_json(eval::strict_rate(records))},
+          // the randomised judge (sim/judge.hpp; null with --no-judge): its ranges and rates
+          {"judge", o.no_judge ? nlohmann::json(nullptr) : judge_json(eo.judge_ranges, records)},
           // a diagnostic, not a verdict: lifted, then held within the limits over the hold, re-seating
           // during the lift allowed (sim/trial.hpp)
           {"held", rate_json(eval::held_rate(records))},
@@ -334,14 +354,12 @@ nlohmann::json run_ablations(const ReproduceOptions& o, const Workload& w, const
   random.planner = eval::Planner::kRandom;
   random.choice.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
   variants.push_back({"random_grasp", w.models, random});
-  auto row = [](const std::string& name, const eval::Rate& l, const eval::Rate& s) {
-    char text[256];
-    std::snprintf(text, sizeof text, "%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f\n", name.c_str(), l.successes, s.successes, l.trials,
-                  l.rate, l.low, l.high, s.rate);
-    return std::string(text);
+  CsvWriter csv("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate");
+  auto row = [&csv](const std::string& name, const eval::Rate& l, const eval::Rate& s) {
+    csv.text(name).integer(l.successes).integer(s.successes).integer(l.trials);
+    csv.number(l.rate, "%.4f").number(l.low, "%.4f").number(l.high, "%.4f").number(s.rate, "%.4f").end_row();
   };
-  std::string csv = "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate\n";
-  csv += row("full", eval::lift_rate(full), eval::strict_rate(full));
+  row("full", eval::lift_rate(full), eval::strict_rate(full));
   nlohmann::json ablations = nlohmann::json::object();
   for (const Variant& v : variants) {
     std::cerr << "basin reproduce: ablation " << v.name << "\n";
@@ -349,24 +367,25 @@ nlohmann::json run_ablations(const ReproduceOptions& o, const Workload& w, const
                                     scene_writer(o, w.hand, o.out + "/scenes/" + v.name));
     write_file_atomic(o.out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
     const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
-    csv += row(v.name, l, s);
+    row(v.name, l, s);
     ablations[v.name] = {{"lift", l.successes}, {"strict", s.successes}, {"trials", l.trials}};
     std::printf("ablation %-20s lift %s %s, strict %s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
                 percent(s).c_str());
   }
-  write_file_atomic(o.out + "/ablations.csv", csv);
+  write_file_atomic(o.out + "/ablations.csv", csv.str());
   return ablations;
 }
 
+/// The rates; the last line is the headline, under the randomised judge unless --no-judge.
 void print_rates(const ReproduceOptions& o, const std::vector<eval::TrialRecord>& records, double wall) {
-  const eval::Rate lift = eval::lift_rate(records), strict = eval::strict_rate(records);
   const eval::Rate held = eval::held_rate(records);
   std::printf("wall time %.1f s; wrote %s/reproduce.csv and %s/summary.json\n", wall, o.out.c_str(), o.out.c_str());
   std::printf("held (diagnostic: lifted and held, re-seating during the lift allowed): %s %s\n", percent(held).c_str(),
               interval(held).c_str());
-  std::printf("strict (disturbance test): %s %s\n", percent(strict).c_str(), interval(strict).c_str());
-  std::printf("success: %s %s  (paper: 12/15 (80%%))\n", percent(lift).c_str(),
-              o.placements > 1 ? ("95% Wilson " + interval(lift)).c_str() : "");
+  std::printf("nominal judge (95%% Wilson): %s\n", lift_and_strict(records, false, true).c_str());
+  if (!o.no_judge) std::printf("randomised judge (95%% Wilson): %s\n", lift_and_strict(records, true, true).c_str());
+  std::printf("success: %s under the %s judge  (paper: 12/15 (80%%))\n", lift_and_strict(records, !o.no_judge, false).c_str(),
+              o.no_judge ? "nominal" : "randomised");
 }
 
 void run_reproduce(const ReproduceOptions& o) {

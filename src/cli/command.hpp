@@ -23,6 +23,7 @@ struct ChoiceOptions;
 }
 namespace basin::eval {
 struct EvaluationOptions;
+struct TrialRecord;
 }
 
 namespace basin::cli {
@@ -150,6 +151,13 @@ struct WristErrorOptions {
 void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error);
 void check_wrist_error_options(const WristErrorOptions& error);
 void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationOptions* evaluation);
+
+/// --no-judge for evaluate and reproduce: the randomised judge's trial off
+/// (eval::EvaluationOptions::judge), the nominal verdicts only.
+void add_judge_option(CLI::App* sub, bool* no_judge);
+/// "lift 12/15 (80%), strict 11/15 (73%)": the rates of `records` under the randomised judge
+/// (`judged`) or the nominal one, with their 95 % Wilson intervals if `intervals`.
+std::string lift_and_strict(const std::vector<eval::TrialRecord>& records, bool judged, bool intervals);
 
 /// The verification step (choice::ChoiceOptions::verify_top) for evaluate, reproduce and
 /// infer: --verify K tries the first K ranked grasps on a proxy body guessed from the cloud and

@@ -13,7 +13,9 @@
 #include "basin/choice/options.hpp"
 #include "basin/core/error.hpp"
 #include "basin/core/io.hpp"
+#include "basin/formats/json_io.h"
 #include "basin/eval/experiment.hpp"
+#include "basin/eval/statistics.hpp"
 #include "basin/objects/object.hpp"
 #include "basin/optimizers/population_search.hpp"
 
@@ -239,6 +241,28 @@ void add_wrist_error_options(CLI::App* sub, WristErrorOptions* error) {
       ->capture_default_str();
 }
 
+void add_judge_option(CLI::App* sub, bool* no_judge) {
+  sub->add_flag("--no-judge", *no_judge,
+                "without the randomised judge: each plan is executed once, under the nominal physics, instead of "
+                "once more under physics and a wrist error drawn for the trial (docs/trial-protocol.md); the judged "
+                "columns stay empty");
+}
+
+std::string lift_and_strict(const std::vector<eval::TrialRecord>& records, bool judged, bool intervals) {
+  const eval::Rate lift = judged ? eval::judged_lift_rate(records) : eval::lift_rate(records);
+  const eval::Rate strict = judged ? eval::judged_strict_rate(records) : eval::strict_rate(records);
+  auto text = [intervals](const char* what, const eval::Rate& r) {
+    char b[128];
+    if (intervals)
+      std::snprintf(b, sizeof b, "%s %d/%d (%.0f%%) [%.0f%%, %.0f%%]", what, r.successes, r.trials, 100.0 * r.rate,
+                    100.0 * r.low, 100.0 * r.high);
+    else
+      std::snprintf(b, sizeof b, "%s %d/%d (%.0f%%)", what, r.successes, r.trials, 100.0 * r.rate);
+    return std::string(b);
+  };
+  return text("lift", lift) + ", " + text("strict", strict);
+}
+
 void add_verify_options(CLI::App* sub, VerifyOptions* verify) {
   sub->add_option("--verify", verify->top,
                   "past the paper: try the first K ranked grasps (lift test only) on a proxy body guessed from the "
@@ -299,30 +323,21 @@ objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const
   const bool exists = std::filesystem::exists(path, ec);
   if (from_sidecar) *from_sidecar = exists;
   if (!exists) return defaults;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw FileError(path, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw FileError(path, "must be a JSON object such as {\"scale\": 0.001, \"up\": \"+y\"}");
+  const formats::JsonReader in(path);
+  const nlohmann::json j = in.parse(read_file(path));
+  if (!j.is_object()) in.fail("", "must be a JSON object such as {\"scale\": 0.001, \"up\": \"+y\"}");
   objects::MeshImport import = defaults;
   for (const auto& [key, value] : j.items()) {
-    auto number = [&, &key = key, &value = value]() {
-      if (!value.is_number()) throw FileError(path, "\"" + key + "\" must be a number, got " + value.dump());
-      return value.get<double>();
-    };
     if (key == "scale") {
-      import.scale = number();
+      import.scale = in.number(value, key);
     } else if (key == "density") {
-      import.density = number();
+      import.density = in.number(value, key);
     } else if (key == "mass_kg") {
-      import.mass_kg = number();
+      import.mass_kg = in.number(value, key);
     } else if (key == "up") {
-      if (!value.is_string()) throw FileError(path, "\"up\" must be a string such as \"+y\", got " + value.dump());
-      import.up = value.get<std::string>();
+      import.up = in.text(value, key);
     } else {
-      throw FileError(path, "unknown key \"" + key + "\" (known: scale, up, density, mass_kg)");
+      in.fail("", "unknown key \"" + key + "\" (known: scale, up, density, mass_kg)");
     }
   }
   try {

@@ -2,7 +2,8 @@ basin_add_test(NAME test_eval
   SOURCES test_statistics.cpp test_records.cpp test_scene.cpp test_experiment.cpp test_experiment_choice.cpp
   LIBS basin::eval nlohmann_json::nlohmann_json)
 # basin reproduce end to end on one object with a small workload: the files, the table and the
-# last line `success: N/M (P%) ... (paper: 12/15 (80%))`, and the trial's scene file.
+# last line `success: lift N/M (P%), strict N/M (P%) under the randomised judge  (paper: 12/15 (80%))`,
+# and the trial's scene file.
 add_test(NAME eval.cli_reproduce_small
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-small
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_reproduce.cmake)
@@ -20,3 +21,10 @@ add_test(NAME eval.cli_jobs_change_nothing
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce-jobs
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_jobs.cmake)
 set_tests_properties(eval.cli_jobs_change_nothing PROPERTIES LABELS cli TIMEOUT 900)
+# The same run's verdicts against the ones expected of the method at its defaults.
+set_tests_properties(eval.cli_jobs_change_nothing PROPERTIES FIXTURES_SETUP reproduce_jobs_run)
+add_test(NAME eval.reproduce_same_verdicts
+  COMMAND ${CMAKE_COMMAND} -DRUN=${CMAKE_CURRENT_BINARY_DIR}/reproduce-jobs/jobs1/reproduce.csv
+          -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/expected/reproduce_verdicts.csv
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/same_verdicts.cmake)
+set_tests_properties(eval.reproduce_same_verdicts PROPERTIES LABELS cli FIXTURES_REQUIRED reproduce_jobs_run)

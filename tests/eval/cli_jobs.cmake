@@ -1,6 +1,7 @@
 # basin reproduce on two objects with one job and with two (the placements in parallel, each
 # inference on the hardware's threads): reproduce.csv must be the same byte for byte but for
-# the wall times (infer_s, trial_s: the 17th and 18th columns; verify_s: the third from last).
+# the wall times (csv_rows.cmake's csv_timings).
+include(${CMAKE_CURRENT_LIST_DIR}/csv_rows.cmake)
 function(run_reproduce jobs dir)
   file(REMOVE_RECURSE ${dir})
   execute_process(COMMAND ${EXE} reproduce --objects jug,mug_round --seeds-per-type 300 --verify 2 --no-scenes
@@ -19,13 +20,13 @@ list(LENGTH two n2)
 if(NOT n1 EQUAL 3 OR NOT n2 EQUAL 3)
   message(FATAL_ERROR "expected a header and two rows, got ${n1} and ${n2} lines")
 endif()
-string(REPEAT "[^,]*," 16 lead)
+list(GET one 0 header)
 foreach(i RANGE 0 2)
   list(GET one ${i} a)
   list(GET two ${i} b)
   if(i GREATER 0)
-    string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*),[^,]*(,[^,]*,[^,]*)$" "\\1\\2\\3" a "${a}")
-    string(REGEX REPLACE "^(${lead})[^,]*,[^,]*,(.*),[^,]*(,[^,]*,[^,]*)$" "\\1\\2\\3" b "${b}")
+    csv_drop(a "${a}" "${header}" ${csv_timings})
+    csv_drop(b "${b}" "${header}" ${csv_timings})
   endif()
   if(NOT a STREQUAL b)
     message(FATAL_ERROR "--jobs 1 and --jobs 2 differ in line ${i}:\n${a}\n${b}")

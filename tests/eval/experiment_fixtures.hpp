@@ -14,6 +14,7 @@ inline EvaluationOptions random_lift_options(std::uint64_t seed) {
   o.placements = 2;
   o.trial.disturbances = false;
   o.seed = seed;
+  o.judge = false;  // the judge's own test turns it on
   return o;
 }
 
@@ -29,6 +30,7 @@ inline EvaluationOptions small_inference_options(int placements) {
   o.trial.hold_duration = 0.2;
   o.trial.lift_duration = 0.2;
   o.placements = placements;
+  o.judge = false;  // the judge's own test turns it on
   return o;
 }
 

@@ -152,7 +152,7 @@ TEST(Evaluate, ConcurrentPlacementsGiveTheSameRecordsInOrder) {
   EvaluationOptions o = random_lift_options(3);
   const std::vector<objects::Object> objs = {objects::make_object("coffee_tin"), objects::make_object("cup")};
   auto without_times = [](std::vector<TrialRecord> records) {
-    for (TrialRecord& r : records) r.infer_s = r.trial_s = r.verify_s = 0.0;
+    for (TrialRecord& r : records) r.infer_s = r.trial_s = r.verify_s = r.judge_s = 0.0;
     return records_csv(records);
   };
   const std::vector<TrialRecord> serial = evaluate(learn::GraspModels{}, hand, objs, o);

@@ -219,5 +219,55 @@ TEST(Evaluate, RefinementExecutesTheFirstVariantThatLiftsTheProxy) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// The randomised judge (EvaluationOptions::judge): a second trial of the executed plan under a
+// draw of its own. The planner's trials (the verification on the proxy) and the nominal trial
+// are the same bits with the judge off, on, or on with other ranges; the judge's columns are
+// filled only when it runs, repeat with the seed, and move with its ranges.
+TEST(Evaluate, TheJudgeDrawsItsOwnTrialAndThePlannerNeverSeesIt) {
+  const hand::HandModel hand = hand::HandModel::softhand();
+  EvaluationOptions o = small_inference_options(2);
+  o.choice.verify_top = 2;
+  const learn::GraspModels models = learn::learn_models(std::string(BASIN_DATA_DIR) + "/demos", hand);
+  const std::vector<objects::Object> objs = {objects::make_object("tumbler")};
+  const std::vector<TrialRecord> off = evaluate(models, hand, objs, o, {});
+  o.judge = true;
+  const std::vector<TrialRecord> on = evaluate(models, hand, objs, o, {});
+  const std::vector<TrialRecord> again = evaluate(models, hand, objs, o, {});
+  o.judge_ranges.friction_min = 0.2;
+  o.judge_ranges.friction_max = 0.3;
+  o.judge_ranges.mass_fraction = 0.5;
+  const std::vector<TrialRecord> slippery = evaluate(models, hand, objs, o, {});
+  ASSERT_EQ(off.size(), 2u);
+  for (std::size_t i = 0; i < off.size(); ++i) {
+    SCOPED_TRACE("placement " + std::to_string(i));
+    ASSERT_FALSE(off[i].grasp_type.empty());
+    EXPECT_FALSE(off[i].judged);
+    EXPECT_TRUE(off[i].judge_draw.empty());
+    for (const std::vector<TrialRecord>* run : {&on, &again, &slippery}) {
+      const TrialRecord& r = (*run)[i];
+      EXPECT_TRUE(r.judged);
+      EXPECT_EQ(r.grasp_type, off[i].grasp_type);
+      EXPECT_EQ(r.likelihood, off[i].likelihood);
+      EXPECT_EQ(r.rank, off[i].rank);
+      EXPECT_EQ(r.proxy_tried, off[i].proxy_tried);
+      EXPECT_EQ(r.proxy_lifted, off[i].proxy_lifted);
+      EXPECT_EQ(r.refined, off[i].refined);
+      EXPECT_EQ(r.success_lift, off[i].success_lift);
+      EXPECT_EQ(r.success_strict, off[i].success_strict);
+      EXPECT_EQ(r.displacement_m, off[i].displacement_m);
+      EXPECT_EQ(r.rotation_deg, off[i].rotation_deg);
+    }
+    EXPECT_EQ(again[i].judge_draw, on[i].judge_draw);
+    EXPECT_EQ(again[i].judged_lift, on[i].judged_lift);
+    EXPECT_EQ(again[i].judged_displacement_m, on[i].judged_displacement_m);
+    EXPECT_EQ(again[i].judged_rotation_deg, on[i].judged_rotation_deg);
+    EXPECT_NE(slippery[i].judge_draw, on[i].judge_draw);
+    EXPECT_NE(slippery[i].judged_displacement_m, on[i].judged_displacement_m);
+    EXPECT_EQ(on[i].judge_draw.rfind("friction ", 0), 0u) << on[i].judge_draw;
+    EXPECT_EQ(on[i].judge_draw.find(','), std::string::npos) << on[i].judge_draw;
+  }
+  EXPECT_NE(on[0].judge_draw, on[1].judge_draw);  // each placement its own draw
+}
+
 }  // namespace
 }  // namespace basin::eval

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "basin/core/error.hpp"
 #include "basin/eval/records.hpp"
 #include "basin/sim/trial.hpp"
 
@@ -22,8 +23,21 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,cloud_points,grasps,grasp_type,example,likelihood,"
             "success_lift,success_strict,displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,"
-            "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried");
+            "seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried,judged_lift,judged_strict,"
+            "judged_held,judged_displacement_m,judged_rotation_deg,judged_reason,judge_s,judge_draw");
   EXPECT_NE(csv.find("\"moved 0.2 m, then \"\"dropped\"\"\""), std::string::npos);
+  // the judge's eight columns are empty where it did not run, filled where it did
+  EXPECT_EQ(csv.substr(csv.size() - 9), ",,,,,,,,\n");
+  r.judged = true;
+  r.judged_lift = true;
+  r.judged_rotation_deg = 15.5;
+  r.judged_reason = "turned 15.5 deg";
+  r.judge_s = 1.25;
+  r.judge_draw = "friction 0.73; mass x1.12";
+  const std::string judged = records_csv({r});
+  const std::string tail = ",1,0,0,0,15.5,turned 15.5 deg,1.25,friction 0.73; mass x1.12\n";
+  ASSERT_GT(judged.size(), tail.size());
+  EXPECT_EQ(judged.substr(judged.size() - tail.size()), tail);
 }
 
 // A plan record survives its JSON bit for bit (the replay executes exactly the kept plan),
@@ -79,9 +93,9 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
     j["refinement"] = {{"refined", 6}, {"refine_tried", 21}};  // the last move (-z)
     EXPECT_EQ(parse_plan_record(j.dump(), "r.json").refined, 6);
     j["refinement"] = {{"refined", 7}, {"refine_tried", 21}};
-    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
+    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), FileError);
     j["refinement"] = {{"refined", -1}, {"refine_tried", 3}};
-    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), std::invalid_argument);
+    EXPECT_THROW(parse_plan_record(j.dump(), "r.json"), FileError);
   }
   // A record kept before the verification existed has none (0, 0, 0); a rank outside the
   // grasps tried is refused, naming the file.
@@ -95,7 +109,7 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   try {
     parse_plan_record(bad_rank.dump(), "bad.json");
     FAIL() << "a rank beyond the grasps tried was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
   }
   ASSERT_TRUE(back.grasp.has_value());
@@ -120,15 +134,16 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
     try {
       parse_plan_record(text, "bad.json");
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const std::invalid_argument& e) {
+    } catch (const FileError& e) {
       EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  refused("", "not JSON");
-  refused("[1, 2]", "not a plan record");
-  refused("{\"format_version\": 2}", "format_version 2");
-  refused("{\"format_version\": 1, \"object\": \"jug\"}", "not a plan record");
+  refused("", "empty file");
+  refused("[1, 2]", "a plan record must be a JSON object");
+  refused("{\"format_version\": 2}", "plan record format_version 2 is not supported");
+  refused("{\"format_version\": 1, \"object\": \"jug\"}", "missing field 'placement'");
+  refused("{\"format_version\": 1, \"object\": \"jug\", \"placement\": -1}", "placement: expected an integer in [0,");
   const std::string key = "\"world_T_wrist\": [";
   const std::size_t at = text.find(key);
   ASSERT_NE(at, std::string::npos);
@@ -136,7 +151,7 @@ TEST(PlanRecord, RoundTripsExactlyAndRefusesBadContent) {
   huge.replace(at, key.size(), key + "1e999, ");  // 8 values, the first one overflowing
   refused(huge, "1e999");
   short_pose.replace(at, key.size() + text.substr(at + key.size()).find(',') + 1, key);  // the first value dropped
-  refused(short_pose, "6 values, not 7");
+  refused(short_pose, "predicted.world_T_wrist: expected 7 numbers, got 6");
 }
 
 }  // namespace

@@ -108,7 +108,7 @@ TEST(Scene, InferredTrialSceneIsConsistent) {
   const TrialRecord with = run_placement(models, hand, cup, 0, o, {}, &detail);
   const TrialRecord without = run_placement(models, hand, cup, 0, o);
   auto untimed = [](TrialRecord r) {
-    r.infer_s = r.trial_s = 0.0;
+    r.infer_s = r.trial_s = r.judge_s = 0.0;
     return records_csv({r});
   };
   EXPECT_EQ(untimed(with), untimed(without))

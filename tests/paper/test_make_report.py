@@ -195,6 +195,32 @@ with tempfile.TemporaryDirectory() as d:
     assert "*Held* is a diagnostic beside it, not a verdict" in text, text
     assert "| cup | 0 | rim | 99.0 | no | no | 0.280 | turned 18.5 deg during the hold | yes | 4.7 cm, 18.5° |" in text, text
     assert "| vase | 0 | pinch | 98.0 | no | no | 0.240 | trial stopped | no | – |" in text, text
+    # the randomised judge: its rates beside the nominal ones, its ranges said, its verdicts per
+    # trial; a malformed entry is refused naming the file
+    held_rows = open(os.path.join(res, "reproduce.csv")).read()
+    with open(os.path.join(res, "reproduce.csv"), "w") as f:
+        lines = held_rows.splitlines()
+        f.write(lines[0] + ",rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried,judged_lift,judged_strict,"
+                "judged_held,judged_displacement_m,judged_rotation_deg,judged_reason,judge_s,judge_draw\n")
+        f.write(lines[1] + ",0,1,1,1,0,3,1,0,1,0.01,15.2,turned 15.2 deg,2,friction 0.6\n")
+        f.write(lines[2] + ",0,1,1,1,0,3,0,0,0,0.2,1,moved 20.0 cm during the hold,2,friction 0.9\n")
+        f.write(lines[3] + ",0,1,1,1,0,3,,,,,,,,\n")
+    summary["judge"] = {"friction": [0.5, 1.0], "mass_fraction": 0.25, "com_offset_m": 0.005, "pad_max_m": 0.006,
+                        "wrist_error": {"m": 0.002, "deg": 1.0},
+                        "lift": {"successes": 1, "trials": 3, "rate": 1 / 3, "wilson95": [0.0615, 0.7923]},
+                        "strict": {"successes": 0, "trials": 3, "rate": 0.0, "wilson95": [0.0, 0.5615]}}
+    text = report_with(summary, res, out)
+    assert "| basin, lift + hold, randomised judge | 1/3 | 33 % | [6 %, 79 %] |" in text, text
+    assert "| basin, strict, randomised judge | 0/3 | 0 % |" in text, text
+    assert "friction 0.5–1, mass ±25 %, centre of mass ±5 mm per axis, pad resistance 0–6 mm" in text, text
+    assert "| jug | 0 | handle | 121.2 | yes | yes | 0.250 |  | yes | 0.4 cm, 1.5° | yes | no |" in text, text
+    assert "| vase | 0 | pinch | 98.0 | no | no | 0.240 | trial stopped | no | – | – | – |" in text, text
+    summary["judge"] = {"lift": "one"}
+    json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
+    r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)
+    assert r.returncode != 0 and "judge" in r.stderr and "summary.json" in r.stderr, (r.returncode, r.stderr)
+    del summary["judge"]
+    open(os.path.join(res, "reproduce.csv"), "w").write(held_rows)
     summary["held"] = {"successes": "two"}
     json.dump(summary, open(os.path.join(res, "summary.json"), "w"))
     r = subprocess.run([sys.executable, script, "--results", res, "--out", out], capture_output=True, text=True)

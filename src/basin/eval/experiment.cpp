@@ -54,6 +54,11 @@ void EvaluationOptions::validate() const {
   if (!(wrist_error_m >= 0) || !std::isfinite(wrist_error_m) || !(wrist_error_rad >= 0) || !std::isfinite(wrist_error_rad))
     throw std::invalid_argument("evaluation: wrist_error_m and wrist_error_rad must be finite and >= 0, got " +
                                 std::to_string(wrist_error_m) + " and " + std::to_string(wrist_error_rad));
+  try {
+    judge_ranges.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("evaluation: ") + e.what());
+  }
   choice.validate();
   if (choice.audits() && !replay_plans.empty())
     throw std::invalid_argument("evaluation: choice.audit_top with replay_plans (a replay keeps only the executed plan of '" +
@@ -300,6 +305,28 @@ void execute_plan(const hand::HandModel& hand, const Sensed& s, const Plan& plan
   }
 }
 
+// Step 5: the randomised judge's trial of the same plan (EvaluationOptions::judge): physics,
+// object and error of execution drawn from the trial's stream 5, which nothing else draws from.
+void judge_plan(const hand::HandModel& hand, const Sensed& s, const Plan& plan, const EvaluationOptions& options,
+                TrialRecord* rec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Rng rng = s.stream.split(5);
+  const sim::JudgeDraw draw = sim::draw_judge(options.judge_ranges, rng);
+  sim::TrialOptions trial = sim::judged_options(options.trial, draw);
+  trial.record_interval = 0.0;
+  const sim::TrialResult verdict =
+      sim::run_trial(hand, sim::judged_object(s.placed, draw), sim::judged_grasp(plan.executed, draw), trial);
+  rec->judged = true;
+  rec->judged_lift = verdict.success_lift;
+  rec->judged_strict = verdict.success_strict;
+  rec->judged_held = verdict.held;
+  rec->judged_displacement_m = verdict.displacement_m;
+  rec->judged_rotation_deg = verdict.rotation_deg;
+  rec->judged_reason = verdict.reason;
+  rec->judge_s = seconds_since(t0);
+  rec->judge_draw = sim::describe(draw);
+}
+
 }  // namespace
 
 TrialRecord run_placement(const learn::GraspModels& models, const hand::HandModel& hand, const objects::Object& object,
@@ -318,6 +345,7 @@ TrialRecord run_placement(const learn::GraspModels& models, const hand::HandMode
                                        ? plan_trial(models, hand, s, placement, options, progress, &rec)
                                        : replayed_plan(hand, object.name, placement, options, &rec);
   if (plan) execute_plan(hand, s, *plan, options, &rec, detail);
+  if (plan && options.judge) judge_plan(hand, s, *plan, options, &rec);
   return rec;
 }
 
@@ -332,6 +360,9 @@ std::string progress_line(const TrialRecord& r, int index, int total) {
                 total, r.object.c_str(), r.placement, r.grasp_type.empty() ? "no grasp" : r.grasp_type.c_str(),
                 r.success_lift ? "yes" : "no", r.success_strict ? "yes" : "no", r.infer_s, r.trial_s);
   std::string text = line;
+  if (r.judged) {
+    text += std::string("; judged: lift ") + (r.judged_lift ? "yes" : "no") + ", strict " + (r.judged_strict ? "yes" : "no");
+  }
   if (r.proxy_tried > 0) {
     char v[128];
     std::snprintf(v, sizeof v, "; verified: rank %d after %d proxy trial(s)%s (%.1f s)", r.rank, r.proxy_tried,

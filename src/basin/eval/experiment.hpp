@@ -43,6 +43,7 @@
 #include "basin/infer/pipeline.hpp"
 #include "basin/learn/grasp_model.hpp"
 #include "basin/objects/object.hpp"
+#include "basin/sim/judge.hpp"
 #include "basin/sim/trial.hpp"
 
 namespace basin::eval {
@@ -86,6 +87,14 @@ struct EvaluationOptions {
   double wrist_error_m = 0.0;
   double wrist_error_rad = 0.0;
   std::uint64_t wrist_error_seed = 1;
+  /// The randomised judge (sim/judge.hpp), on by default: every executed plan is executed a
+  /// second time under physics and an error of execution drawn from `judge_ranges`, from a
+  /// stream of (seed, object, placement) that no other draw uses (so a replay draws the same);
+  /// the record's judged_* columns. The nominal trial (success_lift, success_strict, under
+  /// `trial` and the optional wrist error above) and the choice's proxy trials never see the
+  /// draw. Off: one trial per plan, the judged columns empty.
+  bool judge = true;
+  sim::JudgeRanges judge_ranges;
   /// The choice after inference (choice/options.hpp; all off by default: the paper's
   /// "execute the best grasp"): the verification, the candidate audit and the refinement on
   /// the proxy guessed from the trial's cloud, their trials under `trial`'s lift test. The

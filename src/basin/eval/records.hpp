@@ -55,6 +55,19 @@ struct TrialRecord {
   /// trials it ran (its time is in verify_s).
   int refined = 0;
   int refine_tried = 0;
+  /// The randomised judge (EvaluationOptions::judge): the executed plan run once more under
+  /// physics and an error of execution drawn for this trial (sim/judge.hpp). Its verdicts and
+  /// diagnostics as above, its wall time, and the draw in one line (sim::describe). judged is
+  /// false where it did not run (no plan, or the judge off): the columns are then empty.
+  bool judged = false;
+  bool judged_lift = false;
+  bool judged_strict = false;
+  bool judged_held = false;
+  double judged_displacement_m = 0.0;
+  double judged_rotation_deg = 0.0;
+  std::string judged_reason;
+  double judge_s = 0.0;
+  std::string judge_draw;
   /// The candidate audit's rows (choice::ChoiceOptions::audit_top; empty without it), by rank.
   std::vector<choice::CandidateRecord> candidates;
 };
@@ -62,9 +75,11 @@ struct TrialRecord {
 /// results.csv: header `object,placement,azimuth_deg,shift_x_m,shift_y_m,coverage,
 /// cloud_points,grasps,grasp_type,example,likelihood,success_lift,success_strict,
 /// displacement_m,rotation_deg,reason,infer_s,trial_s,held,seat_displacement_m,
-/// seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried` (successes and held 1/0; empty
-/// where undefined; the diagnostic and verification columns last, so readers of the older
-/// header keep working).
+/// seat_rotation_deg,rank,proxy_tried,proxy_lifted,verify_s,refined,refine_tried,judged_lift,
+/// judged_strict,judged_held,judged_displacement_m,judged_rotation_deg,judged_reason,judge_s,
+/// judge_draw` (successes and held 1/0; empty where undefined, the judged columns where the
+/// judge did not run; the diagnostic, verification and judge columns last, so readers of an
+/// older header keep working).
 std::string records_csv(const std::vector<TrialRecord>& records);
 
 /// audit.csv: one row per audited candidate, trials in order, header `object,placement,rank,
@@ -101,8 +116,9 @@ struct PlanRecord {
   int refined = 0;       ///< TrialRecord::refined, refine_tried (the local refinement)
   int refine_tried = 0;
 };
+inline constexpr int kPlanRecordFormatVersion = 1;
 std::string plan_record_json(const PlanRecord& record);
-/// Parses plan_record_json's output; std::invalid_argument naming `name` for bad content.
+/// Parses plan_record_json's output; a basin::FileError "<name>: <field>: <what>" for bad content.
 PlanRecord parse_plan_record(const std::string& json_text, const std::string& name);
 
 }  // namespace basin::eval

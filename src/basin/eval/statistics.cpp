@@ -29,6 +29,10 @@ Rate rate_of(const std::vector<TrialRecord>& records, bool TrialRecord::*outcome
 
 Rate lift_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::success_lift); }
 Rate strict_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::success_strict); }
+Rate judged_lift_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::judged_lift); }
+Rate judged_strict_rate(const std::vector<TrialRecord>& records) {
+  return rate_of(records, &TrialRecord::judged_strict);
+}
 Rate held_rate(const std::vector<TrialRecord>& records) { return rate_of(records, &TrialRecord::held); }
 
 }  // namespace basin::eval

@@ -17,6 +17,10 @@ struct Rate {
 Rate wilson(int successes, int trials, double z = 1.959963984540054);
 Rate lift_rate(const std::vector<TrialRecord>& records);
 Rate strict_rate(const std::vector<TrialRecord>& records);
+/// The randomised judge's lift and strict rates (TrialRecord::judged_*), over every record: a
+/// record the judge did not run counts as a failure, as a trial without a plan does.
+Rate judged_lift_rate(const std::vector<TrialRecord>& records);
+Rate judged_strict_rate(const std::vector<TrialRecord>& records);
 /// The `held` diagnostic's rate (not a verdict of the protocol).
 Rate held_rate(const std::vector<TrialRecord>& records);
 

@@ -71,6 +71,24 @@ bool JsonReader::boolean(const json& object, const char* key, const std::string&
   return v.get<bool>();
 }
 
+std::int64_t JsonReader::integer(const json& object, const char* key, const std::string& where, std::int64_t lo,
+                                std::int64_t hi) const {
+  const json& v = at(object, key, where);
+  const std::string path = field_path(where, key);
+  if (!v.is_number_integer() || (v.is_number_unsigned() && (hi < 0 || v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))))
+    fail(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown(v));
+  const std::int64_t i = v.get<std::int64_t>();
+  if (i < lo || i > hi)
+    fail(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown(v));
+  return i;
+}
+
+std::uint64_t JsonReader::unsigned_integer(const json& object, const char* key, const std::string& where) const {
+  const json& v = at(object, key, where);
+  if (!v.is_number_unsigned()) fail(field_path(where, key), "expected an integer >= 0, got " + shown(v));
+  return v.get<std::uint64_t>();
+}
+
 std::string JsonReader::text(const json& value, const std::string& where) const {
   if (!value.is_string()) fail(where, "expected a string, got " + shown(value));
   return value.get<std::string>();

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -43,6 +44,11 @@ class JsonReader {
   double number(const nlohmann::json& value, const std::string& where) const;
   double number(const nlohmann::json& object, const char* key, const std::string& where) const;
   bool boolean(const nlohmann::json& object, const char* key, const std::string& where) const;
+  /// An integer (a JSON number without fraction or exponent) in [lo, hi].
+  std::int64_t integer(const nlohmann::json& object, const char* key, const std::string& where, std::int64_t lo,
+                       std::int64_t hi) const;
+  /// A non-negative integer of up to 64 bits (a seed, a count).
+  std::uint64_t unsigned_integer(const nlohmann::json& object, const char* key, const std::string& where) const;
   std::string text(const nlohmann::json& value, const std::string& where) const;
   std::string text(const nlohmann::json& object, const char* key, const std::string& where) const;
   /// An array; of exactly `size` elements unless `size` is 0.

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basin/core/log_math.hpp"
+#include "basin/formats/json_io.h"
 #include "basin/hand/geometry.hpp"
 #include "basin/hand/kinematics.hpp"
 #include "basin/hand/synergy.hpp"
@@ -440,12 +441,6 @@ InferResult infer(const learn::GraspModels& models, const cloud::PointCloud& clo
 
 // --- output ----------------------------------------------------------------------------------
 
-namespace {
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-}  // namespace
-
 formats::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandModel& hand, const std::string& object,
                              formats::MotorProfile motor) {
   formats::GraspPlan plan;
@@ -469,25 +464,22 @@ formats::GraspPlan to_grasp_plan(const InferResult& result, const hand::HandMode
     out.joint_names = joint_names;
     out.comment = "basin infer: normalised log-likelihood (Eq. 24) " + fmt("%.6g", g.likelihood());
     nlohmann::json terms;
-    terms["config"] = number_or_null(g.terms.config);
-    terms["query"] = number_or_null(g.terms.query);
-    terms["collision"] = number_or_null(g.terms.collision);
+    terms["config"] = formats::number_or_null(g.terms.config);
+    terms["query"] = formats::number_or_null(g.terms.query);
+    terms["collision"] = formats::number_or_null(g.terms.collision);
     terms["query_weight"] = g.terms.query_weight;
-    terms["normalised_query"] = number_or_null(g.terms.query_weight * g.terms.query);
+    terms["normalised_query"] = formats::number_or_null(g.terms.query_weight * g.terms.query);
     nlohmann::json per_link = nlohmann::json::object();
     for (std::size_t i = 0; i < g.terms.per_link.size() && i < g.query_links.size(); ++i)
-      per_link[g.query_links[i]] = number_or_null(g.terms.per_link[i]);
+      per_link[g.query_links[i]] = formats::number_or_null(g.terms.per_link[i]);
     terms["per_link"] = per_link;
     terms["penetration_m"] = g.terms.penetration;
-    const Pose& p = g.world_T_wrist;
-    const nlohmann::json wrist = {p.position.x(),   p.position.y(),   p.position.z(),  p.rotation.w(),
-                                  p.rotation.x(), p.rotation.y(), p.rotation.z()};
     out.extra.emplace_back("example", nlohmann::json(g.example_id).dump());
     out.extra.emplace_back("trajectory",
                            nlohmann::json{{"example", g.trajectory.example}, {"index", g.trajectory.trajectory}}.dump());
-    out.extra.emplace_back("likelihood", number_or_null(g.likelihood()).dump());
+    out.extra.emplace_back("likelihood", formats::number_or_null(g.likelihood()).dump());
     out.extra.emplace_back("terms", terms.dump());
-    out.extra.emplace_back("wrist_pose", wrist.dump());
+    out.extra.emplace_back("wrist_pose", formats::pose_json(g.world_T_wrist).dump());
     out.extra.emplace_back("seed", nlohmann::json{{"index", g.seed}, {"link", hand.link(g.seed_link).name}}.dump());
     plan.grasps.push_back(with_motor_profile(std::move(out), motor));
   }
