@@ -325,7 +325,7 @@ struct Scene {
 };
 
 Scene sense_object(const BenchOptions& o, const Workload& w, std::size_t i) {
-  const objects::Object object = w.paths.empty() ? objects::make_object(w.names[i], catalogue_options(o.pad))
+  const objects::Object object = w.paths.empty() ? named_object(w.names[i], o.pad, "bench")
                                                  : load_user_mesh(w.names[i], o.import, "bench");
   Scene s{w.paths.empty() ? object.name : safe_name(w.names[i]), eval::place_object(object, 0, o.seed), {}};
   Rng sense_rng = Rng(o.seed).split(kSenseStream).split(i);
@@ -488,7 +488,7 @@ void add_bench_command(CLI::App& app) {
       "              --seeds-per-type 1000 --query-kernels 2000 --no-disturbances --out bench-small\n"
       "  basin bench --models models --meshes scans/ --scale 0.001 --optimizers sa,crs2 --budget 50000 --out bench-scans");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | dev | validation | all");
+  sub->add_option("--objects", opts->objects, "object names, comma separated (the catalogue's, or the real scanned meshes' of data/objects/real), or train | test | extra | dev | validation | all | real");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--optimizers", opts->optimizers, "comma separated: " + known)->capture_default_str();

@@ -12,7 +12,8 @@
 // the best K that lifts a proxy body guessed from the cloud executed with the trial protocol of
 // sim/trial.hpp (lift, hold, six disturbances unless --no-disturbances). The same loop serves
 // `basin reproduce`.
-// --objects takes catalogue names, comma separated, or a set name: train, test, extra, dev, validation, all.
+// --objects takes object names, comma separated, or a set name: train, test, extra, dev, validation, all,
+// real (the real scanned meshes of data/objects/real, each with its mass side-car).
 // --meshes takes every .obj, .stl and .ply file of a folder (sorted by name).
 // --scenes DIR writes one scene per trial, DIR/<object>__p<k>.json (eval::scene_json: the
 // cloud, the predicted and the simulated hand, the object, the verdict) for
@@ -96,7 +97,6 @@ void run_evaluate(const EvaluateOptions& o) {
   }
 
   infer::InferOptions options = workload_options(o.seeds_per_type, o.query_kernels, o.steps, o.threads, o.collision_alpha);
-  options.top = 1;
   options.select_across_types = selection_across_types(o.selection);
   check_reachability_options(o.reachability);
   options.reachability = o.reachability;
@@ -122,7 +122,7 @@ void run_evaluate(const EvaluateOptions& o) {
 
   std::vector<objects::Object> objs;
   for (const std::string& name : names)
-    objs.push_back(paths.empty() ? objects::make_object(name, catalogue_options(o.pad)) : load_user_mesh(name, o.import, "evaluate"));
+    objs.push_back(paths.empty() ? named_object(name, o.pad, "evaluate") : load_user_mesh(name, o.import, "evaluate"));
   eval::TrialObserver observer;
   if (!o.scenes.empty()) {
     std::error_code ec;
@@ -153,15 +153,16 @@ void add_evaluate_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("evaluate", "sense -> infer -> execute over a set of objects -> success table (CSV)");
   sub->footer(
       "Each object is placed on the table (placement 0 at its rest pose, further placements turned by a\n"
-      "random azimuth and shifted by up to 2 cm), seen once by the default camera, grasped by the best\n"
-      "grasp `basin infer` finds, and tested by the trial of `basin execute`. The last line printed gives\n"
-      "the success rates.\n"
+      "random azimuth and shifted by up to 2 cm), seen once by the default camera, and grasped by the\n"
+      "method `basin reproduce` runs, at the same defaults: inference, the verification (--verify) and the\n"
+      "refinement (--refine) on a proxy body, then the trial of `basin execute`, under the nominal physics\n"
+      "and under the randomised judge (--no-judge: the first only). The last lines printed give the rates.\n"
       "Examples:\n"
       "  basin evaluate --models models --objects test --out results.csv\n"
       "  basin evaluate --models models --objects mug_round,jug --placements 3 --seed 2 --out results.csv\n"
       "  basin evaluate --models models --meshes scans/ --scale 0.001 --out results.csv");
   sub->add_option("--models", opts->models, "folder holding models.json (or the file itself)")->required();
-  sub->add_option("--objects", opts->objects, "catalogue names, comma separated, or train | test | extra | dev | validation | all");
+  sub->add_option("--objects", opts->objects, "object names, comma separated (the catalogue's, or the real scanned meshes' of data/objects/real), or train | test | extra | dev | validation | all | real");
   sub->add_option("--meshes", opts->meshes, "a folder of meshes (.obj, .stl, .ply), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--meshes");
   sub->add_option("--placements", opts->placements, "placements per object")->capture_default_str();

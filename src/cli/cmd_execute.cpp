@@ -87,7 +87,7 @@ void run_execute(const ExecuteOptions& o, const CLI::App& sub) {
   const bool moved = o.wrist_error.metres > 0 || o.wrist_error.degrees > 0;
   const formats::Grasp& planned = plan.grasps[static_cast<std::size_t>(o.index)];
   const formats::Grasp grasp = moved ? formats::with_wrist_error(planned, error) : planned;
-  const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : objects::make_object(o.object, catalogue_options(o.pad));
+  const objects::Object object = o.object.empty() ? load_user_mesh(o.mesh, o.import, "execute") : named_object(o.object, o.pad, "execute");
   std::fprintf(stderr, "execute: grasp %d (%s) of %s on %s...\n", o.index, grasp.type.c_str(), o.grasp.c_str(), object.name.c_str());
   if (moved)
     std::fprintf(stderr, "execute: the wrist trajectory moved by %.2f mm and turned by %.3f deg (--wrist-error-seed %llu)\n",
@@ -133,7 +133,7 @@ void add_execute_command(CLI::App& app) {
       "  basin execute --grasp plan.json --index 2 --mesh scan.stl --scale 0.001 --record run.csv --out trial.json");
   sub->add_option("--grasp", opts->grasp, "grasp plan (JSON, format_version 1)")->required();
   sub->add_option("--index", opts->index, "which grasp of the plan (0-based)")->capture_default_str();
-  sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
+  sub->add_option("--object", opts->object, "object name: the catalogue's or a real scanned mesh's (see basin objects --list)");
   sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--mesh");
   add_pad_options(sub, &opts->pad);

@@ -41,18 +41,22 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 }
 
 void list_objects(const ObjectsOptions& o) {
-  if (!o.set.empty() && o.set != "train" && o.set != "test" && o.set != "extra" && o.set != "dev" && o.set != "validation")
-    throw UsageError("--set must be train, test, extra, dev or validation, got '" + o.set + "'");
+  if (!o.set.empty() && o.set != "train" && o.set != "test" && o.set != "extra" && o.set != "dev" && o.set != "validation" &&
+      o.set != "real")
+    throw UsageError("--set must be train, test, extra, dev, validation or real, got '" + o.set + "'");
   const std::vector<std::string> names = o.set.empty()            ? objects::catalogue_names()
                                          : o.set == "validation" ? objects::validation_names()
+                                         : o.set == "real"       ? real_object_names()
                                                                  : objects::catalogue_names(o.set);
+  // a real scanned mesh is in no catalogue set (a mesh's set is "user"): it is listed as "real"
+  auto set_of = [&o](const objects::Object& ob) { return o.set == "real" ? std::string("real") : ob.set; };
   if (o.json) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& name : names) {
-      const objects::Object ob = objects::make_object(name);
+      const objects::Object ob = named_object(name, PadFriction{}, "objects");
       const Eigen::Vector3d d = ob.dimensions();
       all.push_back({{"name", ob.name},
-                     {"set", ob.set},
+                     {"set", set_of(ob)},
                      {"sealed", ob.sealed},
                      {"description", ob.description},
                      {"grasp_types", ob.grasp_types},
@@ -68,14 +72,14 @@ void list_objects(const ObjectsOptions& o) {
     std::cout << all.dump(2) << "\n";
     return;
   }
-  std::printf("%-14s %-6s %-6s %-23s %8s %6s %6s  %s\n", "name", "set", "body", "dimensions x y z (m)", "mass(kg)",
+  std::printf("%-20s %-6s %-6s %-23s %8s %6s %6s  %s\n", "name", "set", "body", "dimensions x y z (m)", "mass(kg)",
               "tris", "shapes", "grasps");
   for (const auto& name : names) {
-    const objects::Object ob = objects::make_object(name);
+    const objects::Object ob = named_object(name, PadFriction{}, "objects");
     const Eigen::Vector3d d = ob.dimensions();
     char dims[64];
     std::snprintf(dims, sizeof dims, "%.3f %.3f %.3f", d.x(), d.y(), d.z());
-    std::printf("%-14s %-6s %-6s %-23s %8.3f %6zu %6zu  %s\n", ob.name.c_str(), ob.set.c_str(),
+    std::printf("%-20s %-6s %-6s %-23s %8.3f %6zu %6zu  %s\n", ob.name.c_str(), set_of(ob).c_str(),
                 ob.sealed ? "sealed" : "open", dims, ob.mass_kg, ob.mesh.triangles.size(), ob.shapes.size(),
                 join(ob.grasp_types, ",").c_str());
   }
@@ -159,7 +163,7 @@ void add_objects_command(CLI::App& app) {
   sub->add_flag("--list", opts->list,
                 "list the catalogue: name, set, body (open vessel or sealed body), dimensions, mass, triangles, shapes, "
                 "grasp types");
-  sub->add_option("--set", opts->set, "with --list: only this set (train, test, extra, dev; or validation: the training, extra and last three test objects)");
+  sub->add_option("--set", opts->set, "with --list: only this set (train, test, extra, dev; validation: the training, extra and last three test objects; real: the real scanned meshes of data/objects/real)");
   sub->add_flag("--json", opts->json, "with --list: print JSON instead of a table");
   sub->add_option("--export", opts->export_name, "NAME: write this object's mesh to --out");
   sub->add_option("--out", opts->out, "output mesh file; the format follows the extension (.obj, .ply, .stl)");

@@ -138,7 +138,7 @@ void add_options(CLI::App* sub, ReproduceOptions* o) {
                   "paper/results: regenerate them with --out paper/results)")
       ->capture_default_str();
   sub->add_option("--demos", o->demos, "demonstration set folder (default: the shipped data/demos)");
-  sub->add_option("--objects", o->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all); "
+  sub->add_option("--objects", o->objects, "comma-separated object names or sets (train, test, extra, dev, validation, all, real: the real scanned meshes); "
                                            "default: the paper's 15, the first 15 test objects; validation: the "
                                            "others (train, extra, the rest of test), for deciding on changes");
   sub->add_option("--placements", o->placements, "poses and views per object (> 1: rates with 95% Wilson intervals)")
@@ -243,7 +243,7 @@ Workload prepare(const ReproduceOptions& o) {
   Workload w;
   w.evaluation = evaluation_options(o);
   w.names = o.objects.empty() ? objects::paper_test_names() : catalogue_selection(o.objects);  // names and sets
-  for (const std::string& n : w.names) w.objects.push_back(objects::make_object(n, catalogue_options(o.pad)));
+  for (const std::string& n : w.names) w.objects.push_back(named_object(n, o.pad, "reproduce"));
   const std::string demos = o.demos.empty() ? data_path("demos") : o.demos;
   std::cerr << "basin reproduce: learning from " << demos << "\n";
   w.models = learn::learn_models(demos, w.hand, o.learn);

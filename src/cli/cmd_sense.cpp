@@ -44,7 +44,7 @@ void run_sense(const SenseOptions& o) {
   o.camera.validate();  // std::invalid_argument naming the field: exit 2
 
   const objects::Object object =
-      o.object.empty() ? load_user_mesh(o.mesh, o.import, "sense") : objects::make_object(o.object);
+      o.object.empty() ? load_user_mesh(o.mesh, o.import, "sense") : named_object(o.object, PadFriction{}, "sense");
   const cloud::CameraParams camera = objects::camera_looking_at(object, o.camera);
   Rng rng(o.seed);
   const cloud::SensedCloud sensed = cloud::sense(objects::world_mesh(object), camera, rng);
@@ -73,7 +73,7 @@ void add_sense_command(CLI::App& app) {
       "Examples:\n"
       "  basin sense --object mug_round --out mug.pcd\n"
       "  basin sense --mesh scan.stl --scale 0.001 --azimuth 120 --noise 0.001 --seed 7 --out scan.ply");
-  sub->add_option("--object", opts->object, "catalogue object name (see basin objects --list)");
+  sub->add_option("--object", opts->object, "object name: the catalogue's or a real scanned mesh's (see basin objects --list)");
   sub->add_option("--mesh", opts->mesh, "a mesh file (OBJ, STL, PLY), metres after --scale, up along --up (default +z)");
   add_mesh_import_options(sub, &opts->import, "--mesh");
   sub->add_option("--azimuth", opts->camera.azimuth_deg, "camera azimuth, degrees about +z from +x")->capture_default_str();

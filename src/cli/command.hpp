@@ -46,10 +46,17 @@ void add_planned_command(CLI::App& app, const std::string& name, const std::stri
 /// "a,b,,c" → {"a", "b", "c"}.
 std::vector<std::string> split_list(const std::string& list);
 
-/// Catalogue object names from a comma-separated list of names and set names (train, test,
-/// extra, all), in order. An unknown name throws std::invalid_argument listing the valid
-/// ones; a list naming no object throws UsageError.
+/// Object names from a comma-separated list of names and set names, in order: the
+/// catalogue's sets (train, test, extra, dev, validation, all) and `real`, the real scanned
+/// meshes shipped in data/objects/real (real_object_names). An unknown name throws
+/// std::invalid_argument listing the valid ones; a list naming no object throws UsageError.
 std::vector<std::string> catalogue_selection(const std::string& list);
+
+/// The real scanned objects shipped in data/objects/real: their names (the meshes' file
+/// stems, sorted), whether a name is one, and its mesh file.
+std::vector<std::string> real_object_names();
+bool is_real_object_name(const std::string& name);
+std::string real_object_mesh(const std::string& name);
 
 /// The models file of a --models argument: the path itself if it ends in .json, else
 /// PATH/models.json (basin learn's output folder).
@@ -201,6 +208,9 @@ objects::MeshImport mesh_import_with_sidecar(const std::string& mesh_path, const
 /// "<command>: <path>: X x Y x Z m, M kg (<material>)" so that a wrong unit, up axis or mass
 /// shows before a run; a mesh that would topple from its rest pose gets a warning naming --up.
 objects::Object load_user_mesh(const std::string& path, const objects::MeshImport& import, const std::string& command);
+/// A name of catalogue_selection's as an object: a catalogue object made with the walls'
+/// box width of `pad`, or a real scanned mesh loaded with its side-car (load_user_mesh).
+objects::Object named_object(const std::string& name, const PadFriction& pad, const std::string& command);
 
 /// The .obj, .stl and .ply files directly in `folder`, sorted by path. Throws basin::FileError
 /// if `folder` is not a folder or holds no such file.

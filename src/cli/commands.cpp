@@ -39,15 +39,42 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
       for (const std::string& c : objects::catalogue_names(n)) names.push_back(c);
     } else if (n == "validation") {
       for (const std::string& c : objects::validation_names()) names.push_back(c);
-    } else if (objects::is_catalogue_name(n)) {
+    } else if (n == "real") {
+      for (const std::string& c : real_object_names()) names.push_back(c);
+    } else if (objects::is_catalogue_name(n) || is_real_object_name(n)) {
       names.push_back(n);
     } else {
-      objects::make_object(n);  // throws std::invalid_argument naming the valid names
+      try {
+        objects::make_object(n);  // throws std::invalid_argument naming the valid names
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string(e.what()) +
+                                    "; sets: train, test, extra, dev, validation, all, real; the real scanned "
+                                    "objects: basin objects --list --set real");
+      }
     }
   }
   if (names.empty()) throw UsageError("the object list '" + list + "' names no object");
   return names;
 }
+
+std::vector<std::string> real_object_names() {
+  const std::string folder = data_path("objects/real");
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+    if (entry.is_regular_file() && entry.path().extension() == ".ply") names.push_back(entry.path().stem().string());
+  if (ec || names.empty()) throw FileError(folder, "holds no real object meshes (.ply)");
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool is_real_object_name(const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos || name.find('.') != std::string::npos) return false;
+  std::error_code ec;
+  return std::filesystem::is_regular_file(real_object_mesh(name), ec);
+}
+
+std::string real_object_mesh(const std::string& name) { return data_path("objects/real/" + name + ".ply"); }
 
 formats::MotorProfile motor_profile_option(const std::string& name) {
   try {
@@ -370,6 +397,12 @@ objects::Object load_user_mesh(const std::string& path, const objects::MeshImpor
                  "is --up %s the mesh's up axis?\n",
                  command.c_str(), object.name.c_str(), import.up.c_str());
   return object;
+}
+
+objects::Object named_object(const std::string& name, const PadFriction& pad, const std::string& command) {
+  if (!objects::is_catalogue_name(name) && is_real_object_name(name))
+    return load_user_mesh(real_object_mesh(name), objects::MeshImport{}, command);
+  return objects::make_object(name, catalogue_options(pad));
 }
 
 std::vector<std::string> mesh_files_in(const std::string& folder) {

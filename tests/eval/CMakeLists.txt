@@ -28,3 +28,10 @@ add_test(NAME eval.reproduce_same_verdicts
           -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/expected/reproduce_verdicts.csv
           -P ${CMAKE_CURRENT_SOURCE_DIR}/same_verdicts.cmake)
 set_tests_properties(eval.reproduce_same_verdicts PROPERTIES LABELS cli FIXTURES_REQUIRED reproduce_jobs_run)
+# One method: basin evaluate gives reproduce's rows for the same objects.
+add_test(NAME eval.evaluate_is_reproduce
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:basin> -DDEMOS=${PROJECT_SOURCE_DIR}/data/demos
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/evaluate-is-reproduce
+          -DRUN=${CMAKE_CURRENT_BINARY_DIR}/reproduce-jobs/jobs1/reproduce.csv
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_is_reproduce.cmake)
+set_tests_properties(eval.evaluate_is_reproduce PROPERTIES LABELS cli TIMEOUT 900 FIXTURES_REQUIRED reproduce_jobs_run)

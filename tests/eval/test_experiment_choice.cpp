@@ -264,7 +264,7 @@ TEST(Evaluate, TheJudgeDrawsItsOwnTrialAndThePlannerNeverSeesIt) {
     EXPECT_NE(slippery[i].judge_draw, on[i].judge_draw);
     EXPECT_NE(slippery[i].judged_displacement_m, on[i].judged_displacement_m);
     EXPECT_EQ(on[i].judge_draw.rfind("friction ", 0), 0u) << on[i].judge_draw;
-    EXPECT_EQ(on[i].judge_draw.find(','), std::string::npos) << on[i].judge_draw;
+    EXPECT_EQ(on[i].judge_draw.find_first_of(",;"), std::string::npos) << on[i].judge_draw;
   }
   EXPECT_NE(on[0].judge_draw, on[1].judge_draw);  // each placement its own draw
 }

@@ -33,9 +33,9 @@ TEST(Records, CsvHasTheDocumentedHeaderAndQuotesReasons) {
   r.judged_rotation_deg = 15.5;
   r.judged_reason = "turned 15.5 deg";
   r.judge_s = 1.25;
-  r.judge_draw = "friction 0.73; mass x1.12";
+  r.judge_draw = "friction 0.73 | mass x1.12";
   const std::string judged = records_csv({r});
-  const std::string tail = ",1,0,0,0,15.5,turned 15.5 deg,1.25,friction 0.73; mass x1.12\n";
+  const std::string tail = ",1,0,0,0,15.5,turned 15.5 deg,1.25,friction 0.73 | mass x1.12\n";
   ASSERT_GT(judged.size(), tail.size());
   EXPECT_EQ(judged.substr(judged.size() - tail.size()), tail);
 }

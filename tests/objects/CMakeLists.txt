@@ -27,7 +27,10 @@ basin_objects_cli_test(list_json 0 MATCH "\"name\": \"saucepan\"" ARGS objects -
 basin_objects_cli_test(list_validation 0 MATCH "^name[^\n]*\ncolander [^\n]*\nsaucepan [^\n]*\nbowl_small .*\nice_bucket +test"
                        ARGS objects --list --set validation)
 basin_objects_cli_test(list_dev 0 MATCH "^name[^\n]*\ntea_mug +dev " ARGS objects --list --set dev)
-basin_objects_cli_test(list_bad_set 2 MATCH "--set must be train, test, extra, dev or validation" ARGS objects --list --set nosuch)
+basin_objects_cli_test(list_bad_set 2 MATCH "--set must be train, test, extra, dev, validation or real" ARGS objects --list --set nosuch)
+# real: the 20 real scanned meshes of data/objects/real, with their masses from the side-cars
+basin_objects_cli_test(list_real 0 MATCH "^name[^\n]*\n002_master_chef_can +real +[a-z]+ +[0-9.]+ [0-9.]+ [0-9.]+ +0\.414 .*\n077_rubiks_cube +real"
+                       ARGS objects --list --set real)
 basin_objects_cli_test(no_action 2 MATCH "--list" ARGS objects)
 basin_objects_cli_test(export_ply 0 MATCH "triangles" PRODUCES ${o}/jug.ply SETUP objects_jug_ply
                        ARGS objects --export jug --out ${o}/jug.ply)
@@ -41,6 +44,8 @@ basin_objects_cli_test(sense_object 0 LAST "^coverage: 0\\.[0-9][0-9][0-9]$" PRO
                        ARGS sense --object mug_round --seed 3 --out ${o}/mug.pcd)
 basin_objects_cli_test(sense_mesh 0 LAST "^coverage: 0\\.[0-9][0-9][0-9]$" PRODUCES ${o}/jug_view.ply REQUIRES objects_jug_ply
                        ARGS sense --mesh ${o}/jug.ply --azimuth 120 --elevation 35 --distance 0.7 --noise 0.001 --out ${o}/jug_view.ply)
+basin_objects_cli_test(sense_real_object 0 LAST "^coverage: 0\\.[0-9][0-9][0-9]$" PRODUCES ${o}/apple.pcd
+                       ARGS sense --object 013_apple --seed 3 --out ${o}/apple.pcd)
 basin_objects_cli_test(sense_unknown_object 2 MATCH "unknown object 'nosuch'" LEAVES_NO ${o}/nosuch.pcd
                        ARGS sense --object nosuch --out ${o}/nosuch.pcd)
 basin_objects_cli_test(sense_missing_mesh 1 MATCH "missing.ply" LEAVES_NO ${o}/missing_view.pcd

@@ -59,7 +59,7 @@ formats::Grasp judged_grasp(const formats::Grasp& grasp, const JudgeDraw& draw) 
 
 std::string describe(const JudgeDraw& draw) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "friction %.2f; mass x%.2f; com (%+.1f %+.1f %+.1f) mm; pads %.1f/%.1f mm; wrist %.1f mm %.1f deg",
+  std::snprintf(buf, sizeof buf, "friction %.2f | mass x%.2f | com (%+.1f %+.1f %+.1f) mm | pads %.1f/%.1f mm | wrist %.1f mm %.1f deg",
                 draw.friction, draw.mass_scale, 1000 * draw.com_offset.x(), 1000 * draw.com_offset.y(),
                 1000 * draw.com_offset.z(), 1000 * draw.pad_rolling, 1000 * draw.pad_spinning,
                 1000 * draw.wrist.shift.norm(), draw.wrist.rotation.norm() * 180.0 / M_PI);

@@ -69,8 +69,8 @@ TrialOptions judged_options(TrialOptions options, const JudgeDraw& draw);
 /// `grasp` with the draw's error of execution.
 formats::Grasp judged_grasp(const formats::Grasp& grasp, const JudgeDraw& draw);
 
-/// One line without commas (a CSV cell as it is): "friction 0.73; mass x1.12; com (+1.2 -3.4 +0.5) mm;
-/// pads 4.1/0.8 mm; wrist 2.0 mm 1.0 deg".
+/// One line without commas or semicolons (a CSV cell as it is, a CMake list element):
+/// "friction 0.73 | mass x1.12 | com (+1.2 -3.4 +0.5) mm | pads 4.1/0.8 mm | wrist 2.0 mm 1.0 deg".
 std::string describe(const JudgeDraw& draw);
 
 }  // namespace basin::sim
