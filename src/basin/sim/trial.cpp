@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -34,6 +35,9 @@ const char* direction_name(int k) {
   return names[k];
 }
 
+// One trial's simulation and what it has measured so far. Its phases (below) return false
+// when the trial ends with them (the simulation failed, or the lift test did), and
+// run_trial then ends it with finish().
 struct Runner {
   const hand::HandModel& hand;
   const objects::Object& object;
@@ -42,12 +46,20 @@ struct Runner {
   TrialResult& result;
   long record_every = 0;
   TrialPhase phase = TrialPhase::kApproach;
+  std::chrono::steady_clock::time_point wall_start, phase_clock;
   // reference (equilibrium) object pose in the wrist frame
   Pose wrist_T_object_ref;
   Eigen::Vector3d wrist_p_com_ref = Eigen::Vector3d::Zero();
+  double com_z_equilibrium = 0.0;  // the object's centre of mass at the equilibrium, world z
+  RestDetector rest;               // the hold's and the disturbances' rest rule
+  // The hold's maxima: from the equilibrium (success_lift) and from the hold's start (held).
+  double max_d = 0.0, max_r = 0.0;
+  double hold_d = 0.0, hold_r = 0.0;
+  bool lift_failed = false, held_failed = false;
 
   Runner(const hand::HandModel& h, const objects::Object& o, const formats::Grasp& g, const TrialOptions& opt, TrialResult& r)
-      : hand(h), object(o), options(opt), sim(h, &o, opt.world, g.wrist_at(0.0), g.motor_at(0.0)), result(r) {
+      : hand(h), object(o), options(opt), sim(h, &o, opt.world, g.wrist_at(0.0), g.motor_at(0.0)), result(r),
+        rest(opt.rest, opt.world.time_step) {
     record_every = opt.record_interval > 0.0 ? std::max(1L, std::lround(opt.record_interval / opt.world.time_step)) : 0;
   }
 
@@ -98,6 +110,36 @@ struct Runner {
     const Pose wrist_T_world = sim.wrist_pose().inverse();
     return rest.update(wrist_T_world * sim.object_com(), (wrist_T_world * sim.object_pose()).rotation, sim.raw_configuration());
   }
+
+  /// Whether maxima (d, r) reach the limits of the verdicts.
+  bool exceeds(double d, double r) const { return d >= options.max_displacement || r >= options.max_rotation_deg; }
+  /// Whether maxima (d, r) stay below the limits over `left` seconds at the rest rule's drift rates.
+  bool stays_within(double d, double r, double left) const {
+    return RestDetector::stays_below(d, options.rest.drift_rate_m(), left, options.max_displacement) &&
+           RestDetector::stays_below(r, options.rest.drift_rate_deg(), left, options.max_rotation_deg);
+  }
+
+  void begin_phase(TrialPhase p);
+  bool done_after(TrialPhase p) const { return options.last_phase == p; }
+  /// Ends the trial: the last phase's wall time, the verdict of an unstable simulation, the
+  /// last sample, the counts.
+  TrialResult finish();
+  /// Ends the trial after a phase that options.last_phase stops at, saying so.
+  TrialResult stop(const std::string& reason) {
+    result.reason = reason;
+    return finish();
+  }
+
+  bool approach(const formats::Grasp& grasp);
+  bool close();
+  bool settle();
+  bool lift();
+  bool hold();
+  void track_hold(const Pose& wrist_T_object_seat, const Eigen::Vector3d& wrist_p_com_seat);
+  bool hold_settled(long steps_left) const;
+  bool lift_verdict();
+  void disturb();
+  bool push(int k, double weight, long steps, DisturbanceResult& dr);
 };
 
 }  // namespace
@@ -168,71 +210,72 @@ void TrialOptions::validate() const {
   check_duration(record_interval, "record_interval");
 }
 
-TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const formats::Grasp& grasp,
-                      const TrialOptions& options) {
-  options.validate();
-  grasp.validate();
-  const auto wall_start = std::chrono::steady_clock::now();
-  TrialResult result;
-  Runner run(hand, object, grasp, options, result);
-  Simulation& sim = run.sim;
-  const double h = options.world.time_step;
-  if (run.record_every > 0) run.record();
-  auto phase_clock = std::chrono::steady_clock::now();
-  auto begin_phase = [&](TrialPhase p) {
-    const auto now = std::chrono::steady_clock::now();
-    result.phase_wall_time_s[static_cast<int>(run.phase)] += std::chrono::duration<double>(now - phase_clock).count();
-    phase_clock = now;
-    run.phase = p;
-    result.last_phase_run = p;
-  };
-  auto finish = [&]() -> TrialResult {
-    begin_phase(run.phase);
-    if (!sim.ok()) {
-      result.stable = false;
-      result.success_lift = result.success_strict = result.held = false;
-      result.reason = "unstable simulation: " + sim.failure_reason();
-    }
-    if (run.record_every > 0 && (result.trajectory.empty() || result.trajectory.back().t != sim.time())) run.record();
-    result.steps = sim.steps();
-    result.simulated_time_s = sim.time();
-    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    return std::move(result);
-  };
-  auto done_after = [&](TrialPhase p) { return options.last_phase == p; };
+// --- the trial's phases ---------------------------------------------------------------------
 
-  // 1. approach
+namespace {
+
+void Runner::begin_phase(TrialPhase p) {
+  const auto now = std::chrono::steady_clock::now();
+  result.phase_wall_time_s[static_cast<int>(phase)] += std::chrono::duration<double>(now - phase_clock).count();
+  phase_clock = now;
+  phase = p;
+  result.last_phase_run = p;
+}
+
+TrialResult Runner::finish() {
+  begin_phase(phase);
+  if (!sim.ok()) {
+    result.stable = false;
+    result.success_lift = result.success_strict = result.held = false;
+    result.reason = "unstable simulation: " + sim.failure_reason();
+  }
+  if (record_every > 0 && (result.trajectory.empty() || result.trajectory.back().t != sim.time())) record();
+  result.steps = sim.steps();
+  result.simulated_time_s = sim.time();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(result);
+}
+
+// 1. approach: the wrist and the motor follow the grasp's trajectories.
+bool Runner::approach(const formats::Grasp& grasp) {
   begin_phase(TrialPhase::kApproach);
-  const long approach_steps = run.steps_for(grasp.duration());
+  const double h = options.world.time_step;
+  const long approach_steps = steps_for(grasp.duration());
   for (long k = 0; k < approach_steps; ++k) {
     const double t = static_cast<double>(k + 1) * h;
     sim.set_wrist_target(grasp.wrist_at(t));
     sim.set_motor(grasp.motor_at(t));
-    if (!run.step()) return finish();
+    if (!step()) return false;
   }
-  if (done_after(TrialPhase::kApproach)) return finish();
-  // 2. close
+  return true;
+}
+
+// 2. close: the motor ramps to close_motor, then the squeeze (if any) ramps to 1.
+bool Runner::close() {
   begin_phase(TrialPhase::kClose);
   const double sigma0 = sim.motor();
-  const long close_steps = run.steps_for(options.close_duration);
+  const long close_steps = steps_for(options.close_duration);
   for (long k = 0; k < close_steps; ++k) {
     sim.set_motor(sigma0 + (options.close_motor - sigma0) * static_cast<double>(k + 1) / static_cast<double>(close_steps));
-    if (!run.step()) return finish();
+    if (!step()) return false;
   }
   sim.set_motor(options.close_motor);
   if (options.squeeze_duration > 0.0) {
-    const long squeeze_steps = std::max(1L, run.steps_for(options.squeeze_duration));
+    const long squeeze_steps = std::max(1L, steps_for(options.squeeze_duration));
     for (long k = 0; k < squeeze_steps; ++k) {
       sim.set_squeeze(static_cast<double>(k + 1) / static_cast<double>(squeeze_steps));
-      if (!run.step()) return finish();
+      if (!step()) return false;
     }
   }
-  if (done_after(TrialPhase::kClose)) return finish();
-  // 3. settle
+  return true;
+}
+
+// 3. settle: the hand holds still; then the equilibrium, the verdicts' reference.
+bool Runner::settle() {
   begin_phase(TrialPhase::kSettle);
-  const long settle_steps = run.steps_for(options.settle_duration);
+  const long settle_steps = steps_for(options.settle_duration);
   for (long k = 0; k < settle_steps; ++k)
-    if (!run.step()) return finish();
+    if (!step()) return false;
   EquilibriumState& eq = result.equilibrium;
   eq.valid = true;
   eq.t = sim.time();
@@ -242,74 +285,77 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   eq.contacts_per_link = sim.contacts().object_contacts_per_link;
   eq.world_T_object = sim.object_pose();
   eq.wrist_T_object = eq.world_T_wrist.inverse() * eq.world_T_object;
-  run.wrist_T_object_ref = eq.wrist_T_object;
-  run.wrist_p_com_ref = eq.world_T_wrist.inverse() * sim.object_com();
-  const double com_z_equilibrium = sim.object_com().z();
-  if (done_after(TrialPhase::kSettle)) {
-    result.reason = "trial stopped after settling (no lift test)";
-    return finish();
-  }
-  // 4. lift
+  wrist_T_object_ref = eq.wrist_T_object;
+  wrist_p_com_ref = eq.world_T_wrist.inverse() * sim.object_com();
+  com_z_equilibrium = sim.object_com().z();
+  return true;
+}
+
+// 4. lift: the wrist rises by lift_height along a smoothstep.
+bool Runner::lift() {
   begin_phase(TrialPhase::kLift);
-  const long lift_steps = std::max(1L, run.steps_for(options.lift_duration));
+  const EquilibriumState& eq = result.equilibrium;
+  const long lift_steps = std::max(1L, steps_for(options.lift_duration));
   for (long k = 0; k < lift_steps; ++k) {
     const double s = static_cast<double>(k + 1) / static_cast<double>(lift_steps);
     Pose target = eq.world_T_wrist;
     target.position.z() += options.lift_height * s * s * (3.0 - 2.0 * s);
     sim.set_wrist_target(target);
-    if (!run.step()) return finish();
+    if (!step()) return false;
   }
-  if (done_after(TrialPhase::kLift)) {
-    result.reason = "trial stopped after the lift (no hold)";
-    return finish();
-  }
-  // 5. hold
+  return true;
+}
+
+// 5. hold: the hand stays up; the object's motion in the hand is tracked, until the verdicts
+// are settled (the rest rule) or the hold's time is up.
+bool Runner::hold() {
   begin_phase(TrialPhase::kHold);
-  const long hold_steps = run.steps_for(options.hold_duration);
+  const long hold_steps = steps_for(options.hold_duration);
   // `held`'s reference: the object in the hand as the hold begins (header comment).
   const Pose wrist_T_object_seat = sim.wrist_pose().inverse() * sim.object_pose();
   const Eigen::Vector3d wrist_p_com_seat = sim.wrist_pose().inverse() * sim.object_com();
-  run.relative_motion(result.seat_displacement_m, result.seat_rotation_deg);
-  auto exceeds = [&](double d, double r) { return d >= options.max_displacement || r >= options.max_rotation_deg; };
-  double max_d = 0.0, max_r = 0.0;    // from the equilibrium: success_lift
-  double hold_d = 0.0, hold_r = 0.0;  // from the hold's start: held
-  bool lift_failed = false, held_failed = false;
-  const RestRule& rule = options.rest;
-  RestDetector rest(rule, h);
-  // Whether maxima (d, r) stay below the limits over `left` seconds at the rule's drift rates.
-  auto stays_within = [&](double d, double r, double left) {
-    return RestDetector::stays_below(d, rule.drift_rate_m(), left, options.max_displacement) &&
-           RestDetector::stays_below(r, rule.drift_rate_deg(), left, options.max_rotation_deg);
-  };
+  relative_motion(result.seat_displacement_m, result.seat_rotation_deg);
   for (long k = 0; k < hold_steps; ++k) {
-    if (!run.step()) return finish();
-    double d = 0.0, r = 0.0;
-    if (!(options.stop_on_failure && lift_failed)) {  // frozen where success_lift failed
-      run.relative_motion(d, r);
-      max_d = std::max(max_d, d);
-      max_r = std::max(max_r, r);
-      lift_failed = exceeds(max_d, max_r);
-    }
-    run.relative_motion_from(wrist_T_object_seat, wrist_p_com_seat, d, r);
-    hold_d = std::max(hold_d, d);
-    hold_r = std::max(hold_r, r);
-    held_failed = exceeds(hold_d, hold_r);
+    if (!step()) return false;
+    track_hold(wrist_T_object_seat, wrist_p_com_seat);
     if (options.stop_on_failure && lift_failed && held_failed) break;
-    if (rule.enabled && run.at_rest(rest)) {
-      // The verdicts are settled: a failed criterion stays failed (its maximum only grows);
-      // a passing one cannot reach its limit in the time left; the rise is on one side of
-      // its half-height mark by more than the object can move.
-      const double left = static_cast<double>(hold_steps - k - 1) * h;
-      const double rise = sim.object_com().z() - com_z_equilibrium - 0.5 * options.lift_height;
-      const bool lift_settled = lift_failed || stays_within(max_d, max_r, left);
-      const bool held_settled = held_failed || (stays_within(hold_d, hold_r, left) && std::abs(rise) > rule.drift_rate_m() * left);
-      if (lift_settled && held_settled && k + 1 < hold_steps) {
-        ++result.ended_at_rest;
-        break;
-      }
+    if (options.rest.enabled && at_rest(rest) && hold_settled(hold_steps - k - 1) && k + 1 < hold_steps) {
+      ++result.ended_at_rest;
+      break;
     }
   }
-  if (hold_steps == 0) run.relative_motion(max_d, max_r);
+  if (hold_steps == 0) relative_motion(max_d, max_r);
+  return true;
+}
+
+// One step's motion into the hold's maxima.
+void Runner::track_hold(const Pose& wrist_T_object_seat, const Eigen::Vector3d& wrist_p_com_seat) {
+  double d = 0.0, r = 0.0;
+  if (!(options.stop_on_failure && lift_failed)) {  // frozen where success_lift failed
+    relative_motion(d, r);
+    max_d = std::max(max_d, d);
+    max_r = std::max(max_r, r);
+    lift_failed = exceeds(max_d, max_r);
+  }
+  relative_motion_from(wrist_T_object_seat, wrist_p_com_seat, d, r);
+  hold_d = std::max(hold_d, d);
+  hold_r = std::max(hold_r, r);
+  held_failed = exceeds(hold_d, hold_r);
+}
+
+// Whether the verdicts are settled, at rest with `steps_left` steps of the hold to go: a failed
+// criterion stays failed (its maximum only grows); a passing one cannot reach its limit in the
+// time left; the rise is on one side of its half-height mark by more than the object can move.
+bool Runner::hold_settled(long steps_left) const {
+  const double left = static_cast<double>(steps_left) * options.world.time_step;
+  const double rise = sim.object_com().z() - com_z_equilibrium - 0.5 * options.lift_height;
+  const bool lift_settled = lift_failed || stays_within(max_d, max_r, left);
+  const bool held_settled = held_failed || (stays_within(hold_d, hold_r, left) && std::abs(rise) > options.rest.drift_rate_m() * left);
+  return lift_settled && held_settled;
+}
+
+// The hold's verdicts: success_lift, held; false (the reason said) when the lift failed.
+bool Runner::lift_verdict() {
   result.displacement_m = max_d;
   result.rotation_deg = max_r;
   result.success_lift = !exceeds(max_d, max_r);
@@ -317,60 +363,94 @@ TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object
   if (!result.success_lift) {
     result.reason = max_d >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * max_d) + " during the hold"
                                                       : "turned " + fmt("%.1f deg", max_r) + " during the hold";
-    return finish();
+    return false;
   }
-  if (done_after(TrialPhase::kHold) || !options.disturbances) {
-    result.reason = "no disturbance test";
-    return finish();
-  }
-  // 6. disturbances
+  return true;
+}
+
+// 6. disturbances: a force of the object's weight along +x, -x, +y, -y, +z, -z in turn;
+// success_strict when the object stays in the hand under each. The trial ends after it,
+// whether or not the simulation failed.
+void Runner::disturb() {
   begin_phase(TrialPhase::kDisturb);
   const double weight = object.mass_kg * options.world.gravity;
-  const long dist_steps = run.steps_for(options.disturbance_duration);
+  const long dist_steps = steps_for(options.disturbance_duration);
   bool all_ok = true;
   for (int k = 0; k < 6; ++k) {
     DisturbanceResult dr;
-    dr.direction = Eigen::Vector3d::Zero();
-    dr.direction[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
-    sim.set_object_force(weight * dr.direction);
-    double dmax = 0.0, rmax = 0.0;
-    const auto disturbance_start = std::chrono::steady_clock::now();
-    const long steps_start = sim.steps();
-    rest.reset();  // the window starts with the force
-    for (long s = 0; s < dist_steps; ++s) {
-      if (!run.step()) {
-        sim.set_object_force(Eigen::Vector3d::Zero());
-        return finish();
-      }
-      double d = 0.0, r = 0.0;
-      run.relative_motion(d, r);
-      dmax = std::max(dmax, d);
-      rmax = std::max(rmax, r);
-      const bool failed = dmax >= options.max_displacement || rmax >= options.max_rotation_deg;
-      if (options.stop_on_failure && failed) break;
-      if (rule.enabled && run.at_rest(rest) && s + 1 < dist_steps &&
-          (failed || stays_within(dmax, rmax, static_cast<double>(dist_steps - s - 1) * h))) {
-        ++result.ended_at_rest;
-        break;
-      }
-    }
-    dr.displacement_m = dmax;
-    dr.rotation_deg = rmax;
-    dr.steps = sim.steps() - steps_start;
-    dr.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - disturbance_start).count();
-    dr.success = dmax < options.max_displacement && rmax < options.max_rotation_deg;
+    if (!push(k, weight, dist_steps, dr)) return;
     result.disturbances.push_back(dr);
     if (!dr.success && all_ok) {
       all_ok = false;
       result.reason = std::string("disturbance ") + direction_name(k) + ": " +
-                      (dmax >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * dmax) : "turned " + fmt("%.1f deg", rmax));
+                      (dr.displacement_m >= options.max_displacement ? "moved " + fmt("%.1f cm", 100.0 * dr.displacement_m)
+                                                                     : "turned " + fmt("%.1f deg", dr.rotation_deg));
       if (options.stop_on_failure) break;
     }
   }
   sim.set_object_force(Eigen::Vector3d::Zero());
   result.success_strict = all_ok;
   if (all_ok) result.reason.clear();
-  return finish();
+}
+
+// Disturbance k (direction_name(k)) for at most `steps` steps, its result into `dr`; false,
+// the force removed, when the simulation failed.
+bool Runner::push(int k, double weight, long steps, DisturbanceResult& dr) {
+  const double h = options.world.time_step;
+  dr.direction = Eigen::Vector3d::Zero();
+  dr.direction[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
+  sim.set_object_force(weight * dr.direction);
+  double dmax = 0.0, rmax = 0.0;
+  const auto disturbance_start = std::chrono::steady_clock::now();
+  const long steps_start = sim.steps();
+  rest.reset();  // the window starts with the force
+  for (long s = 0; s < steps; ++s) {
+    if (!step()) {
+      sim.set_object_force(Eigen::Vector3d::Zero());
+      return false;
+    }
+    double d = 0.0, r = 0.0;
+    relative_motion(d, r);
+    dmax = std::max(dmax, d);
+    rmax = std::max(rmax, r);
+    const bool failed = dmax >= options.max_displacement || rmax >= options.max_rotation_deg;
+    if (options.stop_on_failure && failed) break;
+    if (options.rest.enabled && at_rest(rest) && s + 1 < steps &&
+        (failed || stays_within(dmax, rmax, static_cast<double>(steps - s - 1) * h))) {
+      ++result.ended_at_rest;
+      break;
+    }
+  }
+  dr.displacement_m = dmax;
+  dr.rotation_deg = rmax;
+  dr.steps = sim.steps() - steps_start;
+  dr.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - disturbance_start).count();
+  dr.success = dmax < options.max_displacement && rmax < options.max_rotation_deg;
+  return true;
+}
+
+}  // namespace
+
+TrialResult run_trial(const hand::HandModel& hand, const objects::Object& object, const formats::Grasp& grasp,
+                      const TrialOptions& options) {
+  options.validate();
+  grasp.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  TrialResult result;
+  Runner run(hand, object, grasp, options, result);
+  run.wall_start = wall_start;
+  if (run.record_every > 0) run.record();
+  run.phase_clock = std::chrono::steady_clock::now();
+  if (!run.approach(grasp) || run.done_after(TrialPhase::kApproach)) return run.finish();
+  if (!run.close() || run.done_after(TrialPhase::kClose)) return run.finish();
+  if (!run.settle()) return run.finish();
+  if (run.done_after(TrialPhase::kSettle)) return run.stop("trial stopped after settling (no lift test)");
+  if (!run.lift()) return run.finish();
+  if (run.done_after(TrialPhase::kLift)) return run.stop("trial stopped after the lift (no hold)");
+  if (!run.hold() || !run.lift_verdict()) return run.finish();
+  if (run.done_after(TrialPhase::kHold) || !options.disturbances) return run.stop("no disturbance test");
+  run.disturb();
+  return run.finish();
 }
 
 // --- output --------------------------------------------------------------------------------
