@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -52,93 +54,109 @@ struct MassAccumulator {
   }
 };
 
-}  // namespace
-
-HandLayout HandLayout::build(const hand::HandModel& hand) {
+// HandLayout::build's state: the layout so far, the roll-link index of each link (-1: none)
+// and the masses gathered for each body. Links are added in the hand's order, so a link's
+// parent is placed before it.
+struct LayoutBuilder {
+  const hand::HandModel& hand;
   HandLayout out;
-  const int nl = hand.num_links();
-  out.link_body.assign(static_cast<std::size_t>(nl), -2);
-  out.body_T_link.assign(static_cast<std::size_t>(nl), Pose());
-  out.dof_body.assign(static_cast<std::size_t>(hand.num_dofs()), -1);
-  out.reference_q = hand.clamp(Eigen::VectorXd::Zero(hand.num_dofs()));
-  std::vector<int> roll_of_link(static_cast<std::size_t>(nl), -1);
+  std::vector<int> roll_of_link;
   std::vector<MassAccumulator> mass;
 
-  BodySpec root;
-  root.name = hand.link(hand.wrist_link()).name;
-  root.main_link = hand.wrist_link();
-  out.bodies.push_back(root);
-  mass.emplace_back();
-  out.link_body[0] = 0;
-  out.body_T_link[0] = hand.root_T_wrist().inverse();
-  out.bodies[0].links.push_back(0);
+  explicit LayoutBuilder(const hand::HandModel& h) : hand(h) {
+    const int nl = hand.num_links();
+    out.link_body.assign(static_cast<std::size_t>(nl), -2);
+    out.body_T_link.assign(static_cast<std::size_t>(nl), Pose());
+    out.dof_body.assign(static_cast<std::size_t>(hand.num_dofs()), -1);
+    out.reference_q = hand.clamp(Eigen::VectorXd::Zero(hand.num_dofs()));
+    roll_of_link.assign(static_cast<std::size_t>(nl), -1);
+  }
 
-  auto fail = [&](const hand::Joint& j, const std::string& why) {
+  [[noreturn]] static void fail(const hand::Joint& j, const std::string& why) {
     throw std::invalid_argument("simulator: joint '" + j.name + "': " + why);
-  };
-  // A new body on one hinge, carrying link i and driving coordinate s.dof; its index.
-  auto add_hinged_body = [&](const BodySpec& s, int i, const hand::Joint& joint) {
-    const int b = static_cast<int>(out.bodies.size());
-    out.bodies.push_back(s);
-    mass.emplace_back();
-    out.link_body[static_cast<std::size_t>(i)] = b;
-    out.body_T_link[static_cast<std::size_t>(i)] = Pose();
-    if (out.dof_body[static_cast<std::size_t>(s.dof)] >= 0) fail(joint, "coordinate driven by two hinges");
-    out.dof_body[static_cast<std::size_t>(s.dof)] = b;
-    return b;
-  };
+  }
 
-  for (int i = 1; i < nl; ++i) {
+  // Body 0: the wrist link (link 0), at the wrist frame.
+  void add_root() {
+    BodySpec root;
+    root.name = hand.link(hand.wrist_link()).name;
+    root.main_link = hand.wrist_link();
+    out.bodies.push_back(root);
+    mass.emplace_back();
+    out.link_body[0] = 0;
+    out.body_T_link[0] = hand.root_T_wrist().inverse();
+    out.bodies[0].links.push_back(0);
+  }
+
+  // Link i (> 0), by the type of the joint above it.
+  void add_link(int i) {
     const hand::Joint& joint = hand.joint(i - 1);
+    if (joint.type == hand::JointType::kPrismatic) fail(joint, "prismatic joints are not supported");
+    if (joint.type == hand::JointType::kFixed) return add_fixed_link(i, joint);
+    if (!joint.is_mimic) return add_actuated_link(i, joint);
+    add_rolling_child(i, joint);
+  }
+
+  // A fixed joint: link i rides on its parent's body.
+  void add_fixed_link(int i, const hand::Joint& joint) {
+    const int p = joint.parent_link;
+    const int b = out.link_body[static_cast<std::size_t>(p)];
+    if (b < 0) fail(joint, "a fixed joint below a rolling joint's roll link is not supported");
+    out.link_body[static_cast<std::size_t>(i)] = b;
+    out.body_T_link[static_cast<std::size_t>(i)] = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
+    out.bodies[static_cast<std::size_t>(b)].links.push_back(i);
+  }
+
+  // An actuated revolute joint: the first half of a rolling joint (link i its roll link), or a
+  // plain hinge to a new body.
+  void add_actuated_link(int i, const hand::Joint& joint) {
     const int p = joint.parent_link;
     const hand::Link& link = hand.link(i);
-    if (joint.type == hand::JointType::kPrismatic) fail(joint, "prismatic joints are not supported");
-    if (joint.type == hand::JointType::kFixed) {
-      const int b = out.link_body[static_cast<std::size_t>(p)];
-      if (b < 0) fail(joint, "a fixed joint below a rolling joint's roll link is not supported");
-      out.link_body[static_cast<std::size_t>(i)] = b;
-      out.body_T_link[static_cast<std::size_t>(i)] = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
-      out.bodies[static_cast<std::size_t>(b)].links.push_back(i);
-      continue;
-    }
-    // Revolute.
-    if (!joint.is_mimic) {
-      const int pb = out.link_body[static_cast<std::size_t>(p)];
-      if (pb < 0) fail(joint, "an actuated joint below a roll link is not supported");
-      bool roll = link.shapes.empty() && link.child_joints.size() == 1;
-      if (roll) {
-        const hand::Joint& cj = hand.joint(link.child_joints[0]);
-        roll = cj.type == hand::JointType::kRevolute && cj.is_mimic && cj.dof == joint.dof && cj.multiplier == 1.0 &&
-               cj.offset == 0.0 && joint.multiplier == 1.0 && joint.offset == 0.0;
-      }
-      if (roll) {
-        RollLink r;
-        r.link = i;
-        r.parent_body = pb;
-        r.parent_T_joint = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
-        r.axis = joint.axis.normalized();
-        r.dof = joint.dof;
-        roll_of_link[static_cast<std::size_t>(i)] = static_cast<int>(out.roll_links.size());
-        out.roll_links.push_back(r);
-        out.link_body[static_cast<std::size_t>(i)] = -1;
-        continue;
-      }
-      BodySpec s;
-      s.name = link.name;
-      s.main_link = i;
-      s.links.push_back(i);
-      s.parent_body = pb;
-      s.dof = joint.dof;
-      s.gain = joint.multiplier;
-      if (s.gain != 1.0 || joint.offset != 0.0) fail(joint, "an actuated joint must have multiplier 1 and offset 0");
-      s.parent_T_hinge = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
-      s.axis = joint.axis.normalized();
-      s.lower = hand.lower_limits()[s.dof];
-      s.upper = hand.upper_limits()[s.dof];
-      add_hinged_body(s, i, joint);
-      continue;
-    }
-    // Mimic: must close a rolling joint.
+    const int pb = out.link_body[static_cast<std::size_t>(p)];
+    if (pb < 0) fail(joint, "an actuated joint below a roll link is not supported");
+    if (opens_rolling_joint(link, joint)) return add_roll_link(i, joint, pb);
+    BodySpec s;
+    s.name = link.name;
+    s.main_link = i;
+    s.links.push_back(i);
+    s.parent_body = pb;
+    s.dof = joint.dof;
+    s.gain = joint.multiplier;
+    if (s.gain != 1.0 || joint.offset != 0.0) fail(joint, "an actuated joint must have multiplier 1 and offset 0");
+    s.parent_T_hinge = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
+    s.axis = joint.axis.normalized();
+    s.lower = hand.lower_limits()[s.dof];
+    s.upper = hand.upper_limits()[s.dof];
+    add_hinged_body(s, i, joint);
+  }
+
+  // Whether `link`, below actuated `joint`, is a roll link: no geometry, one child joint, a
+  // mimic of the same coordinate with multiplier 1 and offset 0 (and `joint` has them too).
+  bool opens_rolling_joint(const hand::Link& link, const hand::Joint& joint) const {
+    if (!(link.shapes.empty() && link.child_joints.size() == 1)) return false;
+    const hand::Joint& cj = hand.joint(link.child_joints[0]);
+    return cj.type == hand::JointType::kRevolute && cj.is_mimic && cj.dof == joint.dof && cj.multiplier == 1.0 &&
+           cj.offset == 0.0 && joint.multiplier == 1.0 && joint.offset == 0.0;
+  }
+
+  void add_roll_link(int i, const hand::Joint& joint, int pb) {
+    const int p = joint.parent_link;
+    RollLink r;
+    r.link = i;
+    r.parent_body = pb;
+    r.parent_T_joint = out.body_T_link[static_cast<std::size_t>(p)] * joint.parent_T_joint;
+    r.axis = joint.axis.normalized();
+    r.dof = joint.dof;
+    roll_of_link[static_cast<std::size_t>(i)] = static_cast<int>(out.roll_links.size());
+    out.roll_links.push_back(r);
+    out.link_body[static_cast<std::size_t>(i)] = -1;
+  }
+
+  // A mimic joint, which must close a rolling joint: link i on one hinge of gain 2 from the
+  // roll link's parent body, carrying the roll link's mass.
+  void add_rolling_child(int i, const hand::Joint& joint) {
+    const int p = joint.parent_link;
+    const hand::Link& link = hand.link(i);
     const int r_index = roll_of_link[static_cast<std::size_t>(p)];
     if (r_index < 0) fail(joint, "mimic joints are supported only as the second half of a rolling joint");
     const RollLink& r = out.roll_links[static_cast<std::size_t>(r_index)];
@@ -169,20 +187,50 @@ HandLayout HandLayout::build(const hand::HandModel& hand) {
     const hand::Link& roll_link = hand.link(r.link);
     if (roll_link.has_inertial) mass.back().add(roll_link.inertial, translation(-d));
   }
-  for (int k = 0; k < hand.num_dofs(); ++k)
-    if (out.dof_body[static_cast<std::size_t>(k)] < 0)
-      throw std::invalid_argument("simulator: coordinate '" + hand.dof_name(k) + "' drives no simulated hinge");
-  for (int i = 0; i < nl; ++i) {
-    const int b = out.link_body[static_cast<std::size_t>(i)];
-    if (b < 0) continue;
-    const hand::Link& link = hand.link(i);
-    if (link.has_inertial) mass[static_cast<std::size_t>(b)].add(link.inertial, out.body_T_link[static_cast<std::size_t>(i)]);
+
+  // A new body on one hinge, carrying link i and driving coordinate s.dof; its index.
+  int add_hinged_body(const BodySpec& s, int i, const hand::Joint& joint) {
+    const int b = static_cast<int>(out.bodies.size());
+    out.bodies.push_back(s);
+    mass.emplace_back();
+    out.link_body[static_cast<std::size_t>(i)] = b;
+    out.body_T_link[static_cast<std::size_t>(i)] = Pose();
+    if (out.dof_body[static_cast<std::size_t>(s.dof)] >= 0) fail(joint, "coordinate driven by two hinges");
+    out.dof_body[static_cast<std::size_t>(s.dof)] = b;
+    return b;
   }
-  for (std::size_t b = 0; b < out.bodies.size(); ++b) mass[b].finish(out.bodies[b]);
+
+  void check_coordinates() const {
+    for (int k = 0; k < hand.num_dofs(); ++k)
+      if (out.dof_body[static_cast<std::size_t>(k)] < 0)
+        throw std::invalid_argument("simulator: coordinate '" + hand.dof_name(k) + "' drives no simulated hinge");
+  }
+
+  // Each body's mass, centre of mass and inertia from its links' (and roll links') inertials.
+  void add_masses() {
+    for (int i = 0; i < hand.num_links(); ++i) {
+      const int b = out.link_body[static_cast<std::size_t>(i)];
+      if (b < 0) continue;
+      const hand::Link& link = hand.link(i);
+      if (link.has_inertial) mass[static_cast<std::size_t>(b)].add(link.inertial, out.body_T_link[static_cast<std::size_t>(i)]);
+    }
+    for (std::size_t b = 0; b < out.bodies.size(); ++b) mass[b].finish(out.bodies[b]);
+  }
+};
+
+}  // namespace
+
+HandLayout HandLayout::build(const hand::HandModel& hand) {
+  LayoutBuilder builder(hand);
+  builder.add_root();
+  for (int i = 1; i < hand.num_links(); ++i) builder.add_link(i);
+  builder.check_coordinates();
+  builder.add_masses();
+  HandLayout& out = builder.out;
   // Body 0 is kinematic: its origin stays at the wrist frame (mass is irrelevant).
   out.bodies[0].com.setZero();
   if (out.bodies.size() < 2) throw std::invalid_argument("simulator: the hand has no movable joint");
-  return out;
+  return std::move(out);
 }
 
 std::vector<Pose> HandLayout::body_poses(const Pose& world_T_wrist, const Eigen::VectorXd& q) const {
