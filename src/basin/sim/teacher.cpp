@@ -10,6 +10,8 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -257,74 +259,106 @@ bool equilibrium_matches(const TeacherOptions& options, const hand::HandModel& h
   return (eq.configuration - example.configuration).cwiseAbs().maxCoeff() <= options.max_configuration_difference;
 }
 
-formats::DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
-                                const TeacherOptions& options, Rng& rng, const Progress& progress) {
-  options.validate();
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
-  const std::string name = target.type + " " + std::to_string(target.index);
+namespace {
+
+// demonstrate_example's state and steps: the target, the reach accepted so far (`chosen`, its
+// trial `nominal`) and the example being filled.
+struct Demonstration {
+  const hand::HandModel& hand;
+  const objects::Object& object;
+  const TeacherTarget& target;
+  const TeacherOptions& options;
+  Rng& rng;
+  const Progress& progress;
+  std::string name;  // "type index", each progress line's start
   formats::DemoExample ex;
-  ex.type = target.type;
-  ex.index = target.index;
-  ex.object = object.name;
-  ex.world_T_object_rest = object.table_T_object;
-  // The example: the nominal reach onto the target, or its first passing variant.
   TeacherTarget chosen;
   TrialResult nominal;
-  bool found = false;
-  int tried = 0;
-  for (const TeacherTarget& v : target_variants(target)) {
-    ++tried;
-    nominal = run_trial(hand, object, reach_grasp(v, options.approach_distance, options.approach_duration), options.trial);
-    std::string side;
-    const bool sides = nominal.success_lift && equilibrium_sides_ok(hand, target.type, nominal.equilibrium, &side);
-    say(name + ": target variant " + std::to_string(tried) + ": " +
-        (nominal.success_lift ? (sides ? "holds" : "holds, but " + side) : nominal.reason));
-    if (nominal.success_lift && nominal.equilibrium.valid && sides) {
-      chosen = v;
-      found = true;
-      break;
+
+  Demonstration(const hand::HandModel& h, const objects::Object& o, const TeacherTarget& t, const TeacherOptions& opt, Rng& r,
+                const Progress& p)
+      : hand(h), object(o), target(t), options(opt), rng(r), progress(p), name(t.type + " " + std::to_string(t.index)) {
+    ex.type = target.type;
+    ex.index = target.index;
+    ex.object = object.name;
+    ex.world_T_object_rest = object.table_T_object;
+  }
+
+  void say(const std::string& s) const {
+    if (progress) progress(s);
+  }
+
+  // The nominal reach onto `aim`.
+  TrialResult reach(const TeacherTarget& aim) const {
+    return run_trial(hand, object, reach_grasp(aim, options.approach_distance, options.approach_duration), options.trial);
+  }
+
+  // The example: the nominal reach onto the target, or its first passing variant; false when
+  // none passes.
+  bool choose_variant() {
+    bool found = false;
+    int tried = 0;
+    for (const TeacherTarget& v : target_variants(target)) {
+      ++tried;
+      nominal = reach(v);
+      std::string side;
+      const bool sides = nominal.success_lift && equilibrium_sides_ok(hand, target.type, nominal.equilibrium, &side);
+      say(name + ": target variant " + std::to_string(tried) + ": " +
+          (nominal.success_lift ? (sides ? "holds" : "holds, but " + side) : nominal.reason));
+      if (nominal.success_lift && nominal.equilibrium.valid && sides) {
+        chosen = v;
+        found = true;
+        break;
+      }
+    }
+    ex.tried = tried;
+    return found;
+  }
+
+  // Re-aiming (header comment): arrive where the last accepted reach's grasp ended.
+  void re_aim() {
+    double motion = object_motion_m(object, object.table_T_object, nominal.equilibrium.world_T_object);
+    for (int k = 0; k < options.re_aims; ++k) {
+      TeacherTarget aim = chosen;
+      aim.world_T_wrist =
+          object.table_T_object * (nominal.equilibrium.world_T_object.inverse() * nominal.equilibrium.world_T_wrist);
+      const TrialResult r = reach(aim);
+      ++ex.tried;
+      std::string side;
+      const bool pass = r.success_lift && r.equilibrium.valid && equilibrium_sides_ok(hand, target.type, r.equilibrium, &side);
+      const double m = pass ? object_motion_m(object, object.table_T_object, r.equilibrium.world_T_object) : motion;
+      char line[160];
+      if (pass)
+        std::snprintf(line, sizeof line, ": re-aim %d: %s, the object moved %.1f mm (was %.1f mm)", k + 1,
+                      m < motion ? "taken" : "not taken", 1e3 * m, 1e3 * motion);
+      else
+        std::snprintf(line, sizeof line, ": re-aim %d: not taken: %s", k + 1,
+                      (r.success_lift ? "holds, but " + side : r.reason).c_str());
+      say(name + line);
+      if (!pass || !(m < motion)) break;
+      chosen = aim;
+      nominal = r;
+      motion = m;
     }
   }
-  ex.tried = tried;
-  if (!found) return ex;
-  // Re-aiming (header comment): arrive where the last accepted reach's grasp ended.
-  double motion = object_motion_m(object, object.table_T_object, nominal.equilibrium.world_T_object);
-  for (int k = 0; k < options.re_aims; ++k) {
-    TeacherTarget aim = chosen;
-    aim.world_T_wrist =
-        object.table_T_object * (nominal.equilibrium.world_T_object.inverse() * nominal.equilibrium.world_T_wrist);
-    const TrialResult r = run_trial(hand, object, reach_grasp(aim, options.approach_distance, options.approach_duration), options.trial);
-    ++ex.tried;
-    std::string side;
-    const bool pass = r.success_lift && r.equilibrium.valid && equilibrium_sides_ok(hand, target.type, r.equilibrium, &side);
-    const double m = pass ? object_motion_m(object, object.table_T_object, r.equilibrium.world_T_object) : motion;
-    char line[160];
-    if (pass)
-      std::snprintf(line, sizeof line, ": re-aim %d: %s, the object moved %.1f mm (was %.1f mm)", k + 1,
-                    m < motion ? "taken" : "not taken", 1e3 * m, 1e3 * motion);
-    else
-      std::snprintf(line, sizeof line, ": re-aim %d: not taken: %s", k + 1,
-                    (r.success_lift ? "holds, but " + side : r.reason).c_str());
-    say(name + line);
-    if (!pass || !(m < motion)) break;
-    chosen = aim;
-    nominal = r;
-    motion = m;
+
+  // The example's grasp: the accepted reach's equilibrium, and that reach as the bundle's first.
+  void take_equilibrium() {
+    const EquilibriumState& eq = nominal.equilibrium;
+    ex.world_T_object = eq.world_T_object;
+    ex.world_T_wrist = eq.world_T_wrist;
+    ex.object_T_wrist = eq.world_T_object.inverse() * eq.world_T_wrist;
+    ex.configuration = eq.configuration;
+    ex.motor = eq.motor;
+    for (int l = 0; l < hand.num_links(); ++l)
+      if (eq.contacts_per_link[static_cast<std::size_t>(l)] > 0)
+        ex.contacts.emplace_back(hand.link(l).name, eq.contacts_per_link[static_cast<std::size_t>(l)]);
+    ex.bundle.push_back(resample(nominal, options.waypoints));
   }
-  const EquilibriumState& eq = nominal.equilibrium;
-  ex.world_T_object = eq.world_T_object;
-  ex.world_T_wrist = eq.world_T_wrist;
-  ex.object_T_wrist = eq.world_T_object.inverse() * eq.world_T_wrist;
-  ex.configuration = eq.configuration;
-  ex.motor = eq.motor;
-  for (int l = 0; l < hand.num_links(); ++l)
-    if (eq.contacts_per_link[static_cast<std::size_t>(l)] > 0)
-      ex.contacts.emplace_back(hand.link(l).name, eq.contacts_per_link[static_cast<std::size_t>(l)]);
-  ex.bundle.push_back(resample(nominal, options.waypoints));
-  // The bundle: perturbed reaches to the same target.
-  for (int k = 0; k < options.max_tries && static_cast<int>(ex.bundle.size()) < options.trajectories; ++k) {
+
+  // A reach to the chosen target from a perturbed start (direction, distance, turn), with a
+  // perturbed duration and motor signal; six draws from rng in this order.
+  formats::Grasp perturbed_reach() {
     const Eigen::Vector3d dir =
         perturb_direction(chosen.approach_direction.normalized(), deg(options.direction_noise_deg) * rng.uniform(), rng);
     const double distance = options.approach_distance * rng.uniform(0.6, 1.2);
@@ -339,15 +373,36 @@ formats::DemoExample demonstrate_example(const hand::HandModel& hand, const obje
     Pose start(chosen.world_T_wrist.position + distance * dir, chosen.world_T_wrist.rotation * quaternion_exp<double>(w));
     g.wrist_trajectory = {{0.0, start}, {duration, chosen.world_T_wrist}};
     g.motor = {{0.0, 0.0}, {close_start * duration, 0.0}, {duration, sigma_end}};
-    const TrialResult r = run_trial(hand, object, g, options.trial);
-    ++ex.tried;
-    const bool keep = r.success_lift && equilibrium_matches(options, hand, ex, r.equilibrium) &&
-                      equilibrium_sides_ok(hand, target.type, r.equilibrium, nullptr);
-    if (keep) ex.bundle.push_back(resample(r, options.waypoints));
-    say(name + ": reach " + std::to_string(k + 1) + " (" + std::to_string(ex.bundle.size()) + " kept): " +
-        (keep ? "kept" : (r.success_lift ? "holds, but another equilibrium" : r.reason)));
+    return g;
   }
-  return ex;
+
+  // The bundle: perturbed reaches to the same target, kept when they hold at the example's
+  // equilibrium.
+  void grow_bundle() {
+    for (int k = 0; k < options.max_tries && static_cast<int>(ex.bundle.size()) < options.trajectories; ++k) {
+      const formats::Grasp g = perturbed_reach();
+      const TrialResult r = run_trial(hand, object, g, options.trial);
+      ++ex.tried;
+      const bool keep = r.success_lift && equilibrium_matches(options, hand, ex, r.equilibrium) &&
+                        equilibrium_sides_ok(hand, target.type, r.equilibrium, nullptr);
+      if (keep) ex.bundle.push_back(resample(r, options.waypoints));
+      say(name + ": reach " + std::to_string(k + 1) + " (" + std::to_string(ex.bundle.size()) + " kept): " +
+          (keep ? "kept" : (r.success_lift ? "holds, but another equilibrium" : r.reason)));
+    }
+  }
+};
+
+}  // namespace
+
+formats::DemoExample demonstrate_example(const hand::HandModel& hand, const objects::Object& object, const TeacherTarget& target,
+                                const TeacherOptions& options, Rng& rng, const Progress& progress) {
+  options.validate();
+  Demonstration d(hand, object, target, options, rng, progress);
+  if (!d.choose_variant()) return std::move(d.ex);
+  d.re_aim();
+  d.take_equilibrium();
+  d.grow_bundle();
+  return std::move(d.ex);
 }
 
 double object_motion_m(const objects::Object& object, const Pose& world_T_object_rest, const Pose& world_T_object) {
