@@ -2,7 +2,9 @@
 #include "basin/formats/demo_set.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -114,82 +116,97 @@ std::string demo_set_to_json(const DemoSet& set) {
 
 void save_demo_set(const std::string& path, const DemoSet& set) { write_file_atomic(path, demo_set_to_json(set)); }
 
+namespace {
+
+// The set's header: generator, seed, hand, joint and link names.
+void read_names(const JsonReader& r, const json& j, DemoSet& set) {
+  if (j.contains("generator") && j.at("generator").is_string()) set.generator = j.at("generator").get<std::string>();
+  if (j.contains("seed") && j.at("seed").is_number_unsigned()) set.seed = j.at("seed").get<std::uint64_t>();
+  set.hand = r.text(j, "hand", "");
+  const json& names = r.array(j, "joint_names", "");
+  if (names.empty()) r.fail("joint_names", "expected a non-empty array");
+  for (const json& n : names) set.joint_names.push_back(r.text(n, "joint_names"));
+  if (j.contains("link_names"))
+    for (const json& n : r.array(j, "link_names", "")) set.link_names.push_back(r.text(n, "link_names"));
+}
+
+// "clouds": per object, its files and voxel size.
+void read_clouds(const JsonReader& r, const json& cs, DemoSet& set) {
+  if (!cs.is_object()) r.fail("clouds", "expected an object");
+  for (auto it = cs.begin(); it != cs.end(); ++it) {
+    const std::string where = "clouds." + it.key();
+    DemoCloud c;
+    c.object = it.key();
+    const json& files = r.array(*it, "files", where);
+    if (files.empty()) r.fail(where + ".files", "expected a non-empty array of file names");
+    for (const json& f : files) c.files.push_back(r.text(f, where + ".files"));
+    if (it->contains("voxel_m")) c.voxel_m = r.number(*it, "voxel_m", where);
+    set.clouds.push_back(c);
+  }
+}
+
+// One trajectory of a bundle, at `wb`; configurations of d values.
+DemoTrajectory read_trajectory(const JsonReader& r, const json& tj, const std::string& wb, std::size_t d) {
+  DemoTrajectory t;
+  const json& ts = r.array(tj, "t", wb);
+  if (ts.empty()) r.fail(wb + ".t", "expected a non-empty array");
+  const std::size_t n = ts.size();
+  for (std::size_t k = 0; k < n; ++k) t.t.push_back(r.number(ts[k], wb + ".t[" + std::to_string(k) + "]"));
+  for (std::size_t k = 1; k < n; ++k)
+    if (!(t.t[k] > t.t[k - 1])) r.fail(wb + ".t", "times must increase strictly");
+  const json& wt = r.array(tj, "world_T_wrist", wb, n);
+  const json& ft = r.array(tj, "final_T_wrist", wb, n);
+  const json& qt = r.array(tj, "configuration", wb, n);
+  const json& mt = r.array(tj, "motor", wb, n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string at = "[" + std::to_string(k) + "]";
+    t.world_T_wrist.push_back(stored_pose(r, wt[k], wb + ".world_T_wrist" + at));
+    t.final_T_wrist.push_back(stored_pose(r, ft[k], wb + ".final_T_wrist" + at));
+    t.configuration.push_back(r.vector(qt[k], wb + ".configuration" + at, d));
+    t.motor.push_back(r.number(mt[k], wb + ".motor" + at));
+  }
+  if (tj.contains("displacement_m")) t.displacement_m = r.number(tj, "displacement_m", wb);
+  if (tj.contains("rotation_deg")) t.rotation_deg = r.number(tj, "rotation_deg", wb);
+  return t;
+}
+
+// One example, at `w`: its grasp, contacts and bundle; configurations of d values.
+DemoExample read_example(const JsonReader& r, const json& x, const std::string& w, std::size_t d) {
+  DemoExample e;
+  e.type = r.text(x, "type", w);
+  e.index = static_cast<int>(r.number(x, "index", w));
+  e.object = r.text(x, "object", w);
+  e.world_T_object_rest = stored_pose(r, r.at(x, "object_rest_pose", w), w + ".object_rest_pose");
+  e.world_T_object = stored_pose(r, r.at(x, "object_pose", w), w + ".object_pose");
+  e.world_T_wrist = stored_pose(r, r.at(x, "wrist_pose", w), w + ".wrist_pose");
+  e.object_T_wrist = stored_pose(r, r.at(x, "object_T_wrist", w), w + ".object_T_wrist");
+  e.configuration = r.vector(r.at(x, "configuration", w), w + ".configuration", d);
+  e.motor = r.number(x, "motor", w);
+  const json& c = r.at(x, "contacts", w);
+  if (!c.is_object()) r.fail(w + ".contacts", "expected an object");
+  for (auto it = c.begin(); it != c.end(); ++it)
+    e.contacts.emplace_back(it.key(), static_cast<int>(r.number(*it, w + ".contacts." + it.key())));
+  if (x.contains("tried")) e.tried = static_cast<int>(r.number(x, "tried", w));
+  const json& bundle = r.array(x, "bundle", w);
+  for (std::size_t b = 0; b < bundle.size(); ++b)
+    e.bundle.push_back(read_trajectory(r, bundle[b], w + ".bundle[" + std::to_string(b) + "]", d));
+  return e;
+}
+
+}  // namespace
+
 DemoSet load_demo_set(const std::string& path) {
   const JsonReader r(path);
   const json j = r.parse(read_file(path));
   r.check_format_version(j, kDemoSetFormatVersion, "demonstration set");
   DemoSet set;
   try {
-    if (j.contains("generator") && j.at("generator").is_string()) set.generator = j.at("generator").get<std::string>();
-    if (j.contains("seed") && j.at("seed").is_number_unsigned()) set.seed = j.at("seed").get<std::uint64_t>();
-    set.hand = r.text(j, "hand", "");
-    const json& names = r.array(j, "joint_names", "");
-    if (names.empty()) r.fail("joint_names", "expected a non-empty array");
-    for (const json& n : names) set.joint_names.push_back(r.text(n, "joint_names"));
+    read_names(r, j, set);
     const std::size_t d = set.joint_names.size();
-    if (j.contains("link_names"))
-      for (const json& n : r.array(j, "link_names", "")) set.link_names.push_back(r.text(n, "link_names"));
-    if (j.contains("clouds")) {
-      const json& cs = j.at("clouds");
-      if (!cs.is_object()) r.fail("clouds", "expected an object");
-      for (auto it = cs.begin(); it != cs.end(); ++it) {
-        const std::string where = "clouds." + it.key();
-        DemoCloud c;
-        c.object = it.key();
-        const json& files = r.array(*it, "files", where);
-        if (files.empty()) r.fail(where + ".files", "expected a non-empty array of file names");
-        for (const json& f : files) c.files.push_back(r.text(f, where + ".files"));
-        if (it->contains("voxel_m")) c.voxel_m = r.number(*it, "voxel_m", where);
-        set.clouds.push_back(c);
-      }
-    }
+    if (j.contains("clouds")) read_clouds(r, j.at("clouds"), set);
     const json& examples = r.array(j, "examples", "");
-    for (std::size_t i = 0; i < examples.size(); ++i) {
-      const json& x = examples[i];
-      const std::string w = "examples[" + std::to_string(i) + "]";
-      DemoExample e;
-      e.type = r.text(x, "type", w);
-      e.index = static_cast<int>(r.number(x, "index", w));
-      e.object = r.text(x, "object", w);
-      e.world_T_object_rest = stored_pose(r, r.at(x, "object_rest_pose", w), w + ".object_rest_pose");
-      e.world_T_object = stored_pose(r, r.at(x, "object_pose", w), w + ".object_pose");
-      e.world_T_wrist = stored_pose(r, r.at(x, "wrist_pose", w), w + ".wrist_pose");
-      e.object_T_wrist = stored_pose(r, r.at(x, "object_T_wrist", w), w + ".object_T_wrist");
-      e.configuration = r.vector(r.at(x, "configuration", w), w + ".configuration", d);
-      e.motor = r.number(x, "motor", w);
-      const json& c = r.at(x, "contacts", w);
-      if (!c.is_object()) r.fail(w + ".contacts", "expected an object");
-      for (auto it = c.begin(); it != c.end(); ++it)
-        e.contacts.emplace_back(it.key(), static_cast<int>(r.number(*it, w + ".contacts." + it.key())));
-      if (x.contains("tried")) e.tried = static_cast<int>(r.number(x, "tried", w));
-      const json& bundle = r.array(x, "bundle", w);
-      for (std::size_t b = 0; b < bundle.size(); ++b) {
-        const json& tj = bundle[b];
-        const std::string wb = w + ".bundle[" + std::to_string(b) + "]";
-        DemoTrajectory t;
-        const json& ts = r.array(tj, "t", wb);
-        if (ts.empty()) r.fail(wb + ".t", "expected a non-empty array");
-        const std::size_t n = ts.size();
-        for (std::size_t k = 0; k < n; ++k) t.t.push_back(r.number(ts[k], wb + ".t[" + std::to_string(k) + "]"));
-        for (std::size_t k = 1; k < n; ++k)
-          if (!(t.t[k] > t.t[k - 1])) r.fail(wb + ".t", "times must increase strictly");
-        const json& wt = r.array(tj, "world_T_wrist", wb, n);
-        const json& ft = r.array(tj, "final_T_wrist", wb, n);
-        const json& qt = r.array(tj, "configuration", wb, n);
-        const json& mt = r.array(tj, "motor", wb, n);
-        for (std::size_t k = 0; k < n; ++k) {
-          const std::string at = "[" + std::to_string(k) + "]";
-          t.world_T_wrist.push_back(stored_pose(r, wt[k], wb + ".world_T_wrist" + at));
-          t.final_T_wrist.push_back(stored_pose(r, ft[k], wb + ".final_T_wrist" + at));
-          t.configuration.push_back(r.vector(qt[k], wb + ".configuration" + at, d));
-          t.motor.push_back(r.number(mt[k], wb + ".motor" + at));
-        }
-        if (tj.contains("displacement_m")) t.displacement_m = r.number(tj, "displacement_m", wb);
-        if (tj.contains("rotation_deg")) t.rotation_deg = r.number(tj, "rotation_deg", wb);
-        e.bundle.push_back(std::move(t));
-      }
-      set.examples.push_back(std::move(e));
-    }
+    for (std::size_t i = 0; i < examples.size(); ++i)
+      set.examples.push_back(read_example(r, examples[i], "examples[" + std::to_string(i) + "]", d));
   } catch (const json::exception& e) {
     throw FileError(path, std::string("malformed demonstration set: ") + e.what());
   }
