@@ -1,5 +1,7 @@
 """Small statistics shared by the report scripts (make-report, compare-runs): the exact sign
-test and the Wilson score interval, written out so that no script needs SciPy."""
+test, the Wilson score interval and a bootstrap that resamples whole objects, written out so
+that no script needs SciPy."""
+import random
 from math import comb, sqrt
 
 
@@ -21,3 +23,31 @@ def wilson(successes, trials, z=1.959963984540054):
     centre = (p + z * z / (2 * trials)) / d
     half = z * sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / d
     return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def bootstrap_rates(outcomes, draws=10000, seed=1):
+    """The sorted success rates of DRAWS resamples of whole objects: OUTCOMES maps each object
+    to its list of 0/1 verdicts (its placements and seeds). Each draw takes as many objects as
+    there are, with replacement, and pools their verdicts, so an object's trials stay together
+    (they are not independent of each other). Seeded: the same call gives the same rates."""
+    objects = sorted(outcomes)
+    rng = random.Random(seed)
+    sums = [(sum(outcomes[o]), len(outcomes[o])) for o in objects]
+    rates = []
+    for _ in range(draws):
+        k = n = 0
+        for _ in objects:
+            s, m = sums[rng.randrange(len(sums))]
+            k, n = k + s, n + m
+        rates.append(k / n if n else 0.0)
+    rates.sort()
+    return rates
+
+
+def bootstrap_by_object(outcomes, draws=10000, seed=1, level=0.95):
+    """Percentile interval (low, high) of the success rate under bootstrap_rates; (0, 1) for
+    no objects."""
+    if not outcomes:
+        return (0.0, 1.0)
+    rates = bootstrap_rates(outcomes, draws, seed)
+    return (rates[int((1 - level) / 2 * (draws - 1))], rates[int((1 + level) / 2 * (draws - 1))])

@@ -21,7 +21,8 @@
 //    beside the paper's 12/15 (80 %); writes OUT/reproduce.csv,
 //    OUT/summary.json and OUT/config.toml (the run's effective configuration: --config of it
 //    repeats the run, src/cli/config.hpp); with --ablations also the ablations (single
-//    trajectory per example, one example per type, no collision expert, random grasps) to
+//    trajectory per example, one example per type, no collision expert, random grasps, and the
+//    paper's own method: the best grasp, the recorded motor, no verification or refinement) to
 //    OUT/ablations.csv;
 // 5. unless --no-scenes, one scene per trial (eval::scene_json: the cloud, the predicted and
 //    the simulated hand, the object, the verdict) to OUT/scenes/<object>__p<k>.json, the
@@ -175,7 +176,7 @@ void add_options(CLI::App* sub, ReproduceOptions* o) {
                   "diagnostic (changes no verdict): also try each trial's first K ranked grasps, lift test only, on "
                   "the proxy and on the object itself; OUT/audit.csv")
       ->capture_default_str();
-  sub->add_flag("--ablations", o->ablations, "also run the ablations (about 4x the time)");
+  sub->add_flag("--ablations", o->ablations, "also run the ablations, the paper's own method among them (about 5x the time)");
   sub->add_flag("--no-scenes", o->no_scenes, "do not write OUT/scenes/*.json (pictures of the trials)");
 }
 
@@ -354,12 +355,24 @@ nlohmann::json run_ablations(const ReproduceOptions& o, const Workload& w, const
   random.planner = eval::Planner::kRandom;
   random.choice.refine_offset_m = 0.0;  // the random baseline plans nothing to refine
   variants.push_back({"random_grasp", w.models, random});
-  CsvWriter csv("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate");
-  auto row = [&csv](const std::string& name, const eval::Rate& l, const eval::Rate& s) {
+  // the paper's own method: the best grasp executed with the recorded motor signal, no
+  // verification, no refinement; the baseline the full method is paired with
+  eval::EvaluationOptions paper = eo;
+  paper.choice.verify_top = 0;
+  paper.choice.refine_offset_m = 0.0;
+  paper.motor_profile = formats::MotorProfile::kRecorded;
+  variants.push_back({"paper_method", w.models, paper});
+  CsvWriter csv("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate,"
+                "judged_lift_successes,judged_strict_successes");
+  const bool judged = w.evaluation.judge;
+  auto row = [&csv, judged](const std::string& name, const std::vector<eval::TrialRecord>& rec) {
+    const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
     csv.text(name).integer(l.successes).integer(s.successes).integer(l.trials);
-    csv.number(l.rate, "%.4f").number(l.low, "%.4f").number(l.high, "%.4f").number(s.rate, "%.4f").end_row();
+    csv.number(l.rate, "%.4f").number(l.low, "%.4f").number(l.high, "%.4f").number(s.rate, "%.4f");
+    csv.integer_if(judged, eval::judged_lift_rate(rec).successes).integer_if(judged, eval::judged_strict_rate(rec).successes);
+    csv.end_row();
   };
-  row("full", eval::lift_rate(full), eval::strict_rate(full));
+  row("full", full);
   nlohmann::json ablations = nlohmann::json::object();
   for (const Variant& v : variants) {
     std::cerr << "basin reproduce: ablation " << v.name << "\n";
@@ -367,10 +380,14 @@ nlohmann::json run_ablations(const ReproduceOptions& o, const Workload& w, const
                                     scene_writer(o, w.hand, o.out + "/scenes/" + v.name));
     write_file_atomic(o.out + "/ablation_" + v.name + ".csv", eval::records_csv(rec));
     const eval::Rate l = eval::lift_rate(rec), s = eval::strict_rate(rec);
-    row(v.name, l, s);
+    row(v.name, rec);
     ablations[v.name] = {{"lift", l.successes}, {"strict", s.successes}, {"trials", l.trials}};
-    std::printf("ablation %-20s lift %s %s, strict %s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
-                percent(s).c_str());
+    if (judged) {
+      ablations[v.name]["judged_lift"] = eval::judged_lift_rate(rec).successes;
+      ablations[v.name]["judged_strict"] = eval::judged_strict_rate(rec).successes;
+    }
+    std::printf("ablation %-20s lift %s %s, strict %s%s\n", v.name.c_str(), percent(l).c_str(), interval(l).c_str(),
+                percent(s).c_str(), judged ? ("; randomised judge: " + lift_and_strict(rec, true, false)).c_str() : "");
   }
   write_file_atomic(o.out + "/ablations.csv", csv.str());
   return ablations;

@@ -250,3 +250,25 @@ execute_process(COMMAND ${EXE} reproduce --objects jug --verify -1 --out ${OUT}/
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--verify must be >= 0, got -1" OR EXISTS ${OUT}/badverify/reproduce.csv)
   message(FATAL_ERROR "--verify -1: exit ${rc}, ${err}")
 endif()
+# --ablations: the five variants beside the full method on the same placements, each under
+# both judges, the paper's own method (the best grasp, recorded motor, no verification or
+# refinement) among them; summary.json counts each.
+reproduce_ok("--ablations" --objects jug --seeds-per-type 100 --verify 2 --ablations --no-scenes --out ${OUT}/ablations)
+file(STRINGS ${OUT}/ablations/ablations.csv ab)
+list(LENGTH ab n)
+list(GET ab 0 abheader)
+if(NOT n EQUAL 7 OR NOT abheader STREQUAL
+   "variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate,judged_lift_successes,judged_strict_successes")
+  message(FATAL_ERROR "--ablations: ablations.csv is not a header and six rows:\n${ab}")
+endif()
+foreach(v full single_trajectory single_example no_collision_expert random_grasp paper_method)
+  string(REGEX MATCH "(^|;)${v},[0-1],[0-1],1,[^;]*,[0-1],[0-1](;|$)" row "${ab}")
+  if(NOT row)
+    message(FATAL_ERROR "--ablations: no row for ${v} with both judges' counts:\n${ab}")
+  endif()
+  if(NOT v STREQUAL "full" AND NOT EXISTS ${OUT}/ablations/ablation_${v}.csv)
+    message(FATAL_ERROR "--ablations: missing ablation_${v}.csv")
+  endif()
+endforeach()
+expect_summary(${OUT}/ablations "\"paper_method\": {\n *\"judged_lift\": [0-1],\n *\"judged_strict\": [0-1],\n *\"lift\": [0-1]"
+               "the paper's method among the ablations")

@@ -41,3 +41,8 @@ if(BASIN_DEBIAN_PYTHON)
     COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_proxy_factorial.py ${PROJECT_SOURCE_DIR}/paper/scripts/proxy-factorial)
   set_tests_properties(paper.proxy_factorial PROPERTIES LABELS paper TIMEOUT 120)
 endif()
+if(BASIN_DEBIAN_PYTHON)
+  add_test(NAME paper.basin_stats
+    COMMAND ${BASIN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_basin_stats.py ${PROJECT_SOURCE_DIR}/paper/scripts)
+  set_tests_properties(paper.basin_stats PROPERTIES LABELS paper TIMEOUT 120)
+endif()

@@ -209,7 +209,28 @@ with tempfile.TemporaryDirectory() as d:
                         "wrist_error": {"m": 0.002, "deg": 1.0},
                         "lift": {"successes": 1, "trials": 3, "rate": 1 / 3, "wilson95": [0.0615, 0.7923]},
                         "strict": {"successes": 0, "trials": 3, "rate": 0.0, "wilson95": [0.0, 0.5615]}}
+    judged_rows = open(os.path.join(res, "reproduce.csv")).read()
+    with open(os.path.join(res, "ablation_paper_method.csv"), "w") as f:  # the baseline holds the jug
+        f.write(judged_rows.replace("turned 15.2 deg,2,friction 0.6", "turned 15.2 deg,2,friction 0.6").replace(
+            ",1,0,1,0.01,15.2,", ",1,1,1,0.01,15.2,"))
+    ab_path = os.path.join(res, "ablations.csv")
+    saved_ablations = open(ab_path).read() if os.path.exists(ab_path) else None
+    with open(os.path.join(res, "ablations.csv"), "w") as f:
+        f.write("variant,lift_successes,strict_successes,trials,lift_rate,lift_low,lift_high,strict_rate,"
+                "judged_lift_successes,judged_strict_successes\n")
+        f.write("full,2,1,3,0.6667,0.2077,0.9385,0.3333,1,0\npaper_method,2,1,3,0.6667,0.2077,0.9385,0.3333,1,1\n")
     text = report_with(summary, res, out)
+    assert ("| paper_method | 2/3 (67 %) | 1/3 (33 %) | [21 %, 94 %] | 1/3 (33 %) | 1/3 (33 %) | full +0/−1 (p = 1) |"
+            in text), text
+    assert "| full | 2/3 (67 %) | 1/3 (33 %) | [21 %, 94 %] | 1/3 (33 %) | 0/3 (0 %) | – |" in text, text
+    assert ("Resampling whole objects instead of trials (a bootstrap over the 3 objects, 10 000 draws, seed 1; "
+            "95 %): lift [0 %, 100 %], strict [0 %, 100 %], lift, randomised judge [0 %, 100 %], strict, randomised "
+            "judge [0 %, 0 %].") in text, text
+    if saved_ablations is None:
+        os.remove(ab_path)
+    else:
+        open(ab_path, "w").write(saved_ablations)
+    os.remove(os.path.join(res, "ablation_paper_method.csv"))
     assert "| basin, lift + hold, randomised judge | 1/3 | 33 % | [6 %, 79 %] |" in text, text
     assert "| basin, strict, randomised judge | 0/3 | 0 % |" in text, text
     assert "friction 0.5–1, mass ±25 %, centre of mass ±5 mm per axis, pad resistance 0–6 mm" in text, text
