@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ostream>
 #include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "basin/core/csv.hpp"
 #include "basin/core/io.hpp"
 #include "basin/formats/json_io.h"
 
@@ -518,29 +518,39 @@ std::string trial_to_json(const TrialResult& r, const hand::HandModel& hand, con
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// A sample's number in printf `format`: CsvWriter's number cell when it is finite; a
+// non-finite one (an unstable trial's last sample may hold one) as printf writes it ("nan",
+// "inf"), where CsvWriter would leave the cell empty.
+void sample_number(CsvWriter& csv, double v, const char* format = "%.9g") {
+  if (std::isfinite(v)) csv.number(v, format);
+  else csv.text(fmt(format, v));
+}
+
+void pose_numbers(CsvWriter& csv, const Pose& p) {
+  for (double v : {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()})
+    sample_number(csv, v);
+}
+
+}  // namespace
+
 void write_trial_csv(const std::string& path, const TrialResult& r, const hand::HandModel& hand) {
-  write_file_atomic(path, [&](std::ostream& out) {
-    out << "t,phase,wrist_x,wrist_y,wrist_z,wrist_qw,wrist_qx,wrist_qy,wrist_qz";
-    for (int k = 0; k < hand.num_dofs(); ++k) out << ',' << hand.dof_name(k);
-    out << ",motor,tension,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz\n";
-    char buf[64];
-    auto put = [&](double v) {
-      std::snprintf(buf, sizeof(buf), ",%.9g", v);
-      out << buf;
-    };
-    for (const TrialSample& s : r.trajectory) {
-      std::snprintf(buf, sizeof(buf), "%.4f", s.t);
-      out << buf << ',' << phase_name(s.phase);
-      const Pose& w = s.world_T_wrist;
-      for (double v : {w.position.x(), w.position.y(), w.position.z(), w.rotation.w(), w.rotation.x(), w.rotation.y(), w.rotation.z()}) put(v);
-      for (int k = 0; k < s.configuration.size(); ++k) put(s.configuration[k]);
-      put(s.motor);
-      put(s.tension);
-      const Pose& o = s.world_T_object;
-      for (double v : {o.position.x(), o.position.y(), o.position.z(), o.rotation.w(), o.rotation.x(), o.rotation.y(), o.rotation.z()}) put(v);
-      out << '\n';
-    }
-  });
+  std::string header = "t,phase,wrist_x,wrist_y,wrist_z,wrist_qw,wrist_qx,wrist_qy,wrist_qz";
+  for (int k = 0; k < hand.num_dofs(); ++k) header += ',' + hand.dof_name(k);
+  header += ",motor,tension,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz";
+  CsvWriter csv(header);
+  for (const TrialSample& s : r.trajectory) {
+    sample_number(csv, s.t, "%.4f");
+    csv.text(phase_name(s.phase));
+    pose_numbers(csv, s.world_T_wrist);
+    for (int k = 0; k < s.configuration.size(); ++k) sample_number(csv, s.configuration[k]);
+    sample_number(csv, s.motor);
+    sample_number(csv, s.tension);
+    pose_numbers(csv, s.world_T_object);
+    csv.end_row();
+  }
+  write_file_atomic(path, csv.str());
 }
 
 }  // namespace basin::sim
