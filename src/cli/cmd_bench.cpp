@@ -479,7 +479,9 @@ void add_bench_command(CLI::App& app) {
   sub->footer(
       "Each object is sensed once; for every seed and optimiser, grasps are inferred with the same cloud,\n"
       "query densities, seeds, selection steps and budget per grasp type (infer/pipeline.hpp, step 4), and the\n"
-      "top grasp is executed in simulation. Writes OUT/traces/OPT__OBJ__seedS.csv (plot with\n"
+      "top grasp is executed in simulation, without reproduce's verification and refinement (they would\n"
+      "mix the choice's proxy trials into the optimisers' comparison), at the nominal physics.\n"
+      "Writes OUT/traces/OPT__OBJ__seedS.csv (plot with\n"
       "paper/scripts/plot-traces OUT) and OUT/summary.csv, and prints medians over seeds per optimiser.\n"
       "Optimizers: " + known + ".\n"
       "Examples:\n"
