@@ -1,7 +1,7 @@
 // basin/sim/hand_layout.hpp — how a HandModel becomes simulator bodies and hinges.
 //
-// Internal to the simulator (world.cpp) but free of ODE, so tests can inspect it. See
-// world.hpp for the rules: the wrist and its fixed children form body 0; every other body
+// Internal to the simulator (world_hand.cpp builds the hand from it) but free of ODE, so tests
+// can inspect it. See world.hpp for the rules: the wrist and its fixed children form body 0; every other body
 // hangs from its parent body by one hinge per synergy coordinate; a rolling joint (hinge,
 // frameless roll link, mimic hinge of the same coordinate) becomes one hinge at d/2 with
 // gain 2.
