@@ -58,6 +58,26 @@ with tempfile.TemporaryDirectory() as root:
     assert abs(c["sign_test_p"] - 0.21875) < 1e-12  # 2 · (1 + 6) / 64
     assert c["lift"]["successes"] == 8 and c["strict"]["successes"] == 0
     assert res["baseline"]["lift"]["successes"] == 4
+    assert "judged_lift" not in c and "judged_strict_paired" not in c  # runs without the judge
+    # the randomised judge's columns: its rates, and strict paired trial by trial (an empty
+    # cell, no plan, is a failure)
+    def judged_csv(name, verdicts):
+        path = os.path.join(root, name + ".csv")
+        with open(path, "w") as f:
+            f.write(HEAD.rstrip("\n") + ",judged_lift,judged_strict\n")
+            for i, (jl, js) in enumerate(verdicts):
+                o, p = objects[i // 2], i % 2
+                f.write(f"{o},{p},{30 * i},0.01,-0.02,0.25,1000,10,rim,0,100.5,1,1,0.01,2,,10,20,{jl},{js}\n")
+        return path
+    jb = judged_csv("jbase", [(1, 1), (1, 0), ("", ""), (0, 0)] + [(0, 0)] * 8)
+    jc = judged_csv("jcand", [(1, 0), (1, 1), (1, 1), (1, 1)] + [(0, 0)] * 8)
+    r = call(jb, jc, "--json", out)
+    assert r.returncode == 0, r.stderr
+    j = json.load(open(out))["candidates"][0]
+    assert j["judged_lift"]["successes"] == 4 and j["judged_strict"]["successes"] == 3, j
+    assert j["judged_strict_paired"] == {"gained": 3, "lost": 1, "sign_test_p": brute_sign_p(3, 1)}, j
+    assert "paired under the randomised judge (strict): +3/-1" in r.stdout, r.stdout
+    assert "randomised judge: lift 2/12, strict 1/12" in r.stdout, r.stdout
     assert c["types"] == {"handle": {"chosen": 3, "lifted": 3}, "rim": {"chosen": 9, "lifted": 5}}, c["types"]
     assert c["type_changed"] == 3
     # Wilson at 8/12 (closed form evaluated independently): centre and half-width.
