@@ -105,18 +105,6 @@ struct Workload {
   eval::EvaluationOptions evaluation;
 };
 
-std::string percent(const eval::Rate& r) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%d/%d (%.0f%%)", r.successes, r.trials, 100.0 * r.rate);
-  return b;
-}
-
-std::string interval(const eval::Rate& r) {
-  char b[64];
-  std::snprintf(b, sizeof b, "[%.0f%%, %.0f%%]", 100.0 * r.low, 100.0 * r.high);
-  return b;
-}
-
 /// summary.json's form of a rate: successes, trials, rate and the 95 % Wilson interval.
 nlohmann::json rate_json(const eval::Rate& r) {
   return {{"successes", r.successes}, {"trials", r.trials}, {"rate", r.rate}, {"wilson95", {r.low, r.high}}};

@@ -23,6 +23,7 @@ struct ChoiceOptions;
 }
 namespace basin::eval {
 struct EvaluationOptions;
+struct Rate;
 struct TrialRecord;
 }
 
@@ -162,6 +163,9 @@ void apply_wrist_error_options(const WristErrorOptions& error, eval::EvaluationO
 /// --no-judge for evaluate and reproduce: the randomised judge's trial off
 /// (eval::EvaluationOptions::judge), the nominal verdicts only.
 void add_judge_option(CLI::App* sub, bool* no_judge);
+/// A rate as "12/15 (80%)", and its 95 % Wilson interval as "[55%, 93%]".
+std::string percent(const eval::Rate& rate);
+std::string interval(const eval::Rate& rate);
 /// "lift 12/15 (80%), strict 11/15 (73%)": the rates of `records` under the randomised judge
 /// (`judged`) or the nominal one, with their 95 % Wilson intervals if `intervals`.
 std::string lift_and_strict(const std::vector<eval::TrialRecord>& records, bool judged, bool intervals);

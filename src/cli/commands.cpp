@@ -58,13 +58,9 @@ std::vector<std::string> catalogue_selection(const std::string& list) {
 }
 
 std::vector<std::string> real_object_names() {
-  const std::string folder = data_path("objects/real");
   std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".ply") names.push_back(entry.path().stem().string());
-  if (ec || names.empty()) throw FileError(folder, "holds no real object meshes (.ply)");
-  std::sort(names.begin(), names.end());
+  for (const std::string& path : mesh_files_in(data_path("objects/real")))  // sorted
+    if (file_extension(path) == ".ply") names.push_back(std::filesystem::path(path).stem().string());
   return names;
 }
 
@@ -275,17 +271,23 @@ void add_judge_option(CLI::App* sub, bool* no_judge) {
                 "columns stay empty");
 }
 
+std::string percent(const eval::Rate& r) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%d/%d (%.0f%%)", r.successes, r.trials, 100.0 * r.rate);
+  return b;
+}
+
+std::string interval(const eval::Rate& r) {
+  char b[64];
+  std::snprintf(b, sizeof b, "[%.0f%%, %.0f%%]", 100.0 * r.low, 100.0 * r.high);
+  return b;
+}
+
 std::string lift_and_strict(const std::vector<eval::TrialRecord>& records, bool judged, bool intervals) {
   const eval::Rate lift = judged ? eval::judged_lift_rate(records) : eval::lift_rate(records);
   const eval::Rate strict = judged ? eval::judged_strict_rate(records) : eval::strict_rate(records);
   auto text = [intervals](const char* what, const eval::Rate& r) {
-    char b[128];
-    if (intervals)
-      std::snprintf(b, sizeof b, "%s %d/%d (%.0f%%) [%.0f%%, %.0f%%]", what, r.successes, r.trials, 100.0 * r.rate,
-                    100.0 * r.low, 100.0 * r.high);
-    else
-      std::snprintf(b, sizeof b, "%s %d/%d (%.0f%%)", what, r.successes, r.trials, 100.0 * r.rate);
-    return std::string(b);
+    return std::string(what) + " " + percent(r) + (intervals ? " " + interval(r) : "");
   };
   return text("lift", lift) + ", " + text("strict", strict);
 }

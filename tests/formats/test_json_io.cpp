@@ -2,6 +2,7 @@
 // hold but a document built in memory can (NaN, infinity), the fields' paths in messages,
 // long values cut short, and the writers' shapes.
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -37,6 +38,24 @@ TEST(JsonReader, NumbersMustBeFinite) {
   EXPECT_EQ(error_of([&] { r.number(j, "y", ""); }), "doc.json: y: not finite");
   EXPECT_EQ(error_of([&] { r.vector(j.at("v"), "a.v", 2); }), "doc.json: a.v[1]: not finite");
   EXPECT_EQ(error_of([&] { r.numbers(j.at("v"), "a.v"); }), "doc.json: a.v[1]: not finite");
+}
+
+// Integers in a range, and unsigned ones of 64 bits: the bounds themselves pass, one past each
+// bound, a fraction, text and an unsigned value past INT64_MAX fail naming the field.
+TEST(JsonReader, IntegersInTheirRange) {
+  const JsonReader r("doc.json");
+  const nlohmann::json j = r.parse(R"({"lo": -1, "hi": 7, "below": -2, "above": 8, "half": 1.5, "s": "3",
+                                       "big": 18446744073709551615, "neg": -1})");
+  EXPECT_EQ(r.integer(j, "lo", "", -1, 7), -1);
+  EXPECT_EQ(r.integer(j, "hi", "", -1, 7), 7);
+  EXPECT_EQ(error_of([&] { r.integer(j, "below", "a", -1, 7); }), "doc.json: a.below: expected an integer in [-1, 7], got -2");
+  EXPECT_EQ(error_of([&] { r.integer(j, "above", "", -1, 7); }), "doc.json: above: expected an integer in [-1, 7], got 8");
+  EXPECT_EQ(error_of([&] { r.integer(j, "half", "", -1, 7); }), "doc.json: half: expected an integer in [-1, 7], got 1.5");
+  EXPECT_EQ(error_of([&] { r.integer(j, "s", "", -1, 7); }), "doc.json: s: expected an integer in [-1, 7], got \"3\"");
+  EXPECT_NE(error_of([&] { r.integer(j, "big", "", 0, std::numeric_limits<std::int64_t>::max()); }), "");
+  EXPECT_EQ(error_of([&] { r.integer(j, "big", "", -5, -1); }).find("doc.json: big: expected an integer in [-5, -1]"), 0u);
+  EXPECT_EQ(r.unsigned_integer(j, "big", ""), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(error_of([&] { r.unsigned_integer(j, "neg", ""); }), "doc.json: neg: expected an integer >= 0, got -1");
 }
 
 TEST(JsonReader, MessagesNameTheField) {

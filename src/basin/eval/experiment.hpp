@@ -21,7 +21,7 @@
 // Every random choice flows from options.seed, through the trial's stream
 // Rng(seed).split(hash(name)).split(placement): sensing from split(0), planning from
 // split(1), the error of execution from split(2), the refinement's wrist errors from
-// split(4). The same seed gives the same records.
+// split(4), the randomised judge's draw from split(5). The same seed gives the same records.
 //
 // What a trial saw and did can be asked for too (TrialDetail; scene.hpp makes pictures of
 // it); asking changes no record.

@@ -74,13 +74,15 @@ bool JsonReader::boolean(const json& object, const char* key, const std::string&
 std::int64_t JsonReader::integer(const json& object, const char* key, const std::string& where, std::int64_t lo,
                                 std::int64_t hi) const {
   const json& v = at(object, key, where);
-  const std::string path = field_path(where, key);
-  if (!v.is_number_integer() || (v.is_number_unsigned() && (hi < 0 || v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))))
-    fail(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown(v));
-  const std::int64_t i = v.get<std::int64_t>();
-  if (i < lo || i > hi)
-    fail(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown(v));
-  return i;
+  // an unsigned value past hi is compared as unsigned (it may not fit std::int64_t)
+  const bool in_range = v.is_number_integer() &&
+                        (v.is_number_unsigned() ? hi >= 0 && v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                                                : v.get<std::int64_t>() <= hi) &&
+                        v.get<std::int64_t>() >= lo;
+  if (!in_range)
+    fail(field_path(where, key),
+         "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown(v));
+  return v.get<std::int64_t>();
 }
 
 std::uint64_t JsonReader::unsigned_integer(const json& object, const char* key, const std::string& where) const {
